@@ -1,0 +1,37 @@
+cmake_minimum_required(VERSION 3.20)
+project(roughgas VERSION 0.1.0 LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+# No -ffast-math: results must be reproducible bit for bit and NaN checks must work.
+add_compile_options(-Wall -Wextra -Wpedantic)
+
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+find_package(GSL REQUIRED)
+find_package(Boost REQUIRED)
+find_package(HDF5 REQUIRED COMPONENTS CXX)
+find_package(CLI11 REQUIRED)
+find_package(tomlplusplus REQUIRED)
+find_package(fmt REQUIRED)
+
+set(ROUGHGAS_PYTHON /usr/bin/python3 CACHE FILEPATH "Python with Debian's numpy/h5py/matplotlib")
+
+add_subdirectory(core)
+add_subdirectory(kinetic_theory)
+add_subdirectory(edmd)
+add_subdirectory(compare)
+
+option(ROUGHGAS_TESTS "Build the test suite" ON)
+option(ROUGHGAS_BENCH "Build the benchmarks" ON)
+if(ROUGHGAS_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+if(ROUGHGAS_BENCH)
+  add_subdirectory(bench)
+endif()

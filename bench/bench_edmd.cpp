@@ -1,0 +1,77 @@
+// EDMD throughput: events per second and bytes per particle for N = 1e3..1e6 at packing
+// fractions 0.05 and 0.3, elastic smooth and e = 0.9 rough; and the wall-clock of the
+// drop57 scenario (10 s of cooling). Figures are printed, not asserted.
+#include <benchmark/benchmark.h>
+
+#include <cmath>
+#include <numbers>
+
+#include "core/initial_state.hpp"
+#include "edmd/engine.hpp"
+
+using namespace roughgas;
+
+namespace {
+
+Scenario periodic_box(int n, double phi, bool rough) {
+  Scenario s;
+  s.name = "bench";
+  s.box.boundary = Boundary::periodic;
+  s.particles = {n, 1e-2, 1e-3, 0.4 * 1e-3 * 0.25e-4};
+  const double edge = std::cbrt(n * std::numbers::pi / 6.0 * 1e-6 / phi);
+  s.box.size = Eigen::Vector3d::Constant(edge);
+  s.contact.normal_restitution = rough ? 0.9 : 1.0;
+  s.contact.tangential_restitution = rough ? 0.4 : -1.0;
+  s.initial.translational_energy = 1.5e-3;
+  s.initial.rotational_energy = 1.5e-3;
+  s.initial.positions = InitialPositions::lattice;
+  s.edmd.collapse_time = 0.0;
+  s.output.collision_log = false;
+  return s;
+}
+
+void BM_Periodic(benchmark::State& state) {
+  const int n = static_cast<int>(state.range(0));
+  const double phi = state.range(1) / 100.0;
+  const bool rough = state.range(2) != 0;
+  const Scenario s = periodic_box(n, phi, rough);
+  edmd::Simulation sim(s, initial_state(s, 1));
+  // Melt the lattice first: about 5 events per particle before timing.
+  double t = 0.0, dt = 1e-4;
+  while (sim.statistics().events < 5ull * n) sim.run(t += dt);
+  const std::uint64_t events0 = sim.statistics().events;
+  const std::uint64_t chunk = std::max<std::uint64_t>(200000, 2ull * n);
+  std::uint64_t processed = 0;
+  for (auto _ : state) {
+    const std::uint64_t target = sim.statistics().events + chunk;
+    while (sim.statistics().events < target) sim.run(t += dt);
+  }
+  processed = sim.statistics().events - events0;
+  state.counters["events_per_s"] = benchmark::Counter(static_cast<double>(processed), benchmark::Counter::kIsRate);
+  state.counters["bytes_per_particle"] = static_cast<double>(sim.bytes_per_particle());
+  state.counters["collision_share"] =
+      static_cast<double>(sim.statistics().pair_collisions) / static_cast<double>(sim.statistics().events);
+}
+
+void BM_Drop57(benchmark::State& state) {
+  const Scenario s = load_scenario(ROUGHGAS_SOURCE_DIR "/data/scenarios/drop57.toml");
+  std::uint64_t events = 0;
+  for (auto _ : state) {
+    edmd::Statistics st;
+    benchmark::DoNotOptimize(edmd::run(s, 0, false, &st));
+    events += st.events;
+  }
+  state.counters["events_per_s"] = benchmark::Counter(static_cast<double>(events), benchmark::Counter::kIsRate);
+}
+
+void sizes(benchmark::internal::Benchmark* b) {
+  for (int n : {1000, 10000, 100000, 1000000})
+    for (int phi : {5, 30})
+      for (int rough : {0, 1}) b->Args({n, phi, rough});
+}
+
+}  // namespace
+
+BENCHMARK(BM_Periodic)->Apply(sizes)->ArgNames({"N", "phi_percent", "rough"})->Unit(benchmark::kMillisecond)->Iterations(3);
+BENCHMARK(BM_Drop57)->Unit(benchmark::kMillisecond)->Iterations(3);
+BENCHMARK_MAIN();

@@ -1,0 +1,94 @@
+// roughgas: one CLI over the models. Subcommands are thin: they parse options, load the
+// scenario and hand it to a model's run().
+#include <CLI/CLI.hpp>
+#include <fmt/format.h>
+
+#include <chrono>
+#include <cstdio>
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "core/error.hpp"
+#include "core/h5md.hpp"
+#include "core/observables.hpp"
+#include "core/scenario.hpp"
+#include "edmd/engine.hpp"
+
+namespace {
+
+struct RunOptions {
+  std::string model = "edmd";
+  std::string scenario;
+  std::string output;
+  std::vector<std::string> overrides;
+  std::uint64_t realization = 0;
+  bool quiet = false;
+};
+
+void print_summary(const roughgas::Series& s, const roughgas::edmd::Statistics& st, double wall_seconds) {
+  fmt::print("{:>10} {:>14} {:>14} {:>8} {:>10} {:>10}\n", "time/s", "E_T/J", "E_R/J", "E_R/E_T", "N_pp", "N_wall");
+  const std::size_t n = s.time.size();
+  const std::size_t rows = std::min<std::size_t>(n, 8);
+  for (std::size_t r = 0; r < rows; ++r) {
+    const std::size_t k = rows == 1 ? 0 : r * (n - 1) / (rows - 1);
+    fmt::print("{:>10.4g} {:>14.6e} {:>14.6e} {:>8.4f} {:>10.4f} {:>10.4f}\n", s.time[k], s.translational_energy[k],
+               s.rotational_energy[k], s.rotational_energy[k] / s.translational_energy[k], s.collisions_particle[k],
+               s.collisions_wall[k]);
+  }
+  fmt::print("events {} (pair {}, wall {}, cell crossings {}, stale {}, elastic by collapse protection {})\n",
+             st.events, st.pair_collisions, st.wall_collisions, st.cell_crossings, st.stale_events,
+             st.elastic_by_collapse_protection);
+  fmt::print("wall-clock {:.3f} s, {:.3g} events/s\n", wall_seconds, wall_seconds > 0 ? st.events / wall_seconds : 0.0);
+}
+
+int run_command(const RunOptions& o) {
+  const roughgas::Scenario scenario = roughgas::load_scenario(o.scenario, o.overrides);
+  const std::string out = o.output.empty() ? fmt::format("{}_{}.h5", scenario.name, o.model) : o.output;
+  roughgas::h5md::Writer writer(out);  // fail early on an unwritable path, before a long run
+  const auto start = std::chrono::steady_clock::now();
+  roughgas::edmd::Statistics stats;
+  const roughgas::Series series = roughgas::edmd::run(scenario, o.realization, !o.quiet, &stats);
+  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  roughgas::write_series(writer, series, scenario);
+  writer.write_string_attribute("/parameters", "model", o.model);
+  writer.commit();
+  if (!o.quiet) {
+    fmt::print("{} through {}: N = {}, {} s simulated\n", scenario.source, o.model, scenario.particles.count,
+               scenario.run.duration);
+    print_summary(series, stats, wall);
+    fmt::print("wrote {}\n", out);
+  }
+  return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"roughgas: granular gases of inelastic rough spheres through event-driven MD, "
+               "kinetic theory and DEM"};
+  app.require_subcommand(1);
+  app.set_version_flag("--version", std::string("roughgas ") + ROUGHGAS_VERSION);
+
+  RunOptions run;
+  CLI::App* run_cmd = app.add_subcommand("run", "Run one scenario through one model and write H5MD output");
+  run_cmd->add_option("scenario", run.scenario, "Scenario file (TOML, SI units)")->required()->check(CLI::ExistingFile);
+  run_cmd->add_option("--model", run.model, "Model to run")->check(CLI::IsMember({"edmd"}))->capture_default_str();
+  run_cmd->add_option("-o,--output", run.output, "Output file (H5MD/HDF5); default <scenario>_<model>.h5");
+  run_cmd->add_option("--set", run.overrides,
+                      "Override a scenario key, the value read as TOML: --set particles.count=4000 "
+                      "--set box.size=[1.2,1.2,1.2] (repeatable)");
+  run_cmd->add_option("--realization", run.realization,
+                      "Realization index: the initial state uses a seed derived from initial.seed and this")
+      ->capture_default_str();
+  run_cmd->add_flag("-q,--quiet", run.quiet, "No progress bar and no summary");
+
+  CLI11_PARSE(app, argc, argv);
+  try {
+    if (run_cmd->parsed()) return run_command(run);
+  } catch (const roughgas::InputError& e) {
+    std::fprintf(stderr, "roughgas: error: %s\n", e.what());
+    return 2;
+  }
+  return 0;
+}

@@ -1,0 +1,10 @@
+add_library(roughgas_core
+  scenario.cpp
+  initial_state.cpp
+  observables.cpp
+  h5md.cpp
+  progress.cpp
+)
+target_include_directories(roughgas_core PUBLIC ${PROJECT_SOURCE_DIR} ${HDF5_INCLUDE_DIRS})
+target_compile_definitions(roughgas_core PUBLIC ${HDF5_DEFINITIONS} ROUGHGAS_VERSION="${PROJECT_VERSION}")
+target_link_libraries(roughgas_core PUBLIC Eigen3::Eigen tomlplusplus::tomlplusplus fmt::fmt ${HDF5_LIBRARIES})

@@ -1,0 +1,80 @@
+#pragma once
+// A thin wrapper over the HDF5 C++ API that writes the H5MD layout (de Buyl et al.,
+// Comput. Phys. Commun. 185, 1546 (2014)): h5md/ metadata, particles/all/..., observables/...,
+// parameters/. The file is written under a temporary name beside the target and renamed onto
+// it by commit(), so a crash never leaves a half-written result under the final name.
+#include <Eigen/Core>
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <vector>
+
+namespace roughgas::h5md {
+
+class Writer {
+ public:
+  // Creates "<final_path>.partial-<pid>" and writes the h5md/ group (version 1.1, author,
+  // creator "roughgas" with its version). Throws InputError if the directory is not writable.
+  explicit Writer(std::string final_path, const std::string& author = "roughgas user");
+  ~Writer();  // without commit(): closes and deletes the temporary file
+  Writer(const Writer&) = delete;
+  Writer& operator=(const Writer&) = delete;
+
+  // observables/<name>/{step,time,value}: step (T) int64, time (T) float64 in s, value (T) or
+  // (T, components) float64. `unit` becomes the "unit" attribute of value when non-empty.
+  void write_observable(const std::string& name, const std::vector<std::int64_t>& step,
+                        const std::vector<double>& time, const std::vector<double>& value,
+                        std::size_t components = 1, const std::string& unit = "");
+
+  // particles/all/<name>/{step,time,value}, value of shape (T, particles, 3), row-major.
+  void write_particle_series(const std::string& name, const std::vector<std::int64_t>& step,
+                             const std::vector<double>& time, const std::vector<double>& value,
+                             std::size_t particles, const std::string& unit = "");
+
+  // particles/all/box: attributes dimension = 3, boundary = "none"/"periodic" per axis, and
+  // the dataset edges (3) in m.
+  void write_box(const Eigen::Vector3d& edges, bool periodic);
+
+  // parameters/: every TOML table a group, every scalar or array key an attribute of its
+  // group (strings, booleans as int8, integers int64, floats float64, arrays as 1-D), and the
+  // whole resolved text as the string attribute parameters/scenario_toml.
+  void write_parameters(const std::string& toml_text);
+
+  // Any dataset at an absolute path ("/observables/x/value"), intermediate groups created.
+  // dims gives the shape (product = size of data); empty dims means 1-D.
+  void write_dataset(const std::string& path, const std::vector<double>& data,
+                     const std::vector<std::size_t>& dims = {}, const std::string& unit = "");
+  void write_dataset(const std::string& path, const std::vector<std::int64_t>& data,
+                     const std::vector<std::size_t>& dims = {});
+  void write_string_attribute(const std::string& object_path, const std::string& name,
+                              const std::string& value);
+  void write_double_attribute(const std::string& object_path, const std::string& name, double value);
+
+  // Flushes, closes and renames the temporary file onto the final path.
+  void commit();
+
+  const std::string& final_path() const { return final_path_; }
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+  std::string final_path_;
+  std::string temp_path_;
+  bool committed_ = false;
+};
+
+// Reading back, for tests and for compare/: one observable as written above.
+struct Observable {
+  std::vector<std::int64_t> step;
+  std::vector<double> time;
+  std::vector<double> value;  // row-major (T, components)
+  std::size_t components = 1;
+};
+// Throws InputError naming the file and the missing or malformed object.
+Observable read_observable(const std::string& file_path, const std::string& name);
+std::vector<double> read_double_dataset(const std::string& file_path, const std::string& path,
+                                        std::vector<std::size_t>* dims = nullptr);
+std::string read_string_attribute(const std::string& file_path, const std::string& object_path,
+                                  const std::string& name);
+
+}  // namespace roughgas::h5md

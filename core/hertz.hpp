@@ -1,0 +1,30 @@
+#pragma once
+// Hertz contact of elastic spheres: effective modulus, radius and mass, and the contact
+// duration of a head-on impact (theory notes §4; Landau & Lifshitz, Theory of Elasticity §9).
+#include <cmath>
+
+#include "core/scenario.hpp"
+
+namespace roughgas {
+
+// 1/E* = (1 - nu1^2)/E1 + (1 - nu2^2)/E2.
+inline double effective_modulus(double youngs_1, double poisson_1, double youngs_2, double poisson_2) {
+  return 1.0 / ((1.0 - poisson_1 * poisson_1) / youngs_1 + (1.0 - poisson_2 * poisson_2) / youngs_2);
+}
+
+// t_c = 2.8683 (m*^2 / (R* E*^2 v))^(1/5) for impact speed v (theory notes §4, verified there to 1e-6).
+inline double hertz_contact_time(double effective_mass, double effective_radius, double effective_mod,
+                                 double impact_speed) {
+  return 2.8683 * std::pow(effective_mass * effective_mass /
+                               (effective_radius * effective_mod * effective_mod * impact_speed),
+                           0.2);
+}
+
+// Two equal spheres of the [contact] material: m* = m/2, R* = R/2.
+inline double pair_contact_time(const ParticleSpec& p, const ContactLaw& law, double impact_speed) {
+  const double e_star = effective_modulus(law.youngs_modulus, law.poisson_ratio, law.youngs_modulus,
+                                          law.poisson_ratio);
+  return hertz_contact_time(0.5 * p.mass, 0.5 * p.radius(), e_star, impact_speed);
+}
+
+}  // namespace roughgas

@@ -1,0 +1,228 @@
+#include "core/observables.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+#include "core/h5md.hpp"
+
+namespace roughgas {
+
+namespace {
+
+Eigen::Vector3d mean_of(std::span<const Eigen::Vector3d> x) {
+  Eigen::Vector3d m = Eigen::Vector3d::Zero();
+  for (const auto& v : x) m += v;
+  return x.empty() ? m : Eigen::Vector3d(m / static_cast<double>(x.size()));
+}
+
+}  // namespace
+
+KineticMoments kinetic_moments(std::span<const Eigen::Vector3d> velocity,
+                               std::span<const Eigen::Vector3d> angular_velocity, double mass,
+                               double moment_of_inertia) {
+  KineticMoments k;
+  const std::size_t n = velocity.size();
+  if (n == 0) return k;
+  const Eigen::Vector3d v_mean = mean_of(velocity);
+  const Eigen::Vector3d w_mean = mean_of(angular_velocity);
+  double v2 = 0, v4 = 0, w2 = 0, w4 = 0, v2w2 = 0;
+  for (std::size_t i = 0; i < n; ++i) {
+    k.translational_energy_components += velocity[i].cwiseAbs2();
+    k.rotational_energy_components += angular_velocity[i].cwiseAbs2();
+    const double c2 = (velocity[i] - v_mean).squaredNorm();
+    const double s2 = (angular_velocity[i] - w_mean).squaredNorm();
+    v2 += c2;
+    v4 += c2 * c2;
+    w2 += s2;
+    w4 += s2 * s2;
+    v2w2 += c2 * s2;
+  }
+  const double inv_n = 1.0 / static_cast<double>(n);
+  k.translational_energy_components *= 0.5 * mass * inv_n;
+  k.rotational_energy_components *= 0.5 * moment_of_inertia * inv_n;
+  v2 *= inv_n, v4 *= inv_n, w2 *= inv_n, w4 *= inv_n, v2w2 *= inv_n;
+  // Theory notes §6 definitions; zero where the distribution has no width.
+  k.sonine_a20 = v2 > 0 ? 0.6 * v4 / (v2 * v2) - 1.0 : 0.0;
+  k.sonine_a02 = w2 > 0 ? 0.6 * w4 / (w2 * w2) - 1.0 : 0.0;
+  k.sonine_a11 = (v2 > 0 && w2 > 0) ? v2w2 / (v2 * w2) - 1.0 : 0.0;
+  return k;
+}
+
+Histogram component_histogram(double time, std::span<const Eigen::Vector3d> velocity,
+                              std::span<const Eigen::Vector3d> angular_velocity, int bins) {
+  constexpr double range = 5.0;  // rms units: the tails beyond are below 6e-7 for a Gaussian
+  Histogram h;
+  h.time = time;
+  h.bin_edges.resize(bins + 1);
+  for (int b = 0; b <= bins; ++b) h.bin_edges[b] = -range + 2.0 * range * b / bins;
+  auto fill = [&](std::span<const Eigen::Vector3d> x) {
+    std::vector<double> density(bins, 0.0);
+    if (x.empty()) return density;
+    const Eigen::Vector3d mean = mean_of(x);
+    Eigen::Vector3d var = Eigen::Vector3d::Zero();
+    for (const auto& v : x) var += (v - mean).cwiseAbs2();
+    var /= static_cast<double>(x.size());
+    const double width = 2.0 * range / bins;
+    const double weight = 1.0 / (3.0 * static_cast<double>(x.size()) * width);
+    for (const auto& v : x)
+      for (int a = 0; a < 3; ++a) {
+        if (var[a] <= 0) continue;
+        const double c = (v[a] - mean[a]) / std::sqrt(var[a]);
+        const int b = static_cast<int>(std::floor((c + range) / width));
+        if (b >= 0 && b < bins) density[b] += weight;
+      }
+    return density;
+  };
+  h.velocity_density = fill(velocity);
+  h.angular_velocity_density = fill(angular_velocity);
+  return h;
+}
+
+std::vector<double> sample_times(const RunSpec& run) {
+  std::vector<double> t(run.samples);
+  t[0] = 0.0;
+  const int m = run.samples - 1;
+  if (run.spacing == SampleSpacing::linear) {
+    for (int k = 1; k <= m; ++k) t[k] = run.duration * k / m;
+  } else {
+    const double first = run.first_sample > 0 ? run.first_sample : run.duration * 1e-3;
+    for (int k = 1; k <= m; ++k)
+      t[k] = m == 1 ? run.duration : first * std::pow(run.duration / first, double(k - 1) / (m - 1));
+  }
+  t[m] = run.duration;  // exact, whatever pow's rounding
+  return t;
+}
+
+Recorder::Recorder(const Scenario& s)
+    : times_(sample_times(s.run)),
+      snapshot_due_(times_.size(), 0),
+      histogram_due_(times_.size(), 0),
+      mass_(s.particles.mass),
+      moment_of_inertia_(s.particles.moment_of_inertia),
+      histogram_bins_(s.output.histogram_bins),
+      log_collisions_(s.output.collision_log) {
+  const std::size_t n = times_.size();
+  if (s.output.snapshots == 1) snapshot_due_[n - 1] = 1;
+  for (int k = 0; k < s.output.snapshots && s.output.snapshots > 1; ++k)
+    snapshot_due_[static_cast<std::size_t>(std::llround(double(k) * (n - 1) / (s.output.snapshots - 1)))] = 1;
+  for (double th : s.output.histogram_times) {
+    const auto it = std::min_element(times_.begin(), times_.end(), [th](double a, double b) {
+      return std::abs(a - th) < std::abs(b - th);
+    });
+    histogram_due_[it - times_.begin()] = 1;
+  }
+}
+
+bool Recorder::wants_positions() const { return !done() && snapshot_due_[next_]; }
+
+void Recorder::record(std::int64_t step, std::span<const Eigen::Vector3d> position,
+                      std::span<const Eigen::Vector3d> velocity,
+                      std::span<const Eigen::Vector3d> angular_velocity, double particle_collisions,
+                      double wall_collisions) {
+  const double t = times_[next_];
+  const KineticMoments k = kinetic_moments(velocity, angular_velocity, mass_, moment_of_inertia_);
+  Series& s = series_;
+  s.time.push_back(t);
+  s.step.push_back(step);
+  s.translational_energy_components.push_back(k.translational_energy_components);
+  s.rotational_energy_components.push_back(k.rotational_energy_components);
+  s.translational_energy.push_back(k.translational_energy_components.sum());
+  s.rotational_energy.push_back(k.rotational_energy_components.sum());
+  s.collisions_particle.push_back(particle_collisions);
+  s.collisions_wall.push_back(wall_collisions);
+  s.sonine_a20.push_back(k.sonine_a20);
+  s.sonine_a02.push_back(k.sonine_a02);
+  s.sonine_a11.push_back(k.sonine_a11);
+  if (histogram_due_[next_])
+    s.histograms.push_back(component_histogram(t, velocity, angular_velocity, histogram_bins_));
+  if (snapshot_due_[next_]) {
+    Snapshot snap;
+    snap.time = t;
+    snap.step = step;
+    snap.position.assign(position.begin(), position.end());
+    snap.velocity.assign(velocity.begin(), velocity.end());
+    snap.angular_velocity.assign(angular_velocity.begin(), angular_velocity.end());
+    s.snapshots.push_back(std::move(snap));
+  }
+  ++next_;
+}
+
+namespace {
+
+std::vector<double> flatten(const std::vector<Eigen::Vector3d>& v) {
+  std::vector<double> out;
+  out.reserve(3 * v.size());
+  for (const auto& x : v) out.insert(out.end(), {x[0], x[1], x[2]});
+  return out;
+}
+
+}  // namespace
+
+void write_series(h5md::Writer& out, const Series& s, const Scenario& scenario) {
+  out.write_box(scenario.box.size, scenario.box.boundary == Boundary::periodic);
+  out.write_observable("translational_energy", s.step, s.time, s.translational_energy, 1, "J");
+  out.write_observable("rotational_energy", s.step, s.time, s.rotational_energy, 1, "J");
+  out.write_observable("translational_energy_components", s.step, s.time,
+                       flatten(s.translational_energy_components), 3, "J");
+  out.write_observable("rotational_energy_components", s.step, s.time,
+                       flatten(s.rotational_energy_components), 3, "J");
+  out.write_observable("collisions_particle", s.step, s.time, s.collisions_particle);
+  out.write_observable("collisions_wall", s.step, s.time, s.collisions_wall);
+  out.write_observable("sonine_a20", s.step, s.time, s.sonine_a20);
+  out.write_observable("sonine_a02", s.step, s.time, s.sonine_a02);
+  out.write_observable("sonine_a11", s.step, s.time, s.sonine_a11);
+
+  if (!s.histograms.empty()) {
+    for (const char* which : {"velocity_histogram", "angular_velocity_histogram"}) {
+      std::vector<std::int64_t> step;
+      std::vector<double> time, value;
+      for (const auto& h : s.histograms) {
+        const auto it = std::find(s.time.begin(), s.time.end(), h.time);
+        step.push_back(it == s.time.end() ? 0 : s.step[it - s.time.begin()]);
+        time.push_back(h.time);
+        const auto& d = std::string(which) == "velocity_histogram" ? h.velocity_density
+                                                                     : h.angular_velocity_density;
+        value.insert(value.end(), d.begin(), d.end());
+      }
+      out.write_observable(which, step, time, value, s.histograms.front().velocity_density.size());
+      out.write_dataset(std::string("/observables/") + which + "/bin_edges", s.histograms.front().bin_edges);
+    }
+  }
+
+  if (!s.snapshots.empty()) {
+    std::vector<std::int64_t> step;
+    std::vector<double> time, pos, vel, spin;
+    for (const auto& snap : s.snapshots) {
+      step.push_back(snap.step);
+      time.push_back(snap.time);
+      for (auto [dst, src] : {std::pair{&pos, &snap.position}, {&vel, &snap.velocity},
+                              {&spin, &snap.angular_velocity}}) {
+        const auto f = flatten(*src);
+        dst->insert(dst->end(), f.begin(), f.end());
+      }
+    }
+    const std::size_t n = s.snapshots.front().position.size();
+    out.write_particle_series("position", step, time, pos, n, "m");
+    out.write_particle_series("velocity", step, time, vel, n, "m s-1");
+    out.write_particle_series("angular_velocity", step, time, spin, n, "rad s-1");
+  }
+
+  if (scenario.output.collision_log) {
+    std::vector<double> time;
+    std::vector<std::int64_t> first, second;
+    for (const auto& c : s.collision_log) {
+      time.push_back(c.time);
+      first.push_back(c.first);
+      second.push_back(c.second);
+    }
+    out.write_dataset("/collisions/time", time, {}, "s");
+    out.write_dataset("/collisions/first", first);
+    out.write_dataset("/collisions/second", second);
+    out.write_string_attribute("/collisions", "description",
+                               "every collision in time order; second >= 0 is a particle, "
+                               "second = -1 - w a wall w (0..5: -x, +x, -y, +y, -z, +z)");
+  }
+  out.write_parameters(scenario.resolved_toml);
+}
+
+}  // namespace roughgas

@@ -1,0 +1,108 @@
+#pragma once
+// What every model reports at its sample times (the core::Series of the design sketch):
+// energies per particle (total and per Cartesian component), cumulative collisions per
+// particle, Sonine coefficients, velocity/spin histograms, snapshots and the collision log.
+#include <Eigen/Core>
+#include <cstdint>
+#include <span>
+#include <vector>
+
+#include "core/scenario.hpp"
+
+namespace roughgas {
+
+namespace h5md {
+class Writer;
+}
+
+// Shape of the distributions (theory notes §6): a20 = (3/5)<v^4>/<v^2>^2 - 1, a02 the same for
+// the spin, a11 = <v^2 w^2>/(<v^2><w^2>) - 1 (the S1(c^2) S1(w^2) Sonine coefficient of
+// Santos, Kremer & dos Santos, Phys. Fluids 23, 030604 (2011)), velocities taken relative to
+// their ensemble mean.
+struct KineticMoments {
+  Eigen::Vector3d translational_energy_components = Eigen::Vector3d::Zero();  // J per particle
+  Eigen::Vector3d rotational_energy_components = Eigen::Vector3d::Zero();     // J per particle
+  double sonine_a20 = 0.0;
+  double sonine_a02 = 0.0;
+  double sonine_a11 = 0.0;
+};
+KineticMoments kinetic_moments(std::span<const Eigen::Vector3d> velocity,
+                               std::span<const Eigen::Vector3d> angular_velocity, double mass,
+                               double moment_of_inertia);
+
+// Histograms of the velocity and spin components scaled by their rms value per component,
+// as probability densities (a Maxwellian is the unit normal density).
+struct Histogram {
+  double time = 0.0;
+  std::vector<double> bin_edges;
+  std::vector<double> velocity_density;
+  std::vector<double> angular_velocity_density;
+};
+Histogram component_histogram(double time, std::span<const Eigen::Vector3d> velocity,
+                              std::span<const Eigen::Vector3d> angular_velocity, int bins);
+
+struct CollisionRecord {
+  double time;           // s
+  std::int32_t first;    // particle index
+  std::int32_t second;   // particle index, or -1 - w for wall w (0..5: -x, +x, -y, +y, -z, +z)
+};
+
+struct Snapshot {
+  double time = 0.0;
+  std::int64_t step = 0;
+  std::vector<Eigen::Vector3d> position, velocity, angular_velocity;
+};
+
+struct Series {
+  std::vector<double> time;        // s
+  std::vector<std::int64_t> step;  // model-specific counter (events, time steps, sample index)
+  std::vector<double> translational_energy;  // J per particle
+  std::vector<double> rotational_energy;     // J per particle
+  std::vector<Eigen::Vector3d> translational_energy_components;
+  std::vector<Eigen::Vector3d> rotational_energy_components;
+  std::vector<double> collisions_particle;  // cumulative particle-particle collisions per particle
+  std::vector<double> collisions_wall;      // cumulative particle-wall collisions per particle
+  std::vector<double> sonine_a20, sonine_a02, sonine_a11;
+  std::vector<Histogram> histograms;
+  std::vector<Snapshot> snapshots;
+  std::vector<CollisionRecord> collision_log;
+};
+
+// Sample times: t = 0 and then `samples - 1` times up to the duration, log or linearly spaced.
+std::vector<double> sample_times(const RunSpec& run);
+
+// Drives sampling for a particle engine: it knows the schedule and which samples also need a
+// snapshot or a histogram, and accumulates the Series.
+class Recorder {
+ public:
+  explicit Recorder(const Scenario& scenario);
+  bool done() const { return next_ >= times_.size(); }
+  double next_time() const { return times_[next_]; }
+  bool wants_positions() const;
+  // Records the sample due now. `positions` may be empty unless wants_positions().
+  void record(std::int64_t step, std::span<const Eigen::Vector3d> position,
+              std::span<const Eigen::Vector3d> velocity,
+              std::span<const Eigen::Vector3d> angular_velocity, double particle_collisions,
+              double wall_collisions);
+  void log_collision(const CollisionRecord& c) {
+    if (log_collisions_) series_.collision_log.push_back(c);
+  }
+  bool logs_collisions() const { return log_collisions_; }
+  const Series& series() const { return series_; }
+  Series take() { return std::move(series_); }
+
+ private:
+  std::vector<double> times_;
+  std::vector<char> snapshot_due_;
+  std::vector<char> histogram_due_;
+  std::size_t next_ = 0;
+  double mass_, moment_of_inertia_;
+  int histogram_bins_;
+  bool log_collisions_;
+  Series series_;
+};
+
+// Writes a Series in the H5MD layout of the foundation issue.
+void write_series(h5md::Writer& out, const Series& series, const Scenario& scenario);
+
+}  // namespace roughgas

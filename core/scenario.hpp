@@ -1,0 +1,93 @@
+#pragma once
+// The scenario: one box of spheres, their material, an initial state and a run schedule,
+// parsed from TOML (SI units throughout) and validated. Every model consumes this struct.
+#include <Eigen/Core>
+#include <cstdint>
+#include <string>
+#include <vector>
+
+namespace roughgas {
+
+enum class Boundary { walls, periodic };
+enum class TangentialModel { constant, coulomb };
+enum class SampleSpacing { log, linear };
+enum class InitialPositions { random, lattice };
+
+struct BoxSpec {
+  Eigen::Vector3d size{0.30, 0.30, 0.40};  // m, edge lengths along x, y, z
+  Boundary boundary = Boundary::walls;
+};
+
+struct ParticleSpec {
+  int count = 0;
+  double diameter = 0.0;           // m
+  double mass = 0.0;               // kg
+  double moment_of_inertia = 0.0;  // kg m^2
+  double radius() const { return 0.5 * diameter; }
+  // q = 4 I / (m sigma^2): 2/5 for a solid sphere, 2/3 for a thin shell (theory notes §0).
+  double reduced_inertia() const { return 4.0 * moment_of_inertia / (mass * diameter * diameter); }
+};
+
+// A contact's material law, for particle-particle ([contact]) or particle-wall ([wall]).
+struct ContactLaw {
+  double normal_restitution = 1.0;      // e, in [0, 1]
+  TangentialModel tangential = TangentialModel::constant;
+  double tangential_restitution = -1.0; // beta (constant model) or beta_0 (sticking value, coulomb), in [-1, 1]
+  double friction_coefficient = 0.0;    // mu, coulomb model only, >= 0
+  double youngs_modulus = 50e6;         // Pa; Hertz contact time (collapse protection, DEM)
+  double poisson_ratio = 0.45;          // Hertz effective modulus, in [-1, 0.5)
+};
+
+struct InitialSpec {
+  double translational_energy = 0.0;  // J per particle, (1/N) sum m v^2 / 2
+  double rotational_energy = 0.0;     // J per particle, (1/N) sum I w^2 / 2
+  std::uint64_t seed = 1;
+  InitialPositions positions = InitialPositions::random;
+};
+
+struct RunSpec {
+  double duration = 0.0;  // s
+  int samples = 200;      // sample times including t = 0
+  SampleSpacing spacing = SampleSpacing::log;
+  double first_sample = 0.0;  // s; first nonzero time of a log schedule, 0 = duration * 1e-3
+  int realizations = 1;
+};
+
+struct OutputSpec {
+  int snapshots = 2;                      // particle snapshots, evenly spread over the samples (first and last included)
+  std::vector<double> histogram_times{};  // s; velocity/spin histograms at these times
+  int histogram_bins = 40;
+  bool collision_log = true;              // every collision's time and partners (for interval statistics)
+};
+
+struct EdmdSpec {
+  double collapse_time = -1.0;  // s; TC-model time (Luding & McNamara 1998); < 0: Hertz contact time of [contact]
+};
+
+struct Scenario {
+  std::string name;    // file stem, e.g. "drop57"
+  std::string source;  // file path, or "<string>"
+  BoxSpec box;
+  ParticleSpec particles;
+  ContactLaw contact;
+  ContactLaw wall;
+  InitialSpec initial;
+  RunSpec run;
+  OutputSpec output;
+  EdmdSpec edmd;
+  std::string resolved_toml;  // the scenario after --set overrides and defaults, as TOML text
+};
+
+// Parses and validates. `overrides` are "dotted.key=value" strings, the value read as a TOML
+// value (e.g. "box.size=[1.2,1.2,1.2]"). Throws InputError naming the file, line, key, value
+// and what is allowed, for syntax errors, unknown keys (typos), wrong types and impossible values.
+Scenario parse_scenario(const std::string& toml_text, const std::string& source_name,
+                        const std::vector<std::string>& overrides = {});
+Scenario load_scenario(const std::string& path, const std::vector<std::string>& overrides = {});
+
+// Centres of spheres in a walled box reach [R, L - R] per axis; theory notes §7.
+double accessible_volume(const Scenario& s);
+double accessible_area(const Scenario& s);
+double packing_fraction(const Scenario& s);
+
+}  // namespace roughgas

@@ -1,0 +1,2 @@
+add_library(roughgas_edmd engine.cpp)
+target_link_libraries(roughgas_edmd PUBLIC roughgas_core)

@@ -1,0 +1,422 @@
+#include "edmd/engine.hpp"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <cassert>
+#include <cmath>
+#include <limits>
+
+#include "core/collision_rules.hpp"
+#include "core/error.hpp"
+#include "core/hertz.hpp"
+#include "core/progress.hpp"
+
+namespace roughgas::edmd {
+
+namespace {
+constexpr double kInf = std::numeric_limits<double>::infinity();
+}
+
+Simulation::Simulation(const Scenario& s, const ParticleState& init)
+    : species_(s.particles),
+      contact_(s.contact),
+      wall_law_(s.wall),
+      periodic_(s.box.boundary == Boundary::periodic),
+      box_(s.box.size),
+      diameter_(s.particles.diameter),
+      diameter2_(s.particles.diameter * s.particles.diameter) {
+  const std::size_t n = init.position.size();
+  if (n == 0 || init.velocity.size() != n || init.angular_velocity.size() != n)
+    throw InputError("edmd: the initial state must hold positions, velocities and spins for every particle");
+  if (n > static_cast<std::size_t>(std::numeric_limits<std::int32_t>::max() / 2))
+    throw InputError(fmt::format("particles.count = {} is too large for the EDMD engine", n));
+  // TC model (Luding & McNamara, Granular Matter 1, 113 (1998)): the contact duration is the
+  // Hertz time at the initial rms relative speed sqrt(4 E_t / m).
+  collapse_time_ = s.edmd.collapse_time >= 0
+                       ? s.edmd.collapse_time
+                       : pair_contact_time(s.particles, s.contact,
+                                           std::sqrt(4.0 * s.initial.translational_energy / s.particles.mass));
+
+  particles_.resize(n);
+  angular_velocity_ = init.angular_velocity;
+  for (std::size_t i = 0; i < n; ++i) {
+    Particle& p = particles_[i];
+    p.position = init.position[i];
+    p.velocity = init.velocity[i];
+    p.time = 0.0;
+    p.collisions = 0;
+    for (int a = 0; a < 3; ++a) {
+      if (periodic_) {
+        p.position[a] -= box_[a] * std::floor(p.position[a] / box_[a]);
+      } else if (p.position[a] < species_.radius() || p.position[a] > box_[a] - species_.radius()) {
+        throw InputError(fmt::format(
+            "initial state: particle {} at ({:.6g}, {:.6g}, {:.6g}) m crosses a wall of box.size = "
+            "[{}, {}, {}]: centres must lie at least one radius ({} m) inside",
+            i, p.position[0], p.position[1], p.position[2], box_[0], box_[1], box_[2], species_.radius()));
+      }
+    }
+  }
+  candidate_.assign(n, Event{kInf, kCrossing, 0});
+  crossing_.assign(n, Crossing{kInf, 0});
+  last_collision_.assign(n, -kInf);
+  build_cells();
+  const double gap = min_gap();
+  if (gap < -1e-12 * diameter_)
+    throw InputError(fmt::format("initial state: spheres overlap (smallest gap {:.3g} m); "
+                                 "hard spheres must start apart",
+                                 gap));
+  // First predictions, then a bin width from the mean time to each particle's next event.
+  queue_.reset(n, 0.0, 1.0);
+  for (std::size_t i = 0; i < n; ++i) predict(static_cast<std::int32_t>(i));
+  double sum = 0.0;
+  std::size_t finite = 0;
+  for (std::size_t i = 0; i < n; ++i)
+    if (std::isfinite(queue_.key(static_cast<std::int32_t>(i)))) {
+      sum += queue_.key(static_cast<std::int32_t>(i));
+      ++finite;
+    }
+  const double mean_wait = finite > 0 ? sum / static_cast<double>(finite) : 1.0;
+  queue_.reset(n, 0.0, std::max(2.0 * mean_wait / static_cast<double>(n), 1e-300));
+  for (std::size_t i = 0; i < n; ++i) schedule(static_cast<std::int32_t>(i));
+}
+
+void Simulation::build_cells() {
+  // Cells no smaller than a diameter, so only the 27 surrounding cells can hold a partner.
+  for (int a = 0; a < 3; ++a) cells_[a] = std::max(1, static_cast<int>(std::floor(box_[a] / diameter_)));
+  if (periodic_ && cells_.minCoeff() < 3)
+    throw InputError(fmt::format(
+        "box.boundary = \"periodic\" needs every edge of box.size = [{}, {}, {}] to be at least 3 "
+        "particle diameters ({} m)",
+        box_[0], box_[1], box_[2], 3 * diameter_));
+  cell_size_ = box_.cwiseQuotient(cells_.cast<double>());
+  const std::size_t n = particles_.size();
+  cell_head_.assign(static_cast<std::size_t>(cells_.prod()), -1);
+  cell_next_.assign(n, -1);
+  cell_prev_.assign(n, -1);
+  for (std::size_t i = 0; i < n; ++i) {
+    Eigen::Vector3i c;
+    for (int a = 0; a < 3; ++a)
+      c[a] = std::clamp(static_cast<int>(std::floor(particles_[i].position[a] / cell_size_[a])), 0, cells_[a] - 1);
+    cell_insert(static_cast<std::int32_t>(i), cell_index(c));
+  }
+}
+
+Eigen::Vector3i Simulation::cell_coords(std::int32_t cell) const {
+  return {cell % cells_[0], (cell / cells_[0]) % cells_[1], cell / (cells_[0] * cells_[1])};
+}
+
+void Simulation::cell_insert(std::int32_t i, std::int32_t cell) {
+  particles_[i].cell = cell;
+  cell_prev_[i] = -1;
+  cell_next_[i] = cell_head_[cell];
+  if (cell_head_[cell] >= 0) cell_prev_[cell_head_[cell]] = i;
+  cell_head_[cell] = i;
+}
+
+void Simulation::cell_remove(std::int32_t i) {
+  const std::int32_t cell = particles_[i].cell;
+  if (cell_prev_[i] >= 0) cell_next_[cell_prev_[i]] = cell_next_[i]; else cell_head_[cell] = cell_next_[i];
+  if (cell_next_[i] >= 0) cell_prev_[cell_next_[i]] = cell_prev_[i];
+}
+
+// Earliest t with |r_a(t) - r_b(t) - image| = sigma while approaching. Both records are first
+// brought to the later of their two clocks, so the answer depends only on the two records.
+double Simulation::pair_time(const Particle& a, const Particle& b, const Eigen::Vector3d& image) const {
+  const double t_ref = std::max(a.time, b.time);
+  const Eigen::Vector3d dr =
+      (a.position + a.velocity * (t_ref - a.time)) - (b.position + b.velocity * (t_ref - b.time) + image);
+  const Eigen::Vector3d dv = a.velocity - b.velocity;
+  const double approach = dr.dot(dv);
+  if (approach >= 0.0) return kInf;
+  const double c = dr.squaredNorm() - diameter2_;
+  if (c <= 0.0) return t_ref;  // touching within rounding and approaching: collide at once
+  const double discriminant = approach * approach - dv.squaredNorm() * c;
+  if (discriminant < 0.0) return kInf;
+  return t_ref + c / (-approach + std::sqrt(discriminant));  // the root without cancellation
+}
+
+void Simulation::scan_cells(std::int32_t i, const Eigen::Vector3i& lo, const Eigen::Vector3i& hi,
+                            Event& best) const {
+  const Particle& p = particles_[i];
+  const Eigen::Vector3i c = cell_coords(p.cell);
+  for (int dz = lo[2]; dz <= hi[2]; ++dz) {
+    int cz = c[2] + dz;
+    double iz = 0.0;
+    if (cz < 0 || cz >= cells_[2]) {
+      if (!periodic_) continue;
+      iz = cz < 0 ? -box_[2] : box_[2];
+      cz -= cz < 0 ? -cells_[2] : cells_[2];
+    }
+    for (int dy = lo[1]; dy <= hi[1]; ++dy) {
+      int cy = c[1] + dy;
+      double iy = 0.0;
+      if (cy < 0 || cy >= cells_[1]) {
+        if (!periodic_) continue;
+        iy = cy < 0 ? -box_[1] : box_[1];
+        cy -= cy < 0 ? -cells_[1] : cells_[1];
+      }
+      for (int dx = lo[0]; dx <= hi[0]; ++dx) {
+        int cx = c[0] + dx;
+        double ix = 0.0;
+        if (cx < 0 || cx >= cells_[0]) {
+          if (!periodic_) continue;
+          ix = cx < 0 ? -box_[0] : box_[0];
+          cx -= cx < 0 ? -cells_[0] : cells_[0];
+        }
+        const Eigen::Vector3d image(ix, iy, iz);
+        for (std::int32_t j = cell_head_[(cz * cells_[1] + cy) * cells_[0] + cx]; j >= 0; j = cell_next_[j]) {
+          if (j == i) continue;
+          const double t = pair_time(p, particles_[j], image);
+          if (t < best.time) best = Event{t, j, particles_[j].collisions};
+        }
+      }
+    }
+  }
+}
+
+Simulation::Event Simulation::wall_event(const Particle& p) const {
+  Event e{kInf, kCrossing, 0};
+  if (periodic_) return e;
+  const double r = species_.radius();
+  for (int a = 0; a < 3; ++a) {
+    const double v = p.velocity[a];
+    if (v == 0.0) continue;
+    const double t = p.time + (v < 0 ? (r - p.position[a]) : (box_[a] - r - p.position[a])) / v;
+    if (t < e.time) e = Event{t, -1 - (2 * a + (v > 0)), 0};
+  }
+  return e;
+}
+
+Simulation::Crossing Simulation::crossing_event(const Particle& p) const {
+  Crossing x{kInf, 0};
+  const Eigen::Vector3i c = cell_coords(p.cell);
+  for (int a = 0; a < 3; ++a) {
+    const double v = p.velocity[a];
+    if (v == 0.0) continue;
+    const bool up = v > 0;
+    if (!periodic_ && (up ? c[a] == cells_[a] - 1 : c[a] == 0)) continue;  // a wall comes first
+    const double face = up ? (c[a] + 1 == cells_[a] ? box_[a] : (c[a] + 1) * cell_size_[a]) : c[a] * cell_size_[a];
+    const double t = p.time + (face - p.position[a]) / v;
+    if (t < x.time) x = Crossing{t, 2 * a + up};
+  }
+  return x;
+}
+
+void Simulation::schedule(std::int32_t i) {
+  queue_.update(i, std::max(now_, std::min(candidate_[i].time, crossing_[i].time)));
+}
+
+void Simulation::predict(std::int32_t i) {
+  Event best = wall_event(particles_[i]);
+  scan_cells(i, Eigen::Vector3i::Constant(-1), Eigen::Vector3i::Constant(1), best);
+  candidate_[i] = best;
+  crossing_[i] = crossing_event(particles_[i]);
+  schedule(i);
+}
+
+// After entering a new cell only the layer of cells beyond it is new; the old candidate stays
+// valid because the trajectory did not change.
+void Simulation::predict_after_crossing(std::int32_t i, int axis, int direction) {
+  Eigen::Vector3i lo = Eigen::Vector3i::Constant(-1), hi = Eigen::Vector3i::Constant(1);
+  lo[axis] = hi[axis] = direction;
+  scan_cells(i, lo, hi, candidate_[i]);
+  crossing_[i] = crossing_event(particles_[i]);
+  schedule(i);
+}
+
+void Simulation::advance_particle(std::int32_t i) {
+  Particle& p = particles_[i];
+  p.position += p.velocity * (now_ - p.time);
+  p.time = now_;
+}
+
+void Simulation::process_pair(std::int32_t i, std::int32_t j, Recorder* recorder) {
+  advance_particle(i);
+  advance_particle(j);
+  Particle& a = particles_[i];
+  Particle& b = particles_[j];
+  Eigen::Vector3d dr = a.position - b.position;
+  if (periodic_)
+    for (int k = 0; k < 3; ++k) dr[k] -= box_[k] * std::round(dr[k] / box_[k]);
+  assert(std::abs(dr.norm() - diameter_) < 1e-6 * diameter_ && "colliding spheres must touch");
+  const Eigen::Vector3d n = dr.normalized();
+  const bool protect = now_ - last_collision_[i] < collapse_time_ || now_ - last_collision_[j] < collapse_time_;
+  static const ContactLaw elastic = elastic_smooth_law();
+  const BodyInertia inertia = body_inertia(species_);
+  const PairCollision out = collide_pair({a.velocity, angular_velocity_[i]}, {b.velocity, angular_velocity_[j]},
+                                         n, inertia, inertia, protect ? elastic : contact_);
+  a.velocity = out.first.velocity;
+  b.velocity = out.second.velocity;
+  angular_velocity_[i] = out.first.angular_velocity;
+  angular_velocity_[j] = out.second.angular_velocity;
+  ++a.collisions;
+  ++b.collisions;
+  last_collision_[i] = last_collision_[j] = now_;
+  ++stats_.pair_collisions;
+  stats_.elastic_by_collapse_protection += protect;
+  if (recorder) recorder->log_collision({now_, i, j});
+  predict(i);
+  predict(j);
+}
+
+void Simulation::process_wall(std::int32_t i, int wall, Recorder* recorder) {
+  advance_particle(i);
+  Particle& p = particles_[i];
+  const int axis = wall / 2;
+  Eigen::Vector3d n = Eigen::Vector3d::Zero();
+  n[axis] = (wall % 2 == 1) ? -1.0 : 1.0;  // from the wall into the box
+  const bool protect = now_ - last_collision_[i] < collapse_time_;
+  static const ContactLaw elastic = elastic_smooth_law();
+  const WallCollision out =
+      collide_wall({p.velocity, angular_velocity_[i]}, n, body_inertia(species_), protect ? elastic : wall_law_);
+  p.velocity = out.body.velocity;
+  angular_velocity_[i] = out.body.angular_velocity;
+  ++p.collisions;
+  last_collision_[i] = now_;
+  ++stats_.wall_collisions;
+  stats_.elastic_by_collapse_protection += protect;
+  if (recorder) recorder->log_collision({now_, i, -1 - wall});
+  predict(i);
+}
+
+void Simulation::process_crossing(std::int32_t i) {
+  Particle& p = particles_[i];
+  const int axis = crossing_[i].axis_direction / 2;
+  const int direction = (crossing_[i].axis_direction % 2 == 1) ? 1 : -1;
+  Eigen::Vector3i c = cell_coords(p.cell);
+  c[axis] += direction;
+  if (c[axis] < 0 || c[axis] >= cells_[axis]) {
+    // Periodic wrap: the record moves by one box length, its clock unchanged.
+    c[axis] = c[axis] < 0 ? cells_[axis] - 1 : 0;
+    p.position[axis] -= direction * box_[axis];
+  }
+  cell_remove(i);
+  cell_insert(i, cell_index(c));
+  ++stats_.cell_crossings;
+  predict_after_crossing(i, axis, direction);
+}
+
+void Simulation::sample(double t, Recorder& recorder) {
+  const std::size_t n = particles_.size();
+  sample_velocity_.resize(n);
+  for (std::size_t i = 0; i < n; ++i) sample_velocity_[i] = particles_[i].velocity;
+  sample_position_.clear();
+  if (recorder.wants_positions()) {
+    sample_position_.resize(n);
+    for (std::size_t i = 0; i < n; ++i)
+      sample_position_[i] = particles_[i].position + particles_[i].velocity * (t - particles_[i].time);
+  }
+  const double per = 1.0 / static_cast<double>(n);
+  recorder.record(static_cast<std::int64_t>(stats_.events), sample_position_, sample_velocity_, angular_velocity_,
+                  2.0 * static_cast<double>(stats_.pair_collisions) * per,
+                  static_cast<double>(stats_.wall_collisions) * per);
+}
+
+void Simulation::run(double end_time, Recorder* recorder, Progress* progress) {
+  for (;;) {
+    const std::int32_t i = queue_.pop_min();
+    const double t_event = i >= 0 ? queue_.key(i) : kInf;
+    while (recorder && !recorder->done() && recorder->next_time() <= std::min(t_event, end_time))
+      sample(recorder->next_time(), *recorder);
+    if (t_event > end_time) {
+      if (i >= 0) queue_.insert(i, t_event);
+      now_ = std::max(now_, end_time);
+      break;
+    }
+    now_ = t_event;
+    ++stats_.events;
+    if (progress) progress->update(now_, static_cast<double>(stats_.events));
+    const Event& e = candidate_[i];
+    if (crossing_[i].time <= e.time) {
+      process_crossing(i);
+    } else if (e.partner >= 0) {
+      if (particles_[e.partner].collisions != e.partner_collisions) {
+        ++stats_.stale_events;
+        predict(i);
+      } else {
+        process_pair(i, e.partner, recorder);
+      }
+    } else {
+      process_wall(i, -1 - e.partner, recorder);
+    }
+  }
+  if (progress) progress->finish(now_, static_cast<double>(stats_.events));
+}
+
+ParticleState Simulation::state() const {
+  ParticleState s;
+  for (const Particle& p : particles_) {
+    s.position.push_back(p.position + p.velocity * (now_ - p.time));
+    s.velocity.push_back(p.velocity);
+  }
+  s.angular_velocity = angular_velocity_;
+  return s;
+}
+
+double Simulation::translational_energy() const {
+  double sum = 0.0;
+  for (const Particle& p : particles_) sum += p.velocity.squaredNorm();
+  return 0.5 * species_.mass * sum;
+}
+
+double Simulation::rotational_energy() const {
+  double sum = 0.0;
+  for (const auto& w : angular_velocity_) sum += w.squaredNorm();
+  return 0.5 * species_.moment_of_inertia * sum;
+}
+
+double Simulation::min_gap() const {
+  double gap = kInf;
+  const std::size_t n = particles_.size();
+  std::vector<Eigen::Vector3d> x(n);
+  for (std::size_t i = 0; i < n; ++i) x[i] = particles_[i].position + particles_[i].velocity * (now_ - particles_[i].time);
+  for (std::size_t i = 0; i < n; ++i) {
+    if (!periodic_)
+      for (int a = 0; a < 3; ++a)
+        gap = std::min({gap, x[i][a] - species_.radius(), box_[a] - species_.radius() - x[i][a]});
+    const Eigen::Vector3i c = cell_coords(particles_[i].cell);
+    for (int dz = -1; dz <= 1; ++dz)
+      for (int dy = -1; dy <= 1; ++dy)
+        for (int dx = -1; dx <= 1; ++dx) {
+          Eigen::Vector3i nc = c + Eigen::Vector3i(dx, dy, dz);
+          bool skip = false;
+          for (int a = 0; a < 3; ++a)
+            if (nc[a] < 0 || nc[a] >= cells_[a]) {
+              if (!periodic_) skip = true;
+              nc[a] = (nc[a] + cells_[a]) % cells_[a];
+            }
+          if (skip) continue;
+          for (std::int32_t j = cell_head_[cell_index(nc)]; j >= 0; j = cell_next_[j]) {
+            if (static_cast<std::size_t>(j) <= i) continue;
+            Eigen::Vector3d dr = x[i] - x[j];
+            if (periodic_)
+              for (int a = 0; a < 3; ++a) dr[a] -= box_[a] * std::round(dr[a] / box_[a]);
+            gap = std::min(gap, dr.norm() - diameter_);
+          }
+        }
+  }
+  return gap;
+}
+
+std::size_t Simulation::bytes_per_particle() const {
+  const std::size_t bytes =
+      particles_.capacity() * sizeof(Particle) + angular_velocity_.capacity() * sizeof(Eigen::Vector3d) +
+      candidate_.capacity() * sizeof(Event) + crossing_.capacity() * sizeof(Crossing) +
+      last_collision_.capacity() * sizeof(double) +
+      (cell_next_.capacity() + cell_prev_.capacity() + cell_head_.capacity()) * sizeof(std::int32_t) +
+      queue_.memory_bytes();
+  return bytes / std::max<std::size_t>(1, particles_.size());
+}
+
+Series run(const Scenario& scenario, std::uint64_t realization, bool show_progress, Statistics* statistics) {
+  const ParticleState init = initial_state(scenario, realization_seed(scenario.initial.seed, realization));
+  Simulation sim(scenario, init);
+  Recorder recorder(scenario);
+  Progress progress(fmt::format("edmd {}#{}", scenario.name, realization), scenario.run.duration, show_progress);
+  sim.run(scenario.run.duration, &recorder, &progress);
+  if (statistics) *statistics = sim.statistics();
+  return recorder.take();
+}
+
+}  // namespace roughgas::edmd

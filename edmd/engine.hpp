@@ -1,0 +1,124 @@
+#pragma once
+// Event-driven molecular dynamics of inelastic rough hard spheres in a walled or periodic box.
+//
+// Hot-path layout (after Smallenburg, Eur. Phys. J. E 45, 22 (2022)): particle data in
+// contiguous cache-line records, positions advanced lazily (each record holds the position at
+// its own time), one pending event per particle in a calendar queue, cell lists with cell
+// crossings as events, and lazy invalidation: an event stores its partner's collision counter
+// and is discarded on pop when the partner has collided since.
+#include <Eigen/Core>
+#include <cstdint>
+#include <vector>
+
+#include "core/initial_state.hpp"
+#include "core/observables.hpp"
+#include "core/scenario.hpp"
+#include "edmd/calendar_queue.hpp"
+
+namespace roughgas {
+class Progress;
+}
+
+namespace roughgas::edmd {
+
+struct Statistics {
+  std::uint64_t events = 0;  // every popped event
+  std::uint64_t pair_collisions = 0;
+  std::uint64_t wall_collisions = 0;
+  std::uint64_t cell_crossings = 0;
+  std::uint64_t stale_events = 0;
+  std::uint64_t elastic_by_collapse_protection = 0;
+};
+
+class Simulation {
+ public:
+  // Throws InputError if the initial spheres overlap or lie outside the box.
+  Simulation(const Scenario& scenario, const ParticleState& initial);
+
+  // Processes every event up to end_time, recording the samples the recorder asks for on the
+  // way (recorder may be null). Ends with all particles' clocks still lazy; time() = end_time.
+  void run(double end_time, Recorder* recorder = nullptr, Progress* progress = nullptr);
+
+  double time() const { return now_; }
+  std::size_t size() const { return particles_.size(); }
+  ParticleState state() const;  // positions at time()
+  double translational_energy() const;  // J, whole system
+  double rotational_energy() const;     // J, whole system
+  // Smallest surface gap (distance - diameter) between neighbouring spheres, and between a
+  // sphere and a wall, at time(); negative means overlap.
+  double min_gap() const;
+  const Statistics& statistics() const { return stats_; }
+  double collapse_time() const { return collapse_time_; }
+  std::size_t bytes_per_particle() const;
+
+ private:
+  static constexpr std::int32_t kCrossing = -7;  // partner codes -1..-6 are the six walls
+
+  struct alignas(64) Particle {
+    Eigen::Vector3d position;  // at time `time`
+    double time;
+    Eigen::Vector3d velocity;
+    std::int32_t cell;
+    std::uint32_t collisions;  // counter that invalidates events predicted with the old trajectory
+  };
+  struct Event {
+    double time;
+    std::int32_t partner;           // particle, -1 - w for wall w
+    std::uint32_t partner_collisions;
+  };
+  struct Crossing {
+    double time;
+    std::int32_t axis_direction;  // 2 * axis + (direction > 0)
+  };
+
+  void build_cells();
+  Eigen::Vector3i cell_coords(std::int32_t cell) const;
+  std::int32_t cell_index(const Eigen::Vector3i& c) const {
+    return (c[2] * cells_[1] + c[1]) * cells_[0] + c[0];
+  }
+  void cell_insert(std::int32_t i, std::int32_t cell);
+  void cell_remove(std::int32_t i);
+
+  double pair_time(const Particle& a, const Particle& b, const Eigen::Vector3d& image) const;
+  // Scans the cells at offsets lo..hi (per axis, relative to i's cell) for the earliest pair event.
+  void scan_cells(std::int32_t i, const Eigen::Vector3i& lo, const Eigen::Vector3i& hi, Event& best) const;
+  Event wall_event(const Particle& p) const;
+  Crossing crossing_event(const Particle& p) const;
+  void predict(std::int32_t i);
+  void predict_after_crossing(std::int32_t i, int axis, int direction);
+  void schedule(std::int32_t i);
+
+  void process_pair(std::int32_t i, std::int32_t j, Recorder* recorder);
+  void process_wall(std::int32_t i, int wall, Recorder* recorder);
+  void process_crossing(std::int32_t i);
+  void advance_particle(std::int32_t i);
+  void sample(double t, Recorder& recorder);
+
+  ParticleSpec species_;
+  ContactLaw contact_, wall_law_;
+  bool periodic_;
+  Eigen::Vector3d box_;
+  double diameter_, diameter2_;
+  double collapse_time_;
+
+  std::vector<Particle> particles_;
+  std::vector<Eigen::Vector3d> angular_velocity_;
+  std::vector<Event> candidate_;   // earliest pair or wall event found by the last scan
+  std::vector<Crossing> crossing_;
+  std::vector<double> last_collision_;  // for collapse protection
+  std::vector<std::int32_t> cell_next_, cell_prev_, cell_head_;
+  Eigen::Vector3i cells_;
+  Eigen::Vector3d cell_size_;
+  CalendarQueue queue_;
+  double now_ = 0.0;
+  Statistics stats_;
+  // Sampling buffers, kept to avoid reallocating at every sample.
+  std::vector<Eigen::Vector3d> sample_position_, sample_velocity_;
+};
+
+// One realization of a scenario through EDMD: initial state from the realization's seed, the
+// run to run.duration with the scenario's sample schedule.
+Series run(const Scenario& scenario, std::uint64_t realization = 0, bool show_progress = false,
+           Statistics* statistics = nullptr);
+
+}  // namespace roughgas::edmd

@@ -1,0 +1,2 @@
+add_library(roughgas_kinetic_theory homogeneous_cooling.cpp)
+target_link_libraries(roughgas_kinetic_theory PUBLIC roughgas_core)

@@ -1,0 +1,26 @@
+find_package(GTest REQUIRED)
+include(GoogleTest)
+
+function(roughgas_test name)
+  add_executable(${name} ${ARGN})
+  target_link_libraries(${name} PRIVATE roughgas_edmd roughgas_kinetic_theory GTest::gtest GTest::gtest_main)
+  target_compile_definitions(${name} PRIVATE ROUGHGAS_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+                                             ROUGHGAS_BINARY_DIR="${PROJECT_BINARY_DIR}")
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
+endfunction()
+
+roughgas_test(test_core
+  core/test_collision_rules.cpp
+  core/test_scenario.cpp
+  core/test_h5md.cpp)
+roughgas_test(test_kinetic_theory kinetic_theory/test_homogeneous_cooling.cpp)
+roughgas_test(test_edmd
+  edmd/test_calendar_queue.cpp
+  edmd/test_engine.cpp
+  edmd/test_homogeneous_cooling.cpp)
+
+# The CLI as users meet it: exit codes, messages, and the H5MD file read by h5py.
+add_test(NAME cli.edmd_drop57
+         COMMAND ${CMAKE_COMMAND} -DROUGHGAS=$<TARGET_FILE:roughgas> -DSOURCE=${PROJECT_SOURCE_DIR}
+                 -DWORK=${CMAKE_CURRENT_BINARY_DIR}/cli -DPYTHON=${ROUGHGAS_PYTHON}
+                 -P ${CMAKE_CURRENT_SOURCE_DIR}/compare/cli_run.cmake)

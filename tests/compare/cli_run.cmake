@@ -1,0 +1,50 @@
+# `roughgas run` as a user meets it: the shipped scenario runs and writes H5MD that h5py reads;
+# bad input fails with a message naming the key, the value and what is allowed.
+file(MAKE_DIRECTORY ${WORK})
+
+function(expect_failure expected_text)
+  execute_process(COMMAND ${ROUGHGAS} ${ARGN} RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
+  if(rc EQUAL 0)
+    message(FATAL_ERROR "expected failure for: ${ARGN}")
+  endif()
+  string(FIND "${err}" "${expected_text}" pos)
+  if(pos EQUAL -1)
+    message(FATAL_ERROR "message for '${ARGN}' lacks '${expected_text}':\n${err}")
+  endif()
+endfunction()
+
+set(out ${WORK}/drop57.h5)
+file(REMOVE ${out})
+execute_process(COMMAND ${ROUGHGAS} run --model edmd ${SOURCE}/data/scenarios/drop57.toml -o ${out}
+                RESULT_VARIABLE rc OUTPUT_VARIABLE stdout ERROR_VARIABLE stderr)
+if(NOT rc EQUAL 0)
+  message(FATAL_ERROR "roughgas run failed (${rc}):\n${stdout}\n${stderr}")
+endif()
+if(NOT stderr STREQUAL "")
+  message(FATAL_ERROR "not on a terminal, the run must stay quiet on stderr:\n${stderr}")
+endif()
+file(GLOB leftovers ${WORK}/*.partial-*)
+if(leftovers)
+  message(FATAL_ERROR "temporary files left behind: ${leftovers}")
+endif()
+execute_process(COMMAND ${PYTHON} ${SOURCE}/tests/core/check_h5md.py ${out}
+                        --observable translational_energy --observable rotational_energy
+                        --observable collisions_particle --observable collisions_wall --parameters
+                RESULT_VARIABLE rc OUTPUT_VARIABLE pyout ERROR_VARIABLE pyerr)
+if(rc EQUAL 2)
+  message(WARNING "h5py not available: H5MD structure not checked with h5py")
+elseif(NOT rc EQUAL 0)
+  message(FATAL_ERROR "H5MD check failed:\n${pyout}\n${pyerr}")
+endif()
+
+expect_failure("contact.normal_restitution" run --model edmd ${SOURCE}/data/scenarios/drop57.toml
+               -o ${WORK}/bad.h5 --set contact.normal_restitution=1.3)
+expect_failure("allowed" run --model edmd ${SOURCE}/data/scenarios/drop57.toml
+               -o ${WORK}/bad.h5 --set contact.normal_restitution=1.3)
+expect_failure("particles.cuont" run ${SOURCE}/data/scenarios/drop57.toml -o ${WORK}/bad.h5
+               --set particles.cuont=3)
+expect_failure("cannot create output file" run ${SOURCE}/data/scenarios/drop57.toml
+               -o ${WORK}/no/such/dir/x.h5)
+if(EXISTS ${WORK}/bad.h5)
+  message(FATAL_ERROR "a refused run left an output file")
+endif()

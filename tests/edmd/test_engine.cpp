@@ -1,0 +1,137 @@
+// The EDMD engine against conservation laws, geometry (no overlaps) and reproducibility.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "core/error.hpp"
+#include "core/initial_state.hpp"
+#include "edmd/engine.hpp"
+#include "tests/test_support.hpp"
+
+using namespace roughgas;
+using roughgas::testing::periodic_gas;
+using roughgas::testing::scenario_from;
+
+namespace {
+
+double total_energy(const edmd::Simulation& sim) { return sim.translational_energy() + sim.rotational_energy(); }
+
+// Runs in slices until `events` events, checking energy and overlaps along the way.
+void run_conserving(edmd::Simulation& sim, std::uint64_t events, double tolerance) {
+  const double e0 = total_energy(sim);
+  double t = sim.time();
+  const double slice = 1e-3;
+  while (sim.statistics().events < events) {
+    t += slice;
+    sim.run(t);
+    ASSERT_GT(sim.min_gap(), -1e-9 * 0.01) << "overlap at t = " << t;
+  }
+  EXPECT_NEAR(total_energy(sim) / e0, 1.0, tolerance);
+}
+
+}  // namespace
+
+TEST(Engine, ElasticSmoothSpheresConserveEnergyOverAMillionEvents) {
+  const Scenario s = scenario_from(periodic_gas(1000, 0.3, 1.0, -1.0, 1.0, 1.0),
+                                   {"initial.positions=\"lattice\""});
+  edmd::Simulation sim(s, initial_state(s, 1));
+  run_conserving(sim, 1000000, 1e-10);
+  EXPECT_GT(sim.statistics().pair_collisions, 300000u);
+  // Smooth spheres never exchange spin.
+  EXPECT_NEAR(sim.rotational_energy(), 1000 * 1.5e-3, 1e-12);
+}
+
+TEST(Engine, ElasticRoughSpheresWithBetaOneConserveEnergy) {
+  const Scenario s = scenario_from(periodic_gas(1000, 0.2, 1.0, 1.0, 0.5, 1.0), {"initial.positions=\"lattice\""});
+  edmd::Simulation sim(s, initial_state(s, 2));
+  const double rot0 = sim.rotational_energy();
+  run_conserving(sim, 300000, 1e-10);
+  EXPECT_GT(std::abs(sim.rotational_energy() / rot0 - 1.0), 0.05);  // energy really flows between modes
+}
+
+TEST(Engine, ElasticWallsKeepEverySphereInsideAndConserveEnergy) {
+  const Scenario s = scenario_from(R"(
+[box]
+size = [0.30, 0.30, 0.40]
+boundary = "walls"
+[particles]
+count = 300
+diameter = 0.035
+mass = 0.0224
+moment_of_inertia = 2.74e-6
+[contact]
+normal_restitution = 1.0
+tangential = "constant"
+tangential_restitution = 1.0
+[wall]
+normal_restitution = 1.0
+tangential_restitution = -1.0
+[initial]
+translational_energy = 1e-3
+rotational_energy = 0.6e-3
+[run]
+duration = 1.0
+)");
+  edmd::Simulation sim(s, initial_state(s, 4));
+  run_conserving(sim, 200000, 1e-10);
+  EXPECT_GT(sim.statistics().wall_collisions, 10000u);
+}
+
+TEST(Engine, MomentumIsConservedInAPeriodicBox) {
+  const Scenario s = scenario_from(periodic_gas(2000, 0.1, 0.7, 0.3, 1.0, 0.05));
+  edmd::Simulation sim(s, initial_state(s, 5));
+  sim.run(0.05);
+  Eigen::Vector3d p = Eigen::Vector3d::Zero();
+  for (const auto& v : sim.state().velocity) p += v;
+  EXPECT_GT(sim.statistics().pair_collisions, 4000u);
+  EXPECT_LT(p.norm(), 1e-12 * 2000);
+}
+
+TEST(Engine, SameSeedSameResultBitForBit) {
+  const Scenario s = scenario_from(periodic_gas(500, 0.1, 0.8, 0.0, 1.0, 0.2));
+  const Series a = edmd::run(s, 0), b = edmd::run(s, 0), c = edmd::run(s, 1);
+  EXPECT_EQ(a.translational_energy, b.translational_energy);
+  EXPECT_EQ(a.rotational_energy, b.rotational_energy);
+  EXPECT_EQ(a.step, b.step);
+  EXPECT_NE(a.translational_energy.back(), c.translational_energy.back());
+}
+
+TEST(Engine, CollapseProtectionMakesQuickRepeatsElastic) {
+  // With a protection time longer than the run, only each particle's first collision dissipates.
+  const Scenario s = scenario_from(periodic_gas(400, 0.2, 0.5, 0.0, 1.0, 0.05), {"edmd.collapse_time=10.0"});
+  edmd::Simulation sim(s, initial_state(s, 6));
+  sim.run(0.05);
+  const auto& st = sim.statistics();
+  EXPECT_GT(st.pair_collisions, 4000u);
+  EXPECT_GE(st.elastic_by_collapse_protection, st.pair_collisions - 400);
+}
+
+TEST(Engine, DenseVeryInelasticGasDoesNotCollapse) {
+  // e = 0.1 at phi = 0.4 collapses without the TC model (McNamara & Young 1994); with the
+  // default Hertz protection time the run completes.
+  const Scenario s =
+      scenario_from(periodic_gas(500, 0.4, 0.1, -1.0, 1.0, 0.5), {"initial.positions=\"lattice\""});
+  edmd::Simulation sim(s, initial_state(s, 7));
+  EXPECT_GT(sim.collapse_time(), 0.0);
+  sim.run(0.5);
+  EXPECT_GT(sim.min_gap(), -1e-9);
+  EXPECT_GT(sim.statistics().pair_collisions, 1000u);
+}
+
+TEST(Engine, OverlappingInitialSpheresAreRefused) {
+  const Scenario s = scenario_from(periodic_gas(10, 0.01, 1.0, -1.0, 1.0, 1.0));
+  ParticleState st = initial_state(s, 1);
+  st.position[1] = st.position[0] + Eigen::Vector3d(0.005, 0, 0);
+  try {
+    edmd::Simulation sim(s, st);
+    FAIL() << "overlap accepted";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("overlap"), std::string::npos);
+  }
+}
+
+TEST(Engine, MemoryPerParticleStaysUnderTwoHundredBytes) {
+  const Scenario s = scenario_from(periodic_gas(20000, 0.3, 1.0, -1.0, 1.0, 1.0), {"initial.positions=\"lattice\""});
+  edmd::Simulation sim(s, initial_state(s, 1));
+  EXPECT_LT(sim.bytes_per_particle(), 200u);
+}

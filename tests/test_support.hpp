@@ -1,0 +1,46 @@
+#pragma once
+// Small helpers shared by the test files: scenarios from TOML text and a least-squares line.
+#include <string>
+#include <vector>
+
+#include "core/scenario.hpp"
+
+namespace roughgas::testing {
+
+inline Scenario scenario_from(const std::string& toml, const std::vector<std::string>& overrides = {}) {
+  return parse_scenario(toml, "test.toml", overrides);
+}
+
+struct Line {
+  double intercept, slope;
+};
+inline Line fit_line(const std::vector<double>& x, const std::vector<double>& y) {
+  double sx = 0, sy = 0, sxx = 0, sxy = 0;
+  const double n = static_cast<double>(x.size());
+  for (std::size_t k = 0; k < x.size(); ++k) {
+    sx += x[k], sy += y[k], sxx += x[k] * x[k], sxy += x[k] * y[k];
+  }
+  const double slope = (n * sxy - sx * sy) / (n * sxx - sx * sx);
+  return {(sy - slope * sx) / n, slope};
+}
+
+// A periodic box of N spheres of diameter 1 cm at packing fraction phi.
+inline std::string periodic_gas(int n, double phi, double e, double beta, double energy_ratio,
+                                double duration, const std::string& extra = "") {
+  const double d = 0.01;
+  const double edge = std::cbrt(n * 3.14159265358979323846 / 6.0 * d * d * d / phi);
+  const double mass = 1e-3;
+  const double inertia = 0.4 * mass * d * d / 4.0;  // solid sphere, q = 0.4
+  char buf[2048];
+  std::snprintf(buf, sizeof buf,
+                "[box]\nsize = [%.17g, %.17g, %.17g]\nboundary = \"periodic\"\n"
+                "[particles]\ncount = %d\ndiameter = %.17g\nmass = %.17g\nmoment_of_inertia = %.17g\n"
+                "[contact]\nnormal_restitution = %.17g\ntangential = \"constant\"\ntangential_restitution = %.17g\n"
+                "[initial]\ntranslational_energy = 1.5e-3\nrotational_energy = %.17g\nseed = 3\n"
+                "[run]\nduration = %.17g\nsamples = 41\nspacing = \"linear\"\n[output]\ncollision_log = false\n"
+                "snapshots = 0\n",
+                edge, edge, edge, n, d, mass, inertia, e, beta, 1.5e-3 * energy_ratio, duration);
+  return std::string(buf) + extra;
+}
+
+}  // namespace roughgas::testing
