@@ -4,6 +4,7 @@
 #include <benchmark/benchmark.h>
 
 #include <cmath>
+#include <limits>
 #include <numbers>
 
 #include "core/initial_state.hpp"
@@ -36,17 +37,25 @@ void BM_Periodic(benchmark::State& state) {
   const bool rough = state.range(2) != 0;
   const Scenario s = periodic_box(n, phi, rough);
   edmd::Simulation sim(s, initial_state(s, 1));
-  // Melt the lattice first: about 5 events per particle before timing.
-  double t = 0.0, dt = 1e-4;
-  while (sim.statistics().events < 5ull * n) sim.run(t += dt);
-  const std::uint64_t events0 = sim.statistics().events;
-  const std::uint64_t chunk = std::max<std::uint64_t>(200000, 2ull * n);
+  constexpr double forever = std::numeric_limits<double>::infinity();
+  sim.run(forever, nullptr, nullptr, 5ull * n);  // melt the lattice first
+  const double energy0 = sim.translational_energy() + sim.rotational_energy();
+  // An inelastic gas is brought back to its initial energy every two events per particle, so
+  // the figures describe a homogeneous gas rather than a collapsing cluster.
+  const std::uint64_t chunk = rough ? 2ull * n : 1000000ull;
+  const std::uint64_t total = std::max<std::uint64_t>(2000000, 4ull * n);
   std::uint64_t processed = 0;
   for (auto _ : state) {
-    const std::uint64_t target = sim.statistics().events + chunk;
-    while (sim.statistics().events < target) sim.run(t += dt);
+    for (std::uint64_t done = 0; done < total; done += chunk) {
+      sim.run(forever, nullptr, nullptr, chunk);
+      if (rough) {
+        state.PauseTiming();
+        sim.scale_velocities(std::sqrt(energy0 / (sim.translational_energy() + sim.rotational_energy())));
+        state.ResumeTiming();
+      }
+    }
+    processed += total;
   }
-  processed = sim.statistics().events - events0;
   state.counters["events_per_s"] = benchmark::Counter(static_cast<double>(processed), benchmark::Counter::kIsRate);
   state.counters["bytes_per_particle"] = static_cast<double>(sim.bytes_per_particle());
   state.counters["collision_share"] =
@@ -72,6 +81,6 @@ void sizes(benchmark::internal::Benchmark* b) {
 
 }  // namespace
 
-BENCHMARK(BM_Periodic)->Apply(sizes)->ArgNames({"N", "phi_percent", "rough"})->Unit(benchmark::kMillisecond)->Iterations(3);
+BENCHMARK(BM_Periodic)->Apply(sizes)->ArgNames({"N", "phi_percent", "rough"})->Unit(benchmark::kMillisecond)->Iterations(1);
 BENCHMARK(BM_Drop57)->Unit(benchmark::kMillisecond)->Iterations(3);
 BENCHMARK_MAIN();

@@ -24,6 +24,7 @@ struct RunOptions {
   std::vector<std::string> overrides;
   std::uint64_t realization = 0;
   bool quiet = false;
+  roughgas::edmd::CheckpointOptions checkpoint;
 };
 
 void print_summary(const roughgas::Series& s, const roughgas::edmd::Statistics& st, double wall_seconds) {
@@ -48,11 +49,12 @@ int run_command(const RunOptions& o) {
   roughgas::h5md::Writer writer(out);  // fail early on an unwritable path, before a long run
   const auto start = std::chrono::steady_clock::now();
   roughgas::edmd::Statistics stats;
-  const roughgas::Series series = roughgas::edmd::run(scenario, o.realization, !o.quiet, &stats);
+  const roughgas::Series series = roughgas::edmd::run(scenario, o.realization, !o.quiet, &stats, o.checkpoint);
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   roughgas::write_series(writer, series, scenario);
   writer.write_string_attribute("/parameters", "model", o.model);
   writer.commit();
+  if (!o.checkpoint.path.empty()) std::remove(o.checkpoint.path.c_str());  // the result supersedes it
   if (!o.quiet) {
     fmt::print("{} through {}: N = {}, {} s simulated\n", scenario.source, o.model, scenario.particles.count,
                scenario.run.duration);
@@ -82,6 +84,14 @@ int main(int argc, char** argv) {
                       "Realization index: the initial state uses a seed derived from initial.seed and this")
       ->capture_default_str();
   run_cmd->add_flag("-q,--quiet", run.quiet, "No progress bar and no summary");
+  run_cmd->add_option("--checkpoint", run.checkpoint.path,
+                      "Write the run's state to this file at intervals (atomically), for --resume after a crash");
+  run_cmd->add_option("--checkpoint-interval", run.checkpoint.interval, "Seconds of wall-clock between checkpoints")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
+  run_cmd->add_option("--resume", run.checkpoint.resume,
+                      "Continue from a checkpoint written by --checkpoint for the same scenario and --set options")
+      ->check(CLI::ExistingFile);
 
   CLI11_PARSE(app, argc, argv);
   try {

@@ -528,4 +528,10 @@ std::string read_string_attribute(const std::string& file_path, const std::strin
   });
 }
 
+bool has_object(const std::string& file_path, const std::string& path) {
+  H5::H5File f = open_for_reading(file_path);
+  const std::string p = normalize(path);
+  return reading(file_path, p, [&] { return exists(f, p); });
+}
+
 }  // namespace roughgas::h5md

@@ -76,5 +76,7 @@ std::vector<double> read_double_dataset(const std::string& file_path, const std:
                                         std::vector<std::size_t>* dims = nullptr);
 std::string read_string_attribute(const std::string& file_path, const std::string& object_path,
                                   const std::string& name);
+// Whether a group or dataset exists at an absolute path; throws InputError if the file cannot be read.
+bool has_object(const std::string& file_path, const std::string& path);
 
 }  // namespace roughgas::h5md

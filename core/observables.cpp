@@ -226,3 +226,79 @@ void write_series(h5md::Writer& out, const Series& s, const Scenario& scenario) 
 }
 
 }  // namespace roughgas
+
+namespace roughgas {
+
+void Recorder::resume(Series recorded) {
+  next_ = recorded.time.size();
+  series_ = std::move(recorded);
+}
+
+namespace {
+
+std::vector<Eigen::Vector3d> unflatten(const std::vector<double>& v, std::size_t offset, std::size_t count) {
+  std::vector<Eigen::Vector3d> out(count);
+  for (std::size_t i = 0; i < count; ++i) out[i] = Eigen::Vector3d(v[offset + 3 * i], v[offset + 3 * i + 1], v[offset + 3 * i + 2]);
+  return out;
+}
+
+}  // namespace
+
+Series read_series(const std::string& file) {
+  Series s;
+  const h5md::Observable e_t = h5md::read_observable(file, "translational_energy");
+  s.time = e_t.time;
+  s.step = e_t.step;
+  s.translational_energy = e_t.value;
+  s.rotational_energy = h5md::read_observable(file, "rotational_energy").value;
+  const std::size_t n = s.time.size();
+  s.translational_energy_components = unflatten(h5md::read_observable(file, "translational_energy_components").value, 0, n);
+  s.rotational_energy_components = unflatten(h5md::read_observable(file, "rotational_energy_components").value, 0, n);
+  s.collisions_particle = h5md::read_observable(file, "collisions_particle").value;
+  s.collisions_wall = h5md::read_observable(file, "collisions_wall").value;
+  s.sonine_a20 = h5md::read_observable(file, "sonine_a20").value;
+  s.sonine_a02 = h5md::read_observable(file, "sonine_a02").value;
+  s.sonine_a11 = h5md::read_observable(file, "sonine_a11").value;
+  if (h5md::has_object(file, "/observables/velocity_histogram")) {
+    const h5md::Observable v = h5md::read_observable(file, "velocity_histogram");
+    const h5md::Observable w = h5md::read_observable(file, "angular_velocity_histogram");
+    const std::vector<double> edges = h5md::read_double_dataset(file, "/observables/velocity_histogram/bin_edges");
+    const std::size_t bins = v.components;
+    for (std::size_t k = 0; k < v.time.size(); ++k) {
+      Histogram h;
+      h.time = v.time[k];
+      h.bin_edges = edges;
+      h.velocity_density.assign(v.value.begin() + k * bins, v.value.begin() + (k + 1) * bins);
+      h.angular_velocity_density.assign(w.value.begin() + k * bins, w.value.begin() + (k + 1) * bins);
+      s.histograms.push_back(std::move(h));
+    }
+  }
+  if (h5md::has_object(file, "/particles/all/position")) {
+    std::vector<std::size_t> dims;
+    const auto pos = h5md::read_double_dataset(file, "/particles/all/position/value", &dims);
+    const auto vel = h5md::read_double_dataset(file, "/particles/all/velocity/value");
+    const auto spin = h5md::read_double_dataset(file, "/particles/all/angular_velocity/value");
+    const auto time = h5md::read_double_dataset(file, "/particles/all/position/time");
+    const auto step = h5md::read_double_dataset(file, "/particles/all/position/step");
+    const std::size_t particles = dims.size() == 3 ? dims[1] : 0;
+    for (std::size_t k = 0; k < time.size(); ++k) {
+      Snapshot snap;
+      snap.time = time[k];
+      snap.step = static_cast<std::int64_t>(step[k]);
+      snap.position = unflatten(pos, 3 * particles * k, particles);
+      snap.velocity = unflatten(vel, 3 * particles * k, particles);
+      snap.angular_velocity = unflatten(spin, 3 * particles * k, particles);
+      s.snapshots.push_back(std::move(snap));
+    }
+  }
+  if (h5md::has_object(file, "/collisions/time")) {
+    const auto time = h5md::read_double_dataset(file, "/collisions/time");
+    const auto first = h5md::read_double_dataset(file, "/collisions/first");
+    const auto second = h5md::read_double_dataset(file, "/collisions/second");
+    for (std::size_t k = 0; k < time.size(); ++k)
+      s.collision_log.push_back({time[k], static_cast<std::int32_t>(first[k]), static_cast<std::int32_t>(second[k])});
+  }
+  return s;
+}
+
+}  // namespace roughgas

@@ -5,6 +5,7 @@
 #include <Eigen/Core>
 #include <cstdint>
 #include <span>
+#include <string>
 #include <vector>
 
 #include "core/scenario.hpp"
@@ -89,6 +90,8 @@ class Recorder {
   }
   bool logs_collisions() const { return log_collisions_; }
   const Series& series() const { return series_; }
+  // Continues a run from a checkpoint: the samples already taken, the schedule unchanged.
+  void resume(Series recorded);
   Series take() { return std::move(series_); }
 
  private:
@@ -102,7 +105,8 @@ class Recorder {
   Series series_;
 };
 
-// Writes a Series in the H5MD layout of the foundation issue.
+// Writes a Series in the H5MD layout of the foundation issue, and reads it back.
 void write_series(h5md::Writer& out, const Series& series, const Scenario& scenario);
+Series read_series(const std::string& file_path);
 
 }  // namespace roughgas

@@ -112,8 +112,8 @@ class CalendarQueue {
     // Aim at about two pops per bin: fewer wastes time on empty bins, more on list scans.
     const double per_bin = static_cast<double>(pops_this_year_) / static_cast<double>(mask_ + 1);
     pops_this_year_ = 0;
-    if (per_bin > 8.0 || (per_bin < 0.5 && per_bin > 0.0)) {
-      set_width(width_ * 2.0 / per_bin, now_);
+    if (per_bin > 8.0 || per_bin < 0.5) {
+      set_width(width_ * 2.0 / std::max(per_bin, 1.0 / 64.0), now_);
       return;
     }
     redistribute_overflow();

@@ -3,12 +3,15 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <chrono>
+#include <optional>
 #include <cassert>
 #include <cmath>
 #include <limits>
 
 #include "core/collision_rules.hpp"
 #include "core/error.hpp"
+#include "core/h5md.hpp"
 #include "core/hertz.hpp"
 #include "core/progress.hpp"
 
@@ -18,7 +21,7 @@ namespace {
 constexpr double kInf = std::numeric_limits<double>::infinity();
 }
 
-Simulation::Simulation(const Scenario& s, const ParticleState& init)
+Simulation::Simulation(const Scenario& s)
     : species_(s.particles),
       contact_(s.contact),
       wall_law_(s.wall),
@@ -26,18 +29,20 @@ Simulation::Simulation(const Scenario& s, const ParticleState& init)
       box_(s.box.size),
       diameter_(s.particles.diameter),
       diameter2_(s.particles.diameter * s.particles.diameter) {
-  const std::size_t n = init.position.size();
-  if (n == 0 || init.velocity.size() != n || init.angular_velocity.size() != n)
-    throw InputError("edmd: the initial state must hold positions, velocities and spins for every particle");
-  if (n > static_cast<std::size_t>(std::numeric_limits<std::int32_t>::max() / 2))
-    throw InputError(fmt::format("particles.count = {} is too large for the EDMD engine", n));
   // TC model (Luding & McNamara, Granular Matter 1, 113 (1998)): the contact duration is the
   // Hertz time at the initial rms relative speed sqrt(4 E_t / m).
   collapse_time_ = s.edmd.collapse_time >= 0
                        ? s.edmd.collapse_time
                        : pair_contact_time(s.particles, s.contact,
                                            std::sqrt(4.0 * s.initial.translational_energy / s.particles.mass));
+}
 
+Simulation::Simulation(const Scenario& s, const ParticleState& init) : Simulation(s) {
+  const std::size_t n = init.position.size();
+  if (n == 0 || init.velocity.size() != n || init.angular_velocity.size() != n)
+    throw InputError("edmd: the initial state must hold positions, velocities and spins for every particle");
+  if (n > static_cast<std::size_t>(std::numeric_limits<std::int32_t>::max() / 2))
+    throw InputError(fmt::format("particles.count = {} is too large for the EDMD engine", n));
   particles_.resize(n);
   angular_velocity_ = init.angular_velocity;
   for (std::size_t i = 0; i < n; ++i) {
@@ -57,49 +62,67 @@ Simulation::Simulation(const Scenario& s, const ParticleState& init)
       }
     }
   }
-  candidate_.assign(n, Event{kInf, kCrossing, 0});
-  crossing_.assign(n, Crossing{kInf, 0});
   last_collision_.assign(n, -kInf);
-  build_cells();
+  choose_cells();
+  for (std::size_t i = 0; i < n; ++i) {
+    Eigen::Vector3i c;
+    for (int a = 0; a < 3; ++a)
+      c[a] = std::clamp(static_cast<int>(std::floor(particles_[i].position[a] / cell_size_[a])), 0, cells_[a] - 1);
+    particles_[i].cell = cell_index(c);
+  }
+  start();
   const double gap = min_gap();
   if (gap < -1e-12 * diameter_)
     throw InputError(fmt::format("initial state: spheres overlap (smallest gap {:.3g} m); "
                                  "hard spheres must start apart",
                                  gap));
-  // First predictions, then a bin width from the mean time to each particle's next event.
-  queue_.reset(n, 0.0, 1.0);
-  for (std::size_t i = 0; i < n; ++i) predict(static_cast<std::int32_t>(i));
+}
+
+void Simulation::start(const std::vector<double>* pending) {
+  const std::size_t n = particles_.size();
+  cell_head_.assign(static_cast<std::size_t>(cells_.prod()), -1);
+  cell_next_.assign(n, -1);
+  cell_prev_.assign(n, -1);
+  for (std::size_t i = 0; i < n; ++i) cell_insert(static_cast<std::int32_t>(i), particles_[i].cell);
+  queue_.reset(n, now_, 1.0);
+  if (pending == nullptr) {
+    candidate_.assign(n, Event{kInf, kCrossing, 0});
+    crossing_.assign(n, Crossing{kInf, 0});
+    for (std::size_t i = 0; i < n; ++i) predict(static_cast<std::int32_t>(i));
+  }
+  // A bin width from the mean time to each particle's next event.
+  auto key = [&](std::size_t i) { return pending ? (*pending)[i] : queue_.key(static_cast<std::int32_t>(i)); };
   double sum = 0.0;
   std::size_t finite = 0;
   for (std::size_t i = 0; i < n; ++i)
-    if (std::isfinite(queue_.key(static_cast<std::int32_t>(i)))) {
-      sum += queue_.key(static_cast<std::int32_t>(i));
+    if (std::isfinite(key(i))) {
+      sum += key(i) - now_;
       ++finite;
     }
-  const double mean_wait = finite > 0 ? sum / static_cast<double>(finite) : 1.0;
-  queue_.reset(n, 0.0, std::max(2.0 * mean_wait / static_cast<double>(n), 1e-300));
-  for (std::size_t i = 0; i < n; ++i) schedule(static_cast<std::int32_t>(i));
+  const double mean_wait = finite > 0 && sum > 0 ? sum / static_cast<double>(finite) : 1.0;
+  std::vector<double> keys(n);
+  for (std::size_t i = 0; i < n; ++i) keys[i] = key(i);
+  queue_.reset(n, now_, 2.0 * mean_wait / static_cast<double>(n));
+  for (std::size_t i = 0; i < n; ++i) queue_.insert(static_cast<std::int32_t>(i), keys[i]);
 }
 
-void Simulation::build_cells() {
-  // Cells no smaller than a diameter, so only the 27 surrounding cells can hold a partner.
-  for (int a = 0; a < 3; ++a) cells_[a] = std::max(1, static_cast<int>(std::floor(box_[a] / diameter_)));
-  if (periodic_ && cells_.minCoeff() < 3)
+void Simulation::choose_cells() {
+  // Cells no smaller than a diameter, so only the 27 surrounding cells can hold a partner; in a
+  // dilute gas no smaller than the volume of two particles either, which bounds the memory of
+  // the cell heads and saves crossings.
+  const double min_edge = std::max(diameter_, std::cbrt(box_.prod() / (2.0 * static_cast<double>(particles_.size()))));
+  Eigen::Vector3i most;  // cells of exactly one diameter
+  for (int a = 0; a < 3; ++a) {
+    most[a] = std::max(1, static_cast<int>(std::floor(box_[a] / diameter_)));
+    // Periodic images need at least three cells per axis, or a neighbour cell is seen twice.
+    cells_[a] = std::max({1, static_cast<int>(std::floor(box_[a] / min_edge)), periodic_ ? std::min(3, most[a]) : 1});
+  }
+  if (periodic_ && most.minCoeff() < 3)
     throw InputError(fmt::format(
         "box.boundary = \"periodic\" needs every edge of box.size = [{}, {}, {}] to be at least 3 "
         "particle diameters ({} m)",
         box_[0], box_[1], box_[2], 3 * diameter_));
   cell_size_ = box_.cwiseQuotient(cells_.cast<double>());
-  const std::size_t n = particles_.size();
-  cell_head_.assign(static_cast<std::size_t>(cells_.prod()), -1);
-  cell_next_.assign(n, -1);
-  cell_prev_.assign(n, -1);
-  for (std::size_t i = 0; i < n; ++i) {
-    Eigen::Vector3i c;
-    for (int a = 0; a < 3; ++a)
-      c[a] = std::clamp(static_cast<int>(std::floor(particles_[i].position[a] / cell_size_[a])), 0, cells_[a] - 1);
-    cell_insert(static_cast<std::int32_t>(i), cell_index(c));
-  }
 }
 
 Eigen::Vector3i Simulation::cell_coords(std::int32_t cell) const {
@@ -167,7 +190,9 @@ void Simulation::scan_cells(std::int32_t i, const Eigen::Vector3i& lo, const Eig
         const Eigen::Vector3d image(ix, iy, iz);
         for (std::int32_t j = cell_head_[(cz * cells_[1] + cy) * cells_[0] + cx]; j >= 0; j = cell_next_[j]) {
           if (j == i) continue;
-          const double t = pair_time(p, particles_[j], image);
+          // Always the lower index first: the same pair gives the same bits whoever predicts it,
+          // which keeps a resumed run identical to an uninterrupted one.
+          const double t = i < j ? pair_time(p, particles_[j], image) : pair_time(particles_[j], p, -image);
           if (t < best.time) best = Event{t, j, particles_[j].collisions};
         }
       }
@@ -232,6 +257,7 @@ void Simulation::advance_particle(std::int32_t i) {
 }
 
 void Simulation::process_pair(std::int32_t i, std::int32_t j, Recorder* recorder) {
+  if (i > j) std::swap(i, j);  // canonical order, as in scan_cells
   advance_particle(i);
   advance_particle(j);
   Particle& a = particles_[i];
@@ -313,15 +339,17 @@ void Simulation::sample(double t, Recorder& recorder) {
                   static_cast<double>(stats_.wall_collisions) * per);
 }
 
-void Simulation::run(double end_time, Recorder* recorder, Progress* progress) {
-  for (;;) {
+bool Simulation::run(double end_time, Recorder* recorder, Progress* progress, std::uint64_t max_events) {
+  bool reached = false;
+  for (std::uint64_t processed = 0; processed < max_events; ++processed) {
     const std::int32_t i = queue_.pop_min();
     const double t_event = i >= 0 ? queue_.key(i) : kInf;
     while (recorder && !recorder->done() && recorder->next_time() <= std::min(t_event, end_time))
       sample(recorder->next_time(), *recorder);
-    if (t_event > end_time) {
+    if (i < 0 || t_event > end_time) {  // nothing left before end_time (or nothing at all)
       if (i >= 0) queue_.insert(i, t_event);
-      now_ = std::max(now_, end_time);
+      if (std::isfinite(end_time)) now_ = std::max(now_, end_time);
+      reached = true;
       break;
     }
     now_ = t_event;
@@ -341,7 +369,17 @@ void Simulation::run(double end_time, Recorder* recorder, Progress* progress) {
       process_wall(i, -1 - e.partner, recorder);
     }
   }
-  if (progress) progress->finish(now_, static_cast<double>(stats_.events));
+  if (progress && reached) progress->finish(now_, static_cast<double>(stats_.events));
+  return reached;
+}
+
+void Simulation::scale_velocities(double factor) {
+  for (std::size_t i = 0; i < particles_.size(); ++i) {
+    advance_particle(static_cast<std::int32_t>(i));
+    particles_[i].velocity *= factor;
+    angular_velocity_[i] *= factor;
+  }
+  for (std::size_t i = 0; i < particles_.size(); ++i) predict(static_cast<std::int32_t>(i));
 }
 
 ParticleState Simulation::state() const {
@@ -409,13 +447,151 @@ std::size_t Simulation::bytes_per_particle() const {
   return bytes / std::max<std::size_t>(1, particles_.size());
 }
 
-Series run(const Scenario& scenario, std::uint64_t realization, bool show_progress, Statistics* statistics) {
-  const ParticleState init = initial_state(scenario, realization_seed(scenario.initial.seed, realization));
-  Simulation sim(scenario, init);
+namespace {
+
+constexpr const char* kCheckpoint = "/checkpoint/edmd/";
+
+std::vector<double> flat(const std::vector<Eigen::Vector3d>& v) {
+  std::vector<double> out;
+  out.reserve(3 * v.size());
+  for (const auto& x : v) out.insert(out.end(), {x[0], x[1], x[2]});
+  return out;
+}
+
+}  // namespace
+
+void Simulation::write_checkpoint(h5md::Writer& out) const {
+  const std::size_t n = particles_.size();
+  std::vector<Eigen::Vector3d> position(n), velocity(n);
+  std::vector<double> time(n), cell(n), collisions(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    position[i] = particles_[i].position;
+    velocity[i] = particles_[i].velocity;
+    time[i] = particles_[i].time;
+    cell[i] = particles_[i].cell;
+    collisions[i] = particles_[i].collisions;
+  }
+  const std::string g = kCheckpoint;
+  out.write_dataset(g + "position", flat(position), {n, 3});
+  out.write_dataset(g + "velocity", flat(velocity), {n, 3});
+  out.write_dataset(g + "angular_velocity", flat(angular_velocity_), {n, 3});
+  out.write_dataset(g + "time", time);
+  out.write_dataset(g + "cell", cell);
+  out.write_dataset(g + "collisions", collisions);
+  out.write_dataset(g + "last_collision", last_collision_);
+  out.write_dataset(g + "now", std::vector<double>{now_});
+  // The pending events themselves, not a fresh prediction: a prediction depends on when it is
+  // made (a periodic wrap moves a record by one box length, which changes the rounding).
+  std::vector<double> event_time(n), partner(n), partner_collisions(n), crossing_time(n), crossing_code(n), key(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    event_time[i] = candidate_[i].time;
+    partner[i] = candidate_[i].partner;
+    partner_collisions[i] = candidate_[i].partner_collisions;
+    crossing_time[i] = crossing_[i].time;
+    crossing_code[i] = crossing_[i].axis_direction;
+    key[i] = queue_.key(static_cast<std::int32_t>(i));
+  }
+  out.write_dataset(g + "event_time", event_time);
+  out.write_dataset(g + "event_partner", partner);
+  out.write_dataset(g + "event_partner_collisions", partner_collisions);
+  out.write_dataset(g + "crossing_time", crossing_time);
+  out.write_dataset(g + "crossing_code", crossing_code);
+  out.write_dataset(g + "queue_key", key);
+  out.write_dataset(g + "statistics",
+                    std::vector<std::int64_t>{static_cast<std::int64_t>(stats_.events),
+                                              static_cast<std::int64_t>(stats_.pair_collisions),
+                                              static_cast<std::int64_t>(stats_.wall_collisions),
+                                              static_cast<std::int64_t>(stats_.cell_crossings),
+                                              static_cast<std::int64_t>(stats_.stale_events),
+                                              static_cast<std::int64_t>(stats_.elastic_by_collapse_protection)});
+}
+
+Simulation Simulation::from_checkpoint(const Scenario& s, const std::string& file) {
+  Simulation sim(s);
+  const std::string g = kCheckpoint;
+  const auto position = h5md::read_double_dataset(file, g + "position");
+  const auto velocity = h5md::read_double_dataset(file, g + "velocity");
+  const auto spin = h5md::read_double_dataset(file, g + "angular_velocity");
+  const auto time = h5md::read_double_dataset(file, g + "time");
+  const auto cell = h5md::read_double_dataset(file, g + "cell");
+  const auto collisions = h5md::read_double_dataset(file, g + "collisions");
+  sim.last_collision_ = h5md::read_double_dataset(file, g + "last_collision");
+  const auto stats = h5md::read_double_dataset(file, g + "statistics");
+  const auto event_time = h5md::read_double_dataset(file, g + "event_time");
+  const auto partner = h5md::read_double_dataset(file, g + "event_partner");
+  const auto partner_collisions = h5md::read_double_dataset(file, g + "event_partner_collisions");
+  const auto crossing_time = h5md::read_double_dataset(file, g + "crossing_time");
+  const auto crossing_code = h5md::read_double_dataset(file, g + "crossing_code");
+  const auto key = h5md::read_double_dataset(file, g + "queue_key");
+  const std::size_t n = time.size();
+  for (const auto* v : {&event_time, &partner, &partner_collisions, &crossing_time, &crossing_code, &key})
+    if (v->size() != n) throw InputError(fmt::format("checkpoint '{}' is corrupt: event arrays of the wrong size", file));
+  if (n != static_cast<std::size_t>(s.particles.count) || position.size() != 3 * n || velocity.size() != 3 * n ||
+      spin.size() != 3 * n || cell.size() != n || collisions.size() != n || sim.last_collision_.size() != n ||
+      stats.size() != 6)
+    throw InputError(fmt::format("checkpoint '{}' does not hold {} particles of scenario '{}'", file,
+                                 s.particles.count, s.name));
+  sim.now_ = h5md::read_double_dataset(file, g + "now").at(0);
+  sim.particles_.resize(n);
+  sim.angular_velocity_.resize(n);
+  sim.candidate_.resize(n);
+  sim.crossing_.resize(n);
+  sim.choose_cells();
+  for (std::size_t i = 0; i < n; ++i) {
+    Particle& p = sim.particles_[i];
+    p.position = Eigen::Vector3d(position[3 * i], position[3 * i + 1], position[3 * i + 2]);
+    p.velocity = Eigen::Vector3d(velocity[3 * i], velocity[3 * i + 1], velocity[3 * i + 2]);
+    p.time = time[i];
+    p.cell = static_cast<std::int32_t>(cell[i]);
+    p.collisions = static_cast<std::uint32_t>(collisions[i]);
+    sim.angular_velocity_[i] = Eigen::Vector3d(spin[3 * i], spin[3 * i + 1], spin[3 * i + 2]);
+    sim.candidate_[i] = Event{event_time[i], static_cast<std::int32_t>(partner[i]),
+                              static_cast<std::uint32_t>(partner_collisions[i])};
+    sim.crossing_[i] = Crossing{crossing_time[i], static_cast<std::int32_t>(crossing_code[i])};
+    if (partner[i] >= static_cast<double>(n) || partner[i] < kCrossing)
+      throw InputError(fmt::format("checkpoint '{}' is corrupt: particle {} has event partner {}", file, i, partner[i]));
+    if (p.cell < 0 || p.cell >= sim.cells_.prod())
+      throw InputError(fmt::format("checkpoint '{}' is corrupt: particle {} in cell {}", file, i, p.cell));
+  }
+  sim.stats_ = {static_cast<std::uint64_t>(stats[0]), static_cast<std::uint64_t>(stats[1]),
+                static_cast<std::uint64_t>(stats[2]), static_cast<std::uint64_t>(stats[3]),
+                static_cast<std::uint64_t>(stats[4]), static_cast<std::uint64_t>(stats[5])};
+  sim.start(&key);
+  return sim;
+}
+
+Series run(const Scenario& scenario, std::uint64_t realization, bool show_progress, Statistics* statistics,
+           const CheckpointOptions& checkpoint) {
   Recorder recorder(scenario);
+  std::optional<Simulation> sim;
+  if (!checkpoint.resume.empty()) {
+    const std::string stored = h5md::read_string_attribute(checkpoint.resume, "/parameters", "scenario_toml");
+    if (stored != scenario.resolved_toml)
+      throw InputError(fmt::format("checkpoint '{}' was written for a different scenario than '{}' "
+                                   "(with the --set overrides given); resume with the same ones",
+                                   checkpoint.resume, scenario.source));
+    sim.emplace(Simulation::from_checkpoint(scenario, checkpoint.resume));
+    recorder.resume(read_series(checkpoint.resume));
+  } else {
+    sim.emplace(scenario, initial_state(scenario, realization_seed(scenario.initial.seed, realization)));
+  }
   Progress progress(fmt::format("edmd {}#{}", scenario.name, realization), scenario.run.duration, show_progress);
-  sim.run(scenario.run.duration, &recorder, &progress);
-  if (statistics) *statistics = sim.statistics();
+  if (checkpoint.path.empty()) {
+    sim->run(scenario.run.duration, &recorder, &progress);
+  } else {
+    // Slices of events between looks at the clock; a checkpoint when the interval has passed.
+    auto last = std::chrono::steady_clock::now();
+    while (!sim->run(scenario.run.duration, &recorder, &progress, checkpoint.events_per_slice)) {
+      const auto now = std::chrono::steady_clock::now();
+      if (std::chrono::duration<double>(now - last).count() < checkpoint.interval) continue;
+      h5md::Writer out(checkpoint.path);
+      write_series(out, recorder.series(), scenario);
+      sim->write_checkpoint(out);
+      out.commit();
+      last = now;
+    }
+  }
+  if (statistics) *statistics = sim->statistics();
   return recorder.take();
 }
 

@@ -8,6 +8,7 @@
 // and is discarded on pop when the partner has collided since.
 #include <Eigen/Core>
 #include <cstdint>
+#include <string>
 #include <vector>
 
 #include "core/initial_state.hpp"
@@ -17,6 +18,9 @@
 
 namespace roughgas {
 class Progress;
+namespace h5md {
+class Writer;
+}
 }
 
 namespace roughgas::edmd {
@@ -37,7 +41,19 @@ class Simulation {
 
   // Processes every event up to end_time, recording the samples the recorder asks for on the
   // way (recorder may be null). Ends with all particles' clocks still lazy; time() = end_time.
-  void run(double end_time, Recorder* recorder = nullptr, Progress* progress = nullptr);
+  // Stops early, at the time of the last event processed, after max_events events; returns
+  // whether end_time was reached.
+  bool run(double end_time, Recorder* recorder = nullptr, Progress* progress = nullptr,
+           std::uint64_t max_events = UINT64_MAX);
+
+  // The exact engine state (records with their own clocks, counters, statistics) under
+  // /checkpoint/edmd; restoring it and running on gives the same bits as never stopping.
+  void write_checkpoint(h5md::Writer& out) const;
+  static Simulation from_checkpoint(const Scenario& scenario, const std::string& file);
+
+  // Multiplies every velocity and spin by `factor` at time() and predicts all events anew: a
+  // velocity-rescaling thermostat for driven or benchmark runs.
+  void scale_velocities(double factor);
 
   double time() const { return now_; }
   std::size_t size() const { return particles_.size(); }
@@ -71,7 +87,11 @@ class Simulation {
     std::int32_t axis_direction;  // 2 * axis + (direction > 0)
   };
 
-  void build_cells();
+  explicit Simulation(const Scenario& scenario);  // parameters only; the callers fill the records
+  // Cell lists from the records' cells, then the calendar: with first predictions, or with the
+  // pending event times of a checkpoint (whose events are already in candidate_/crossing_).
+  void start(const std::vector<double>* pending_times = nullptr);
+  void choose_cells();  // grid dimensions from the box and the particle count
   Eigen::Vector3i cell_coords(std::int32_t cell) const;
   std::int32_t cell_index(const Eigen::Vector3i& c) const {
     return (c[2] * cells_[1] + c[1]) * cells_[0] + c[0];
@@ -116,9 +136,18 @@ class Simulation {
   std::vector<Eigen::Vector3d> sample_position_, sample_velocity_;
 };
 
+// Checkpointing of a long run: every `interval` seconds of wall-clock the state and the
+// samples so far are written (atomically) to `path`; `resume` names a checkpoint to start from.
+struct CheckpointOptions {
+  std::string path;
+  double interval = 300.0;  // s of wall-clock
+  std::string resume;
+  std::uint64_t events_per_slice = 1u << 20;  // events between looks at the clock
+};
+
 // One realization of a scenario through EDMD: initial state from the realization's seed, the
 // run to run.duration with the scenario's sample schedule.
 Series run(const Scenario& scenario, std::uint64_t realization = 0, bool show_progress = false,
-           Statistics* statistics = nullptr);
+           Statistics* statistics = nullptr, const CheckpointOptions& checkpoint = {});
 
 }  // namespace roughgas::edmd

@@ -2,6 +2,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
 
 #include "core/error.hpp"
 #include "core/initial_state.hpp"
@@ -134,4 +135,47 @@ TEST(Engine, MemoryPerParticleStaysUnderTwoHundredBytes) {
   const Scenario s = scenario_from(periodic_gas(20000, 0.3, 1.0, -1.0, 1.0, 1.0), {"initial.positions=\"lattice\""});
   edmd::Simulation sim(s, initial_state(s, 1));
   EXPECT_LT(sim.bytes_per_particle(), 200u);
+}
+
+TEST(Engine, ResumedRunIsIdenticalToAnUninterruptedOne) {
+  const std::string dir = ROUGHGAS_BINARY_DIR "/tests";
+  const std::string checkpoint = dir + "/resume_test_checkpoint.h5";
+  std::remove(checkpoint.c_str());
+  Scenario s = scenario_from(periodic_gas(300, 0.1, 0.8, 0.3, 1.0, 0.3));
+  s.output.snapshots = 3;
+  s.output.histogram_times = {0.1};
+  s.output.collision_log = true;
+  const Series uninterrupted = edmd::run(s, 0);
+  // Checkpoint after every slice: the file left behind is the state some slices before the end.
+  edmd::CheckpointOptions write;
+  write.path = checkpoint;
+  write.interval = 0.0;
+  write.events_per_slice = 2000;
+  const Series with_checkpoints = edmd::run(s, 0, false, nullptr, write);
+  edmd::CheckpointOptions resume;
+  resume.resume = checkpoint;
+  const Series resumed = edmd::run(s, 0, false, nullptr, resume);
+  ASSERT_GT(read_series(checkpoint).time.size(), 1u);
+  ASSERT_LT(read_series(checkpoint).time.size(), uninterrupted.time.size());
+  for (const Series* other : {&with_checkpoints, &resumed}) {
+    SCOPED_TRACE(other == &resumed ? "resumed" : "with checkpoints");
+    for (std::size_t k = 0; k < other->time.size(); ++k)
+      if (other->translational_energy[k] != uninterrupted.translational_energy[k]) {
+        ADD_FAILURE() << "first difference at sample " << k << " t = " << other->time[k] << ": "
+                      << other->translational_energy[k] - uninterrupted.translational_energy[k];
+        break;
+      }
+    EXPECT_EQ(other->translational_energy, uninterrupted.translational_energy);
+    EXPECT_EQ(other->rotational_energy, uninterrupted.rotational_energy);
+    EXPECT_EQ(other->collisions_particle, uninterrupted.collisions_particle);
+    ASSERT_EQ(other->collision_log.size(), uninterrupted.collision_log.size());
+    EXPECT_EQ(other->collision_log.back().time, uninterrupted.collision_log.back().time);
+    ASSERT_EQ(other->snapshots.size(), 3u);
+    EXPECT_EQ(other->snapshots.back().position, uninterrupted.snapshots.back().position);
+    EXPECT_EQ(other->histograms.front().velocity_density, uninterrupted.histograms.front().velocity_density);
+  }
+  // A checkpoint is refused for a different scenario.
+  s.contact.normal_restitution = 0.7;
+  s.resolved_toml += "# changed\n";
+  EXPECT_THROW(edmd::run(s, 0, false, nullptr, resume), InputError);
 }
