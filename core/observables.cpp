@@ -147,8 +147,6 @@ void Recorder::record(std::int64_t step, std::span<const Eigen::Vector3d> positi
   ++next_;
 }
 
-namespace {
-
 std::vector<double> flatten(const std::vector<Eigen::Vector3d>& v) {
   std::vector<double> out;
   out.reserve(3 * v.size());
@@ -156,7 +154,11 @@ std::vector<double> flatten(const std::vector<Eigen::Vector3d>& v) {
   return out;
 }
 
-}  // namespace
+std::vector<Eigen::Vector3d> unflatten(const std::vector<double>& v, std::size_t offset, std::size_t count) {
+  std::vector<Eigen::Vector3d> out(count);
+  for (std::size_t i = 0; i < count; ++i) out[i] = Eigen::Vector3d(v[offset + 3 * i], v[offset + 3 * i + 1], v[offset + 3 * i + 2]);
+  return out;
+}
 
 void write_series(h5md::Writer& out, const Series& s, const Scenario& scenario) {
   out.write_box(scenario.box.size, scenario.box.boundary == Boundary::periodic);
@@ -234,15 +236,6 @@ void Recorder::resume(Series recorded) {
   series_ = std::move(recorded);
 }
 
-namespace {
-
-std::vector<Eigen::Vector3d> unflatten(const std::vector<double>& v, std::size_t offset, std::size_t count) {
-  std::vector<Eigen::Vector3d> out(count);
-  for (std::size_t i = 0; i < count; ++i) out[i] = Eigen::Vector3d(v[offset + 3 * i], v[offset + 3 * i + 1], v[offset + 3 * i + 2]);
-  return out;
-}
-
-}  // namespace
 
 Series read_series(const std::string& file) {
   Series s;

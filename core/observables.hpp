@@ -105,6 +105,10 @@ class Recorder {
   Series series_;
 };
 
+// Vectors as row-major (n, 3) arrays for HDF5, and back from `count` rows starting at `offset`.
+std::vector<double> flatten(const std::vector<Eigen::Vector3d>& v);
+std::vector<Eigen::Vector3d> unflatten(const std::vector<double>& v, std::size_t offset, std::size_t count);
+
 // Writes a Series in the H5MD layout of the foundation issue, and reads it back.
 void write_series(h5md::Writer& out, const Series& series, const Scenario& scenario);
 Series read_series(const std::string& file_path);

@@ -290,6 +290,9 @@ void Simulation::process_wall(std::int32_t i, int wall, Recorder* recorder) {
   advance_particle(i);
   Particle& p = particles_[i];
   const int axis = wall / 2;
+  assert(std::abs((wall % 2 == 1 ? box_[axis] - p.position[axis] : p.position[axis]) - species_.radius()) <
+             1e-6 * diameter_ &&
+         "a sphere hitting a wall must touch it");
   Eigen::Vector3d n = Eigen::Vector3d::Zero();
   n[axis] = (wall % 2 == 1) ? -1.0 : 1.0;  // from the wall into the box
   const bool protect = now_ - last_collision_[i] < collapse_time_;
@@ -451,13 +454,6 @@ namespace {
 
 constexpr const char* kCheckpoint = "/checkpoint/edmd/";
 
-std::vector<double> flat(const std::vector<Eigen::Vector3d>& v) {
-  std::vector<double> out;
-  out.reserve(3 * v.size());
-  for (const auto& x : v) out.insert(out.end(), {x[0], x[1], x[2]});
-  return out;
-}
-
 }  // namespace
 
 void Simulation::write_checkpoint(h5md::Writer& out) const {
@@ -472,9 +468,9 @@ void Simulation::write_checkpoint(h5md::Writer& out) const {
     collisions[i] = particles_[i].collisions;
   }
   const std::string g = kCheckpoint;
-  out.write_dataset(g + "position", flat(position), {n, 3});
-  out.write_dataset(g + "velocity", flat(velocity), {n, 3});
-  out.write_dataset(g + "angular_velocity", flat(angular_velocity_), {n, 3});
+  out.write_dataset(g + "position", flatten(position), {n, 3});
+  out.write_dataset(g + "velocity", flatten(velocity), {n, 3});
+  out.write_dataset(g + "angular_velocity", flatten(angular_velocity_), {n, 3});
   out.write_dataset(g + "time", time);
   out.write_dataset(g + "cell", cell);
   out.write_dataset(g + "collisions", collisions);
@@ -539,12 +535,12 @@ Simulation Simulation::from_checkpoint(const Scenario& s, const std::string& fil
   sim.choose_cells();
   for (std::size_t i = 0; i < n; ++i) {
     Particle& p = sim.particles_[i];
-    p.position = Eigen::Vector3d(position[3 * i], position[3 * i + 1], position[3 * i + 2]);
-    p.velocity = Eigen::Vector3d(velocity[3 * i], velocity[3 * i + 1], velocity[3 * i + 2]);
+    p.position = unflatten(position, 3 * i, 1)[0];
+    p.velocity = unflatten(velocity, 3 * i, 1)[0];
     p.time = time[i];
     p.cell = static_cast<std::int32_t>(cell[i]);
     p.collisions = static_cast<std::uint32_t>(collisions[i]);
-    sim.angular_velocity_[i] = Eigen::Vector3d(spin[3 * i], spin[3 * i + 1], spin[3 * i + 2]);
+    sim.angular_velocity_[i] = unflatten(spin, 3 * i, 1)[0];
     sim.candidate_[i] = Event{event_time[i], static_cast<std::int32_t>(partner[i]),
                               static_cast<std::uint32_t>(partner_collisions[i])};
     sim.crossing_[i] = Crossing{crossing_time[i], static_cast<std::int32_t>(crossing_code[i])};
