@@ -4,6 +4,7 @@
 #include <fmt/format.h>
 
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <string>
@@ -14,6 +15,7 @@
 #include "core/observables.hpp"
 #include "core/scenario.hpp"
 #include "edmd/engine.hpp"
+#include "kinetic_theory/box_model.hpp"
 
 namespace {
 
@@ -27,7 +29,7 @@ struct RunOptions {
   roughgas::edmd::CheckpointOptions checkpoint;
 };
 
-void print_summary(const roughgas::Series& s, const roughgas::edmd::Statistics& st, double wall_seconds) {
+void print_series(const roughgas::Series& s) {
   fmt::print("{:>10} {:>14} {:>14} {:>8} {:>10} {:>10}\n", "time/s", "E_T/J", "E_R/J", "E_R/E_T", "N_pp", "N_wall");
   const std::size_t n = s.time.size();
   const std::size_t rows = std::min<std::size_t>(n, 8);
@@ -37,10 +39,25 @@ void print_summary(const roughgas::Series& s, const roughgas::edmd::Statistics& 
                s.rotational_energy[k], s.rotational_energy[k] / s.translational_energy[k], s.collisions_particle[k],
                s.collisions_wall[k]);
   }
+}
+
+void print_statistics(const roughgas::edmd::Statistics& st, double wall_seconds) {
   fmt::print("events {} (pair {}, wall {}, cell crossings {}, stale {}, elastic by collapse protection {})\n",
              st.events, st.pair_collisions, st.wall_collisions, st.cell_crossings, st.stale_events,
              st.elastic_by_collapse_protection);
   fmt::print("wall-clock {:.3f} s, {:.3g} events/s\n", wall_seconds, wall_seconds > 0 ? st.events / wall_seconds : 0.0);
+}
+
+void print_homogeneous_cooling(const roughgas::Scenario& scenario) {
+  const auto h = roughgas::kinetic_theory::BoxModel(scenario).homogeneous_cooling();
+  if (std::isfinite(h.ratio))
+    fmt::print("homogeneous cooling: T_r/T_t -> {:.4f}, tau = {:.4g} s, N_pp = {:.3f} ln(1 + t/tau), "
+               "N_wall = {:.3f} ln(1 + t/tau){}\n",
+               h.ratio, h.haff_time, h.pair_collision_coefficient, h.wall_collision_coefficient,
+               h.spin_freezes ? " (spins also freeze from large T_r/T_t: bistable)" : "");
+  else
+    fmt::print("homogeneous cooling: no finite T_r/T_t; {}\n",
+               h.spin_freezes ? "spins freeze (T_r/T_t grows without bound)" : "no fixed point found");
 }
 
 int run_command(const RunOptions& o) {
@@ -49,7 +66,9 @@ int run_command(const RunOptions& o) {
   roughgas::h5md::Writer writer(out);  // fail early on an unwritable path, before a long run
   const auto start = std::chrono::steady_clock::now();
   roughgas::edmd::Statistics stats;
-  const roughgas::Series series = roughgas::edmd::run(scenario, o.realization, !o.quiet, &stats, o.checkpoint);
+  const bool theory = o.model == "theory";
+  const roughgas::Series series = theory ? roughgas::kinetic_theory::run(scenario)
+                                         : roughgas::edmd::run(scenario, o.realization, !o.quiet, &stats, o.checkpoint);
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   roughgas::write_series(writer, series, scenario);
   writer.write_string_attribute("/parameters", "model", o.model);
@@ -58,7 +77,13 @@ int run_command(const RunOptions& o) {
   if (!o.quiet) {
     fmt::print("{} through {}: N = {}, {} s simulated\n", scenario.source, o.model, scenario.particles.count,
                scenario.run.duration);
-    print_summary(series, stats, wall);
+    print_series(series);
+    if (theory) {
+      print_homogeneous_cooling(scenario);
+      fmt::print("wall-clock {:.3f} s\n", wall);
+    } else {
+      print_statistics(stats, wall);
+    }
     fmt::print("wrote {}\n", out);
   }
   return 0;
@@ -75,7 +100,7 @@ int main(int argc, char** argv) {
   RunOptions run;
   CLI::App* run_cmd = app.add_subcommand("run", "Run one scenario through one model and write H5MD output");
   run_cmd->add_option("scenario", run.scenario, "Scenario file (TOML, SI units)")->required()->check(CLI::ExistingFile);
-  run_cmd->add_option("--model", run.model, "Model to run")->check(CLI::IsMember({"edmd"}))->capture_default_str();
+  run_cmd->add_option("--model", run.model, "Model to run")->check(CLI::IsMember({"edmd", "theory"}))->capture_default_str();
   run_cmd->add_option("-o,--output", run.output, "Output file (H5MD/HDF5); default <scenario>_<model>.h5");
   run_cmd->add_option("--set", run.overrides,
                       "Override a scenario key, the value read as TOML: --set particles.count=4000 "

@@ -4,6 +4,15 @@ add_library(roughgas_core
   observables.cpp
   h5md.cpp
   progress.cpp
+  effects.cpp
+  effects/air_drag_linear.cpp
+  effects/air_drag_quadratic.cpp
+  effects/rolling_resistance.cpp
+  effects/torsional_friction.cpp
+  effects/residual_acceleration.cpp
+  effects/velocity_dependent_restitution.cpp
+  effects/wall_dissipation.cpp
+  effects/clustering.cpp
 )
 target_include_directories(roughgas_core PUBLIC ${PROJECT_SOURCE_DIR} ${HDF5_INCLUDE_DIRS})
 target_compile_definitions(roughgas_core PUBLIC ${HDF5_DEFINITIONS} ROUGHGAS_VERSION="${PROJECT_VERSION}")

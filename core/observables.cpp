@@ -101,6 +101,7 @@ Recorder::Recorder(const Scenario& s)
       moment_of_inertia_(s.particles.moment_of_inertia),
       histogram_bins_(s.output.histogram_bins),
       log_collisions_(s.output.collision_log) {
+  series_.collision_log_recorded = log_collisions_;
   const std::size_t n = times_.size();
   if (s.output.snapshots == 1) snapshot_due_[n - 1] = 1;
   for (int k = 0; k < s.output.snapshots && s.output.snapshots > 1; ++k)
@@ -170,9 +171,11 @@ void write_series(h5md::Writer& out, const Series& s, const Scenario& scenario) 
                        flatten(s.rotational_energy_components), 3, "J");
   out.write_observable("collisions_particle", s.step, s.time, s.collisions_particle);
   out.write_observable("collisions_wall", s.step, s.time, s.collisions_wall);
-  out.write_observable("sonine_a20", s.step, s.time, s.sonine_a20);
-  out.write_observable("sonine_a02", s.step, s.time, s.sonine_a02);
-  out.write_observable("sonine_a11", s.step, s.time, s.sonine_a11);
+  if (!s.sonine_a20.empty()) {  // Maxwellian kinetic theory has none
+    out.write_observable("sonine_a20", s.step, s.time, s.sonine_a20);
+    out.write_observable("sonine_a02", s.step, s.time, s.sonine_a02);
+    out.write_observable("sonine_a11", s.step, s.time, s.sonine_a11);
+  }
 
   if (!s.histograms.empty()) {
     for (const char* which : {"velocity_histogram", "angular_velocity_histogram"}) {
@@ -209,7 +212,7 @@ void write_series(h5md::Writer& out, const Series& s, const Scenario& scenario) 
     out.write_particle_series("angular_velocity", step, time, spin, n, "rad s-1");
   }
 
-  if (scenario.output.collision_log) {
+  if (s.collision_log_recorded) {
     std::vector<double> time;
     std::vector<std::int64_t> first, second;
     for (const auto& c : s.collision_log) {
@@ -249,9 +252,11 @@ Series read_series(const std::string& file) {
   s.rotational_energy_components = unflatten(h5md::read_observable(file, "rotational_energy_components").value, 0, n);
   s.collisions_particle = h5md::read_observable(file, "collisions_particle").value;
   s.collisions_wall = h5md::read_observable(file, "collisions_wall").value;
-  s.sonine_a20 = h5md::read_observable(file, "sonine_a20").value;
-  s.sonine_a02 = h5md::read_observable(file, "sonine_a02").value;
-  s.sonine_a11 = h5md::read_observable(file, "sonine_a11").value;
+  if (h5md::has_object(file, "/observables/sonine_a20")) {
+    s.sonine_a20 = h5md::read_observable(file, "sonine_a20").value;
+    s.sonine_a02 = h5md::read_observable(file, "sonine_a02").value;
+    s.sonine_a11 = h5md::read_observable(file, "sonine_a11").value;
+  }
   if (h5md::has_object(file, "/observables/velocity_histogram")) {
     const h5md::Observable v = h5md::read_observable(file, "velocity_histogram");
     const h5md::Observable w = h5md::read_observable(file, "angular_velocity_histogram");
@@ -285,6 +290,7 @@ Series read_series(const std::string& file) {
     }
   }
   if (h5md::has_object(file, "/collisions/time")) {
+    s.collision_log_recorded = true;
     const auto time = h5md::read_double_dataset(file, "/collisions/time");
     const auto first = h5md::read_double_dataset(file, "/collisions/first");
     const auto second = h5md::read_double_dataset(file, "/collisions/second");

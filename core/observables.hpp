@@ -67,6 +67,7 @@ struct Series {
   std::vector<Histogram> histograms;
   std::vector<Snapshot> snapshots;
   std::vector<CollisionRecord> collision_log;
+  bool collision_log_recorded = false;  // a particle model logged every collision (possibly none)
 };
 
 // Sample times: t = 0 and then `samples - 1` times up to the duration, log or linearly spaced.

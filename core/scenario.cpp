@@ -35,8 +35,7 @@ const Keys kTopLevelKeys = {
     "box", "particles", "contact", "wall", "initial", "run", "output", "edmd",
     "dem", "effects", "data", "theory", "compare"};
 // Tables reserved for later models: accepted as they are so that old binaries can read new files.
-const Keys kForwardTables = {"dem", "effects", "data", "theory",
-                                                                    "compare"};
+const Keys kForwardTables = {"dem", "data", "compare"};
 const Keys kLawKeys = {
     "normal_restitution", "tangential", "tangential_restitution", "friction_coefficient",
     "youngs_modulus", "poisson_ratio", "damping", "rolling_friction", "twisting_friction",
@@ -442,6 +441,15 @@ std::string resolve(toml::table t, const Scenario& s) {
   auto& edmd = ensure_table(t, "edmd");
   if (s.edmd.collapse_time >= 0.0) edmd.insert_or_assign("collapse_time", s.edmd.collapse_time);
 
+  auto& theory = ensure_table(t, "theory");
+  theory.insert_or_assign("box_corrections", s.theory.box_corrections);
+  theory.insert_or_assign("relative_tolerance", s.theory.relative_tolerance);
+
+  for (const auto& e : s.effects) {
+    auto& table = ensure_table(ensure_table(t, "effects"), e.name);
+    for (const auto& [k, v] : e.parameters) table.insert_or_assign(k, v);
+  }
+
   std::ostringstream os;
   os << t;
   return os.str();
@@ -528,6 +536,27 @@ Scenario parse_scenario(const std::string& toml_text, const std::string& source_
   const Section edmd = top.sub("edmd");
   edmd.check_keys({"collapse_time"});
   if (auto c = edmd.number("collapse_time", non_negative())) s.edmd.collapse_time = *c;
+
+  const Section theory = top.sub("theory");
+  theory.check_keys({"box_corrections", "relative_tolerance"});
+  if (auto b = theory.boolean("box_corrections")) s.theory.box_corrections = *b;
+  if (auto t = theory.number("relative_tolerance", Range{0.0, 1e-2, true, false})) s.theory.relative_tolerance = *t;
+
+  const Section effects = top.sub("effects");
+  Keys effect_names;
+  for (const auto& info : effect_library()) effect_names.push_back(info.name);
+  effects.check_keys(effect_names);
+  for (const auto& info : effect_library()) {
+    const Section e = effects.sub(info.name);
+    if (!e.table) continue;
+    Keys parameter_names;
+    for (const auto& p : info.parameters) parameter_names.push_back(p.name);
+    e.check_keys(parameter_names);
+    EffectSpec spec{info.name, {}};
+    for (const auto& p : info.parameters)
+      spec.parameters[p.name] = e.number(p.name, closed(p.minimum, p.maximum)).value_or(p.default_value);
+    s.effects.push_back(std::move(spec));
+  }
 
   // Cross-field checks: each message names every key involved.
   const toml::node* size_node = box.get("size");

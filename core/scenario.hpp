@@ -4,7 +4,10 @@
 #include <Eigen/Core>
 #include <cstdint>
 #include <string>
+#include <string_view>
 #include <vector>
+
+#include "core/effects.hpp"
 
 namespace roughgas {
 
@@ -60,6 +63,13 @@ struct OutputSpec {
   bool collision_log = true;              // every collision's time and partners (for interval statistics)
 };
 
+struct TheorySpec {
+  // Finite-box corrections of the collision rates: pair rate x (1 - A sigma/(4V)) for the
+  // partners a wall cuts off, wall rate x (1 + 4 phi chi) for the contact density at a hard wall.
+  bool box_corrections = true;
+  double relative_tolerance = 1e-10;  // GSL odeiv2 error control
+};
+
 struct EdmdSpec {
   double collapse_time = -1.0;  // s; TC-model time (Luding & McNamara 1998); < 0: Hertz contact time of [contact]
 };
@@ -75,7 +85,15 @@ struct Scenario {
   RunSpec run;
   OutputSpec output;
   EdmdSpec edmd;
-  std::string resolved_toml;  // the scenario after --set overrides and defaults, as TOML text
+  TheorySpec theory;
+  std::vector<EffectSpec> effects;  // switched on by [effects.NAME] tables, parameters resolved
+  std::string resolved_toml;
+
+  const EffectSpec* effect(std::string_view name) const {
+    for (const auto& e : effects)
+      if (e.name == name) return &e;
+    return nullptr;
+  }  // the scenario after --set overrides and defaults, as TOML text
 };
 
 // Parses and validates. `overrides` are "dotted.key=value" strings, the value read as a TOML

@@ -40,4 +40,17 @@ double haff_time(double omega0, const CoolingCoefficients& k) {
   return 3.0 / (2.0 * omega0 * lambda);
 }
 
+Temperatures exact_temperatures(const CoolingCoefficients& k, double t0, double r0, double s) {
+  // Symmetric 2x2 matrix: M = sum_i lambda_i v_i v_i^T with eigenvalues -lambda_-, -lambda_+.
+  const double slow = slow_eigenvalue(k), fast = fast_eigenvalue(k);
+  if (k.B == 0.0) return {t0 * std::exp(-k.A * s), r0 * std::exp(-k.C * s)};
+  // Eigenvector of -slow: (B, A - slow) up to normalisation, orthogonal to that of -fast.
+  double vx = k.B, vy = k.A - slow;
+  const double norm = std::hypot(vx, vy);
+  vx /= norm, vy /= norm;
+  const double along = t0 * vx + r0 * vy, across = -t0 * vy + r0 * vx;
+  const double es = std::exp(-slow * s), ef = std::exp(-fast * s);
+  return {along * es * vx - across * ef * vy, along * es * vy + across * ef * vx};
+}
+
 }  // namespace roughgas::kinetic_theory

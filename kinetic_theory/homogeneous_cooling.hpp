@@ -31,4 +31,12 @@ double fast_eigenvalue(const CoolingCoefficients& k);
 // (theory notes §2; Haff, J. Fluid Mech. 134, 401 (1983) in the smooth limit).
 double haff_time(double initial_collision_frequency, const CoolingCoefficients& k);
 
+// Exact solution in the collision time s = int G sqrt(T_t) dt, where the equations are linear:
+// d(T_t, T_r)/ds = [[-A, B], [B, -C]] (T_t, T_r) (theory notes §1). Returns (T_t, T_r) at s.
+struct Temperatures {
+  double translational, rotational;
+};
+Temperatures exact_temperatures(const CoolingCoefficients& k, double translational0, double rotational0,
+                                double collision_time);
+
 }  // namespace roughgas::kinetic_theory

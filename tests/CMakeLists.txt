@@ -13,7 +13,10 @@ roughgas_test(test_core
   core/test_collision_rules.cpp
   core/test_scenario.cpp
   core/test_h5md.cpp)
-roughgas_test(test_kinetic_theory kinetic_theory/test_homogeneous_cooling.cpp)
+roughgas_test(test_kinetic_theory
+  kinetic_theory/test_homogeneous_cooling.cpp
+  kinetic_theory/test_impact_averages.cpp
+  kinetic_theory/test_box_model.cpp)
 roughgas_test(test_edmd
   edmd/test_calendar_queue.cpp
   edmd/test_engine.cpp

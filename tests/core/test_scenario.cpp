@@ -212,10 +212,12 @@ TEST(Scenario, Overrides) {
   EXPECT_EQ(accessible_area(s), 0.0);
   // Quoted strings, spaces around '=' and new intermediate tables.
   const Scenario t = load_scenario(kDrop57, {"box.boundary = \"periodic\"", "edmd.collapse_time=1e-4",
-                                             "effects.air_drag_linear.gamma=0.1"});
+                                             "effects.air_drag_linear.viscosity=2e-5"});
   EXPECT_EQ(t.box.boundary, Boundary::periodic);
   EXPECT_DOUBLE_EQ(t.edmd.collapse_time, 1e-4);
   EXPECT_CONTAINS(t.resolved_toml, "air_drag_linear");
+  ASSERT_NE(t.effect("air_drag_linear"), nullptr);
+  EXPECT_DOUBLE_EQ((*t.effect("air_drag_linear"))["viscosity"], 2e-5);
   // The last override of a key wins.
   EXPECT_EQ(load_scenario(kDrop57, {"run.samples=10", "run.samples=20"}).run.samples, 20);
 }
@@ -372,8 +374,8 @@ TEST(Scenario, LaterModelKeysAndTablesAreAccepted) {
                                              "normal_restitution = 0.8\ndamping = 'viscoelastic'\n"
                                              "rolling_friction = 0.01\ntwisting_friction = 0\n"
                                              "tangential_stiffness_ratio = 0.8") +
-                           "[dem]\ntime_step = 1e-5\n[effects.rolling_resistance]\nmu_r = 0.01\n"
-                           "[effects.air_drag_linear]\ngamma = 0.1\n[data]\nfile = 'x.json'\n[theory]\n[compare]\n";
+                           "[dem]\ntime_step = 1e-5\n[effects.rolling_resistance]\ncoefficient = 0.01\n"
+                           "[effects.air_drag_linear]\n[data]\nfile = 'x.json'\n[theory]\n[compare]\n";
   const Scenario s = parse_scenario(text, "later.toml");
   EXPECT_CONTAINS(s.resolved_toml, "rolling_resistance");
   EXPECT_CONTAINS(s.resolved_toml, "time_step");
@@ -383,6 +385,25 @@ TEST(Scenario, LaterModelKeysAndTablesAreAccepted) {
   EXPECT_CONTAINS(error_of(minimal_with_line(9, "normal_restitution = 0.8\ntangential_stiffness_ratio = 0")),
                   "contact.tangential_stiffness_ratio = 0 is out of range: allowed > 0");
   EXPECT_CONTAINS(error_of("effects = 3\n" + kMinimal), "test.toml:1: effects = 3 has the wrong type: expected a table");
+}
+
+TEST(Scenario, EffectsAreCheckedAgainstTheLibrary) {
+  const Scenario s = parse_scenario(kMinimal + "[effects.rolling_resistance]\ncoefficient = 0.02\n"
+                                               "[effects.air_drag_quadratic]\n",
+                                    "fx.toml");
+  ASSERT_EQ(s.effects.size(), 2u);
+  EXPECT_DOUBLE_EQ((*s.effect("rolling_resistance"))["coefficient"], 0.02);
+  EXPECT_DOUBLE_EQ((*s.effect("air_drag_quadratic"))["drag_coefficient"], 0.5);  // the library's default
+  EXPECT_EQ(s.effect("clustering"), nullptr);
+  EXPECT_CONTAINS(error_of(kMinimal + "[effects.rolling_resistence]\n"),
+                  "unknown key 'effects.rolling_resistence'; did you mean 'rolling_resistance'?");
+  EXPECT_CONTAINS(error_of(kMinimal + "[effects.rolling_resistance]\nmu_r = 0.01\n"),
+                  "unknown key 'effects.rolling_resistance.mu_r'; allowed keys: 'coefficient'");
+  EXPECT_CONTAINS(error_of(kMinimal + "[effects.rolling_resistance]\ncoefficient = -1\n"),
+                  "effects.rolling_resistance.coefficient = -1 is out of range: allowed [0, 1]");
+  // Defaults are written out, so the resolved text says exactly what ran.
+  const Scenario again = parse_scenario(s.resolved_toml, "again.toml");
+  EXPECT_DOUBLE_EQ((*again.effect("air_drag_quadratic"))["moment_coefficient"], 0.35);
 }
 
 TEST(Scenario, ResolvedTomlRoundTrips) {

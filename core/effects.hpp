@@ -1,0 +1,77 @@
+#pragma once
+// The library of physical effects beyond the baseline contact model. Each effect is one file in
+// core/effects/ holding its name, parameters (unit, default, allowed range), citation and its
+// faces: a kinetic-theory term now, DEM forces and EDMD forms where they exist. This table is
+// the single registry: the scenario parser, the theory, `fit --list-effects` and the diagnosis
+// all read it, so adding an effect is one file and one line in effects.cpp.
+//
+// In a scenario an effect is switched on by its table, e.g.
+//   [effects.rolling_resistance]
+//   coefficient = 0.05
+#include <map>
+#include <string>
+#include <string_view>
+#include <vector>
+
+namespace roughgas {
+
+struct Scenario;
+
+struct EffectParameter {
+  std::string name;
+  std::string unit;  // SI, "1" for dimensionless
+  double default_value;
+  double minimum, maximum;  // allowed closed range (maximum may be +inf)
+  std::string meaning;
+};
+
+// What the kinetic theory knows about the gas when it asks an effect for its term.
+struct TheoryState {
+  double translational_temperature;  // T_t = m<v^2>/3, J
+  double rotational_temperature;     // T_r = I<w^2>/3, J
+  double pair_collision_frequency;   // per particle, 1/s
+  double wall_collision_frequency;   // per particle, 1/s (0 in a periodic box)
+  double pair_normal_restitution;    // e of the pair contact at this temperature
+  double wall_normal_restitution;
+  const Scenario* scenario;
+};
+
+struct TemperatureRates {
+  double translational = 0.0;  // dT_t/dt, J/s
+  double rotational = 0.0;     // dT_r/dt, J/s
+};
+
+struct EffectSpec;
+
+struct EffectInfo {
+  std::string name;
+  std::string summary;
+  std::string citation;
+  std::vector<EffectParameter> parameters;
+  // Additive term of the temperature equations (Maxwellian averages), or null for effects that
+  // act by changing the collision model itself (their theory face lives in kinetic_theory/).
+  TemperatureRates (*theory_rates)(const EffectSpec& spec, const TheoryState& state) = nullptr;
+  std::string theory_face;  // one line: how kinetic theory includes it
+};
+
+// An effect switched on in a scenario, every parameter resolved (defaults filled in).
+struct EffectSpec {
+  std::string name;
+  std::map<std::string, double> parameters;
+  double operator[](const std::string& key) const { return parameters.at(key); }
+};
+
+const std::vector<EffectInfo>& effect_library();
+const EffectInfo* find_effect(std::string_view name);
+
+// One factory per file in core/effects/.
+EffectInfo air_drag_linear_effect();
+EffectInfo air_drag_quadratic_effect();
+EffectInfo rolling_resistance_effect();
+EffectInfo torsional_friction_effect();
+EffectInfo velocity_dependent_restitution_effect();
+EffectInfo wall_dissipation_effect();
+EffectInfo residual_acceleration_effect();
+EffectInfo clustering_effect();
+
+}  // namespace roughgas

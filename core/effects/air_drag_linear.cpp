@@ -1,0 +1,32 @@
+// Stokes drag of the surrounding gas on translation and rotation.
+#include <numbers>
+
+#include "core/effects.hpp"
+#include "core/scenario.hpp"
+
+namespace roughgas {
+
+namespace {
+
+TemperatureRates theory(const EffectSpec& spec, const TheoryState& s) {
+  const ParticleSpec& p = s.scenario->particles;
+  const double viscosity = spec["viscosity"];
+  const double r = p.radius();
+  // F = -6 pi mu R v (Stokes 1851) gives dT_t/dt = -(6 pi mu d / m) T_t; the torque
+  // M = -8 pi mu R^3 w (Lamb, Hydrodynamics §334) gives dT_r/dt = -(16 pi mu R^3 / I) T_r.
+  return {-6.0 * std::numbers::pi * viscosity * p.diameter / p.mass * s.translational_temperature,
+          -16.0 * std::numbers::pi * viscosity * r * r * r / p.moment_of_inertia * s.rotational_temperature};
+}
+
+}  // namespace
+
+EffectInfo air_drag_linear_effect() {
+  return {"air_drag_linear",
+          "Stokes drag of the residual gas on translation and rotation (low Reynolds number)",
+          "Stokes, Trans. Camb. Phil. Soc. 9, 8 (1851); Lamb, Hydrodynamics (1932) §334",
+          {{"viscosity", "Pa s", 1.81e-5, 0.0, 1.0, "dynamic viscosity of the gas (air at 20 C: 1.81e-5)"}},
+          theory,
+          "dT_t/dt -= (6 pi mu d/m) T_t, dT_r/dt -= (16 pi mu R^3/I) T_r"};
+}
+
+}  // namespace roughgas

@@ -1,0 +1,34 @@
+// Torsional (spin) friction: Coulomb friction over the contact disc resists relative spin.
+#include <cmath>
+#include <numbers>
+
+#include "core/effects.hpp"
+#include "core/scenario.hpp"
+
+namespace roughgas {
+
+namespace {
+
+// Torque (3 pi/16) mu a F_n for a Hertzian pressure on a disc of radius a (Lubkin, J. Appl.
+// Mech. 18, 183 (1951)); Maxwellian averages give dT_r/dt = -(omega/3)(3 pi/8)(a/sigma)(1+e) mu
+// sqrt(T_t T_r / q) (theory notes §5c).
+TemperatureRates theory(const EffectSpec& spec, const TheoryState& s) {
+  const double q = s.scenario->particles.reduced_inertia();
+  const double root = std::sqrt(s.translational_temperature * s.rotational_temperature / q);
+  return {0.0, -(s.pair_collision_frequency / 3.0) * (3.0 * std::numbers::pi / 8.0) * spec["contact_radius_ratio"] *
+                   (1.0 + s.pair_normal_restitution) * spec["coefficient"] * root};
+}
+
+}  // namespace
+
+EffectInfo torsional_friction_effect() {
+  return {"torsional_friction",
+          "Coulomb friction over the Hertz contact disc resisting relative spin about the normal",
+          "Lubkin, J. Appl. Mech. 18, 183 (1951); Luding, Granular Matter 10, 235 (2008)",
+          {{"coefficient", "1", 0.5, 0.0, 10.0, "sliding friction coefficient over the contact disc"},
+           {"contact_radius_ratio", "1", 0.02, 0.0, 0.5, "contact radius over diameter, a/sigma"}},
+          theory,
+          "dT_r/dt -= (omega/3)(3 pi/8)(a/sigma)(1+e) mu sqrt(T_t T_r/q)"};
+}
+
+}  // namespace roughgas

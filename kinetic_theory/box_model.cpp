@@ -1,0 +1,207 @@
+#include "kinetic_theory/box_model.hpp"
+
+#include <fmt/format.h>
+#include <gsl/gsl_errno.h>
+#include <gsl/gsl_odeiv2.h>
+
+#include <cmath>
+#include <limits>
+#include <numbers>
+#include <stdexcept>
+
+#include "core/error.hpp"
+#include "core/hertz.hpp"
+#include "kinetic_theory/homogeneous_cooling.hpp"
+#include "kinetic_theory/viscoelastic.hpp"
+
+namespace roughgas::kinetic_theory {
+
+BoxModel::BoxModel(const Scenario& s) : scenario_(s), pair_law_(s.contact), wall_law_(s.wall) {
+  const ParticleSpec& p = s.particles;
+  const bool walls = s.box.boundary == Boundary::walls;
+  const double volume = accessible_volume(s);
+  const double area = walls ? accessible_area(s) : 0.0;
+  const double phi = packing_fraction(s);
+  const double chi = contact_value(phi);
+  const double n = p.count / volume;
+  // Enskog: omega = 4 sqrt(pi) n sigma^2 chi sqrt(T/m) (theory notes §1). Near a wall part of
+  // the collision sphere lies outside the region centres can reach: averaged over the box the
+  // rate loses the fraction A sigma / (4 V) (the spherical caps cut off within sigma of the
+  // boundary; derived here, it accounts for the 0.83 x Enskog the notes' §7 measured).
+  pair_rate_ = 4.0 * std::sqrt(std::numbers::pi) * n * p.diameter * p.diameter * chi;
+  // Effusion onto the walls, nu_w = (A/V) sqrt(T/(2 pi m)) (theory notes §5a), times the
+  // contact density of hard spheres at a hard wall, n (1 + 4 phi chi) (contact theorem:
+  // p = n T (1 + 4 phi chi) in Enskog theory), the (1 + 4 phi chi) of the notes' §7.
+  wall_rate_ = area / volume / std::sqrt(2.0 * std::numbers::pi);
+  if (walls && s.theory.box_corrections) {
+    pair_rate_ *= 1.0 - area * p.diameter / (4.0 * volume);
+    wall_rate_ *= 1.0 + 4.0 * phi * chi;
+  }
+  if (const EffectSpec* c = s.effect("clustering")) pair_rate_ *= 1.0 + (*c)["density_variance"];
+  if (const EffectSpec* w = s.effect("wall_dissipation")) {
+    wall_law_.normal_restitution = (*w)["normal_restitution"];
+    wall_law_.tangential = TangentialModel::coulomb;
+    wall_law_.tangential_restitution = (*w)["tangential_restitution"];
+    wall_law_.friction_coefficient = (*w)["friction_coefficient"];
+  }
+  if (const EffectSpec* v = s.effect("velocity_dependent_restitution")) {
+    const double a = (*v)["dissipation_time"];
+    const double pair_kappa = viscoelastic_kappa(
+        effective_modulus(s.contact.youngs_modulus, s.contact.poisson_ratio, s.contact.youngs_modulus,
+                          s.contact.poisson_ratio),
+        0.5 * p.radius(), 0.5 * p.mass);
+    const double wall_kappa = viscoelastic_kappa(
+        effective_modulus(s.contact.youngs_modulus, s.contact.poisson_ratio, s.wall.youngs_modulus,
+                          s.wall.poisson_ratio),
+        p.radius(), p.mass);
+    pair_restitution_ = [a, pair_kappa](double g) { return viscoelastic_restitution(g, a, pair_kappa); };
+    wall_restitution_ = [a, wall_kappa](double g) { return viscoelastic_restitution(g, a, wall_kappa); };
+  }
+  for (const auto& e : s.effects)
+    if (find_effect(e.name)->theory_rates) additive_.push_back(&e);
+}
+
+double BoxModel::pair_collision_frequency(double t_t) const {
+  return pair_rate_ * std::sqrt(std::max(t_t, 0.0) / scenario_.particles.mass);
+}
+
+double BoxModel::wall_collision_frequency(double t_t) const {
+  return wall_rate_ * std::sqrt(std::max(t_t, 0.0) / scenario_.particles.mass);
+}
+
+Derivatives BoxModel::derivatives(double t_t, double t_r) const {
+  t_t = std::max(t_t, 0.0);
+  t_r = std::max(t_r, 0.0);
+  const ParticleSpec& p = scenario_.particles;
+  const double omega = pair_collision_frequency(t_t);
+  const double nu = wall_collision_frequency(t_t);
+  Derivatives d{0.0, 0.0, omega, nu};
+  if (t_t == 0.0) return d;
+  // Per particle dE/dt = (omega/2) <dE>_pair (two partners share a collision) and
+  // nu_w <dE>_wall; dT = (2/3) dE.
+  const EnergyChange pair = mean_energy_change(pair_geometry(p, t_t, t_r), pair_law_, pair_restitution_);
+  d.translational_temperature = omega / 3.0 * pair.translational;
+  d.rotational_temperature = omega / 3.0 * pair.rotational;
+  if (nu > 0.0) {
+    const EnergyChange wall = mean_energy_change(wall_geometry(p, t_t, t_r), wall_law_, wall_restitution_);
+    d.translational_temperature += 2.0 / 3.0 * nu * wall.translational;
+    d.rotational_temperature += 2.0 / 3.0 * nu * wall.rotational;
+  }
+  if (!additive_.empty()) {
+    // Effects see the restitution at the thermal normal impact speed sqrt(pi T/m) (pair) for
+    // the laws that carry e as a prefactor.
+    const double thermal = std::sqrt(std::numbers::pi * t_t / p.mass);
+    const TheoryState state{t_t, t_r, omega, nu,
+                            pair_restitution_ ? pair_restitution_(thermal) : pair_law_.normal_restitution,
+                            wall_restitution_ ? wall_restitution_(thermal / std::sqrt(2.0)) : wall_law_.normal_restitution,
+                            &scenario_};
+    for (const EffectSpec* e : additive_) {
+      const TemperatureRates r = find_effect(e->name)->theory_rates(*e, state);
+      d.translational_temperature += r.translational;
+      d.rotational_temperature += r.rotational;
+    }
+  }
+  return d;
+}
+
+HomogeneousCooling BoxModel::homogeneous_cooling() const {
+  const double t0 = 2.0 / 3.0 * scenario_.initial.translational_energy;
+  const double theta0 = scenario_.initial.rotational_energy / scenario_.initial.translational_energy;
+  // F(theta) = d ln T_r/dt - d ln T_t/dt; theta grows where F > 0.
+  auto f = [&](double theta) {
+    const Derivatives d = derivatives(t0, theta * t0);
+    return d.rotational_temperature / (theta * t0) - d.translational_temperature / t0;
+  };
+  HomogeneousCooling h;
+  const int points = 600;
+  const double lo = std::log(1e-4), hi = std::log(1e4);
+  double x_prev = std::exp(lo), f_prev = f(x_prev);
+  for (int k = 1; k <= points; ++k) {
+    const double x = std::exp(lo + (hi - lo) * k / points);
+    const double fx = f(x);
+    if ((f_prev > 0) != (fx > 0)) {
+      double a = x_prev, b = x, fa = f_prev;
+      for (int it = 0; it < 200 && (b - a) > 1e-13 * b; ++it) {  // bisection: F is cheap and smooth
+        const double m = 0.5 * (a + b);
+        const double fm = f(m);
+        if ((fm > 0) == (fa > 0)) {
+          a = m;
+          fa = fm;
+        } else {
+          b = m;
+        }
+      }
+      h.fixed_points.push_back({0.5 * (a + b), f_prev > 0});  // F falls through a stable root
+    }
+    x_prev = x;
+    f_prev = fx;
+  }
+  h.spin_freezes = f_prev > 0;
+  h.ratio = std::numeric_limits<double>::quiet_NaN();
+  double best = std::numeric_limits<double>::infinity();
+  for (const auto& fp : h.fixed_points)
+    if (fp.stable && std::abs(std::log(fp.ratio / theta0)) < best) {
+      best = std::abs(std::log(fp.ratio / theta0));
+      h.ratio = fp.ratio;
+    }
+  // Without a finite stable ratio (smooth spheres, frozen spins) the translational decay is
+  // still Haff-like: take it at the initial ratio.
+  const double theta = std::isfinite(h.ratio) ? h.ratio : theta0;
+  const Derivatives d = derivatives(t0, theta * t0);
+  // T_t = T_t0/(1 + t/tau)^2 has dT_t/dt = -(2/tau) T_t0 at t = 0.
+  h.haff_time = -2.0 * t0 / d.translational_temperature;
+  h.pair_collision_coefficient = d.pair_collisions * h.haff_time;  // int omega dt = omega0 tau ln(1 + t/tau)
+  h.wall_collision_coefficient = d.wall_collisions * h.haff_time;
+  return h;
+}
+
+namespace {
+
+int rhs(double, const double y[], double dydt[], void* params) {
+  const auto& model = *static_cast<const BoxModel*>(params);
+  const Derivatives d = model.derivatives(y[0], y[1]);
+  dydt[0] = d.translational_temperature;
+  dydt[1] = d.rotational_temperature;
+  dydt[2] = d.pair_collisions;
+  dydt[3] = d.wall_collisions;
+  return GSL_SUCCESS;
+}
+
+}  // namespace
+
+Series run(const Scenario& s) {
+  const BoxModel model(s);
+  const std::vector<double> times = sample_times(s.run);
+  double y[4] = {2.0 / 3.0 * s.initial.translational_energy, 2.0 / 3.0 * s.initial.rotational_energy, 0.0, 0.0};
+  gsl_odeiv2_system system{rhs, nullptr, 4, const_cast<BoxModel*>(&model)};
+  // Absolute tolerance far below any temperature that matters, relative control does the work.
+  const double abs_tol = 1e-30;
+  gsl_odeiv2_driver* driver = gsl_odeiv2_driver_alloc_y_new(&system, gsl_odeiv2_step_rk8pd,
+                                                             1e-6 * (times.size() > 1 ? times[1] : 1.0), abs_tol,
+                                                             s.theory.relative_tolerance);
+  Series out;
+  double t = 0.0;
+  for (std::size_t k = 0; k < times.size(); ++k) {
+    if (times[k] > t) {
+      const int status = gsl_odeiv2_driver_apply(driver, &t, times[k], y);
+      if (status != GSL_SUCCESS) {
+        gsl_odeiv2_driver_free(driver);
+        throw InputError(fmt::format("kinetic theory: the ODE integration failed at t = {} s ({}) for '{}'", t,
+                                     gsl_strerror(status), s.source));
+      }
+    }
+    const double e_t = 1.5 * y[0], e_r = 1.5 * y[1];
+    out.time.push_back(times[k]);
+    out.step.push_back(static_cast<std::int64_t>(k));
+    out.translational_energy.push_back(e_t);
+    out.rotational_energy.push_back(e_r);
+    out.translational_energy_components.push_back(Eigen::Vector3d::Constant(e_t / 3.0));  // isotropic
+    out.rotational_energy_components.push_back(Eigen::Vector3d::Constant(e_r / 3.0));
+    out.collisions_particle.push_back(y[2]);
+    out.collisions_wall.push_back(y[3]);
+  }
+  gsl_odeiv2_driver_free(driver);
+  return out;
+}
+
+}  // namespace roughgas::kinetic_theory

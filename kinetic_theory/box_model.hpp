@@ -1,0 +1,67 @@
+#pragma once
+// Kinetic theory of a scenario: the temperature equations of rough spheres in a periodic or
+// walled box, integrated in time. State: T_t, T_r (J) and the cumulative collisions per
+// particle with partners and with walls.
+//   dT/dt = (omega/3) <dE>_pair + (2/3) nu_w <dE>_wall + effects
+// where <dE> are the mean energy changes per collision of impact_averages.hpp, omega the
+// Enskog pair collision frequency and nu_w the effusion rate onto the walls (theory notes §1,
+// §5a, §7), each with the finite-box corrections of TheorySpec.
+#include <vector>
+
+#include "core/observables.hpp"
+#include "core/scenario.hpp"
+#include "kinetic_theory/impact_averages.hpp"
+
+namespace roughgas::kinetic_theory {
+
+struct Derivatives {
+  double translational_temperature;  // J/s
+  double rotational_temperature;     // J/s
+  double pair_collisions;            // per particle per s
+  double wall_collisions;            // per particle per s
+};
+
+// A fixed point theta* = T_r/T_t of the cooling at a given temperature: where the two
+// temperatures decay at the same relative rate.
+struct RatioFixedPoint {
+  double ratio;
+  bool stable;
+};
+
+struct HomogeneousCooling {
+  std::vector<RatioFixedPoint> fixed_points;
+  bool spin_freezes;  // T_r/T_t grows without bound from large ratios (frozen-spin attractor)
+  double ratio;       // the stable finite fixed point nearest the initial ratio (NaN if none)
+  double haff_time;   // tau of T_t = T_t0/(1 + t/tau)^2 at that ratio (else at the initial one), s
+  double pair_collision_coefficient;  // N_pp(t) = C ln(1 + t/tau), collisions per particle
+  double wall_collision_coefficient;
+};
+
+class BoxModel {
+ public:
+  explicit BoxModel(const Scenario& scenario);
+
+  Derivatives derivatives(double translational_temperature, double rotational_temperature) const;
+  double pair_collision_frequency(double translational_temperature) const;
+  double wall_collision_frequency(double translational_temperature) const;
+
+  // Self-similar cooling at the initial translational temperature (collision terms and
+  // effects evaluated there).
+  HomogeneousCooling homogeneous_cooling() const;
+
+  const Scenario& scenario() const { return scenario_; }
+
+ private:
+  Scenario scenario_;
+  ContactLaw pair_law_, wall_law_;
+  RestitutionLaw pair_restitution_, wall_restitution_;
+  double pair_rate_ = 0.0;  // omega / sqrt(T_t/m)
+  double wall_rate_ = 0.0;  // nu_w / sqrt(T_t/m)
+  std::vector<const EffectSpec*> additive_;
+};
+
+// The scenario's sample schedule filled by integrating the equations (GSL odeiv2, adaptive
+// Runge-Kutta-Prince-Dormand 8(9) with relative error control theory.relative_tolerance).
+Series run(const Scenario& scenario);
+
+}  // namespace roughgas::kinetic_theory

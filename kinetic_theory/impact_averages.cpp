@@ -1,0 +1,123 @@
+#include "kinetic_theory/impact_averages.hpp"
+
+#include <gsl/gsl_errno.h>
+#include <gsl/gsl_integration.h>
+
+#include <cmath>
+#include <memory>
+#include <numbers>
+#include <stdexcept>
+
+namespace roughgas::kinetic_theory {
+
+ImpactGeometry pair_geometry(const ParticleSpec& p, double t_t, double t_r) {
+  const double r2_over_i = p.radius() * p.radius() / p.moment_of_inertia;
+  return {2.0 / p.mass, 2.0 / p.mass + 2.0 * r2_over_i, 2.0 * t_t / p.mass, 2.0 * r2_over_i * t_r};
+}
+
+ImpactGeometry wall_geometry(const ParticleSpec& p, double t_t, double t_r) {
+  const double r2_over_i = p.radius() * p.radius() / p.moment_of_inertia;
+  return {1.0 / p.mass, 1.0 / p.mass + r2_over_i, t_t / p.mass, r2_over_i * t_r};
+}
+
+namespace {
+
+struct Moments {
+  double normal_loss;  // <(1 - e^2) x^2>
+  double t1, t2;       // <(1+beta) u^2>, <(1+beta)^2 u^2>
+};
+
+// The u-integrals at one normal speed x (Walton: sticking below U = c x / b0, sliding above).
+void tangential_at(double x, double e, const ImpactGeometry& g, const ContactLaw& law, double& t1, double& t2) {
+  const double b0 = 1.0 + law.tangential_restitution;
+  const double sg2 = g.velocity_variance + g.spin_variance;
+  if (law.tangential == TangentialModel::constant) {
+    t1 = b0 * 2.0 * sg2;
+    t2 = b0 * b0 * 2.0 * sg2;
+    return;
+  }
+  const double c = law.friction_coefficient * (1.0 + e) * g.inverse_mass_tangential / g.inverse_mass_normal;
+  if (b0 == 0.0 || sg2 == 0.0) {  // no tangential impulse ever, or no tangential velocity
+    t1 = t2 = 0.0;
+    return;
+  }
+  const double u_switch = c * x / b0;
+  const double w = u_switch * u_switch / (2.0 * sg2);
+  const double tail = std::exp(-w);
+  const double stick_u2 = 2.0 * sg2 * (1.0 - (1.0 + w) * tail);                 // int_0^U u^2 p du
+  const double slide_u = std::sqrt(sg2 * std::numbers::pi / 2.0) * std::erfc(u_switch / std::sqrt(2.0 * sg2)) +
+                         u_switch * tail;                                       // int_U^inf u p du
+  t1 = b0 * stick_u2 + c * x * slide_u;
+  t2 = b0 * b0 * stick_u2 + c * c * x * x * tail;
+}
+
+struct Integrand {
+  const ImpactGeometry* g;
+  const ContactLaw* law;
+  const RestitutionLaw* restitution;
+  int which;  // 0: normal loss, 1: T1, 2: T2
+};
+
+// Over w = x^2/(2 s_v^2) the flux-weighted density is exp(-w).
+double integrand(double w, void* params) {
+  const auto& p = *static_cast<const Integrand*>(params);
+  const double x = std::sqrt(2.0 * p.g->velocity_variance * w);
+  const double e = *p.restitution ? (*p.restitution)(x) : p.law->normal_restitution;
+  double value;
+  if (p.which == 0) {
+    value = (1.0 - e * e) * x * x;
+  } else {
+    double t1, t2;
+    tangential_at(x, e, *p.g, *p.law, t1, t2);
+    value = p.which == 1 ? t1 : t2;
+  }
+  return std::exp(-w) * value;
+}
+
+double integrate(const Integrand& f) {
+  struct Workspace {
+    gsl_integration_workspace* w = gsl_integration_workspace_alloc(512);
+    ~Workspace() { gsl_integration_workspace_free(w); }
+  };
+  thread_local Workspace ws;
+  gsl_function fn{&integrand, const_cast<Integrand*>(&f)};
+  double result = 0.0, error = 0.0;
+  gsl_error_handler_t* old = gsl_set_error_handler_off();
+  const int status = gsl_integration_qagiu(&fn, 0.0, 0.0, 1e-11, 512, ws.w, &result, &error);
+  gsl_set_error_handler(old);
+  if (status != GSL_SUCCESS && status != GSL_EROUND)
+    throw std::runtime_error(std::string("impact average quadrature failed: ") + gsl_strerror(status));
+  return result;
+}
+
+Moments moments(const ImpactGeometry& g, const ContactLaw& law, const RestitutionLaw& restitution) {
+  const double sv2 = g.velocity_variance;
+  const bool closed_normal = !restitution;
+  const bool closed_tangential = law.tangential == TangentialModel::constant;
+  Moments m;
+  // <x^2> = 2 s_v^2 for the flux-weighted normal speed.
+  m.normal_loss = closed_normal ? (1.0 - law.normal_restitution * law.normal_restitution) * 2.0 * sv2
+                                : integrate({&g, &law, &restitution, 0});
+  if (closed_tangential) {
+    tangential_at(0.0, law.normal_restitution, g, law, m.t1, m.t2);
+  } else if (sv2 == 0.0) {
+    m.t1 = m.t2 = 0.0;
+  } else {
+    m.t1 = integrate({&g, &law, &restitution, 1});
+    m.t2 = integrate({&g, &law, &restitution, 2});
+  }
+  return m;
+}
+
+}  // namespace
+
+EnergyChange mean_energy_change(const ImpactGeometry& g, const ContactLaw& law, const RestitutionLaw& restitution) {
+  const Moments m = moments(g, law, restitution);
+  const double sg2 = g.velocity_variance + g.spin_variance;
+  const double lambda = sg2 > 0.0 ? g.velocity_variance / sg2 : 1.0;
+  const double kn = g.inverse_mass_normal, kt = g.inverse_mass_tangential;
+  return {-m.normal_loss / (2.0 * kn) - lambda * m.t1 / kt + kn * m.t2 / (2.0 * kt * kt),
+          -(1.0 - lambda) * m.t1 / kt + (kt - kn) * m.t2 / (2.0 * kt * kt)};
+}
+
+}  // namespace roughgas::kinetic_theory

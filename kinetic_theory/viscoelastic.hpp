@@ -1,0 +1,43 @@
+#pragma once
+// Viscoelastic spheres (Brilliantov, Spahn, Hertzsch & Poeschel, PRE 53, 5382 (1996)): the
+// normal restitution depends on the impact speed g,
+//   eps(g) = 1 - C1 A kappa^{2/5} g^{1/5} + C2 A^2 kappa^{4/5} g^{2/5}
+// (Schwager & Poeschel, PRE 57, 650 (1998); Ramirez et al., PRE 60, 4465 (1999)), and a gas of
+// them cools as T = T0 (1 + t/tau0)^{-5/3} (theory notes §4).
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+
+namespace roughgas::kinetic_theory {
+
+// C1 = Gamma(3/5) sqrt(pi) / (2^{1/5} 5^{2/5} Gamma(21/10)), C2 = (3/5) C1^2.
+inline double viscoelastic_c1() {
+  return std::tgamma(0.6) * std::sqrt(std::numbers::pi) / (std::pow(2.0, 0.2) * std::pow(5.0, 0.4) * std::tgamma(2.1));
+}
+inline double viscoelastic_c2() { return 0.6 * viscoelastic_c1() * viscoelastic_c1(); }
+
+// kappa = (3/2)^{3/2} Y sqrt(R_eff) / (m_eff (1 - nu^2)) for equal materials, written with the
+// effective modulus 2E* = Y/(1 - nu^2) so that a sphere on a wall of another material works too.
+inline double viscoelastic_kappa(double effective_mod, double effective_radius, double effective_mass) {
+  return std::pow(1.5, 1.5) * 2.0 * effective_mod * std::sqrt(effective_radius) / effective_mass;
+}
+
+// The series to second order. Beyond delta g^{1/5} = C1/(2 C2), where the truncated series
+// would turn up again, the restitution is held at its minimum: the series is meant for
+// 1 - eps below about 0.4.
+inline double viscoelastic_restitution(double impact_speed, double dissipation_time, double kappa) {
+  const double c1 = viscoelastic_c1(), c2 = viscoelastic_c2();
+  const double x = std::min(dissipation_time * std::pow(kappa, 0.4) * std::pow(impact_speed, 0.2), c1 / (2.0 * c2));
+  return std::clamp(1.0 - c1 * x + c2 * x * x, 0.0, 1.0);
+}
+
+// 1/tau0 = (2/5) sqrt(pi) 4^{11/10} Gamma(21/10) C1 A kappa^{2/5} n sigma^2 chi (T0/m)^{3/5}, the
+// first-order cooling rate of smooth viscoelastic spheres (theory notes §4, derived there and
+// re-derived from the flux-weighted moments <g^{11/5}>).
+inline double viscoelastic_cooling_time(double dissipation_time, double kappa, double n_sigma2_chi,
+                                        double temperature, double mass) {
+  return 1.0 / (0.4 * std::sqrt(std::numbers::pi) * std::pow(4.0, 1.1) * std::tgamma(2.1) * viscoelastic_c1() *
+                dissipation_time * std::pow(kappa, 0.4) * n_sigma2_chi * std::pow(temperature / mass, 0.6));
+}
+
+}  // namespace roughgas::kinetic_theory

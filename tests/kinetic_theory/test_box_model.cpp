@@ -1,0 +1,267 @@
+// The kinetic-theory model of a scenario: the ODE solver against the exact solution and Haff's
+// law, the Coulomb-friction regimes of the theory notes §3, viscoelastic cooling, the wall
+// terms and the effect terms against Monte Carlo averages.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <numbers>
+#include <random>
+
+#include "core/effects.hpp"
+#include "core/hertz.hpp"
+#include "kinetic_theory/box_model.hpp"
+#include "kinetic_theory/homogeneous_cooling.hpp"
+#include "kinetic_theory/viscoelastic.hpp"
+#include "tests/test_support.hpp"
+
+using namespace roughgas;
+using namespace roughgas::kinetic_theory;
+using roughgas::testing::periodic_gas;
+using roughgas::testing::scenario_from;
+
+TEST(BoxModel, OdeSolutionMatchesTheExactSolutionInCollisionTime) {
+  for (auto [e, beta] : {std::pair{0.8, 0.0}, {0.9, 0.5}, {0.7, -0.5}, {0.8, 1.0}}) {
+    Scenario s = scenario_from(periodic_gas(1000, 0.05, e, beta, 0.3, 2.0));
+    s.run.samples = 60;
+    const Series series = run(s);
+    const auto k = cooling_coefficients(e, beta, s.particles.reduced_inertia());
+    for (std::size_t i = 0; i < series.time.size(); ++i) {
+      // s = int G sqrt(T_t) dt = (4/3) int omega dt = (4/3) N_pp.
+      const Temperatures exact = exact_temperatures(k, 2.0 / 3.0 * series.translational_energy[0],
+                                                    2.0 / 3.0 * series.rotational_energy[0],
+                                                    4.0 / 3.0 * series.collisions_particle[i]);
+      EXPECT_NEAR(2.0 / 3.0 * series.translational_energy[i] / exact.translational, 1.0, 1e-8) << e << " " << beta;
+      EXPECT_NEAR(2.0 / 3.0 * series.rotational_energy[i] / exact.rotational, 1.0, 1e-8) << e << " " << beta;
+    }
+    EXPECT_GT(series.collisions_particle.back(), 20.0);  // deep into the cooling
+  }
+}
+
+TEST(BoxModel, SmoothSpheresFollowHaffExactly) {
+  const Scenario s = scenario_from(periodic_gas(1000, 0.05, 0.8, -1.0, 0.5, 5.0));
+  const Series series = run(s);
+  const double n = s.particles.count / s.box.size.prod();
+  const double t0 = 2.0 / 3.0 * s.initial.translational_energy;
+  const double omega0 = collision_frequency(n, s.particles.diameter, contact_value(packing_fraction(s)), t0, s.particles.mass);
+  const double tau = 6.0 / ((1 - 0.8 * 0.8) * omega0);  // Haff, J. Fluid Mech. 134, 401 (1983)
+  for (std::size_t i = 0; i < series.time.size(); ++i) {
+    EXPECT_NEAR(series.translational_energy[i] / (s.initial.translational_energy / std::pow(1 + series.time[i] / tau, 2)),
+                1.0, 1e-8);
+    EXPECT_DOUBLE_EQ(series.rotational_energy[i], s.initial.rotational_energy);  // no coupling
+    EXPECT_NEAR(series.collisions_particle[i], omega0 * tau * std::log1p(series.time[i] / tau), 1e-7);
+  }
+  EXPECT_NEAR(BoxModel(s).homogeneous_cooling().haff_time, tau, 1e-9 * tau);
+}
+
+namespace {
+
+Scenario walton_gas(double e, double beta0, double mu) {
+  return scenario_from(periodic_gas(1000, 0.05, e, beta0, 1.0, 1.0),
+                       {"contact.tangential=\"coulomb\"", "contact.friction_coefficient=" + std::to_string(mu)});
+}
+
+}  // namespace
+
+// Theory notes §3 (values verified there by Monte Carlo): e = 0.8, beta0 = 0.4: r = 1.161 (mu = 0.3),
+// 1.003 (0.5), 0.994 (1); e = 0.9: r = 0.590 (mu = 0.2), 0.728 (0.5). The notes round to 3 digits.
+TEST(BoxModel, WaltonHomogeneousRatiosOfTheTheoryNotes) {
+  for (auto [e, mu, r] : {std::tuple{0.8, 0.3, 1.161}, {0.8, 0.5, 1.003}, {0.8, 1.0, 0.994}, {0.9, 0.2, 0.590},
+                          {0.9, 0.5, 0.728}}) {
+    const HomogeneousCooling h = BoxModel(walton_gas(e, 0.4, mu)).homogeneous_cooling();
+    EXPECT_NEAR(h.ratio, r, 1.5e-3) << "e " << e << " mu " << mu;
+  }
+}
+
+// Below mu_c = sqrt((1-e)/(1+e)) large spins freeze (T_r/T_t -> inf attracts); a finite state
+// exists only above mu = 0.23 at e = 0.8, so 0.23 < mu < mu_c = 0.333 is bistable.
+TEST(BoxModel, WaltonRegimesFrozenSpinAndBistability) {
+  const double e = 0.8, mu_c = std::sqrt((1 - e) / (1 + e));
+  EXPECT_NEAR(mu_c, 0.3333, 1e-4);
+  const HomogeneousCooling low = BoxModel(walton_gas(e, 0.4, 0.2)).homogeneous_cooling();
+  EXPECT_TRUE(low.spin_freezes);
+  EXPECT_TRUE(std::isnan(low.ratio)) << "no finite homogeneous state at mu = 0.2";
+  const HomogeneousCooling bistable = BoxModel(walton_gas(e, 0.4, 0.3)).homogeneous_cooling();
+  EXPECT_TRUE(bistable.spin_freezes);
+  EXPECT_TRUE(std::isfinite(bistable.ratio));
+  int stable = 0, unstable = 0;
+  for (const auto& fp : bistable.fixed_points) (fp.stable ? stable : unstable)++;
+  EXPECT_EQ(stable, 1);
+  EXPECT_EQ(unstable, 1);  // the separatrix between the two attractors
+  const HomogeneousCooling high = BoxModel(walton_gas(e, 0.4, 0.4)).homogeneous_cooling();
+  EXPECT_FALSE(high.spin_freezes);
+  EXPECT_TRUE(std::isfinite(high.ratio));
+  // Where the threshold lies: finite states appear between mu = 0.22 and 0.24.
+  EXPECT_TRUE(std::isnan(BoxModel(walton_gas(e, 0.4, 0.22)).homogeneous_cooling().ratio));
+  EXPECT_TRUE(std::isfinite(BoxModel(walton_gas(e, 0.4, 0.24)).homogeneous_cooling().ratio));
+}
+
+TEST(BoxModel, FrozenSpinsKeepTheirEnergyInTime) {
+  Scenario s = walton_gas(0.8, 0.4, 0.1);
+  s.initial.rotational_energy = 5.0 * s.initial.translational_energy;
+  s.run.duration = 20.0;
+  s.run.spacing = SampleSpacing::linear;
+  s.run.samples = 3;
+  const Series series = run(s);
+  // Over the second half T_t keeps falling while T_r has all but levelled off (theory notes §3):
+  // its logarithmic decay is a few percent of the translational one.
+  const double translational = std::log(series.translational_energy[2] / series.translational_energy[1]);
+  const double rotational = std::log(series.rotational_energy[2] / series.rotational_energy[1]);
+  EXPECT_LT(translational, std::log(0.5));
+  EXPECT_LT(rotational / translational, 0.05);
+}
+
+TEST(Viscoelastic, SeriesCoefficients) {
+  EXPECT_NEAR(viscoelastic_c1(), 1.153449, 1e-6);  // theory notes §4
+  EXPECT_NEAR(viscoelastic_c2(), 0.798267, 1e-6);
+}
+
+TEST(Viscoelastic, CoolingLawExponentIsMinusFiveThirds) {
+  Scenario s = scenario_from(periodic_gas(1000, 0.05, 1.0, -1.0, 0.0, 1e5, "[effects.velocity_dependent_restitution]\n"
+                                                                          "dissipation_time = 2e-6\n"));
+  s.run.samples = 200;
+  const Series series = run(s);
+  const std::size_t n = series.time.size();
+  // Local exponent d ln T / d ln t over the last decade of the run.
+  std::size_t k = 0;
+  while (series.time[k] < series.time.back() / 10) ++k;
+  const double slope = std::log(series.translational_energy[n - 1] / series.translational_energy[k]) /
+                       std::log(series.time[n - 1] / series.time[k]);
+  EXPECT_NEAR(slope, -5.0 / 3.0, 0.01) << "late-time exponent";
+  // And the first-order tau0 of the notes predicts the early decay: T/T0 = (1 + t/tau0)^{-5/3}.
+  const double nd = s.particles.count / s.box.size.prod();
+  const double e_star = effective_modulus(s.contact.youngs_modulus, s.contact.poisson_ratio, s.contact.youngs_modulus,
+                                          s.contact.poisson_ratio);
+  const double kappa = viscoelastic_kappa(e_star, 0.5 * s.particles.radius(), 0.5 * s.particles.mass);
+  const double tau0 = viscoelastic_cooling_time(2e-6, kappa, nd * std::pow(s.particles.diameter, 2) *
+                                                                contact_value(packing_fraction(s)),
+                                                2.0 / 3.0 * s.initial.translational_energy, s.particles.mass);
+  std::size_t j = 0;
+  while (series.time[j] < 0.01 * tau0) ++j;
+  EXPECT_NEAR(series.translational_energy[j] / series.translational_energy[0], std::pow(1 + series.time[j] / tau0, -5.0 / 3.0),
+              2e-3);
+}
+
+// theory notes §5a: walls of the same (e, beta) act like extra collisions, omega -> omega + 2 nu_w,
+// and leave the homogeneous ratio unchanged.
+TEST(BoxModel, WallsOfTheSameMaterialLeaveTheRatioUnchanged) {
+  const std::string same_walls = R"(
+[box]
+size = [0.30, 0.30, 0.40]
+[particles]
+count = 57
+diameter = 0.035
+mass = 0.0224
+moment_of_inertia = 2.74e-6
+[contact]
+normal_restitution = 0.8
+tangential_restitution = 0.2
+[initial]
+translational_energy = 1e-3
+rotational_energy = 0.8e-3
+[run]
+duration = 5.0
+)";
+  const Scenario box = scenario_from(same_walls);
+  const Scenario periodic = scenario_from(same_walls, {"box.boundary=periodic"});
+  const BoxModel walls(box);
+  const HomogeneousCooling h = walls.homogeneous_cooling();
+  const auto k = cooling_coefficients(0.8, 0.2, box.particles.reduced_inertia());
+  EXPECT_NEAR(h.ratio, homogeneous_ratio(k), 1e-9);
+  const double t0 = 2.0 / 3.0 * 1e-3;
+  const double omega = walls.pair_collision_frequency(t0), nu = walls.wall_collision_frequency(t0);
+  EXPECT_NEAR(h.haff_time, haff_time(omega + 2 * nu, k), 1e-9 * h.haff_time);
+  EXPECT_GT(nu / omega, 0.3);  // walls carry a large share here (theory notes §7)
+  EXPECT_EQ(BoxModel(periodic).wall_collision_frequency(t0), 0.0);
+}
+
+// The effect terms are Maxwellian averages; check them against sampled Maxwellian gases.
+TEST(Effects, DragTermsAreMaxwellianAveragesOfTheForces) {
+  const Scenario s = scenario_from(periodic_gas(10, 0.01, 0.8, 0.0, 0.7, 1.0,
+                                                "[effects.air_drag_linear]\n[effects.air_drag_quadratic]\n"));
+  const ParticleSpec& p = s.particles;
+  const double tt = 2.0 / 3.0 * s.initial.translational_energy, tr = 2.0 / 3.0 * s.initial.rotational_energy;
+  const TheoryState state{tt, tr, 0.0, 0.0, 0.8, 0.8, &s};
+  std::mt19937_64 rng(9);
+  std::normal_distribution<double> g(0.0, 1.0);
+  const int samples = 400000;
+  double lin_t = 0, lin_r = 0, quad_t = 0, quad_r = 0;
+  const double mu_a = (*s.effect("air_drag_linear"))["viscosity"];
+  const auto& q = *s.effect("air_drag_quadratic");
+  const double r = p.radius();
+  for (int k = 0; k < samples; ++k) {
+    const Eigen::Vector3d v = std::sqrt(tt / p.mass) * Eigen::Vector3d(g(rng), g(rng), g(rng));
+    const Eigen::Vector3d w = std::sqrt(tr / p.moment_of_inertia) * Eigen::Vector3d(g(rng), g(rng), g(rng));
+    // Power of each force, dE/dt = F.v and M.w; dT/dt = (2/3) <dE/dt>.
+    lin_t += -6 * std::numbers::pi * mu_a * r * v.squaredNorm();
+    lin_r += -8 * std::numbers::pi * mu_a * r * r * r * w.squaredNorm();
+    quad_t += -0.5 * q["air_density"] * q["drag_coefficient"] * std::numbers::pi * r * r * std::pow(v.norm(), 3);
+    quad_r += -0.5 * q["air_density"] * q["moment_coefficient"] * std::pow(r, 5) * std::pow(w.norm(), 3);
+  }
+  const double f = 2.0 / 3.0 / samples;
+  const TemperatureRates lin = find_effect("air_drag_linear")->theory_rates(*s.effect("air_drag_linear"), state);
+  const TemperatureRates quad = find_effect("air_drag_quadratic")->theory_rates(q, state);
+  EXPECT_NEAR(lin.translational / (f * lin_t), 1.0, 0.01);
+  EXPECT_NEAR(lin.rotational / (f * lin_r), 1.0, 0.01);
+  EXPECT_NEAR(quad.translational / (f * quad_t), 1.0, 0.01);
+  EXPECT_NEAR(quad.rotational / (f * quad_r), 1.0, 0.01);
+}
+
+TEST(Effects, RollingResistanceIsTheFluxWeightedTorqueWork) {
+  const Scenario s = scenario_from(periodic_gas(10, 0.01, 0.8, 0.0, 0.7, 1.0, "[effects.rolling_resistance]\n"));
+  const ParticleSpec& p = s.particles;
+  const double tt = 1e-3, tr = 0.7e-3, omega = 10.0, e = 0.8, mu_r = 0.05;
+  const TheoryState state{tt, tr, omega, 0.0, e, e, &s};
+  // Per collision the torque mu_r R* F_n works against the relative rolling rate |Omega_t|:
+  // loss mu_r R* m*(1+e) g_n |Omega_t| with R* = R/2, m* = m/2; flux-weighted Monte Carlo.
+  std::mt19937_64 rng(4);
+  std::normal_distribution<double> g(0.0, 1.0);
+  double weight = 0, loss = 0;
+  for (int k = 0; k < 400000; ++k) {
+    const Eigen::Vector3d n = Eigen::Vector3d(g(rng), g(rng), g(rng)).normalized();
+    const Eigen::Vector3d v12 = std::sqrt(2 * tt / p.mass) * Eigen::Vector3d(g(rng), g(rng), g(rng));
+    const Eigen::Vector3d w12 = std::sqrt(2 * tr / p.moment_of_inertia) * Eigen::Vector3d(g(rng), g(rng), g(rng));
+    const double gn = -v12.dot(n);
+    if (gn <= 0) continue;
+    const double rolling = (w12 - w12.dot(n) * n).norm();
+    weight += gn;
+    loss += gn * mu_r * (p.radius() / 2) * (p.mass / 2) * (1 + e) * gn * rolling;
+  }
+  const double expected = -(omega / 3.0) * loss / weight;  // dT_r/dt = (omega/3) <dE_r>
+  const TemperatureRates got = find_effect("rolling_resistance")->theory_rates(*s.effect("rolling_resistance"), state);
+  EXPECT_NEAR(got.rotational / expected, 1.0, 0.01);
+  EXPECT_EQ(got.translational, 0.0);
+}
+
+TEST(Effects, ResidualAccelerationLimits) {
+  const Scenario s = scenario_from(R"(
+[box]
+size = [0.3, 0.3, 0.4]
+[particles]
+count = 57
+diameter = 0.035
+mass = 0.0224
+moment_of_inertia = 2.74e-6
+[contact]
+normal_restitution = 0.8
+[initial]
+translational_energy = 1e-3
+rotational_energy = 0.6e-3
+[run]
+duration = 1.0
+[effects.residual_acceleration]
+acceleration = 0.1
+)");
+  const EffectSpec& spec = *s.effect("residual_acceleration");
+  const EffectInfo& info = *find_effect("residual_acceleration");
+  const double nu = 2.0, e = 0.8, m = s.particles.mass;
+  // Constant acceleration: the wall has gained <u^2> = 2 a^2/nu^2 since the last hit.
+  const TemperatureRates constant = info.theory_rates(spec, {1e-3, 0.6e-3, 5.0, nu, e, e, &s});
+  EXPECT_NEAR(constant.translational, (2.0 / 3.0) * nu * 0.5 * m * (1 + e) * (1 + e) * (2 * 0.01 / (nu * nu)) / 3.0, 1e-15);
+  // Short correlation time t_j: <u^2> = 2 a^2 t_j/nu (a random walk of the wall's velocity).
+  EffectSpec jitter = spec;
+  jitter.parameters["correlation_time"] = 1e-6;
+  const TemperatureRates fast = info.theory_rates(jitter, {1e-3, 0.6e-3, 5.0, nu, e, e, &s});
+  EXPECT_NEAR(fast.translational / ((2.0 / 3.0) * nu * 0.5 * m * (1 + e) * (1 + e) * (2 * 0.01 * 1e-6 / nu) / 3.0), 1.0, 1e-5);
+  // No walls, no effect.
+  EXPECT_EQ(info.theory_rates(spec, {1e-3, 0.6e-3, 5.0, 0.0, e, e, &s}).translational, 0.0);
+}
