@@ -199,6 +199,10 @@ Series run(const Scenario& s) {
     out.rotational_energy_components.push_back(Eigen::Vector3d::Constant(e_r / 3.0));
     out.collisions_particle.push_back(y[2]);
     out.collisions_wall.push_back(y[3]);
+    // The theory assumes Maxwellian velocities and spins: every Sonine coefficient is zero.
+    out.sonine_a20.push_back(0.0);
+    out.sonine_a02.push_back(0.0);
+    out.sonine_a11.push_back(0.0);
   }
   gsl_odeiv2_driver_free(driver);
   return out;

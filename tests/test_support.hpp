@@ -1,5 +1,7 @@
 #pragma once
 // Small helpers shared by the test files: scenarios from TOML text and a least-squares line.
+#include <cmath>
+#include <cstdio>
 #include <string>
 #include <vector>
 
@@ -22,6 +24,22 @@ inline Line fit_line(const std::vector<double>& x, const std::vector<double>& y)
   }
   const double slope = (n * sxy - sx * sy) / (n * sxx - sx * sx);
   return {(sy - slope * sx) / n, slope};
+}
+
+// Haff's law E = E0/(1 + t/tau)^2 fitted over t in [t_min, t_max] as the straight line
+// sqrt(E(0)/E(t)) = c (1 + t/tau): tau = intercept/slope, E0 free through c.
+struct HaffFit {
+  double initial_energy, tau;
+};
+inline HaffFit fit_haff(const std::vector<double>& time, const std::vector<double>& energy, double t_min, double t_max) {
+  std::vector<double> t, y;
+  for (std::size_t i = 0; i < time.size(); ++i)
+    if (time[i] >= t_min && time[i] <= t_max) {
+      t.push_back(time[i]);
+      y.push_back(std::sqrt(energy.front() / energy[i]));
+    }
+  const Line line = fit_line(t, y);
+  return {energy.front() / (line.intercept * line.intercept), line.intercept / line.slope};
 }
 
 // A periodic box of N spheres of diameter 1 cm at packing fraction phi.

@@ -37,6 +37,25 @@ elseif(NOT rc EQUAL 0)
   message(FATAL_ERROR "H5MD check failed:\n${pyout}\n${pyerr}")
 endif()
 
+# The theory writes the same observables in the same layout.
+set(theory_out ${WORK}/drop57_theory.h5)
+execute_process(COMMAND ${ROUGHGAS} run --model theory ${SOURCE}/data/scenarios/drop57.toml -o ${theory_out}
+                RESULT_VARIABLE rc OUTPUT_VARIABLE stdout ERROR_VARIABLE stderr)
+if(NOT rc EQUAL 0)
+  message(FATAL_ERROR "roughgas run --model theory failed (${rc}):\n${stdout}\n${stderr}")
+endif()
+string(FIND "${stdout}" "homogeneous cooling: T_r/T_t" pos)
+if(pos EQUAL -1)
+  message(FATAL_ERROR "the theory run does not report its homogeneous cooling state:\n${stdout}")
+endif()
+execute_process(COMMAND ${PYTHON} ${SOURCE}/tests/core/check_h5md.py ${theory_out}
+                        --observable translational_energy --observable rotational_energy
+                        --observable collisions_particle --observable collisions_wall --observable sonine_a20 --parameters
+                RESULT_VARIABLE rc OUTPUT_VARIABLE pyout ERROR_VARIABLE pyerr)
+if(NOT rc EQUAL 0 AND NOT rc EQUAL 2)
+  message(FATAL_ERROR "H5MD check of the theory output failed:\n${pyout}\n${pyerr}")
+endif()
+
 expect_failure("contact.normal_restitution" run --model edmd ${SOURCE}/data/scenarios/drop57.toml
                -o ${WORK}/bad.h5 --set contact.normal_restitution=1.3)
 expect_failure("allowed" run --model edmd ${SOURCE}/data/scenarios/drop57.toml
