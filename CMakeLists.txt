@@ -24,6 +24,7 @@ set(ROUGHGAS_PYTHON /usr/bin/python3 CACHE FILEPATH "Python with Debian's numpy/
 add_subdirectory(core)
 add_subdirectory(kinetic_theory)
 add_subdirectory(edmd)
+add_subdirectory(dem)
 add_subdirectory(compare)
 
 option(ROUGHGAS_TESTS "Build the test suite" ON)

@@ -14,6 +14,7 @@
 #include "core/h5md.hpp"
 #include "core/observables.hpp"
 #include "core/scenario.hpp"
+#include "dem/engine.hpp"
 #include "edmd/engine.hpp"
 #include "kinetic_theory/box_model.hpp"
 
@@ -66,11 +67,19 @@ int run_command(const RunOptions& o) {
   roughgas::h5md::Writer writer(out);  // fail early on an unwritable path, before a long run
   const auto start = std::chrono::steady_clock::now();
   roughgas::edmd::Statistics stats;
-  const bool theory = o.model == "theory";
-  const roughgas::Series series = theory ? roughgas::kinetic_theory::run(scenario)
-                                         : roughgas::edmd::run(scenario, o.realization, !o.quiet, &stats, o.checkpoint);
+  roughgas::dem::Output dem;
+  roughgas::Series series;
+  if (o.model == "theory") {
+    series = roughgas::kinetic_theory::run(scenario);
+  } else if (o.model == "dem") {
+    dem = roughgas::dem::run(scenario, o.realization, !o.quiet);
+    series = dem.series;
+  } else {
+    series = roughgas::edmd::run(scenario, o.realization, !o.quiet, &stats, o.checkpoint);
+  }
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   roughgas::write_series(writer, series, scenario);
+  if (o.model == "dem") roughgas::dem::write_extras(writer, dem);
   writer.write_string_attribute("/parameters", "model", o.model);
   writer.commit();
   if (!o.checkpoint.path.empty()) std::remove(o.checkpoint.path.c_str());  // the result supersedes it
@@ -78,9 +87,17 @@ int run_command(const RunOptions& o) {
     fmt::print("{} through {}: N = {}, {} s simulated\n", scenario.source, o.model, scenario.particles.count,
                scenario.run.duration);
     print_series(series);
-    if (theory) {
+    if (o.model == "theory") {
       print_homogeneous_cooling(scenario);
       fmt::print("wall-clock {:.3f} s\n", wall);
+    } else if (o.model == "dem") {
+      const auto& st = dem.statistics;
+      fmt::print("time step {:.3g} s ({:.3g} of the Hertz contact time {:.3g} s at {:.3g} m/s), {} steps, "
+                 "contacts: pair {}, wall {}\n",
+                 st.time_step, scenario.dem.time_step_safety, st.contact_time, st.design_impact_speed, st.steps,
+                 st.pair_contacts, st.wall_contacts);
+      fmt::print("wall-clock {:.3f} s, {:.3g} particle-steps/s\n", wall,
+                 wall > 0 ? st.steps * double(scenario.particles.count) / wall : 0.0);
     } else {
       print_statistics(stats, wall);
     }
@@ -100,7 +117,7 @@ int main(int argc, char** argv) {
   RunOptions run;
   CLI::App* run_cmd = app.add_subcommand("run", "Run one scenario through one model and write H5MD output");
   run_cmd->add_option("scenario", run.scenario, "Scenario file (TOML, SI units)")->required()->check(CLI::ExistingFile);
-  run_cmd->add_option("--model", run.model, "Model to run")->check(CLI::IsMember({"edmd", "theory"}))->capture_default_str();
+  run_cmd->add_option("--model", run.model, "Model to run")->check(CLI::IsMember({"edmd", "theory", "dem"}))->capture_default_str();
   run_cmd->add_option("-o,--output", run.output, "Output file (H5MD/HDF5); default <scenario>_<model>.h5");
   run_cmd->add_option("--set", run.overrides,
                       "Override a scenario key, the value read as TOML: --set particles.count=4000 "

@@ -10,6 +10,7 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <functional>
 #include <limits>
 #include <map>
 #include <optional>
@@ -35,11 +36,11 @@ const Keys kTopLevelKeys = {
     "box", "particles", "contact", "wall", "initial", "run", "output", "edmd",
     "dem", "effects", "data", "theory", "compare"};
 // Tables reserved for later models: accepted as they are so that old binaries can read new files.
-const Keys kForwardTables = {"dem", "data", "compare"};
+const Keys kForwardTables = {"data", "compare"};
 const Keys kLawKeys = {
     "normal_restitution", "tangential", "tangential_restitution", "friction_coefficient",
     "youngs_modulus", "poisson_ratio", "damping", "rolling_friction", "twisting_friction",
-    "tangential_stiffness_ratio"};
+    "tangential_stiffness_ratio", "normal_model", "tangential_damping"};
 
 std::string fmt_number(double x) { return fmt::format("{}", x); }
 
@@ -361,11 +362,15 @@ LawResult parse_law(const Section& s, const LawResult* inherit) {
   }
   if (auto y = s.number("youngs_modulus", positive())) r.law.youngs_modulus = *y;
   if (auto nu = s.number("poisson_ratio", Range{-1.0, 0.5, true, true})) r.law.poisson_ratio = *nu;
-  // DEM-only keys: checked now so that a typo fails before a long EDMD run, stored nowhere.
-  s.choice("damping", {"constant_restitution", "viscoelastic"});
-  s.number("rolling_friction", non_negative());
-  s.number("twisting_friction", non_negative());
-  s.number("tangential_stiffness_ratio", positive());
+  // Soft-sphere sub-models (DEM only).
+  if (auto d = s.choice("damping", {"constant_restitution", "viscoelastic"}))
+    r.law.damping = *d == "viscoelastic" ? DampingModel::viscoelastic : DampingModel::constant_restitution;
+  if (auto m = s.choice("normal_model", {"hertz", "linear"}))
+    r.law.normal_model = *m == "linear" ? NormalForceModel::linear : NormalForceModel::hertz;
+  if (auto x = s.number("rolling_friction", non_negative())) r.law.rolling_friction = *x;
+  if (auto x = s.number("twisting_friction", non_negative())) r.law.twisting_friction = *x;
+  if (auto x = s.number("tangential_stiffness_ratio", positive())) r.law.tangential_stiffness_ratio = *x;
+  if (auto x = s.number("tangential_damping", non_negative())) r.law.tangential_damping = *x;
 
   if (r.law.tangential == TangentialModel::coulomb && !r.friction_given) {
     const toml::node* t = s.get("tangential");
@@ -397,6 +402,12 @@ void write_law(toml::table& t, const ContactLaw& law) {
   t.insert_or_assign("friction_coefficient", law.friction_coefficient);
   t.insert_or_assign("youngs_modulus", law.youngs_modulus);
   t.insert_or_assign("poisson_ratio", law.poisson_ratio);
+  t.insert_or_assign("normal_model", law.normal_model == NormalForceModel::linear ? "linear" : "hertz");
+  t.insert_or_assign("damping", law.damping == DampingModel::viscoelastic ? "viscoelastic" : "constant_restitution");
+  if (law.tangential_stiffness_ratio > 0) t.insert_or_assign("tangential_stiffness_ratio", law.tangential_stiffness_ratio);
+  t.insert_or_assign("tangential_damping", law.tangential_damping);
+  t.insert_or_assign("rolling_friction", law.rolling_friction);
+  t.insert_or_assign("twisting_friction", law.twisting_friction);
 }
 
 // The table as given (so DEM-only keys and forward tables survive) with every struct field
@@ -441,6 +452,14 @@ std::string resolve(toml::table t, const Scenario& s) {
   auto& edmd = ensure_table(t, "edmd");
   if (s.edmd.collapse_time >= 0.0) edmd.insert_or_assign("collapse_time", s.edmd.collapse_time);
 
+  auto& dem = ensure_table(t, "dem");
+  dem.insert_or_assign("time_step_safety", s.dem.time_step_safety);
+  dem.insert_or_assign("max_impact_speed", s.dem.max_impact_speed);
+  toml::array sensors;
+  for (int i : s.dem.sensor_particles) sensors.push_back(static_cast<std::int64_t>(i));
+  dem.insert_or_assign("sensor_particles", std::move(sensors));
+  dem.insert_or_assign("sensor_rate", s.dem.sensor_rate);
+
   auto& theory = ensure_table(t, "theory");
   theory.insert_or_assign("box_corrections", s.theory.box_corrections);
   theory.insert_or_assign("relative_tolerance", s.theory.relative_tolerance);
@@ -471,6 +490,15 @@ Scenario parse_scenario(const std::string& toml_text, const std::string& source_
 
   Scenario s;
   s.source = source_name;
+  // Which keys the user wrote (each model reports the ones it does not use).
+  std::function<void(const toml::table&, const std::string&)> collect = [&](const toml::table& t, const std::string& prefix) {
+    for (const auto& [k, v] : t) {
+      const std::string key = prefix.empty() ? std::string(k.str()) : prefix + "." + std::string(k.str());
+      if (const toml::table* sub = v.as_table()) collect(*sub, key);
+      else s.given_keys.push_back(key);
+    }
+  };
+  collect(root, "");
   s.name = std::filesystem::path(source_name).stem().string();
 
   const Section top{&ctx, "", &root};
@@ -536,6 +564,21 @@ Scenario parse_scenario(const std::string& toml_text, const std::string& source_
   const Section edmd = top.sub("edmd");
   edmd.check_keys({"collapse_time"});
   if (auto c = edmd.number("collapse_time", non_negative())) s.edmd.collapse_time = *c;
+
+  const Section dem = top.sub("dem");
+  dem.check_keys({"time_step_safety", "max_impact_speed", "sensor_particles", "sensor_rate"});
+  if (auto x = dem.number("time_step_safety", Range{0.0, 0.5, true, false})) s.dem.time_step_safety = *x;
+  if (auto x = dem.number("max_impact_speed", non_negative())) s.dem.max_impact_speed = *x;
+  if (auto x = dem.number("sensor_rate", positive())) s.dem.sensor_rate = *x;
+  if (auto ids = dem.numbers("sensor_particles", closed(0.0, s.particles.count - 1.0), 0,
+                             fmt::format("an array of particle indices in [0, {}]", s.particles.count - 1))) {
+    for (std::size_t k = 0; k < ids->size(); ++k) {
+      if ((*ids)[k] != std::floor((*ids)[k]))
+        ctx.fail("dem.sensor_particles", dem.get("sensor_particles"),
+                 fmt::format("dem.sensor_particles[{}] = {} is not an integer particle index", k, fmt_number((*ids)[k])));
+      s.dem.sensor_particles.push_back(static_cast<int>((*ids)[k]));
+    }
+  }
 
   const Section theory = top.sub("theory");
   theory.check_keys({"box_corrections", "relative_tolerance"});

@@ -15,6 +15,8 @@ enum class Boundary { walls, periodic };
 enum class TangentialModel { constant, coulomb };
 enum class SampleSpacing { log, linear };
 enum class InitialPositions { random, lattice };
+enum class NormalForceModel { hertz, linear };
+enum class DampingModel { constant_restitution, viscoelastic };
 
 struct BoxSpec {
   Eigen::Vector3d size{0.30, 0.30, 0.40};  // m, edge lengths along x, y, z
@@ -39,6 +41,13 @@ struct ContactLaw {
   double friction_coefficient = 0.0;    // mu, coulomb model only, >= 0
   double youngs_modulus = 50e6;         // Pa; Hertz contact time (collapse protection, DEM)
   double poisson_ratio = 0.45;          // Hertz effective modulus, in [-1, 0.5)
+  // Soft-sphere (DEM) sub-models; the hard-sphere models ignore these.
+  NormalForceModel normal_model = NormalForceModel::hertz;
+  DampingModel damping = DampingModel::constant_restitution;
+  double tangential_stiffness_ratio = -1.0;  // k_t / k_n; < 0: Mindlin's 4 G*/E*
+  double tangential_damping = 1.0;           // tangential over normal damping ratio
+  double rolling_friction = 0.0;             // mu_r, rolling resistance torque mu_r R* F_n
+  double twisting_friction = 0.0;            // friction over the contact disc, torque (3 pi/16) mu a F_n
 };
 
 struct InitialSpec {
@@ -61,6 +70,13 @@ struct OutputSpec {
   std::vector<double> histogram_times{};  // s; velocity/spin histograms at these times
   int histogram_bins = 40;
   bool collision_log = true;              // every collision's time and partners (for interval statistics)
+};
+
+struct DemSpec {
+  double time_step_safety = 0.02;  // time step over the Hertz contact time at the largest impact speed
+  double max_impact_speed = 0.0;   // m/s; 0: twice the largest initial contact speed
+  std::vector<int> sensor_particles{};  // particles carrying an embedded IMU
+  double sensor_rate = 1600.0;     // Hz
 };
 
 struct TheorySpec {
@@ -86,7 +102,9 @@ struct Scenario {
   OutputSpec output;
   EdmdSpec edmd;
   TheorySpec theory;
-  std::vector<EffectSpec> effects;  // switched on by [effects.NAME] tables, parameters resolved
+  DemSpec dem;
+  std::vector<EffectSpec> effects;
+  std::vector<std::string> given_keys;  // dotted keys present in the file or set by --set  // switched on by [effects.NAME] tables, parameters resolved
   std::string resolved_toml;
 
   const EffectSpec* effect(std::string_view name) const {

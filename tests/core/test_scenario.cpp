@@ -374,11 +374,15 @@ TEST(Scenario, LaterModelKeysAndTablesAreAccepted) {
                                              "normal_restitution = 0.8\ndamping = 'viscoelastic'\n"
                                              "rolling_friction = 0.01\ntwisting_friction = 0\n"
                                              "tangential_stiffness_ratio = 0.8") +
-                           "[dem]\ntime_step = 1e-5\n[effects.rolling_resistance]\ncoefficient = 0.01\n"
+                           "[dem]\ntime_step_safety = 0.01\nsensor_particles = [0, 2]\n[effects.rolling_resistance]\ncoefficient = 0.01\n"
                            "[effects.air_drag_linear]\n[data]\nfile = 'x.json'\n[theory]\n[compare]\n";
   const Scenario s = parse_scenario(text, "later.toml");
   EXPECT_CONTAINS(s.resolved_toml, "rolling_resistance");
-  EXPECT_CONTAINS(s.resolved_toml, "time_step");
+  EXPECT_CONTAINS(s.resolved_toml, "time_step_safety");
+  EXPECT_DOUBLE_EQ(s.dem.time_step_safety, 0.01);
+  EXPECT_EQ(s.dem.sensor_particles, (std::vector<int>{0, 2}));
+  EXPECT_EQ(s.contact.damping, DampingModel::viscoelastic);
+  EXPECT_DOUBLE_EQ(s.contact.rolling_friction, 0.01);
   EXPECT_CONTAINS(s.resolved_toml, "damping = 'viscoelastic'");
   EXPECT_CONTAINS(error_of(minimal_with_line(9, "normal_restitution = 0.8\nrolling_friction = -0.1")),
                   "test.toml:10: contact.rolling_friction = -0.1 is out of range: allowed >= 0");

@@ -1,0 +1,431 @@
+#include "dem/engine.hpp"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <numbers>
+
+#include "core/error.hpp"
+#include "core/h5md.hpp"
+#include "core/hertz.hpp"
+#include "core/progress.hpp"
+#include "kinetic_theory/viscoelastic.hpp"
+
+namespace roughgas::dem {
+
+namespace {
+
+// Shear modulus G = E/(2(1+nu)); Mindlin's effective 1/G* = (2 - nu1)/G1 + (2 - nu2)/G2.
+double effective_shear_modulus(const ContactLaw& a, const ContactLaw& b) {
+  const double g1 = a.youngs_modulus / (2.0 * (1.0 + a.poisson_ratio));
+  const double g2 = b.youngs_modulus / (2.0 * (1.0 + b.poisson_ratio));
+  return 1.0 / ((2.0 - a.poisson_ratio) / g1 + (2.0 - b.poisson_ratio) / g2);
+}
+
+// The contact model of one contact type. `body` and `other` are the two materials; the
+// restitution and friction come from `law` (the [contact] or [wall] table, or an effect).
+ContactModel build_model(const Scenario& s, const ContactLaw& law, const ContactLaw& body, const ContactLaw& other,
+                         double effective_mass, double effective_radius, double rotational_inertia,
+                         double reference_speed) {
+  ContactModel m{};
+  const double e_star = effective_modulus(body.youngs_modulus, body.poisson_ratio, other.youngs_modulus,
+                                          other.poisson_ratio);
+  m.effective_mass = effective_mass;
+  m.effective_radius = effective_radius;
+  m.rotational_inertia = rotational_inertia;
+  m.normal.model = law.normal_model;
+  m.normal.hertz_constant = 4.0 / 3.0 * e_star * std::sqrt(effective_radius);
+  // The linear spring is given the Hertz contact time at the reference speed: pi/sqrt(k/m*) = t_c.
+  const double t_c = hertz_contact_time(effective_mass, effective_radius, e_star, reference_speed);
+  m.normal.linear_stiffness = effective_mass * std::pow(std::numbers::pi / t_c, 2);
+
+  const EffectSpec* viscoelastic = s.effect("velocity_dependent_restitution");
+  m.damping.effective_mass = effective_mass;
+  if (viscoelastic || law.damping == DampingModel::viscoelastic) {
+    m.damping.model = DampingModel::viscoelastic;
+    const double kappa = kinetic_theory::viscoelastic_kappa(e_star, effective_radius, effective_mass);
+    if (viscoelastic) {
+      m.damping.coefficient = (*viscoelastic)["dissipation_time"];
+    } else {
+      // A such that eps(reference speed) = e: the smaller root of 1 - C1 x + C2 x^2 = e.
+      const double c1 = kinetic_theory::viscoelastic_c1(), c2 = kinetic_theory::viscoelastic_c2();
+      const double disc = std::max(0.0, c1 * c1 - 4.0 * c2 * (1.0 - law.normal_restitution));
+      const double x = (c1 - std::sqrt(disc)) / (2.0 * c2);
+      m.damping.coefficient = x / (std::pow(kappa, 0.4) * std::pow(reference_speed, 0.2));
+    }
+  } else {
+    m.damping.model = DampingModel::constant_restitution;
+    m.damping.coefficient = damping_for_restitution(law.normal_model, law.normal_restitution);
+  }
+  // Mindlin (1949): k_t/k_n = 8 G* a / (2 E* a) = 4 G*/E*.
+  m.tangential.stiffness_ratio = law.tangential_stiffness_ratio > 0
+                                     ? law.tangential_stiffness_ratio
+                                     : 4.0 * effective_shear_modulus(body, other) / e_star;
+  m.tangential.damping_ratio = law.tangential_damping;
+  m.tangential.friction_coefficient = law.friction_coefficient;
+  m.rolling.coefficient = law.rolling_friction;
+  m.twisting.coefficient = law.twisting_friction;
+  if (const EffectSpec* r = s.effect("rolling_resistance")) m.rolling.coefficient = (*r)["coefficient"];
+  if (const EffectSpec* t = s.effect("torsional_friction")) m.twisting.coefficient = (*t)["coefficient"];
+  return m;
+}
+
+double contact_duration(const ContactModel& m, double speed) {
+  if (m.normal.model == NormalForceModel::linear)
+    return std::numbers::pi / std::sqrt(m.normal.linear_stiffness / m.effective_mass);
+  // Invert K = (4/3) E* sqrt(R*) for E*, then Hertz's t_c (theory notes §4).
+  const double e_star = 0.75 * m.normal.hertz_constant / std::sqrt(m.effective_radius);
+  return hertz_contact_time(m.effective_mass, m.effective_radius, e_star, speed);
+}
+
+}  // namespace
+
+Simulation::Simulation(const Scenario& s, const ParticleState& init, std::uint64_t seed)
+    : species_(s.particles),
+      periodic_(s.box.boundary == Boundary::periodic),
+      box_(s.box.size),
+      rng_(seed ^ 0xD1B54A32D192ED03ULL) {
+  const std::size_t n = init.position.size();
+  if (n == 0 || init.velocity.size() != n || init.angular_velocity.size() != n)
+    throw InputError("dem: the initial state must hold positions, velocities and spins for every particle");
+  x_ = init.position;
+  v_ = init.velocity;
+  w_ = init.angular_velocity;
+  orientation_.assign(n, Eigen::Quaterniond::Identity());
+  force_.assign(n, Eigen::Vector3d::Zero());
+  torque_.assign(n, Eigen::Vector3d::Zero());
+  contact_force_.assign(n, Eigen::Vector3d::Zero());
+
+  const double r = species_.radius(), m = species_.mass, inertia = species_.moment_of_inertia;
+  double fastest = 0.0;
+  for (std::size_t i = 0; i < n; ++i) fastest = std::max(fastest, v_[i].norm() + r * w_[i].norm());
+  // The largest impact speed of the run: a cooling gas never exceeds twice the fastest contact
+  // point at the start, unless something drives it (then set dem.max_impact_speed).
+  stats_.design_impact_speed = s.dem.max_impact_speed > 0 ? s.dem.max_impact_speed : std::max(2.0 * fastest, 1e-6);
+  const double reference = std::sqrt(4.0 * s.initial.translational_energy / m);  // rms relative speed
+
+  ContactLaw wall_law = s.wall;
+  if (const EffectSpec* w = s.effect("wall_dissipation")) {
+    wall_law.normal_restitution = (*w)["normal_restitution"];
+    wall_law.friction_coefficient = (*w)["friction_coefficient"];
+  }
+  pair_ = build_model(s, s.contact, s.contact, s.contact, 0.5 * m, 0.5 * r, 0.5 * inertia, reference);
+  wall_ = build_model(s, wall_law, s.contact, s.wall, m, r, inertia, reference);
+  stats_.contact_time = std::min(contact_duration(pair_, stats_.design_impact_speed),
+                                 contact_duration(wall_, stats_.design_impact_speed));
+  dt_ = s.dem.time_step_safety * stats_.contact_time;
+  stats_.time_step = dt_;
+
+  if (const EffectSpec* d = s.effect("air_drag_linear")) {
+    drag_linear_ = 6.0 * std::numbers::pi * (*d)["viscosity"] * r;                 // Stokes
+    drag_linear_spin_ = 8.0 * std::numbers::pi * (*d)["viscosity"] * r * r * r;    // Lamb §334
+  }
+  if (const EffectSpec* d = s.effect("air_drag_quadratic")) {
+    drag_quadratic_ = 0.5 * (*d)["air_density"] * (*d)["drag_coefficient"] * std::numbers::pi * r * r;
+    drag_quadratic_spin_ = 0.5 * (*d)["air_density"] * (*d)["moment_coefficient"] * std::pow(r, 5);
+  }
+  if (const EffectSpec* a = s.effect("residual_acceleration")) {
+    jitter_rms_ = (*a)["acceleration"];
+    jitter_time_ = (*a)["correlation_time"];
+    if (std::isinf(jitter_time_)) {
+      field_ = Eigen::Vector3d(0.0, 0.0, -jitter_rms_);  // a steady residual field along -z (the drop axis)
+    } else {
+      std::normal_distribution<double> g(0.0, jitter_rms_ / std::sqrt(3.0));
+      field_ = Eigen::Vector3d(g(rng_), g(rng_), g(rng_));
+    }
+  }
+
+  for (int p : s.dem.sensor_particles) sensors_.push_back({p, {}, {}, {}});
+  sensor_period_ = 1.0 / s.dem.sensor_rate;
+
+  for (int a = 0; a < 3; ++a) cells_[a] = std::max(1, static_cast<int>(std::floor(box_[a] / species_.diameter)));
+  cell_size_ = box_.cwiseQuotient(cells_.cast<double>());
+  cell_head_.assign(static_cast<std::size_t>(cells_.prod()), -1);
+  cell_next_.assign(n, -1);
+  compute_forces();
+}
+
+void Simulation::pair_contact(int i, int j, const Eigen::Vector3d& dr) {
+  const double dist = dr.norm();
+  const double r = species_.radius();
+  ContactGeometry c;
+  c.overlap = species_.diameter - dist;
+  c.normal = dr / dist;
+  c.relative_velocity = v_[i] - v_[j] - (r * (w_[i] + w_[j])).cross(c.normal);
+  c.relative_spin = w_[i] - w_[j];
+  const std::uint64_t key = static_cast<std::uint64_t>(i) * x_.size() + static_cast<std::uint64_t>(j);
+  auto [it, fresh] = active_.try_emplace(key);
+  ActiveContact& a = it->second;
+  if (fresh) {
+    a.start_time = time_;
+    ++stats_.pair_contacts;
+  }
+  a.seen = step_;
+  a.max_overlap = std::max(a.max_overlap, c.overlap);
+  const ContactForce f = contact_force(pair_, c, a.spring, dt_);
+  // The tangential force acts at the contact point, -R n from i and +R n from j: both spins turn
+  // the same way (as in core/collision_rules.hpp).
+  const Eigen::Vector3d lever = -r * c.normal.cross(f.force);
+  force_[i] += f.force;
+  force_[j] -= f.force;
+  contact_force_[i] += f.force;
+  contact_force_[j] -= f.force;
+  torque_[i] += lever + f.torque;
+  torque_[j] += lever - f.torque;
+  elastic_energy_ += f.elastic_energy;
+}
+
+void Simulation::wall_contacts(int i) {
+  const double r = species_.radius();
+  for (int wall = 0; wall < 6; ++wall) {
+    const int axis = wall / 2;
+    const bool high = wall % 2 == 1;
+    const double gap = high ? box_[axis] - x_[i][axis] : x_[i][axis];
+    if (gap >= r) continue;
+    ContactGeometry c;
+    c.overlap = r - gap;
+    c.normal = Eigen::Vector3d::Zero();
+    c.normal[axis] = high ? -1.0 : 1.0;  // from the wall into the box
+    c.relative_velocity = v_[i] - r * w_[i].cross(c.normal);
+    c.relative_spin = w_[i];
+    const std::uint64_t key = x_.size() * x_.size() + 6ull * i + wall;
+    auto [it, fresh] = active_.try_emplace(key);
+    ActiveContact& a = it->second;
+    if (fresh) {
+      a.start_time = time_;
+      ++stats_.wall_contacts;
+    }
+    a.seen = step_;
+    a.max_overlap = std::max(a.max_overlap, c.overlap);
+    const ContactForce f = contact_force(wall_, c, a.spring, dt_);
+    force_[i] += f.force;
+    contact_force_[i] += f.force;
+    torque_[i] += -r * c.normal.cross(f.force) + f.torque;
+    elastic_energy_ += f.elastic_energy;
+  }
+}
+
+void Simulation::body_forces() {
+  const double m = species_.mass;
+  if (jitter_rms_ > 0.0 && std::isfinite(jitter_time_)) {
+    // Ornstein-Uhlenbeck acceleration with rms magnitude a and correlation time t_j, exact in dt.
+    const double decay = std::exp(-dt_ / jitter_time_);
+    std::normal_distribution<double> g(0.0, jitter_rms_ / std::sqrt(3.0) * std::sqrt(1.0 - decay * decay));
+    field_ = decay * field_ + Eigen::Vector3d(g(rng_), g(rng_), g(rng_));
+  }
+  const bool drag = drag_linear_ > 0 || drag_quadratic_ > 0 || drag_linear_spin_ > 0 || drag_quadratic_spin_ > 0;
+  for (std::size_t i = 0; i < x_.size(); ++i) {
+    force_[i] += m * field_;
+    if (!drag) continue;
+    const Eigen::Vector3d f = -(drag_linear_ + drag_quadratic_ * v_[i].norm()) * v_[i];
+    force_[i] += f;
+    contact_force_[i] += f;  // an accelerometer feels the drag, not the field
+    torque_[i] -= (drag_linear_spin_ + drag_quadratic_spin_ * w_[i].norm()) * w_[i];
+  }
+}
+
+void Simulation::compute_forces() {
+  const int n = static_cast<int>(x_.size());
+  std::fill(force_.begin(), force_.end(), Eigen::Vector3d::Zero());
+  std::fill(torque_.begin(), torque_.end(), Eigen::Vector3d::Zero());
+  std::fill(contact_force_.begin(), contact_force_.end(), Eigen::Vector3d::Zero());
+  elastic_energy_ = 0.0;
+  std::fill(cell_head_.begin(), cell_head_.end(), -1);
+  auto cell_of = [&](const Eigen::Vector3d& p) {
+    Eigen::Vector3i c;
+    for (int a = 0; a < 3; ++a)
+      c[a] = std::clamp(static_cast<int>(std::floor(p[a] / cell_size_[a])), 0, cells_[a] - 1);
+    return c;
+  };
+  for (int i = 0; i < n; ++i) {
+    if (periodic_)
+      for (int a = 0; a < 3; ++a) x_[i][a] -= box_[a] * std::floor(x_[i][a] / box_[a]);
+    const Eigen::Vector3i c = cell_of(x_[i]);
+    const int k = (c[2] * cells_[1] + c[1]) * cells_[0] + c[0];
+    cell_next_[i] = cell_head_[k];
+    cell_head_[k] = i;
+  }
+  const double d2 = species_.diameter * species_.diameter;
+  for (int i = 0; i < n; ++i) {
+    const Eigen::Vector3i c = cell_of(x_[i]);
+    for (int dz = -1; dz <= 1; ++dz)
+      for (int dy = -1; dy <= 1; ++dy)
+        for (int dx = -1; dx <= 1; ++dx) {
+          Eigen::Vector3i nc = c + Eigen::Vector3i(dx, dy, dz);
+          bool skip = false;
+          for (int a = 0; a < 3; ++a)
+            if (nc[a] < 0 || nc[a] >= cells_[a]) {
+              if (!periodic_ || cells_[a] < 3) skip = true;
+              nc[a] = (nc[a] + cells_[a]) % cells_[a];
+            }
+          if (skip) continue;
+          for (int j = cell_head_[(nc[2] * cells_[1] + nc[1]) * cells_[0] + nc[0]]; j >= 0; j = cell_next_[j]) {
+            if (j <= i) continue;
+            Eigen::Vector3d dr = x_[i] - x_[j];
+            if (periodic_)
+              for (int a = 0; a < 3; ++a) dr[a] -= box_[a] * std::round(dr[a] / box_[a]);
+            if (dr.squaredNorm() < d2) pair_contact(i, j, dr);
+          }
+        }
+    if (!periodic_) wall_contacts(i);
+  }
+  body_forces();
+  end_stale_contacts();
+}
+
+void Simulation::close_contacts() { end_contacts(true); }
+
+void Simulation::end_stale_contacts() { end_contacts(false); }
+
+void Simulation::end_contacts(bool all) {
+  const std::uint64_t n = x_.size();
+  for (auto it = active_.begin(); it != active_.end();) {
+    const ActiveContact& a = it->second;
+    if (a.seen == step_ && !all) {
+      ++it;
+      continue;
+    }
+    ContactRecord rec;
+    rec.start_time = a.start_time;
+    rec.duration = time_ - a.start_time;
+    if (it->first < n * n) {
+      rec.first = static_cast<std::int32_t>(it->first / n);
+      rec.second = static_cast<std::int32_t>(it->first % n);
+    } else {
+      const std::uint64_t k = it->first - n * n;
+      rec.first = static_cast<std::int32_t>(k / 6);
+      rec.second = -1 - static_cast<std::int32_t>(k % 6);
+    }
+    rec.max_overlap = a.max_overlap;
+    finished_.push_back(rec);
+    it = active_.erase(it);
+  }
+}
+
+void Simulation::record_sensors() {
+  while (!sensors_.empty() && time_ + 0.5 * dt_ >= next_sensor_time_) {
+    for (SensorTrack& s : sensors_) {
+      const Eigen::Quaterniond to_body = orientation_[s.particle].conjugate();
+      s.time.push_back(next_sensor_time_);
+      s.acceleration.push_back(to_body * (contact_force_[s.particle] / species_.mass));
+      s.angular_velocity.push_back(to_body * w_[s.particle]);
+    }
+    next_sensor_time_ += sensor_period_;
+  }
+}
+
+void Simulation::sample(Recorder& recorder) {
+  const std::size_t n = x_.size();
+  while (!recorder.done() && time_ + 0.5 * dt_ >= recorder.next_time()) {
+    sample_position_.clear();
+    if (recorder.wants_positions()) sample_position_ = x_;
+    recorder.record(static_cast<std::int64_t>(step_), sample_position_, v_, w_,
+                    2.0 * static_cast<double>(stats_.pair_contacts) / n,
+                    static_cast<double>(stats_.wall_contacts) / n);
+  }
+}
+
+void Simulation::run(double end_time, Recorder* recorder, Progress* progress) {
+  const double m = species_.mass, inertia = species_.moment_of_inertia;
+  const std::size_t n = x_.size();
+  if (recorder) sample(*recorder);
+  record_sensors();
+  while (time_ + 0.5 * dt_ < end_time) {
+    // Velocity Verlet (Swope et al., J. Chem. Phys. 76, 637 (1982)) for translation and
+    // rotation; forces evaluated with the half-step velocities, as usual in DEM.
+    for (std::size_t i = 0; i < n; ++i) {
+      v_[i] += 0.5 * dt_ / m * force_[i];
+      w_[i] += 0.5 * dt_ / inertia * torque_[i];
+      x_[i] += dt_ * v_[i];
+      const double angle = w_[i].norm() * dt_;
+      if (angle > 0.0)
+        orientation_[i] = (Eigen::Quaterniond(Eigen::AngleAxisd(angle, w_[i] / w_[i].norm())) * orientation_[i]).normalized();
+    }
+    time_ += dt_;
+    ++step_;
+    compute_forces();
+    for (std::size_t i = 0; i < n; ++i) {
+      v_[i] += 0.5 * dt_ / m * force_[i];
+      w_[i] += 0.5 * dt_ / inertia * torque_[i];
+    }
+    ++stats_.steps;
+    if (recorder) sample(*recorder);
+    record_sensors();
+    if (progress) progress->update(time_, static_cast<double>(stats_.steps * n));
+  }
+  if (progress) progress->finish(time_, static_cast<double>(stats_.steps * n));
+}
+
+ParticleState Simulation::state() const { return {x_, v_, w_}; }
+
+double Simulation::translational_energy() const {
+  double sum = 0.0;
+  for (const auto& v : v_) sum += v.squaredNorm();
+  return 0.5 * species_.mass * sum;
+}
+
+double Simulation::rotational_energy() const {
+  double sum = 0.0;
+  for (const auto& w : w_) sum += w.squaredNorm();
+  return 0.5 * species_.moment_of_inertia * sum;
+}
+
+Eigen::Vector3d Simulation::body_frame_angular_velocity(int i) const { return orientation_[i].conjugate() * w_[i]; }
+
+std::size_t Simulation::bytes_per_particle() const {
+  const std::size_t n = std::max<std::size_t>(1, x_.size());
+  const std::size_t bytes = 6 * x_.capacity() * sizeof(Eigen::Vector3d) + orientation_.capacity() * sizeof(Eigen::Quaterniond) +
+                            (cell_head_.capacity() + cell_next_.capacity()) * sizeof(std::int32_t) +
+                            active_.size() * (sizeof(ActiveContact) + 2 * sizeof(void*) + sizeof(std::uint64_t));
+  return bytes / n;
+}
+
+Output run(const Scenario& scenario, std::uint64_t realization, bool show_progress) {
+  const std::uint64_t seed = realization_seed(scenario.initial.seed, realization);
+  Simulation sim(scenario, initial_state(scenario, seed), seed);
+  Recorder recorder(scenario);
+  Progress progress(fmt::format("dem {}#{}", scenario.name, realization), scenario.run.duration, show_progress);
+  sim.run(scenario.run.duration, &recorder, &progress);
+  sim.close_contacts();  // those still touching at the end, with their duration so far
+  Output out;
+  out.series = recorder.take();
+  out.contacts = sim.contacts();
+  std::sort(out.contacts.begin(), out.contacts.end(),
+            [](const ContactRecord& a, const ContactRecord& b) { return a.start_time < b.start_time; });
+  if (scenario.output.collision_log)
+    for (const ContactRecord& c : out.contacts) out.series.collision_log.push_back({c.start_time, c.first, c.second});
+  out.sensors = sim.sensors();
+  out.statistics = sim.statistics();
+  return out;
+}
+
+void write_extras(h5md::Writer& out, const Output& o) {
+  std::vector<double> start, duration, overlap;
+  std::vector<std::int64_t> first, second;
+  for (const ContactRecord& c : o.contacts) {
+    start.push_back(c.start_time);
+    duration.push_back(c.duration);
+    overlap.push_back(c.max_overlap);
+    first.push_back(c.first);
+    second.push_back(c.second);
+  }
+  out.write_dataset("/contacts/start_time", start, {}, "s");
+  out.write_dataset("/contacts/duration", duration, {}, "s");
+  out.write_dataset("/contacts/max_overlap", overlap, {}, "m");
+  out.write_dataset("/contacts/first", first);
+  out.write_dataset("/contacts/second", second);
+  out.write_string_attribute("/contacts", "description",
+                             "every finished contact, first touch to separation; second = -1 - w for wall w");
+  for (const SensorTrack& s : o.sensors) {
+    const std::string g = fmt::format("/sensors/particle_{}/", s.particle);
+    out.write_dataset(g + "time", s.time, {}, "s");
+    out.write_dataset(g + "acceleration", flatten(s.acceleration), {s.time.size(), 3}, "m s-2");
+    out.write_dataset(g + "angular_velocity", flatten(s.angular_velocity), {s.time.size(), 3}, "rad s-1");
+    out.write_string_attribute(g, "frame", "particle (body) frame, from the orientation quaternion");
+  }
+  out.write_double_attribute("/contacts", "time_step", o.statistics.time_step);
+}
+
+}  // namespace roughgas::dem

@@ -1,0 +1,138 @@
+#pragma once
+// Time-driven soft-sphere DEM: Hertzian (or linear) contacts composed from sub-models
+// (dem/contact_model.hpp), hard planar walls as contacts with their own material, body forces
+// from the effect library, velocity Verlet for translation and rotation, orientation
+// quaternions, cell lists. A collision is counted once per contact, from first touch to
+// separation, so the collision counts mean what they mean in EDMD.
+#include <Eigen/Core>
+#include <Eigen/Geometry>
+#include <cstdint>
+#include <random>
+#include <string>
+#include <unordered_map>
+#include <vector>
+
+#include "core/initial_state.hpp"
+#include "core/observables.hpp"
+#include "core/scenario.hpp"
+#include "dem/contact_model.hpp"
+
+namespace roughgas {
+class Progress;
+}
+
+namespace roughgas::dem {
+
+struct ContactRecord {
+  double start_time;  // s
+  double duration;    // s
+  std::int32_t first, second;  // second = -1 - w for wall w, as in the EDMD collision log
+  double max_overlap;  // m
+};
+
+// What an IMU inside a sphere records: proper acceleration (contact and drag forces over the
+// mass, without the body force of a residual field) and angular velocity, both in the
+// particle frame.
+struct SensorTrack {
+  int particle;
+  std::vector<double> time;
+  std::vector<Eigen::Vector3d> acceleration;      // m/s^2
+  std::vector<Eigen::Vector3d> angular_velocity;  // rad/s
+};
+
+struct Statistics {
+  std::uint64_t steps = 0;
+  std::uint64_t pair_contacts = 0;
+  std::uint64_t wall_contacts = 0;
+  double time_step = 0.0;          // s
+  double contact_time = 0.0;       // Hertz contact duration at the design impact speed, s
+  double design_impact_speed = 0.0;  // m/s
+};
+
+struct Output {
+  Series series;
+  std::vector<ContactRecord> contacts;
+  std::vector<SensorTrack> sensors;
+  Statistics statistics;
+};
+
+class Simulation {
+ public:
+  Simulation(const Scenario& scenario, const ParticleState& initial, std::uint64_t seed);
+
+  // Advances to end_time, sampling on the way (recorder may be null).
+  void run(double end_time, Recorder* recorder = nullptr, Progress* progress = nullptr);
+  double time() const { return time_; }
+  double time_step() const { return dt_; }
+
+  ParticleState state() const;
+  double translational_energy() const;  // J, whole system
+  double rotational_energy() const;
+  double elastic_energy() const { return elastic_energy_; }  // J, stored in contacts after the last step
+  Eigen::Vector3d body_frame_angular_velocity(int i) const;
+  const Statistics& statistics() const { return stats_; }
+  const std::vector<ContactRecord>& contacts() const { return finished_; }
+  void close_contacts();  // ends every open contact now (at the end of a run)
+  const std::vector<SensorTrack>& sensors() const { return sensors_; }
+  std::size_t bytes_per_particle() const;
+
+  // Pair and wall contact models as built from the scenario (for tests and reports).
+  const ContactModel& pair_model() const { return pair_; }
+  const ContactModel& wall_model() const { return wall_; }
+
+ private:
+  struct ActiveContact {
+    Eigen::Vector3d spring = Eigen::Vector3d::Zero();
+    double start_time = 0.0;
+    double max_overlap = 0.0;
+    std::uint64_t seen = 0;  // step at which it was last in contact
+  };
+
+  void compute_forces();
+  void pair_contact(int i, int j, const Eigen::Vector3d& dr);
+  void wall_contacts(int i);
+  void body_forces();
+  void end_stale_contacts();
+  void end_contacts(bool all);
+  void record_sensors();
+  void sample(Recorder& recorder);
+
+  ParticleSpec species_;
+  ContactModel pair_, wall_;
+  bool periodic_;
+  Eigen::Vector3d box_;
+  double dt_;
+  double time_ = 0.0;
+  std::uint64_t step_ = 0;
+
+  std::vector<Eigen::Vector3d> x_, v_, w_, force_, torque_, contact_force_;
+  std::vector<Eigen::Quaterniond> orientation_;
+  // Cell list, rebuilt every step.
+  Eigen::Vector3i cells_;
+  Eigen::Vector3d cell_size_;
+  std::vector<std::int32_t> cell_head_, cell_next_;
+
+  std::unordered_map<std::uint64_t, ActiveContact> active_;
+  std::vector<ContactRecord> finished_;
+  double elastic_energy_ = 0.0;
+
+  // Body forces from [effects.*].
+  double drag_linear_ = 0.0, drag_linear_spin_ = 0.0;        // N s/m, N m s
+  double drag_quadratic_ = 0.0, drag_quadratic_spin_ = 0.0;  // N s^2/m^2, N m s^2
+  double jitter_rms_ = 0.0, jitter_time_ = 0.0;              // m/s^2, s
+  Eigen::Vector3d field_ = Eigen::Vector3d::Zero();          // current residual acceleration
+  std::mt19937_64 rng_;
+
+  std::vector<SensorTrack> sensors_;
+  double sensor_period_ = 0.0, next_sensor_time_ = 0.0;
+  Statistics stats_;
+  std::vector<Eigen::Vector3d> sample_position_;
+};
+
+Output run(const Scenario& scenario, std::uint64_t realization = 0, bool show_progress = false);
+
+// Writes the DEM extras beside write_series(): contacts/{start_time,duration,first,second,max_overlap}
+// and sensors/particle_<i>/{time,acceleration,angular_velocity}.
+void write_extras(h5md::Writer& out, const Output& output);
+
+}  // namespace roughgas::dem
