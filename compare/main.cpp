@@ -2,6 +2,7 @@
 // scenario and hand it to a model's run().
 #include <CLI/CLI.hpp>
 #include <fmt/format.h>
+#include <fmt/ranges.h>
 
 #include <chrono>
 #include <cmath>
@@ -65,6 +66,11 @@ int run_command(const RunOptions& o) {
   const roughgas::Scenario scenario = roughgas::load_scenario(o.scenario, o.overrides);
   const std::string out = o.output.empty() ? fmt::format("{}_{}.h5", scenario.name, o.model) : o.output;
   roughgas::h5md::Writer writer(out);  // fail early on an unwritable path, before a long run
+  const std::vector<std::string> ignored = o.model == "theory" ? roughgas::kinetic_theory::ignored_keys(scenario)
+                                           : o.model == "dem"  ? roughgas::dem::ignored_keys(scenario)
+                                                               : roughgas::edmd::ignored_keys(scenario);
+  if (!o.quiet && !ignored.empty())
+    fmt::print(stderr, "roughgas: {} does not use: {}\n", o.model, fmt::join(ignored, ", "));
   const auto start = std::chrono::steady_clock::now();
   roughgas::edmd::Statistics stats;
   roughgas::dem::Output dem;

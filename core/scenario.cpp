@@ -40,7 +40,7 @@ const Keys kForwardTables = {"data", "compare"};
 const Keys kLawKeys = {
     "normal_restitution", "tangential", "tangential_restitution", "friction_coefficient",
     "youngs_modulus", "poisson_ratio", "damping", "rolling_friction", "twisting_friction",
-    "tangential_stiffness_ratio", "normal_model", "tangential_damping"};
+    "tangential_stiffness_ratio", "normal_model", "tangential_damping", "tangential_model"};
 
 std::string fmt_number(double x) { return fmt::format("{}", x); }
 
@@ -367,6 +367,8 @@ LawResult parse_law(const Section& s, const LawResult* inherit) {
     r.law.damping = *d == "viscoelastic" ? DampingModel::viscoelastic : DampingModel::constant_restitution;
   if (auto m = s.choice("normal_model", {"hertz", "linear"}))
     r.law.normal_model = *m == "linear" ? NormalForceModel::linear : NormalForceModel::hertz;
+  if (auto m = s.choice("tangential_model", {"spring", "viscous"}))
+    r.law.tangential_model = *m == "viscous" ? TangentialForceModel::viscous : TangentialForceModel::spring;
   if (auto x = s.number("rolling_friction", non_negative())) r.law.rolling_friction = *x;
   if (auto x = s.number("twisting_friction", non_negative())) r.law.twisting_friction = *x;
   if (auto x = s.number("tangential_stiffness_ratio", positive())) r.law.tangential_stiffness_ratio = *x;
@@ -404,6 +406,7 @@ void write_law(toml::table& t, const ContactLaw& law) {
   t.insert_or_assign("poisson_ratio", law.poisson_ratio);
   t.insert_or_assign("normal_model", law.normal_model == NormalForceModel::linear ? "linear" : "hertz");
   t.insert_or_assign("damping", law.damping == DampingModel::viscoelastic ? "viscoelastic" : "constant_restitution");
+  t.insert_or_assign("tangential_model", law.tangential_model == TangentialForceModel::viscous ? "viscous" : "spring");
   if (law.tangential_stiffness_ratio > 0) t.insert_or_assign("tangential_stiffness_ratio", law.tangential_stiffness_ratio);
   t.insert_or_assign("tangential_damping", law.tangential_damping);
   t.insert_or_assign("rolling_friction", law.rolling_friction);
@@ -638,6 +641,17 @@ Scenario load_scenario(const std::string& path, const std::vector<std::string>& 
   text << in.rdbuf();
   if (in.bad()) throw InputError(fmt::format("cannot read scenario file '{}': read error", path));
   return parse_scenario(text.str(), path, overrides);
+}
+
+std::vector<std::string> given_keys_matching(const Scenario& s, const std::vector<std::string>& patterns) {
+  std::vector<std::string> out;
+  for (const auto& key : s.given_keys)
+    for (const auto& p : patterns)
+      if (key == p || (key.size() > p.size() && key.compare(0, p.size(), p) == 0 && key[p.size()] == '.')) {
+        out.push_back(key);
+        break;
+      }
+  return out;
 }
 
 double accessible_volume(const Scenario& s) {

@@ -17,6 +17,7 @@ enum class SampleSpacing { log, linear };
 enum class InitialPositions { random, lattice };
 enum class NormalForceModel { hertz, linear };
 enum class DampingModel { constant_restitution, viscoelastic };
+enum class TangentialForceModel { spring, viscous };
 
 struct BoxSpec {
   Eigen::Vector3d size{0.30, 0.30, 0.40};  // m, edge lengths along x, y, z
@@ -44,6 +45,9 @@ struct ContactLaw {
   // Soft-sphere (DEM) sub-models; the hard-sphere models ignore these.
   NormalForceModel normal_model = NormalForceModel::hertz;
   DampingModel damping = DampingModel::constant_restitution;
+  // spring: Mindlin/Cundall-Strack spring with history; viscous: Haff & Werner's
+  // -min(gamma_t |v_t|, mu F_n) without history (a constant effective friction coefficient).
+  TangentialForceModel tangential_model = TangentialForceModel::spring;
   double tangential_stiffness_ratio = -1.0;  // k_t / k_n; < 0: Mindlin's 4 G*/E*
   double tangential_damping = 1.0;           // tangential over normal damping ratio
   double rolling_friction = 0.0;             // mu_r, rolling resistance torque mu_r R* F_n
@@ -120,6 +124,10 @@ struct Scenario {
 Scenario parse_scenario(const std::string& toml_text, const std::string& source_name,
                         const std::vector<std::string>& overrides = {});
 Scenario load_scenario(const std::string& path, const std::vector<std::string>& overrides = {});
+
+// The keys the user wrote that match any of `patterns` (a dotted key, or a table name that
+// covers all its keys); each model lists what it does not use, so it can say so.
+std::vector<std::string> given_keys_matching(const Scenario& s, const std::vector<std::string>& patterns);
 
 // Centres of spheres in a walled box reach [R, L - R] per axis; theory notes §7.
 double accessible_volume(const Scenario& s);

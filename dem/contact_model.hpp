@@ -55,6 +55,7 @@ inline double damping_for_restitution(NormalForceModel model, double e) {
 // linear normal spring this is Cundall & Strack, Geotechnique 29, 47 (1979)), viscous damping
 // and the Coulomb limit |F_t| <= mu F_n.
 struct TangentialSpring {
+  TangentialForceModel model;
   double stiffness_ratio;
   double damping_ratio;  // tangential damping over the normal one at the same stiffness
   double friction_coefficient;
@@ -106,6 +107,25 @@ inline ContactForce contact_force(const ContactModel& m, const ContactGeometry& 
   const double f_n = f_elastic + m.damping.force(m.normal, c.overlap, approach);
   const Eigen::Vector3d v_t = c.relative_velocity + approach * n;
 
+  const double k_n = m.normal.stiffness(c.overlap);
+  const double normal_gamma = m.damping.model == DampingModel::viscoelastic
+                                  ? 1.5 * m.damping.coefficient * k_n
+                                  : m.damping.coefficient * std::sqrt(m.effective_mass * k_n);
+  Eigen::Vector3d f_t;
+  double k_t = 0.0;
+  bool sliding = false;
+  const double limit = m.tangential.friction_coefficient * std::max(f_n, 0.0);
+  if (m.tangential.model == TangentialForceModel::viscous) {
+    // Haff & Werner, Powder Technol. 48, 239 (1986): F_t = -min(gamma_t |v_t|, mu F_n) v_t/|v_t|,
+    // gamma_t = 2 sqrt(m* k_n) times tangential_damping (critical damping of the normal spring).
+    const double gamma = 2.0 * m.tangential.damping_ratio * std::sqrt(m.effective_mass * k_n);
+    f_t = -gamma * v_t;
+    if (f_t.norm() > limit) {
+      sliding = true;
+      f_t *= limit / f_t.norm();
+    }
+    spring.setZero();
+  } else {
   // Keep the history in the tangent plane with its length (the contact frame rotates).
   const double length = spring.norm();
   spring -= spring.dot(n) * n;
@@ -113,20 +133,16 @@ inline ContactForce contact_force(const ContactModel& m, const ContactGeometry& 
   if (projected > 0.0) spring *= length / projected;
   spring += v_t * dt;
 
-  const double k_n = m.normal.stiffness(c.overlap);
-  const double k_t = m.tangential.stiffness_ratio * k_n;
-  const double gamma_t = m.tangential.damping_ratio * (m.damping.model == DampingModel::viscoelastic
-                                                           ? 1.5 * m.damping.coefficient * k_n
-                                                           : m.damping.coefficient * std::sqrt(m.effective_mass * k_n));
-  Eigen::Vector3d f_t = -k_t * spring - gamma_t * v_t;
-  const double limit = m.tangential.friction_coefficient * std::max(f_n, 0.0);
-  bool sliding = false;
+  k_t = m.tangential.stiffness_ratio * k_n;
+  const double gamma_t = m.tangential.damping_ratio * normal_gamma;
+  f_t = -k_t * spring - gamma_t * v_t;
   if (f_t.norm() > limit) {
     // Sliding: force on the Coulomb cone, spring set to the value consistent with it.
     sliding = true;
     const double norm = f_t.norm();
     f_t *= limit / norm;
     spring = k_t > 0.0 ? Eigen::Vector3d(-(f_t + gamma_t * v_t) / k_t) : Eigen::Vector3d::Zero();
+  }
   }
 
   Eigen::Vector3d torque = Eigen::Vector3d::Zero();

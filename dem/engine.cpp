@@ -63,6 +63,7 @@ ContactModel build_model(const Scenario& s, const ContactLaw& law, const Contact
   m.tangential.stiffness_ratio = law.tangential_stiffness_ratio > 0
                                      ? law.tangential_stiffness_ratio
                                      : 4.0 * effective_shear_modulus(body, other) / e_star;
+  m.tangential.model = law.tangential_model;
   m.tangential.damping_ratio = law.tangential_damping;
   m.tangential.friction_coefficient = law.friction_coefficient;
   m.rolling.coefficient = law.rolling_friction;
@@ -399,6 +400,13 @@ Output run(const Scenario& scenario, std::uint64_t realization, bool show_progre
   out.sensors = sim.sensors();
   out.statistics = sim.statistics();
   return out;
+}
+
+std::vector<std::string> ignored_keys(const Scenario& s) {
+  return given_keys_matching(s, {"contact.tangential", "contact.tangential_restitution", "wall.tangential",
+                                 "wall.tangential_restitution", "edmd", "theory", "effects.clustering",
+                                 "effects.torsional_friction.contact_radius_ratio",
+                                 "effects.wall_dissipation.tangential_restitution", "data", "compare"});
 }
 
 void write_extras(h5md::Writer& out, const Output& o) {

@@ -131,6 +131,10 @@ class Simulation {
 
 Output run(const Scenario& scenario, std::uint64_t realization = 0, bool show_progress = false);
 
+// Scenario keys the DEM does not use: the rigid-body tangential law (a soft contact's tangential
+// restitution emerges from its spring), other models' tables, theory-only effect parameters.
+std::vector<std::string> ignored_keys(const Scenario& scenario);
+
 // Writes the DEM extras beside write_series(): contacts/{start_time,duration,first,second,max_overlap}
 // and sensors/particle_<i>/{time,acceleration,angular_velocity}.
 void write_extras(h5md::Writer& out, const Output& output);

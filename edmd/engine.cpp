@@ -556,6 +556,15 @@ Simulation Simulation::from_checkpoint(const Scenario& s, const std::string& fil
   return sim;
 }
 
+std::vector<std::string> ignored_keys(const Scenario& s) {
+  std::vector<std::string> patterns = {"dem", "theory", "effects", "data", "compare"};
+  for (const char* table : {"contact", "wall"})
+    for (const char* key : {"normal_model", "damping", "tangential_model", "tangential_stiffness_ratio", "tangential_damping",
+                            "rolling_friction", "twisting_friction"})
+      patterns.push_back(std::string(table) + "." + key);
+  return given_keys_matching(s, patterns);
+}
+
 Series run(const Scenario& scenario, std::uint64_t realization, bool show_progress, Statistics* statistics,
            const CheckpointOptions& checkpoint) {
   Recorder recorder(scenario);

@@ -136,6 +136,10 @@ class Simulation {
   std::vector<Eigen::Vector3d> sample_position_, sample_velocity_;
 };
 
+// Scenario keys the hard-sphere engine does not use (soft-sphere sub-models, other models'
+// tables, effects without an EDMD form yet).
+std::vector<std::string> ignored_keys(const Scenario& scenario);
+
 // Checkpointing of a long run: every `interval` seconds of wall-clock the state and the
 // samples so far are written (atomically) to `path`; `resume` names a checkpoint to start from.
 struct CheckpointOptions {

@@ -169,6 +169,15 @@ int rhs(double, const double y[], double dydt[], void* params) {
 
 }  // namespace
 
+std::vector<std::string> ignored_keys(const Scenario& s) {
+  std::vector<std::string> patterns = {"initial.seed", "initial.positions", "output", "edmd", "dem", "data", "compare"};
+  for (const char* table : {"contact", "wall"})
+    for (const char* key : {"normal_model", "damping", "tangential_model", "tangential_stiffness_ratio", "tangential_damping",
+                            "rolling_friction", "twisting_friction"})
+      patterns.push_back(std::string(table) + "." + key);
+  return given_keys_matching(s, patterns);
+}
+
 Series run(const Scenario& s) {
   const BoxModel model(s);
   const std::vector<double> times = sample_times(s.run);

@@ -60,6 +60,9 @@ class BoxModel {
   std::vector<const EffectSpec*> additive_;
 };
 
+// Scenario keys the kinetic theory does not use (particle-level settings, other models' tables).
+std::vector<std::string> ignored_keys(const Scenario& scenario);
+
 // The scenario's sample schedule filled by integrating the equations (GSL odeiv2, adaptive
 // Runge-Kutta-Prince-Dormand 8(9) with relative error control theory.relative_tolerance).
 Series run(const Scenario& scenario);

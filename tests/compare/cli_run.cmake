@@ -56,6 +56,30 @@ if(NOT rc EQUAL 0 AND NOT rc EQUAL 2)
   message(FATAL_ERROR "H5MD check of the theory output failed:\n${pyout}\n${pyerr}")
 endif()
 
+# The DEM writes the same observables plus its contacts and sensors.
+set(dem_out ${WORK}/drop57_dem.h5)
+execute_process(COMMAND ${ROUGHGAS} run --model dem ${SOURCE}/data/scenarios/drop57.toml -o ${dem_out}
+                        --set run.duration=1.0 --set output.histogram_times=[0.5] --set dem.sensor_particles=[3]
+                RESULT_VARIABLE rc OUTPUT_VARIABLE stdout ERROR_VARIABLE stderr)
+if(NOT rc EQUAL 0)
+  message(FATAL_ERROR "roughgas run --model dem failed (${rc}):\n${stdout}\n${stderr}")
+endif()
+string(FIND "${stderr}" "dem does not use: contact.tangential" pos)
+if(pos EQUAL -1)
+  message(FATAL_ERROR "the DEM run does not say which keys it ignores:\n${stderr}")
+endif()
+execute_process(COMMAND ${PYTHON} ${SOURCE}/tests/core/check_h5md.py ${dem_out}
+                        --observable translational_energy --observable collisions_particle --parameters
+                RESULT_VARIABLE rc OUTPUT_VARIABLE pyout ERROR_VARIABLE pyerr)
+if(NOT rc EQUAL 0 AND NOT rc EQUAL 2)
+  message(FATAL_ERROR "H5MD check of the DEM output failed:\n${pyout}\n${pyerr}")
+endif()
+execute_process(COMMAND ${PYTHON} -c "import h5py,sys; f=h5py.File(sys.argv[1]); assert f['contacts/duration'].shape[0] > 0; assert f['sensors/particle_3/acceleration'].shape[1] == 3; assert f['sensors/particle_3/time'].shape[0] > 1500"
+                        ${dem_out} RESULT_VARIABLE rc OUTPUT_VARIABLE pyout ERROR_VARIABLE pyerr)
+if(NOT rc EQUAL 0)
+  message(FATAL_ERROR "DEM contacts/sensors missing:\n${pyout}\n${pyerr}")
+endif()
+
 expect_failure("contact.normal_restitution" run --model edmd ${SOURCE}/data/scenarios/drop57.toml
                -o ${WORK}/bad.h5 --set contact.normal_restitution=1.3)
 expect_failure("allowed" run --model edmd ${SOURCE}/data/scenarios/drop57.toml

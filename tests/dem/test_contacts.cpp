@@ -247,3 +247,14 @@ TEST(DemSensors, BodyFrameSpinAndSampleRate) {
   for (const auto& a : track.acceleration) peak = std::max(peak, a.norm());
   EXPECT_GT(peak, 1.0);
 }
+
+TEST(DemImpact, ViscousTangentialModelStopsOrSlides) {
+  // Haff & Werner's history-free friction: below the critical angle the contact-point slip is
+  // brought to rest (beta = 0), above it the contact slides (Walton's sliding branch).
+  const Scenario s = pair_scenario({"contact.tangential_model=viscous", "contact.youngs_modulus=5e9",
+                                    "contact.friction_coefficient=0.5"});
+  const double q = s.particles.reduced_inertia();
+  EXPECT_NEAR(collide(s, 0.5, 0.3).tangential_restitution, 0.0, 0.03);
+  const Impact glancing = collide(s, 0.5, 8.0);
+  EXPECT_NEAR(glancing.tangential_restitution, -1 + 0.5 * (1 + glancing.restitution) * (1 + 1 / q) / 8.0, 0.01);
+}
