@@ -11,6 +11,7 @@
 #include <string>
 #include <vector>
 
+#include "compare/comparison.hpp"
 #include "core/error.hpp"
 #include "core/h5md.hpp"
 #include "core/observables.hpp"
@@ -112,6 +113,53 @@ int run_command(const RunOptions& o) {
   return 0;
 }
 
+struct CompareOptions {
+  std::vector<std::string> scenarios;
+  std::string output = "out/compare";
+  std::vector<std::string> overrides;
+  std::vector<std::string> models{"edmd", "dem", "theory"};
+  int realizations = 0;
+  bool quiet = false;
+};
+
+int compare_command(const CompareOptions& o) {
+  std::vector<std::string> files = o.scenarios;
+  if (files.empty())
+    for (const char* name : {"drop57", "drop88"}) {
+      const std::string local = fmt::format("data/scenarios/{}.toml", name);
+      files.push_back(std::filesystem::exists(local) ? local
+                                                     : fmt::format("{}/data/scenarios/{}.toml", ROUGHGAS_SOURCE_DIR, name));
+    }
+  const auto start = std::chrono::steady_clock::now();
+  std::vector<roughgas::compare::ScenarioComparison> results;
+  for (const auto& f : files) {
+    const roughgas::Scenario s = roughgas::load_scenario(f, o.overrides);
+    const int r = o.realizations > 0 ? o.realizations : s.run.realizations;
+    results.push_back(roughgas::compare::compare_scenario(s, o.models, r, !o.quiet));
+  }
+  roughgas::compare::write_report(results, o.output, ROUGHGAS_PYTHON);
+  if (!o.quiet) {
+    for (const auto& c : results) {
+      fmt::print("{}:\n", c.scenario.name);
+      for (const auto& m : c.models) {
+        const auto& s = c.summaries.at(m.model);
+        fmt::print("  {:>7}: tau = {:.3f} +- {:.3f} s, E_R/E_T = {:.3f} (t = {} s), N_pp/N_wall = {:.2f}{}\n", m.model,
+                   s.haff.tau, s.haff.tau_sigma, s.ratio_rot_trans.empty() ? 0.0 : s.ratio_rot_trans.back(),
+                   s.ratio_times.empty() ? 0.0 : s.ratio_times.back(), s.collision_ratio,
+                   s.tau_deviation ? fmt::format(", tau {:+.1f} % from the data", 100 * *s.tau_deviation) : "");
+      }
+      if (c.data_summary)
+        fmt::print("  {:>7}: tau = {:.3f} +- {:.3f} s, E_R/E_T = {:.3f}, N_pp/N_wall = {:.2f}\n", "data",
+                   c.data_summary->haff.tau, c.data_summary->haff.tau_sigma,
+                   c.data_summary->ratio_rot_trans.empty() ? 0.0 : c.data_summary->ratio_rot_trans.back(),
+                   c.data_summary->collision_ratio);
+    }
+    fmt::print("wrote {}/report.md, report.html, summary.json, results.h5 and the plots ({:.1f} s)\n", o.output,
+               std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
+  }
+  return 0;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -141,9 +189,26 @@ int main(int argc, char** argv) {
                       "Continue from a checkpoint written by --checkpoint for the same scenario and --set options")
       ->check(CLI::ExistingFile);
 
+  CompareOptions cmp;
+  CLI::App* compare_cmd = app.add_subcommand(
+      "compare", "Run scenarios through EDMD, DEM and kinetic theory, lay them over measured data, write plots and a report");
+  compare_cmd->add_option("scenarios", cmp.scenarios, "Scenario files; default the paper's drop57 and drop88")
+      ->check(CLI::ExistingFile);
+  compare_cmd->add_option("-o,--output", cmp.output, "Output directory")->capture_default_str();
+  compare_cmd->add_option("--set", cmp.overrides, "Override a scenario key in every scenario (repeatable)");
+  compare_cmd->add_option("--models", cmp.models, "Models to run")
+      ->delimiter(',')
+      ->check(CLI::IsMember({"edmd", "dem", "theory"}))
+      ->capture_default_str();
+  compare_cmd->add_option("--realizations", cmp.realizations,
+                          "Realizations per particle model (default: run.realizations of each scenario)")
+      ->check(CLI::PositiveNumber);
+  compare_cmd->add_flag("-q,--quiet", cmp.quiet, "No progress bars and no summary");
+
   CLI11_PARSE(app, argc, argv);
   try {
     if (run_cmd->parsed()) return run_command(run);
+    if (compare_cmd->parsed()) return compare_command(cmp);
   } catch (const roughgas::InputError& e) {
     std::fprintf(stderr, "roughgas: error: %s\n", e.what());
     return 2;

@@ -36,7 +36,6 @@ const Keys kTopLevelKeys = {
     "box", "particles", "contact", "wall", "initial", "run", "output", "edmd",
     "dem", "effects", "data", "theory", "compare"};
 // Tables reserved for later models: accepted as they are so that old binaries can read new files.
-const Keys kForwardTables = {"data", "compare"};
 const Keys kLawKeys = {
     "normal_restitution", "tangential", "tangential_restitution", "friction_coefficient",
     "youngs_modulus", "poisson_ratio", "damping", "rolling_friction", "twisting_friction",
@@ -463,6 +462,11 @@ std::string resolve(toml::table t, const Scenario& s) {
   dem.insert_or_assign("sensor_particles", std::move(sensors));
   dem.insert_or_assign("sensor_rate", s.dem.sensor_rate);
 
+  if (!s.data.file.empty()) ensure_table(t, "data").insert_or_assign("file", s.data.file);
+  toml::array ratio_times;
+  for (double x : s.compare.ratio_times) ratio_times.push_back(x);
+  ensure_table(t, "compare").insert_or_assign("ratio_times", std::move(ratio_times));
+
   auto& theory = ensure_table(t, "theory");
   theory.insert_or_assign("box_corrections", s.theory.box_corrections);
   theory.insert_or_assign("relative_tolerance", s.theory.relative_tolerance);
@@ -506,7 +510,6 @@ Scenario parse_scenario(const std::string& toml_text, const std::string& source_
 
   const Section top{&ctx, "", &root};
   top.check_keys(kTopLevelKeys);
-  for (auto name : kForwardTables) top.sub(name);
 
   const Section box = top.sub("box");
   box.check_keys({"size", "boundary"});
@@ -582,6 +585,28 @@ Scenario parse_scenario(const std::string& toml_text, const std::string& source_
       s.dem.sensor_particles.push_back(static_cast<int>((*ids)[k]));
     }
   }
+
+  const Section data = top.sub("data");
+  data.check_keys({"file"});
+  if (const toml::node* f = data.get("file")) {
+    if (!f->is_string()) data.wrong_type("file", *f, "a string (path of a measured-data CSV or HDF5 file)");
+    s.data.file = f->as_string()->get();
+    namespace fs = std::filesystem;
+    // A relative path: from the working directory, else from the scenario's folder and then each
+    // folder above it (so "data/measured/x.csv" works from data/scenarios/ in the project).
+    if (!s.data.file.empty() && fs::path(s.data.file).is_relative() && !fs::exists(s.data.file)) {
+      for (fs::path dir = fs::absolute(source_name).parent_path(); !dir.empty(); dir = dir.parent_path()) {
+        if (fs::exists(dir / s.data.file)) {
+          s.data.file = (dir / s.data.file).lexically_normal().string();
+          break;
+        }
+        if (dir == dir.root_path()) break;
+      }
+    }
+  }
+  const Section cmp = top.sub("compare");
+  cmp.check_keys({"ratio_times"});
+  if (auto t = cmp.numbers("ratio_times", non_negative())) s.compare.ratio_times = std::move(*t);
 
   const Section theory = top.sub("theory");
   theory.check_keys({"box_corrections", "relative_tolerance"});

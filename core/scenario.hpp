@@ -83,6 +83,16 @@ struct DemSpec {
   double sensor_rate = 1600.0;     // Hz
 };
 
+struct DataSpec {
+  // Measured data (CSV or HDF5): relative to the working directory, else to the scenario's
+  // folder or the first folder above it that holds it.
+  std::string file;
+};
+
+struct CompareSpec {
+  std::vector<double> ratio_times{1.0, 2.5, 4.5};  // s, where E_R/E_T is reported
+};
+
 struct TheorySpec {
   // Finite-box corrections of the collision rates: pair rate x (1 - A sigma/(4V)) for the
   // partners a wall cuts off, wall rate x (1 + 4 phi chi) for the contact density at a hard wall.
@@ -107,6 +117,8 @@ struct Scenario {
   EdmdSpec edmd;
   TheorySpec theory;
   DemSpec dem;
+  DataSpec data;
+  CompareSpec compare;
   std::vector<EffectSpec> effects;
   std::vector<std::string> given_keys;  // dotted keys present in the file or set by --set  // switched on by [effects.NAME] tables, parameters resolved
   std::string resolved_toml;

@@ -557,7 +557,7 @@ Simulation Simulation::from_checkpoint(const Scenario& s, const std::string& fil
 }
 
 std::vector<std::string> ignored_keys(const Scenario& s) {
-  std::vector<std::string> patterns = {"dem", "theory", "effects", "data", "compare"};
+  std::vector<std::string> patterns = {"dem", "theory", "effects"};
   for (const char* table : {"contact", "wall"})
     for (const char* key : {"normal_model", "damping", "tangential_model", "tangential_stiffness_ratio", "tangential_damping",
                             "rolling_friction", "twisting_friction"})

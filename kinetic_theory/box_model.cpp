@@ -170,7 +170,7 @@ int rhs(double, const double y[], double dydt[], void* params) {
 }  // namespace
 
 std::vector<std::string> ignored_keys(const Scenario& s) {
-  std::vector<std::string> patterns = {"initial.seed", "initial.positions", "output", "edmd", "dem", "data", "compare"};
+  std::vector<std::string> patterns = {"initial.seed", "initial.positions", "output", "edmd", "dem"};
   for (const char* table : {"contact", "wall"})
     for (const char* key : {"normal_model", "damping", "tangential_model", "tangential_stiffness_ratio", "tangential_damping",
                             "rolling_friction", "twisting_friction"})

@@ -3,7 +3,7 @@ include(GoogleTest)
 
 function(roughgas_test name)
   add_executable(${name} ${ARGN})
-  target_link_libraries(${name} PRIVATE roughgas_edmd roughgas_dem roughgas_kinetic_theory GTest::gtest GTest::gtest_main)
+  target_link_libraries(${name} PRIVATE roughgas_compare GTest::gtest GTest::gtest_main)
   target_compile_definitions(${name} PRIVATE ROUGHGAS_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
                                              ROUGHGAS_BINARY_DIR="${PROJECT_BINARY_DIR}")
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
@@ -17,6 +17,7 @@ roughgas_test(test_kinetic_theory
   kinetic_theory/test_homogeneous_cooling.cpp
   kinetic_theory/test_impact_averages.cpp
   kinetic_theory/test_box_model.cpp)
+roughgas_test(test_compare compare/test_measured_data.cpp compare/test_fit_and_summary.cpp)
 roughgas_test(test_dem dem/test_contacts.cpp dem/test_dem_vs_edmd.cpp)
 roughgas_test(test_theory_vs_edmd kinetic_theory/test_theory_vs_edmd.cpp)
 roughgas_test(test_edmd

@@ -91,3 +91,22 @@ expect_failure("cannot create output file" run ${SOURCE}/data/scenarios/drop57.t
 if(EXISTS ${WORK}/bad.h5)
   message(FATAL_ERROR "a refused run left an output file")
 endif()
+
+# roughgas compare: the report's files, and a corrupt data file refused with its line.
+set(cmp ${WORK}/compare)
+file(REMOVE_RECURSE ${cmp})
+execute_process(COMMAND ${ROUGHGAS} compare ${SOURCE}/data/scenarios/drop57.toml --models theory,edmd
+                        --realizations 2 -o ${cmp} -q
+                RESULT_VARIABLE rc OUTPUT_VARIABLE stdout ERROR_VARIABLE stderr)
+if(NOT rc EQUAL 0)
+  message(FATAL_ERROR "roughgas compare failed (${rc}):\n${stdout}\n${stderr}")
+endif()
+foreach(f results.h5 summary.json report.md report.html drop57.png drop57.pdf)
+  if(NOT EXISTS ${cmp}/${f})
+    message(FATAL_ERROR "roughgas compare did not write ${f}")
+  endif()
+endforeach()
+file(WRITE ${WORK}/bad.csv "# roughgas measured-data v1\n# N: 57\n# box: [0.3, 0.3, 0.4]\n# diameter: 0.035\n# mass: 0.0224\n# moment_of_inertia: 2.74e-6\n# observed_translational_dof: 2\n# observed_rotational_dof: 2\n# source: test\ntime,translational_energy\n0,1e-3\n1,x\n")
+expect_failure("bad.csv:12: column 'translational_energy': 'x' is not a number" compare
+               ${SOURCE}/data/scenarios/drop57.toml --models theory -o ${WORK}/compare_bad
+               --set data.file=\"${WORK}/bad.csv\")

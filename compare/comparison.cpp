@@ -1,0 +1,245 @@
+#include "compare/comparison.hpp"
+
+#include <fmt/format.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <atomic>
+#include <chrono>
+#include <cmath>
+#include <thread>
+
+#include "core/error.hpp"
+#include "core/observables.hpp"
+#include "core/progress.hpp"
+#include "dem/engine.hpp"
+#include "edmd/engine.hpp"
+#include "kinetic_theory/box_model.hpp"
+
+namespace roughgas::compare {
+
+namespace {
+
+Series run_one(const Scenario& s, const std::string& model, int realization) {
+  if (model == "theory") return kinetic_theory::run(s);
+  if (model == "dem") return dem::run(s, static_cast<std::uint64_t>(realization)).series;
+  if (model == "edmd") return edmd::run(s, static_cast<std::uint64_t>(realization));
+  throw InputError(fmt::format("unknown model '{}': allowed edmd, dem, theory", model));
+}
+
+// Named observables of one realization.
+std::map<std::string, std::vector<double>> observables(const Series& s, const MeasuredData* data) {
+  std::map<std::string, std::vector<double>> o;
+  o["translational_energy"] = s.translational_energy;
+  o["rotational_energy"] = s.rotational_energy;
+  o["collisions_particle"] = s.collisions_particle;
+  o["collisions_wall"] = s.collisions_wall;
+  for (int a = 0; a < 3; ++a) {
+    auto& t = o[std::string("translational_energy_") + "xyz"[a]];
+    auto& r = o[std::string("rotational_energy_") + "xyz"[a]];
+    for (std::size_t i = 0; i < s.time.size(); ++i) {
+      t.push_back(s.translational_energy_components[i][a]);
+      r.push_back(s.rotational_energy_components[i][a]);
+    }
+  }
+  if (data) {
+    // The models' energies in the components the experiment observed.
+    for (auto [name, axes] : {std::pair{std::string("translational_energy"), data->translational_axes()},
+                              {std::string("rotational_energy"), data->rotational_axes()}}) {
+      std::vector<double> sum(s.time.size(), 0.0);
+      for (int a : axes)
+        for (std::size_t i = 0; i < sum.size(); ++i) sum[i] += o[name + "_" + "xyz"[a]][i];
+      o[name + "_observed"] = sum;
+    }
+  }
+  return o;
+}
+
+std::vector<double> intervals(const Series& s, int particles) {
+  std::vector<double> last(static_cast<std::size_t>(particles), -1.0), out;
+  for (const CollisionRecord& c : s.collision_log)
+    for (int p : {c.first, c.second}) {
+      if (p < 0) continue;
+      if (last[p] >= 0) out.push_back(c.time - last[p]);
+      last[p] = c.time;
+    }
+  return out;
+}
+
+double interpolate_loglog(const std::vector<double>& t, const std::vector<double>& y, double x) {
+  if (x <= t.front()) return y.front();
+  if (x >= t.back()) return y.back();
+  const std::size_t k = std::upper_bound(t.begin(), t.end(), x) - t.begin();
+  const double t0 = t[k - 1], t1 = t[k];
+  if (t0 > 0 && y[k - 1] > 0 && y[k] > 0) {
+    const double w = std::log(x / t0) / std::log(t1 / t0);
+    return std::exp((1 - w) * std::log(y[k - 1]) + w * std::log(y[k]));
+  }
+  const double w = (x - t0) / (t1 - t0);
+  return (1 - w) * y[k - 1] + w * y[k];
+}
+
+double interpolate(const std::vector<double>& t, const std::vector<double>& y, double x) {
+  if (x <= t.front()) return y.front();
+  if (x >= t.back()) return y.back();
+  const std::size_t k = std::upper_bound(t.begin(), t.end(), x) - t.begin();
+  const double w = (x - t[k - 1]) / (t[k] - t[k - 1]);
+  return (1 - w) * y[k - 1] + w * y[k];
+}
+
+}  // namespace
+
+ModelResult run_model(const Scenario& s, const std::string& model, int realizations, const MeasuredData* data,
+                      bool show_progress) {
+  const int count = model == "theory" ? 1 : realizations;  // the theory is deterministic
+  std::vector<Series> runs(static_cast<std::size_t>(count));
+  std::atomic<int> next{0}, done{0};
+  std::vector<std::string> errors(static_cast<std::size_t>(count));
+  const auto start = std::chrono::steady_clock::now();
+  auto worker = [&] {
+    for (int k = next++; k < count; k = next++) {
+      try {
+        runs[k] = run_one(s, model, k);
+      } catch (const std::exception& e) {
+        errors[k] = e.what();
+      }
+      ++done;
+    }
+  };
+  const int threads = std::max(1, std::min<int>(count, static_cast<int>(std::thread::hardware_concurrency())));
+  std::vector<std::thread> pool;
+  for (int t = 0; t < threads; ++t) pool.emplace_back(worker);
+  Progress progress(fmt::format("{} {} ({} realizations)", model, s.name, count), count, show_progress);
+  while (done < count) {
+    progress.update(done, done);
+    std::this_thread::sleep_for(std::chrono::milliseconds(50));
+  }
+  for (auto& t : pool) t.join();
+  progress.finish(count, count);
+  for (const auto& e : errors)
+    if (!e.empty()) throw InputError(fmt::format("{} on '{}': {}", model, s.source, e));
+
+  ModelResult r;
+  r.model = model;
+  r.realizations = count;
+  r.time = runs.front().time;
+  r.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  std::vector<std::map<std::string, std::vector<double>>> obs;
+  for (const auto& run : runs) {
+    obs.push_back(observables(run, data));
+    const auto iv = intervals(run, s.particles.count);
+    r.collision_intervals.insert(r.collision_intervals.end(), iv.begin(), iv.end());
+  }
+  for (const auto& [name, first] : obs.front()) {
+    std::vector<double> mean(first.size(), 0.0), se(first.size(), 0.0);
+    for (std::size_t i = 0; i < first.size(); ++i) {
+      double sum = 0, sum2 = 0;
+      for (const auto& o : obs) {
+        sum += o.at(name)[i];
+        sum2 += o.at(name)[i] * o.at(name)[i];
+      }
+      mean[i] = sum / count;
+      // Standard error of the mean over realizations (zero for a single deterministic run).
+      se[i] = count > 1 ? std::sqrt(std::max(0.0, (sum2 - count * mean[i] * mean[i]) / (count - 1)) / count) : 0.0;
+    }
+    r.mean[name] = std::move(mean);
+    r.standard_error[name] = std::move(se);
+  }
+  return r;
+}
+
+Summary summarize(const std::vector<double>& time, const std::vector<double>& translational,
+                  const std::vector<double>& translational_sigma, const std::vector<double>& rotational,
+                  const std::vector<double>& collisions_particle, const std::vector<double>& collisions_wall,
+                  const std::vector<double>& ratio_times, double window_start, double window_end) {
+  Summary out;
+  out.window_start = window_start;
+  out.window_end = window_end;
+  out.haff = fit_haff(time, translational, translational_sigma, window_start, window_end);
+  out.ratio_times = ratio_times;
+  if (!rotational.empty())
+    for (double t : ratio_times) out.ratio_rot_trans.push_back(interpolate(time, rotational, t) / interpolate(time, translational, t));
+  if (!collisions_particle.empty() && !collisions_wall.empty()) {
+    const double wall = interpolate(time, collisions_wall, window_end);
+    out.collision_ratio = wall > 0 ? interpolate(time, collisions_particle, window_end) / wall : 0.0;
+    out.collisions_particle_coefficient = fit_log_law(time, collisions_particle, out.haff.tau, window_start, window_end);
+    out.collisions_wall_coefficient = fit_log_law(time, collisions_wall, out.haff.tau, window_start, window_end);
+  }
+  return out;
+}
+
+namespace {
+
+// The comparison window: the data's time range, or the whole run.
+std::pair<double, double> window(const Scenario& s, const MeasuredData* data) {
+  if (data) return {data->time().front(), std::min(data->time().back(), s.run.duration)};
+  return {0.0, s.run.duration};
+}
+
+}  // namespace
+
+Summary summarize_model(const ModelResult& r, const Scenario& s, const MeasuredData* data) {
+  const auto [a, b] = window(s, data);
+  const std::string suffix = data ? "_observed" : "";
+  // A deterministic model has no ensemble error: fit it unweighted.
+  const std::vector<double>& se = r.standard_error.at("translational_energy" + suffix);
+  const bool weighted = r.realizations > 1 && *std::min_element(se.begin() + 1, se.end()) > 0;
+  return summarize(r.time, r.mean.at("translational_energy" + suffix), weighted ? se : std::vector<double>{},
+                   r.mean.at("rotational_energy" + suffix), r.mean.at("collisions_particle"), r.mean.at("collisions_wall"),
+                   s.compare.ratio_times, a, b);
+}
+
+Summary summarize_data(const MeasuredData& d, const Scenario& s) {
+  const auto [a, b] = window(s, &d);
+  const std::vector<double> none;
+  auto column = [&](const std::string& name) -> const std::vector<double>& { return d.has(name) ? d[name] : none; };
+  if (!d.has("translational_energy"))
+    throw InputError(fmt::format("{}: the comparison needs the column 'translational_energy'", d.path));
+  return summarize(d.time(), d["translational_energy"], column("translational_energy_sigma"),
+                   column("rotational_energy"), column("collisions_particle"), column("collisions_wall"),
+                   s.compare.ratio_times, a, b);
+}
+
+void compare_with_data(Summary& m, const Summary& data, const ModelResult& r, const MeasuredData& d) {
+  m.tau_deviation = m.haff.tau / data.haff.tau - 1.0;
+  if (data.collision_ratio > 0) m.collision_ratio_deviation = m.collision_ratio / data.collision_ratio - 1.0;
+  m.ratio_deviation.clear();
+  for (std::size_t k = 0; k < data.ratio_rot_trans.size() && k < m.ratio_rot_trans.size(); ++k)
+    m.ratio_deviation.push_back(m.ratio_rot_trans[k] / data.ratio_rot_trans[k] - 1.0);
+  double sum = 0.0;
+  int n = 0;
+  for (const char* name : {"translational_energy", "rotational_energy"}) {
+    if (!d.has(name)) continue;
+    const auto& model = r.mean.at(std::string(name) + "_observed");
+    for (std::size_t i = 0; i < d.time().size(); ++i) {
+      if (d.time()[i] > r.time.back()) continue;
+      const double x = interpolate_loglog(r.time, model, d.time()[i]) / d[name][i] - 1.0;
+      sum += x * x;
+      ++n;
+    }
+  }
+  if (n > 0) m.rms_relative_error = std::sqrt(sum / n);
+}
+
+ScenarioComparison compare_scenario(const Scenario& s, const std::vector<std::string>& models, int realizations,
+                                    bool show_progress) {
+  ScenarioComparison c;
+  c.scenario = s;
+  if (!s.data.file.empty()) {
+    c.data = read_measured_data(s.data.file);
+    if (c.data->particles != s.particles.count)
+      throw InputError(fmt::format("{}: N = {} in the data, particles.count = {} in '{}'", s.data.file,
+                                   c.data->particles, s.particles.count, s.source));
+    c.data_summary = summarize_data(*c.data, s);
+  }
+  const MeasuredData* data = c.data ? &*c.data : nullptr;
+  for (const auto& m : models) {
+    c.models.push_back(run_model(s, m, realizations, data, show_progress));
+    Summary sum = summarize_model(c.models.back(), s, data);
+    if (data) compare_with_data(sum, *c.data_summary, c.models.back(), *data);
+    c.summaries[m] = sum;
+  }
+  return c;
+}
+
+}  // namespace roughgas::compare

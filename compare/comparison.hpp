@@ -1,0 +1,71 @@
+#pragma once
+// One scenario through several models, ensemble averaged, summarized against measured data.
+#include <map>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "compare/fit.hpp"
+#include "compare/measured_data.hpp"
+#include "core/scenario.hpp"
+
+namespace roughgas::compare {
+
+// Ensemble means and standard errors of a model's observables on the scenario's sample times.
+// Names: translational_energy, rotational_energy, their per-axis parts (..._x, _y, _z),
+// the observed parts when data are given (..._observed), collisions_particle, collisions_wall.
+struct ModelResult {
+  std::string model;
+  int realizations = 1;
+  std::vector<double> time;
+  std::map<std::string, std::vector<double>> mean, standard_error;
+  std::vector<double> collision_intervals;  // s, between consecutive collisions of one particle
+  double wall_seconds = 0.0;
+};
+
+// Runs `realizations` independent initial states (seeds derived from initial.seed), on all
+// cores, results in realization order so the ensemble is the same whatever the scheduling.
+ModelResult run_model(const Scenario& scenario, const std::string& model, int realizations,
+                      const MeasuredData* data, bool show_progress);
+
+// The numbers of the report's table for one model or for the data.
+struct Summary {
+  HaffFit haff;                          // of the (observed) translational energy
+  std::vector<double> ratio_times;       // s
+  std::vector<double> ratio_rot_trans;   // E_R/E_T at ratio_times
+  double collision_ratio = 0.0;          // N_pp/N_wall at the end of the window
+  double collisions_particle_coefficient = 0.0, collisions_wall_coefficient = 0.0;  // C of C ln(1 + t/tau)
+  double window_start = 0.0, window_end = 0.0;  // s
+  // Against the data (absent for the data itself or without data): relative deviations.
+  std::optional<double> tau_deviation, collision_ratio_deviation, rms_relative_error;
+  std::vector<double> ratio_deviation;
+};
+
+Summary summarize(const std::vector<double>& time, const std::vector<double>& translational,
+                  const std::vector<double>& translational_sigma, const std::vector<double>& rotational,
+                  const std::vector<double>& collisions_particle, const std::vector<double>& collisions_wall,
+                  const std::vector<double>& ratio_times, double window_start, double window_end);
+Summary summarize_model(const ModelResult& r, const Scenario& s, const MeasuredData* data);
+Summary summarize_data(const MeasuredData& d, const Scenario& s);
+// Fills the deviations of `model` from `data`; rms over every data point of E_T and E_R of
+// (model/data - 1), the model interpolated in log-log at the data's times.
+void compare_with_data(Summary& model, const Summary& data, const ModelResult& r, const MeasuredData& d);
+
+struct ScenarioComparison {
+  Scenario scenario;
+  std::optional<MeasuredData> data;
+  std::vector<ModelResult> models;
+  std::map<std::string, Summary> summaries;  // by model
+  std::optional<Summary> data_summary;
+};
+
+ScenarioComparison compare_scenario(const Scenario& scenario, const std::vector<std::string>& models,
+                                    int realizations, bool show_progress);
+
+// Writes DIR/results.h5, DIR/summary.json, DIR/report.md, DIR/report.html and, through
+// /usr/bin/python3 with matplotlib, DIR/<scenario>.png and .pdf. Each file is written under a
+// temporary name and renamed when complete.
+void write_report(const std::vector<ScenarioComparison>& comparisons, const std::string& directory,
+                  const std::string& python);
+
+}  // namespace roughgas::compare

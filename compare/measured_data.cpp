@@ -1,0 +1,237 @@
+#include "compare/measured_data.hpp"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <cerrno>
+#include <cmath>
+#include <cstdlib>
+#include <cstring>
+#include <fstream>
+#include <sstream>
+
+#include "core/error.hpp"
+#include "core/h5md.hpp"
+
+namespace roughgas::compare {
+
+const std::vector<std::string> kMeasuredColumns = {
+    "time", "translational_energy", "translational_energy_sigma", "rotational_energy", "rotational_energy_sigma",
+    "collisions_particle", "collisions_wall"};
+
+namespace {
+
+const std::vector<std::string> kRequiredKeys = {"N", "box", "diameter", "mass", "moment_of_inertia",
+                                                "observed_translational_dof", "observed_rotational_dof", "source"};
+
+std::string trim(const std::string& s) {
+  const auto a = s.find_first_not_of(" \t\r\n");
+  if (a == std::string::npos) return {};
+  const auto b = s.find_last_not_of(" \t\r\n");
+  return s.substr(a, b - a + 1);
+}
+
+bool parse_number(const std::string& text, double& out) {
+  const std::string t = trim(text);
+  if (t.empty()) return false;
+  char* end = nullptr;
+  errno = 0;
+  out = std::strtod(t.c_str(), &end);
+  return errno == 0 && end == t.c_str() + t.size() && std::isfinite(out);
+}
+
+// The header values: numbers, an integer count, a box [x, y, z].
+void interpret_header(MeasuredData& d, const std::string& where_prefix) {
+  for (const auto& key : kRequiredKeys)
+    if (!d.header.count(key))
+      throw InputError(fmt::format("{}: missing header key '{}' (expected a line '# {}: ...'; required keys: {})",
+                                   where_prefix, key, key, fmt::format("{}", fmt::join(kRequiredKeys, ", "))));
+  auto number = [&](const std::string& key, bool positive) {
+    double x;
+    if (!parse_number(d.header.at(key), x) || (positive && !(x > 0)))
+      throw InputError(fmt::format("{}: header '{}: {}' is not {}", where_prefix, key, d.header.at(key),
+                                   positive ? "a positive number" : "a number"));
+    return x;
+  };
+  auto integer = [&](const std::string& key, int lo, int hi) {
+    const double x = number(key, false);
+    if (x != std::floor(x) || x < lo || x > hi)
+      throw InputError(fmt::format("{}: header '{}: {}' is not an integer in [{}, {}]", where_prefix, key,
+                                   d.header.at(key), lo, hi));
+    return static_cast<int>(x);
+  };
+  d.particles = integer("N", 1, 1 << 30);
+  d.diameter = number("diameter", true);
+  d.mass = number("mass", true);
+  d.moment_of_inertia = number("moment_of_inertia", true);
+  d.observed_translational_dof = integer("observed_translational_dof", 1, 3);
+  d.observed_rotational_dof = integer("observed_rotational_dof", 1, 3);
+  d.source = d.header.at("source");
+  std::string box = trim(d.header.at("box"));
+  if (box.size() < 2 || box.front() != '[' || box.back() != ']')
+    throw InputError(fmt::format("{}: header 'box: {}' is not of the form [x, y, z] (m)", where_prefix, box));
+  std::stringstream ss(box.substr(1, box.size() - 2));
+  std::string item;
+  int k = 0;
+  while (std::getline(ss, item, ',')) {
+    double x;
+    if (k >= 3 || !parse_number(item, x) || !(x > 0))
+      throw InputError(fmt::format("{}: header 'box: {}' is not of the form [x, y, z] with three positive lengths (m)",
+                                   where_prefix, box));
+    d.box[k++] = x;
+  }
+  if (k != 3)
+    throw InputError(fmt::format("{}: header 'box: {}' needs three lengths [x, y, z] (m)", where_prefix, box));
+  if (d.header.count("observed_axes")) {
+    d.observed_axes = trim(d.header.at("observed_axes"));
+    const int dof = std::max(d.observed_translational_dof, d.observed_rotational_dof);
+    if (static_cast<int>(d.observed_axes.size()) != dof ||
+        d.observed_axes.find_first_not_of("xyz") != std::string::npos)
+      throw InputError(fmt::format("{}: header 'observed_axes: {}' must name {} of the axes x, y, z (e.g. 'xz')",
+                                   where_prefix, d.observed_axes, dof));
+  }
+}
+
+// Row-level checks shared by CSV and HDF5 input; `line_of(row)` says where a row came from.
+template <class LineOf>
+void check_values(const MeasuredData& d, const std::string& path, LineOf line_of) {
+  const auto& t = d.time();
+  if (t.empty()) throw InputError(fmt::format("{}: no data rows", path));
+  for (std::size_t i = 1; i < t.size(); ++i)
+    if (!(t[i] > t[i - 1]))
+      throw InputError(fmt::format("{}{}: time = {} does not increase (previous row: {}); expected strictly "
+                                   "increasing times",
+                                   path, line_of(i), t[i], t[i - 1]));
+  for (const auto& [name, values] : d.columns) {
+    if (name == "time") continue;
+    for (std::size_t i = 0; i < values.size(); ++i) {
+      const bool sigma = name.size() > 6 && name.compare(name.size() - 6, 6, "_sigma") == 0;
+      if (values[i] < 0 || (sigma && values[i] == 0))
+        throw InputError(fmt::format("{}{}: {} = {} is {}; expected {}", path, line_of(i), name, values[i],
+                                     values[i] < 0 ? "negative" : "zero", sigma ? "a positive uncertainty" : "a value >= 0"));
+    }
+  }
+  for (const char* base : {"translational_energy", "rotational_energy"})
+    if (d.has(std::string(base) + "_sigma") && !d.has(base))
+      throw InputError(fmt::format("{}: column '{}_sigma' without the column '{}'", path, base, base));
+}
+
+MeasuredData read_csv(const std::string& path) {
+  std::ifstream in(path);
+  if (!in) throw InputError(fmt::format("cannot read measured data file '{}': {}", path, std::strerror(errno)));
+  MeasuredData d;
+  d.path = path;
+  std::string line;
+  int number = 0;
+  if (!std::getline(in, line) || trim(line) != "# roughgas measured-data v1")
+    throw InputError(fmt::format("{}:1: expected the first line '# roughgas measured-data v1', found '{}'", path,
+                                 trim(line)));
+  ++number;
+  std::vector<std::string> names;
+  std::vector<int> row_line;
+  while (std::getline(in, line)) {
+    ++number;
+    const std::string t = trim(line);
+    if (t.empty()) continue;
+    if (t[0] == '#') {
+      if (!names.empty())
+        throw InputError(fmt::format("{}:{}: header line after the column line; header lines come first", path, number));
+      const auto colon = t.find(':');
+      if (colon == std::string::npos)
+        throw InputError(fmt::format("{}:{}: header line '{}' is not of the form '# key: value'", path, number, t));
+      d.header[trim(t.substr(1, colon - 1))] = trim(t.substr(colon + 1));
+      continue;
+    }
+    std::vector<std::string> cells;
+    std::stringstream ss(t);
+    std::string cell;
+    while (std::getline(ss, cell, ',')) cells.push_back(trim(cell));
+    if (t.back() == ',') cells.push_back("");
+    if (names.empty()) {
+      interpret_header(d, path);
+      names = cells;
+      for (const auto& n : names) {
+        if (std::find(kMeasuredColumns.begin(), kMeasuredColumns.end(), n) == kMeasuredColumns.end())
+          throw InputError(fmt::format("{}:{}: unknown column '{}'; allowed columns: {}", path, number, n,
+                                       fmt::format("{}", fmt::join(kMeasuredColumns, ", "))));
+        if (d.columns.count(n)) throw InputError(fmt::format("{}:{}: column '{}' appears twice", path, number, n));
+        d.columns[n];
+      }
+      if (!d.columns.count("time"))
+        throw InputError(fmt::format("{}:{}: the columns lack 'time' (s), the one required column", path, number));
+      continue;
+    }
+    if (cells.size() != names.size())
+      throw InputError(fmt::format("{}:{}: {} cells where the column line has {} ({})", path, number, cells.size(),
+                                   names.size(), fmt::format("{}", fmt::join(names, ","))));
+    for (std::size_t c = 0; c < cells.size(); ++c) {
+      double x;
+      if (!parse_number(cells[c], x))
+        throw InputError(fmt::format("{}:{}: column '{}': '{}' is not a number", path, number, names[c], cells[c]));
+      d.columns[names[c]].push_back(x);
+    }
+    row_line.push_back(number);
+  }
+  if (names.empty()) {
+    interpret_header(d, path);
+    throw InputError(fmt::format("{}: no column line (expected e.g. 'time,translational_energy,...')", path));
+  }
+  check_values(d, path, [&](std::size_t row) { return fmt::format(":{}", row_line[row]); });
+  return d;
+}
+
+MeasuredData read_hdf5(const std::string& path) {
+  MeasuredData d;
+  d.path = path;
+  std::vector<std::string> keys = kRequiredKeys;
+  keys.push_back("observed_axes");
+  for (const auto& key : keys) {
+    try {
+      d.header[key] = h5md::read_string_attribute(path, "/", key);
+    } catch (const InputError&) {
+      // absent: interpret_header names the missing required ones
+    }
+  }
+  const std::string version = [&] {
+    try {
+      return h5md::read_string_attribute(path, "/", "format");
+    } catch (const InputError&) {
+      return std::string();
+    }
+  }();
+  if (version != "roughgas measured-data v1")
+    throw InputError(fmt::format("{}: expected the root attribute format = 'roughgas measured-data v1'", path));
+  interpret_header(d, path);
+  for (const auto& name : kMeasuredColumns)
+    if (h5md::has_object(path, "/" + name)) d.columns[name] = h5md::read_double_dataset(path, "/" + name);
+  if (!d.has("time")) throw InputError(fmt::format("{}: no dataset '/time' (s), the one required column", path));
+  for (const auto& [name, values] : d.columns)
+    if (values.size() != d.time().size())
+      throw InputError(fmt::format("{}: dataset '/{}' has {} values where '/time' has {}", path, name, values.size(),
+                                   d.time().size()));
+  check_values(d, path, [](std::size_t row) { return fmt::format(" (row {})", row); });
+  return d;
+}
+
+std::vector<int> axes(const std::string& named, int dof) {
+  std::vector<int> out;
+  if (named.empty()) {
+    for (int a = 0; a < dof; ++a) out.push_back(a);
+  } else {
+    for (int a = 0; a < dof; ++a) out.push_back(named[a] - 'x');
+  }
+  return out;
+}
+
+}  // namespace
+
+std::vector<int> MeasuredData::translational_axes() const { return axes(observed_axes, observed_translational_dof); }
+std::vector<int> MeasuredData::rotational_axes() const { return axes(observed_axes, observed_rotational_dof); }
+
+MeasuredData read_measured_data(const std::string& path) {
+  const bool hdf5 = path.size() > 3 && (path.compare(path.size() - 3, 3, ".h5") == 0 ||
+                                        (path.size() > 5 && path.compare(path.size() - 5, 5, ".hdf5") == 0));
+  return hdf5 ? read_hdf5(path) : read_csv(path);
+}
+
+}  // namespace roughgas::compare

@@ -1,0 +1,39 @@
+#pragma once
+// Measured data a user brings from an experiment, in a documented format (README: "Measured
+// data"): CSV with `# key: value` header lines, first line `# roughgas measured-data v1`, then the
+// columns time, translational_energy[_sigma], rotational_energy[_sigma], collisions_particle,
+// collisions_wall (energies in J per particle over the observed degrees of freedom, collisions
+// cumulative per particle; any column but time may be absent). The same columns and header keys
+// are accepted as an HDF5 file (datasets at the root, header keys as string attributes).
+#include <Eigen/Core>
+#include <map>
+#include <string>
+#include <vector>
+
+namespace roughgas::compare {
+
+struct MeasuredData {
+  std::string path;
+  std::map<std::string, std::string> header;
+  int particles = 0;
+  Eigen::Vector3d box = Eigen::Vector3d::Zero();
+  double diameter = 0, mass = 0, moment_of_inertia = 0;
+  int observed_translational_dof = 3, observed_rotational_dof = 3;
+  std::string observed_axes;  // which Cartesian components the dof are ("xz"); default the first ones
+  std::string source;
+  std::map<std::string, std::vector<double>> columns;  // present columns, by name
+
+  bool has(const std::string& column) const { return columns.count(column) != 0; }
+  const std::vector<double>& operator[](const std::string& column) const { return columns.at(column); }
+  const std::vector<double>& time() const { return columns.at("time"); }
+  // Indices (0, 1, 2) of the observed translational / rotational components.
+  std::vector<int> translational_axes() const;
+  std::vector<int> rotational_axes() const;
+};
+
+// Throws InputError naming the file, the line (CSV) and what was expected.
+MeasuredData read_measured_data(const std::string& path);
+
+extern const std::vector<std::string> kMeasuredColumns;
+
+}  // namespace roughgas::compare

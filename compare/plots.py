@@ -1,0 +1,155 @@
+#!/usr/bin/python3
+"""Plots of a roughgas comparison: DIR/<scenario>.png and .pdf from DIR/results.h5 and summary.json.
+
+Usage: plots.py DIR. Called by `roughgas compare`; needs Debian's python3-matplotlib and python3-h5py.
+Each model is a line (theory dashed), measured data are points with error bars, Haff fits thin dotted.
+"""
+import json
+import os
+import sys
+
+import h5py
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+import numpy as np  # noqa: E402
+
+COLORS = {"edmd": "C0", "dem": "C1", "theory": "C2"}
+LABELS = {"edmd": "EDMD", "dem": "DEM", "theory": "kinetic theory"}
+
+
+def style(model):
+    return {"color": COLORS.get(model, "C3"), "linestyle": "--" if model == "theory" else "-", "linewidth": 1.6}
+
+
+def survival(intervals, grid):
+    x = np.sort(intervals)
+    return 1.0 - np.searchsorted(x, grid, side="left") / len(x)
+
+
+def theory_survival(time, n_total, grid):
+    """P(dt >= t) of a Poisson process with the theory's rate r(s) = dN/ds, averaged over collisions."""
+    s = np.linspace(time[0], time[-1], 4000)
+    n = np.interp(s, time, n_total)
+    rate = np.gradient(n, s)
+    out = []
+    for t in grid:
+        n_later = np.interp(s + t, time, n_total, right=np.nan)
+        ok = np.isfinite(n_later)
+        weight = rate[ok]
+        out.append(np.trapz(weight * np.exp(-(n_later[ok] - n[ok])), s[ok]) / np.trapz(weight, s[ok]))
+    return np.array(out)
+
+
+def plot_scenario(directory, name, group, summary):
+    models = list(group["models"].keys())
+    has_data = "data" in group
+    suffix = "_observed" if has_data else ""
+    fig, ax = plt.subplots(2, 2, figsize=(12, 9))
+    (a_energy, a_ratio), (a_coll, a_dt) = ax
+    data_sum = summary.get("data")
+
+    for m in models:
+        obs = group["models"][m]["observables"]
+        t = obs["translational_energy" + suffix]["time"][:]
+        et = obs["translational_energy" + suffix]["value"][:]
+        er = obs["rotational_energy" + suffix]["value"][:]
+        st = style(m)
+        ok = t > 0
+        a_energy.plot(t[ok], et[ok], label=f"{LABELS.get(m, m)}: E_T", **st)
+        a_energy.plot(t[ok], er[ok], label=f"{LABELS.get(m, m)}: E_R", alpha=0.6, **st)
+        fit = summary["models"][m]
+        a_energy.plot(t[ok], fit["E0"] / (1 + t[ok] / fit["tau"]) ** 2, color=st["color"], linestyle=":", linewidth=0.8)
+        a_ratio.plot(t[ok], er[ok] / et[ok], label=LABELS.get(m, m), **st)
+        npp = obs["collisions_particle"]["value"][:]
+        nw = obs["collisions_wall"]["value"][:]
+        tau_ref = data_sum["tau"] if data_sum else fit["tau"]
+        x = np.log1p(t / tau_ref)
+        a_coll.plot(x, npp, label=f"{LABELS.get(m, m)}: particle", **st)
+        a_coll.plot(x, nw, label=f"{LABELS.get(m, m)}: wall", alpha=0.6, **{**st, "linewidth": 1.0})
+        if "collision_intervals" in group["models"][m]:
+            iv = group["models"][m]["collision_intervals"][:]
+            if len(iv) > 10:
+                grid = np.linspace(0, np.quantile(iv, 0.995), 200)
+                a_dt.semilogy(grid, survival(iv, grid), label=LABELS.get(m, m), **st)
+        elif m == "theory":
+            iv_max = None
+            for other in models:
+                if "collision_intervals" in group["models"][other]:
+                    iv_max = np.quantile(group["models"][other]["collision_intervals"][:], 0.995)
+            if iv_max is not None:
+                grid = np.linspace(0, iv_max, 120)
+                a_dt.semilogy(grid, theory_survival(t, npp + nw, grid), label=LABELS[m] + " (Poisson, its rate)", **st)
+
+    if has_data:
+        d = group["data"]
+        t = d["time"][:]
+        ok = t > 0
+        if "translational_energy" in d:
+            et = d["translational_energy"][:]
+            se = d["translational_energy_sigma"][:] if "translational_energy_sigma" in d else None
+            a_energy.errorbar(t[ok], et[ok], yerr=None if se is None else se[ok], fmt="o", color="k", ms=4, capsize=2,
+                              label="data: E_T")
+            a_energy.plot(t[ok], data_sum["E0"] / (1 + t[ok] / data_sum["tau"]) ** 2, "k:", linewidth=0.8,
+                          label=f"Haff fits (data: tau = {data_sum['tau']:.2f} s)")
+        if "rotational_energy" in d:
+            er = d["rotational_energy"][:]
+            sr = d["rotational_energy_sigma"][:] if "rotational_energy_sigma" in d else None
+            a_energy.errorbar(t[ok], er[ok], yerr=None if sr is None else sr[ok], fmt="s", color="0.4", ms=4,
+                              capsize=2, label="data: E_R")
+            if "translational_energy" in d:
+                r = er / et
+                rel = np.zeros_like(r)
+                if se is not None and sr is not None:
+                    rel = np.hypot(se / et, sr / er)
+                a_ratio.errorbar(t[ok], r[ok], yerr=(r * rel)[ok], fmt="o", color="k", ms=4, capsize=2, label="data")
+        x = np.log1p(t / data_sum["tau"])
+        if "collisions_particle" in d:
+            a_coll.plot(x, d["collisions_particle"][:], "ko", ms=4, label="data: particle")
+        if "collisions_wall" in d:
+            a_coll.plot(x, d["collisions_wall"][:], "k^", ms=4, label="data: wall")
+
+    a_energy.set_xscale("log")
+    a_energy.set_yscale("log")
+    a_energy.set_xlabel("time t (s)")
+    a_energy.set_ylabel("energy per particle (J)" + (", observed components" if has_data else ""))
+    a_energy.set_title("Translational and rotational energy")
+    a_energy.legend(fontsize=7, ncol=2)
+    a_ratio.set_xscale("log")
+    a_ratio.set_xlabel("time t (s)")
+    a_ratio.set_ylabel("E_R / E_T")
+    a_ratio.set_title("Share of rotational energy")
+    a_ratio.legend(fontsize=8)
+    a_coll.set_xlabel("ln(1 + t/tau)" + (f", tau = {data_sum['tau']:.2f} s (data)" if data_sum else ""))
+    a_coll.set_ylabel("cumulative collisions per particle")
+    a_coll.set_title("Collisions with particles and walls")
+    a_coll.legend(fontsize=7, ncol=2)
+    a_dt.set_xlabel("interval between collisions of a particle, t (s)")
+    a_dt.set_ylabel("P(dt >= t)")
+    a_dt.set_title("Intervals between collisions")
+    if a_dt.lines:
+        a_dt.legend(fontsize=8)
+    for a in ax.flat:
+        a.grid(True, which="both", alpha=0.25)
+    fig.suptitle(f"{name}: models and measured data" if has_data else f"{name}: models")
+    fig.tight_layout()
+    for ext in ("png", "pdf"):
+        target = os.path.join(directory, f"{name}.{ext}")
+        temp = target + ".partial." + ext
+        fig.savefig(temp, dpi=110)
+        os.replace(temp, target)
+    plt.close(fig)
+
+
+def main():
+    directory = sys.argv[1]
+    with open(os.path.join(directory, "summary.json")) as f:
+        summary = json.load(f)
+    with h5py.File(os.path.join(directory, "results.h5"), "r") as h:
+        for name, group in h["scenarios"].items():
+            plot_scenario(directory, name, group, summary["scenarios"][name])
+
+
+if __name__ == "__main__":
+    main()

@@ -1,0 +1,235 @@
+// The comparison's output: results.h5, summary.json, report.md/.html and the plots.
+#include <fmt/format.h>
+
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <sstream>
+
+#include "compare/comparison.hpp"
+#include "core/error.hpp"
+#include "core/h5md.hpp"
+
+namespace roughgas::compare {
+
+namespace {
+
+namespace fs = std::filesystem;
+
+// Writes `text` to `path` through a temporary file and a rename.
+void write_file(const fs::path& path, const std::string& text, std::ios::openmode mode = std::ios::out) {
+  const fs::path temp = path.string() + ".partial";
+  {
+    std::ofstream out(temp, mode | std::ios::trunc);
+    if (!out) throw InputError(fmt::format("cannot write '{}'", temp.string()));
+    out << text;
+    if (!out) throw InputError(fmt::format("cannot write '{}'", temp.string()));
+  }
+  fs::rename(temp, path);
+}
+
+nlohmann::json to_json(const Summary& s) {
+  nlohmann::json j;
+  j["tau"] = s.haff.tau;
+  j["tau_sigma"] = s.haff.tau_sigma;
+  j["E0"] = s.haff.initial_energy;
+  j["E0_sigma"] = s.haff.initial_energy_sigma;
+  j["haff_chi2_per_dof"] = s.haff.chi2_per_dof;
+  j["ratio_times"] = s.ratio_times;
+  j["ratio_rot_trans"] = s.ratio_rot_trans;
+  j["collision_ratio"] = s.collision_ratio;
+  j["collisions_particle_coefficient"] = s.collisions_particle_coefficient;
+  j["collisions_wall_coefficient"] = s.collisions_wall_coefficient;
+  j["window"] = {s.window_start, s.window_end};
+  if (s.tau_deviation) {
+    nlohmann::json d;
+    d["tau"] = *s.tau_deviation;
+    d["ratio_rot_trans"] = s.ratio_deviation;
+    if (s.collision_ratio_deviation) d["collision_ratio"] = *s.collision_ratio_deviation;
+    if (s.rms_relative_error) d["rms_relative_error"] = *s.rms_relative_error;
+    j["deviation_from_data"] = d;
+  }
+  return j;
+}
+
+std::string percent(double x) { return fmt::format("{:+.1f} %", 100.0 * x); }
+
+std::string ratios(const std::vector<double>& r) {
+  std::string out;
+  for (std::size_t k = 0; k < r.size(); ++k) out += fmt::format("{}{:.3f}", k ? " / " : "", r[k]);
+  return out.empty() ? "-" : out;
+}
+
+// A paragraph written from the numbers: where each model agrees with the data and where not.
+std::string verdict(const ScenarioComparison& c) {
+  std::ostringstream p;
+  if (!c.data_summary) {
+    p << "No measured data: the models are compared with each other only.";
+    return p.str();
+  }
+  const Summary& d = *c.data_summary;
+  p << fmt::format("The data give tau = {:.3f} +- {:.3f} s. ", d.haff.tau, d.haff.tau_sigma);
+  std::string best_tau, best_rot;
+  double best_tau_dev = 1e300, best_rot_dev = 1e300;
+  for (const auto& m : c.models) {
+    const Summary& s = c.summaries.at(m.model);
+    const double dt = s.haff.tau - d.haff.tau;
+    const double combined = std::hypot(s.haff.tau_sigma, d.haff.tau_sigma);
+    p << fmt::format("{} cools with tau = {:.3f} s ({} from the data, {} the combined uncertainty of {:.3f} s)", m.model,
+                     s.haff.tau, percent(*s.tau_deviation), std::abs(dt) <= 2 * combined ? "within twice" : "beyond twice",
+                     combined);
+    if (!s.ratio_deviation.empty()) {
+      double worst = 0.0;
+      for (double x : s.ratio_deviation) worst = std::max(worst, std::abs(x));
+      p << fmt::format("; its E_R/E_T ({}) departs from the data's ({}) by up to {:.0f} %", ratios(s.ratio_rot_trans),
+                       ratios(d.ratio_rot_trans), 100 * worst);
+      if (worst < best_rot_dev) best_rot_dev = worst, best_rot = m.model;
+    }
+    if (s.collision_ratio_deviation)
+      p << fmt::format("; N_pp/N_wall = {:.2f} against {:.2f} ({})", s.collision_ratio, d.collision_ratio,
+                       percent(*s.collision_ratio_deviation));
+    if (s.rms_relative_error) p << fmt::format("; rms relative error of the energies {:.2f}", *s.rms_relative_error);
+    p << ". ";
+    if (std::abs(*s.tau_deviation) < best_tau_dev) best_tau_dev = std::abs(*s.tau_deviation), best_tau = m.model;
+  }
+  p << fmt::format("Closest in the translational cooling: {} ({}). ", best_tau, percent(best_tau_dev));
+  if (!best_rot.empty()) p << fmt::format("Closest in the rotational share: {} (within {:.0f} %).", best_rot, 100 * best_rot_dev);
+  return p.str();
+}
+
+std::string table(const ScenarioComparison& c) {
+  std::ostringstream t;
+  std::string times;
+  for (std::size_t k = 0; k < c.scenario.compare.ratio_times.size(); ++k)
+    times += fmt::format("{}{:g}", k ? " / " : "", c.scenario.compare.ratio_times[k]);
+  t << fmt::format("| | tau (s) | E0 (J) | E_R/E_T at {} s | N_pp/N_wall | N_pp, N_wall x ln(1+t/tau) | deviation of tau | rms rel. error |\n",
+                   times);
+  t << "|---|---|---|---|---|---|---|---|\n";
+  auto row = [&](const std::string& name, const Summary& s) {
+    t << fmt::format("| {} | {:.3f} +- {:.3f} | {:.3e} +- {:.1e} | {} | {:.2f} | {:.2f}, {:.2f} | {} | {} |\n", name,
+                     s.haff.tau, s.haff.tau_sigma, s.haff.initial_energy, s.haff.initial_energy_sigma,
+                     ratios(s.ratio_rot_trans), s.collision_ratio, s.collisions_particle_coefficient,
+                     s.collisions_wall_coefficient, s.tau_deviation ? percent(*s.tau_deviation) : "-",
+                     s.rms_relative_error ? fmt::format("{:.3f}", *s.rms_relative_error) : "-");
+  };
+  for (const auto& m : c.models)
+    row(fmt::format("{} ({} realization{})", m.model, m.realizations, m.realizations > 1 ? "s" : ""),
+        c.summaries.at(m.model));
+  if (c.data_summary) row("data", *c.data_summary);
+  return t.str();
+}
+
+void write_results(const std::vector<ScenarioComparison>& comparisons, const fs::path& file) {
+  h5md::Writer out(file.string());
+  for (const auto& c : comparisons) {
+    const std::string base = "/scenarios/" + c.scenario.name;
+    out.write_string_attribute(base, "scenario_toml", c.scenario.resolved_toml);
+    for (const auto& m : c.models) {
+      const std::string g = base + "/models/" + m.model;
+      out.write_double_attribute(g, "realizations", m.realizations);
+      for (const auto& [name, mean] : m.mean) {
+        out.write_dataset(g + "/observables/" + name + "/time", m.time, {}, "s");
+        out.write_dataset(g + "/observables/" + name + "/value", mean);
+        out.write_dataset(g + "/observables/" + name + "/standard_error", m.standard_error.at(name));
+      }
+      if (!m.collision_intervals.empty()) out.write_dataset(g + "/collision_intervals", m.collision_intervals, {}, "s");
+    }
+    if (c.data) {
+      for (const auto& [name, values] : c.data->columns) out.write_dataset(base + "/data/" + name, values);
+      out.write_string_attribute(base + "/data", "source", c.data->source);
+      out.write_string_attribute(base + "/data", "file", c.data->path);
+    }
+  }
+  out.commit();
+}
+
+std::string base64(const std::string& bytes) {
+  static const char* table = "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
+  std::string out;
+  std::size_t i = 0;
+  for (; i + 2 < bytes.size(); i += 3) {
+    const unsigned v = (static_cast<unsigned char>(bytes[i]) << 16) | (static_cast<unsigned char>(bytes[i + 1]) << 8) |
+                       static_cast<unsigned char>(bytes[i + 2]);
+    out += {table[v >> 18], table[(v >> 12) & 63], table[(v >> 6) & 63], table[v & 63]};
+  }
+  if (i < bytes.size()) {
+    unsigned v = static_cast<unsigned char>(bytes[i]) << 16;
+    if (i + 1 < bytes.size()) v |= static_cast<unsigned char>(bytes[i + 1]) << 8;
+    out += {table[v >> 18], table[(v >> 12) & 63], i + 1 < bytes.size() ? table[(v >> 6) & 63] : '=', '='};
+  }
+  return out;
+}
+
+}  // namespace
+
+void write_report(const std::vector<ScenarioComparison>& comparisons, const std::string& directory,
+                  const std::string& python) {
+  const fs::path dir(directory);
+  std::error_code ec;
+  fs::create_directories(dir, ec);
+  if (ec) throw InputError(fmt::format("cannot create output directory '{}': {}", directory, ec.message()));
+  write_results(comparisons, dir / "results.h5");
+
+  nlohmann::json summary;
+  for (const auto& c : comparisons) {
+    nlohmann::json& sc = summary["scenarios"][c.scenario.name];
+    for (const auto& m : c.models) {
+      sc["models"][m.model] = to_json(c.summaries.at(m.model));
+      sc["models"][m.model]["realizations"] = m.realizations;
+    }
+    if (c.data_summary) {
+      sc["data"] = to_json(*c.data_summary);
+      sc["data"]["file"] = c.data->path;
+      sc["data"]["source"] = c.data->source;
+    }
+  }
+  write_file(dir / "summary.json", summary.dump(2) + "\n");
+
+  // Plots from results.h5 and summary.json (matplotlib, Agg backend).
+  const fs::path script = fs::path(ROUGHGAS_SOURCE_DIR) / "compare" / "plots.py";
+  const std::string command = fmt::format("'{}' '{}' '{}'", python, script.string(), dir.string());
+  if (std::system(command.c_str()) != 0)
+    throw InputError(fmt::format("plotting failed: {} (needs Debian's python3-matplotlib and python3-h5py)", command));
+
+  std::ostringstream md, html;
+  md << "# roughgas model comparison\n\n";
+  html << "<!DOCTYPE html><html><head><meta charset=\"utf-8\"><title>roughgas model comparison</title>"
+          "<style>body{font-family:sans-serif;max-width:70em;margin:auto}table{border-collapse:collapse}"
+          "td,th{border:1px solid #999;padding:3px 6px}</style></head><body><h1>roughgas model comparison</h1>\n";
+  for (const auto& c : comparisons) {
+    md << "## " << c.scenario.name << "\n\n";
+    if (c.data) md << "Data: `" << c.data->path << "` (" << c.data->source << ")\n\n";
+    md << table(c) << "\n" << verdict(c) << "\n\n![" << c.scenario.name << "](" << c.scenario.name << ".png)\n\n";
+    html << "<h2>" << c.scenario.name << "</h2>\n";
+    if (c.data) html << "<p>Data: <code>" << c.data->path << "</code> (" << c.data->source << ")</p>\n";
+    // The markdown table as HTML.
+    std::istringstream rows(table(c));
+    std::string line;
+    html << "<table>\n";
+    int r = 0;
+    while (std::getline(rows, line)) {
+      if (r++ == 1) continue;  // the |---| separator
+      html << "<tr>";
+      std::istringstream cells(line.substr(1));
+      std::string cell;
+      while (std::getline(cells, cell, '|')) html << (r == 1 ? "<th>" : "<td>") << cell << (r == 1 ? "</th>" : "</td>");
+      html << "</tr>\n";
+    }
+    html << "</table>\n<p>" << verdict(c) << "</p>\n";
+    std::ifstream png(dir / (c.scenario.name + ".png"), std::ios::binary);
+    const std::string bytes((std::istreambuf_iterator<char>(png)), std::istreambuf_iterator<char>());
+    html << "<img alt=\"" << c.scenario.name << "\" style=\"max-width:100%\" src=\"data:image/png;base64,"
+         << base64(bytes) << "\">\n";
+  }
+  md << "Energies are J per particle over the observed degrees of freedom; tau from a weighted fit of "
+        "E(t) = E0/(1 + t/tau)^2 over the data's time window (ensemble standard errors as weights for the "
+        "particle models); E_R/E_T at the listed times; N_pp/N_wall at the end of the window.\n";
+  html << "</body></html>\n";
+  write_file(dir / "report.md", md.str());
+  write_file(dir / "report.html", html.str());
+}
+
+}  // namespace roughgas::compare

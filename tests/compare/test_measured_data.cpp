@@ -1,0 +1,108 @@
+// The measured-data reader: the shipped files, the HDF5 variant, and malformed files refused
+// with the line and what was expected.
+#include <gtest/gtest.h>
+
+#include <cstdio>
+#include <fstream>
+
+#include "compare/measured_data.hpp"
+#include "core/error.hpp"
+#include "core/h5md.hpp"
+
+using namespace roughgas;
+using namespace roughgas::compare;
+
+namespace {
+
+const std::string kDir = ROUGHGAS_BINARY_DIR "/tests";
+
+std::string write(const std::string& name, const std::string& text) {
+  const std::string path = kDir + "/" + name;
+  std::ofstream(path) << text;
+  return path;
+}
+
+const std::string kHeader =
+    "# roughgas measured-data v1\n# N: 3\n# box: [0.3, 0.3, 0.4]\n# diameter: 0.035\n# mass: 0.0224\n"
+    "# moment_of_inertia: 2.74e-6\n# observed_translational_dof: 2\n# observed_rotational_dof: 2\n"
+    "# source: test\n";
+
+std::string error_of(const std::string& name, const std::string& text) {
+  try {
+    read_measured_data(write(name, text));
+  } catch (const InputError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+}  // namespace
+
+TEST(MeasuredData, ShippedReconstructionsParse) {
+  for (const char* name : {"drop57", "drop88"}) {
+    const MeasuredData d = read_measured_data(std::string(ROUGHGAS_SOURCE_DIR) + "/data/measured/" + name + ".csv");
+    EXPECT_EQ(d.particles, std::string(name) == "drop57" ? 57 : 88);
+    EXPECT_EQ(d.time().size(), 19u);
+    EXPECT_DOUBLE_EQ(d.time().back(), 4.5);
+    EXPECT_EQ(d.observed_translational_dof, 2);
+    EXPECT_EQ(d.translational_axes(), (std::vector<int>{0, 2}));
+    EXPECT_NE(d.source.find("RECONSTRUCTED"), std::string::npos);
+    for (const auto& c : kMeasuredColumns) EXPECT_TRUE(d.has(c)) << c;
+    // The reconstruction is the paper's fit: N_pp/N_wall = 3.65/2.15.
+    EXPECT_NEAR(d["collisions_particle"].back() / d["collisions_wall"].back(), 3.65 / 2.15, 1e-3);
+  }
+}
+
+TEST(MeasuredData, ColumnsMayBeAbsentButTime) {
+  const MeasuredData d = read_measured_data(write("partial.csv", kHeader + "time,translational_energy\n0,1e-3\n1,5e-4\n"));
+  EXPECT_TRUE(d.has("translational_energy"));
+  EXPECT_FALSE(d.has("rotational_energy"));
+  EXPECT_EQ(d.translational_axes(), (std::vector<int>{0, 1}));  // no observed_axes: the first ones
+}
+
+TEST(MeasuredData, HdfVariantReadsTheSameColumns) {
+  const std::string path = kDir + "/measured.h5";
+  {
+    h5md::Writer w(path);
+    w.write_string_attribute("/", "format", "roughgas measured-data v1");
+    for (auto [k, v] : {std::pair{"N", "3"}, {"box", "[0.3, 0.3, 0.4]"}, {"diameter", "0.035"}, {"mass", "0.0224"},
+                        {"moment_of_inertia", "2.74e-6"}, {"observed_translational_dof", "3"},
+                        {"observed_rotational_dof", "3"}, {"source", "synthetic"}})
+      w.write_string_attribute("/", k, v);
+    w.write_dataset("/time", std::vector<double>{0.0, 1.0, 2.0});
+    w.write_dataset("/translational_energy", std::vector<double>{3e-3, 2e-3, 1e-3});
+    w.commit();
+  }
+  const MeasuredData d = read_measured_data(path);
+  EXPECT_EQ(d.particles, 3);
+  EXPECT_EQ(d["translational_energy"], (std::vector<double>{3e-3, 2e-3, 1e-3}));
+  EXPECT_EQ(d.source, "synthetic");
+}
+
+TEST(MeasuredData, MalformedFilesAreRefusedWithTheLine) {
+  EXPECT_NE(error_of("a.csv", "time,translational_energy\n0,1\n").find("a.csv:1: expected the first line '# roughgas measured-data v1'"),
+            std::string::npos);
+  const std::string no_mass = "# roughgas measured-data v1\n# N: 3\n# box: [0.3, 0.3, 0.4]\n# diameter: 0.035\n"
+                              "# moment_of_inertia: 2.74e-6\n# observed_translational_dof: 2\n"
+                              "# observed_rotational_dof: 2\n# source: test\ntime\n0\n";
+  EXPECT_NE(error_of("b.csv", no_mass).find("missing header key 'mass'"), std::string::npos);
+  EXPECT_NE(error_of("c.csv", kHeader + "time,translational_energy\n0,1e-3\n1,abc\n")
+                .find("c.csv:12: column 'translational_energy': 'abc' is not a number"),
+            std::string::npos);
+  EXPECT_NE(error_of("d.csv", kHeader + "time,translational_energy\n0,1e-3\n2,9e-4\n1,8e-4\n")
+                .find("d.csv:13: time = 1 does not increase"),
+            std::string::npos);
+  EXPECT_NE(error_of("e.csv", kHeader + "time,rotational_energy\n0,1e-3\n1,-2e-4\n")
+                .find("e.csv:12: rotational_energy = -0.0002 is negative"),
+            std::string::npos);
+  EXPECT_NE(error_of("f.csv", kHeader + "time,energy\n0,1\n").find("unknown column 'energy'"), std::string::npos);
+  EXPECT_NE(error_of("g.csv", kHeader + "time,translational_energy\n0\n").find("g.csv:11: 1 cells where the column line has 2"),
+            std::string::npos);
+  EXPECT_NE(error_of("h.csv", kHeader + "translational_energy\n1e-3\n").find("lack 'time'"), std::string::npos);
+  std::string fractional = kHeader;
+  fractional.replace(fractional.find("# N: 3"), 6, "# N: 3.5");
+  EXPECT_NE(error_of("i.csv", fractional + "time\n0\n").find("header 'N: 3.5' is not an integer"), std::string::npos);
+  EXPECT_NE(error_of("j.csv", kHeader + "time,translational_energy,translational_energy_sigma\n0,1e-3,0\n")
+                .find("translational_energy_sigma = 0 is zero"),
+            std::string::npos);
+}
