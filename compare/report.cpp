@@ -130,7 +130,10 @@ void write_results(const std::vector<ScenarioComparison>& comparisons, const fs:
     for (const auto& m : c.models) {
       const std::string g = base + "/models/" + m.model;
       out.write_double_attribute(g, "realizations", m.realizations);
+      std::vector<std::int64_t> step(m.time.size());
+      for (std::size_t k = 0; k < step.size(); ++k) step[k] = static_cast<std::int64_t>(k);  // sample index
       for (const auto& [name, mean] : m.mean) {
+        out.write_dataset(g + "/observables/" + name + "/step", step);
         out.write_dataset(g + "/observables/" + name + "/time", m.time, {}, "s");
         out.write_dataset(g + "/observables/" + name + "/value", mean);
         out.write_dataset(g + "/observables/" + name + "/standard_error", m.standard_error.at(name));
