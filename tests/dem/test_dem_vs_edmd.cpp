@@ -158,3 +158,29 @@ TEST(DemVsEdmd, Drop57CoolingWithWaltonFriction) {
   EXPECT_NEAR(tau_dem / tau_edmd, 1.0, 0.05);
   EXPECT_NEAR(dem.collision_ratio / edmd.collision_ratio, 1.0, 0.1);
 }
+
+// The paper's DEM finding, E_R/E_T rising with time at e = 0.8, mu = 0.5, E = 50 MPa, appears
+// when the walls do not act on the spins (frictionless walls: they dissipate translation only);
+// with walls as frictional as the spheres the ratio stays flat, as in the experiment.
+TEST(DemPaperFinding, RotationalShareRisesWithFrictionlessWalls) {
+  auto ratio_growth = [](double wall_friction) {
+    Scenario s = load_scenario(std::string(ROUGHGAS_SOURCE_DIR) + "/data/scenarios/drop57.toml",
+                               {"output.collision_log=false", "dem.time_step_safety=0.04",
+                                "wall.friction_coefficient=" + std::to_string(wall_friction)});
+    const Ensemble e = average(3, [&](int k) { return dem::run(s, k).series; });
+    // Window means damp the sample-to-sample noise of 57 spheres.
+    auto mean_ratio = [&](double from, double to) {
+      double sum = 0.0;
+      int n = 0;
+      for (std::size_t i = 0; i < e.time.size(); ++i)
+        if (e.time[i] >= from && e.time[i] <= to) sum += e.rotational[i] / e.translational[i], ++n;
+      return sum / n;
+    };
+    return mean_ratio(6.0, 10.0) / mean_ratio(0.5, 1.5);
+  };
+  const double smooth = ratio_growth(0.0), rough = ratio_growth(0.5);
+  std::printf("E_R/E_T over 6-10 s / over 0.5-1.5 s: frictionless walls %.3f, walls with mu = 0.5 %.3f\n", smooth,
+              rough);
+  EXPECT_GT(smooth, 1.3);
+  EXPECT_LT(rough, 1.15);
+}
