@@ -6,12 +6,14 @@
 
 #include <chrono>
 #include <cmath>
+#include <optional>
 #include <cstdio>
 #include <filesystem>
 #include <string>
 #include <vector>
 
 #include "compare/comparison.hpp"
+#include "compare/diagnosis.hpp"
 #include "core/error.hpp"
 #include "core/h5md.hpp"
 #include "core/observables.hpp"
@@ -160,6 +162,61 @@ int compare_command(const CompareOptions& o) {
   return 0;
 }
 
+struct FitCommandOptions {
+  std::string data;
+  std::string config;
+  std::string model = "theory";
+  std::vector<std::string> fixes;
+  std::vector<std::string> overrides;
+  std::string output = "out/fit";
+  bool list_effects = false;
+  bool quiet = false;
+};
+
+int fit_command(const FitCommandOptions& o) {
+  if (o.list_effects) {
+    fmt::print("{}", roughgas::compare::effect_library_text());
+    return 0;
+  }
+  if (o.data.empty()) throw roughgas::InputError("fit: --data FILE is required (or --list-effects)");
+  const roughgas::compare::MeasuredData data = roughgas::compare::read_measured_data(o.data);
+  std::optional<roughgas::Scenario> config;
+  if (!o.config.empty()) config = roughgas::load_scenario(o.config, o.overrides);
+  const roughgas::Scenario s = roughgas::compare::fit_scenario(data, config);
+  roughgas::compare::FitOptions options;
+  options.model = o.model;
+  for (const auto& f : o.fixes) {
+    const auto eq = f.find('=');
+    double v = 0;
+    if (eq == std::string::npos || eq == 0)
+      throw roughgas::InputError(fmt::format("--fix {}: expected KEY=VALUE, e.g. contact.normal_restitution=0.8", f));
+    try {
+      std::size_t used = 0;
+      v = std::stod(f.substr(eq + 1), &used);
+      if (used != f.size() - eq - 1) throw std::invalid_argument("trailing");
+    } catch (const std::exception&) {
+      throw roughgas::InputError(fmt::format("--fix {}: '{}' is not a number", f, f.substr(eq + 1)));
+    }
+    options.fixed[f.substr(0, eq)] = v;
+  }
+  const auto start = std::chrono::steady_clock::now();
+  const roughgas::compare::Diagnosis d = roughgas::compare::diagnose(s, data, options);
+  roughgas::compare::write_diagnosis(d, data, o.output, ROUGHGAS_PYTHON);
+  if (!o.quiet) {
+    fmt::print("baseline ({}): chi2/dof = {:.2f}, rms relative error = {:.3f}\n", d.baseline.model,
+               d.baseline.chi2_per_dof, d.baseline.rms_relative_error);
+    for (const auto& p : d.baseline.fitted) fmt::print("  {} = {:.4g} +- {:.2g}\n", p.key, p.value, p.sigma);
+    for (std::size_t i = 0; i < d.candidates.size(); ++i)
+      fmt::print("  + {:<32} BIC {:9.1f} (baseline {:.1f}), rms {:.3f}\n", d.candidate_effects[i], d.candidates[i].bic,
+                 d.baseline.bic, d.candidates[i].rms_relative_error);
+    fmt::print("selected: {}; error before {:.3f}, after {:.3f}; wrote {}/diagnosis.json, report.md, fit.png ({:.0f} s)\n",
+               d.selected_effects.empty() ? std::string("none") : fmt::format("{}", fmt::join(d.selected_effects, ", ")),
+               d.baseline.rms_relative_error, d.final_fit.rms_relative_error, o.output,
+               std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
+  }
+  return 0;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -205,10 +262,27 @@ int main(int argc, char** argv) {
       ->check(CLI::PositiveNumber);
   compare_cmd->add_flag("-q,--quiet", cmp.quiet, "No progress bars and no summary");
 
+  FitCommandOptions fitopt;
+  CLI::App* fit_cmd = app.add_subcommand(
+      "fit", "Fit a model to measured data, test the residual, diagnose the missing effect, report before/after");
+  fit_cmd->add_option("--data", fitopt.data, "Measured data (CSV or HDF5, the roughgas measured-data format)")
+      ->check(CLI::ExistingFile);
+  fit_cmd->add_option("--config", fitopt.config, "Scenario giving the box, spheres and contact law (default: the data header)")
+      ->check(CLI::ExistingFile);
+  fit_cmd->add_option("--model", fitopt.model, "Inner model of the fit")
+      ->check(CLI::IsMember({"theory", "edmd", "dem"}))
+      ->capture_default_str();
+  fit_cmd->add_option("--fix", fitopt.fixes, "Hold a parameter: --fix contact.normal_restitution=0.8 (repeatable)");
+  fit_cmd->add_option("--set", fitopt.overrides, "Override a key of the --config scenario (repeatable)");
+  fit_cmd->add_option("-o,--output", fitopt.output, "Output directory")->capture_default_str();
+  fit_cmd->add_flag("--list-effects", fitopt.list_effects, "Print the effect library with parameters and sources");
+  fit_cmd->add_flag("-q,--quiet", fitopt.quiet, "No summary");
+
   CLI11_PARSE(app, argc, argv);
   try {
     if (run_cmd->parsed()) return run_command(run);
     if (compare_cmd->parsed()) return compare_command(cmp);
+    if (fit_cmd->parsed()) return fit_command(fitopt);
   } catch (const roughgas::InputError& e) {
     std::fprintf(stderr, "roughgas: error: %s\n", e.what());
     return 2;

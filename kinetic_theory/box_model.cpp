@@ -178,9 +178,10 @@ std::vector<std::string> ignored_keys(const Scenario& s) {
   return given_keys_matching(s, patterns);
 }
 
-Series run(const Scenario& s) {
+Series run(const Scenario& s) { return run(s, sample_times(s.run)); }
+
+Series run(const Scenario& s, const std::vector<double>& times) {
   const BoxModel model(s);
-  const std::vector<double> times = sample_times(s.run);
   double y[4] = {2.0 / 3.0 * s.initial.translational_energy, 2.0 / 3.0 * s.initial.rotational_energy, 0.0, 0.0};
   gsl_odeiv2_system system{rhs, nullptr, 4, const_cast<BoxModel*>(&model)};
   // Absolute tolerance far below any temperature that matters, relative control does the work.

@@ -66,5 +66,7 @@ std::vector<std::string> ignored_keys(const Scenario& scenario);
 // The scenario's sample schedule filled by integrating the equations (GSL odeiv2, adaptive
 // Runge-Kutta-Prince-Dormand 8(9) with relative error control theory.relative_tolerance).
 Series run(const Scenario& scenario);
+// The same at given increasing times (s, from 0), e.g. those of measured data.
+Series run(const Scenario& scenario, const std::vector<double>& times);
 
 }  // namespace roughgas::kinetic_theory

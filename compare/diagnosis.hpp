@@ -1,0 +1,81 @@
+#pragma once
+// Closing the loop with measured data: fit a model's free parameters to every observable of a
+// data file, test the residual for structure, fit each candidate effect of the library on top,
+// rank them by BIC, add the significant one, refit, and report the error before and after.
+#include <map>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "compare/measured_data.hpp"
+#include "core/scenario.hpp"
+
+namespace roughgas::compare {
+
+// A fitted parameter: dotted scenario key, value and 1-sigma uncertainty (from the covariance
+// of the weighted least-squares problem).
+struct FittedParameter {
+  std::string key;
+  double value = 0.0;
+  double sigma = 0.0;
+  double lower = 0.0, upper = 0.0;  // allowed range
+};
+
+// Residual structure of one observable, normalized residuals r_i = (model - data)/sigma.
+struct ResidualStructure {
+  std::string observable;
+  int points = 0;
+  double runs_z = 0.0;           // Wald-Wolfowitz runs test on the signs (Wald & Wolfowitz 1940)
+  double lag1_autocorrelation = 0.0;
+  double log_trend_slope = 0.0;  // d ln(model/data) / d ln t
+  double log_trend_t = 0.0;      // its t statistic
+  bool systematic = false;       // |runs z| > 2, lag-1 autocorrelation > 2/sqrt(n), or |trend t| > 3
+};
+
+struct FitResult {
+  std::string model;
+  std::vector<FittedParameter> fitted;
+  double chi2 = 0.0;
+  int points = 0;
+  double chi2_per_dof = 0.0;
+  double rms_relative_error = 0.0;  // sqrt(mean (model/data - 1)^2) over every data point
+  double bic = 0.0;                 // chi2 + k ln n (Schwarz 1978)
+  std::vector<ResidualStructure> structure;
+  std::map<std::string, std::vector<double>> prediction;  // observable -> model at the data's times
+  std::map<std::string, std::vector<double>> residual;    // observable -> (model - data)/sigma
+  Scenario scenario;                                       // with the fitted values
+};
+
+struct FitOptions {
+  std::string model = "theory";
+  std::map<std::string, double> fixed;  // --fix KEY=VALUE
+  double significance_bic = 10.0;       // an effect is selected when it lowers BIC by more ("very strong", Kass & Raftery 1995)
+  int max_effects = 2;
+  std::vector<std::string> candidates;  // empty: every effect with a theory face or collision-model face
+};
+
+struct Diagnosis {
+  FitResult baseline;
+  std::vector<FitResult> candidates;            // one per effect, in library order
+  std::vector<std::string> candidate_effects;   // the effect of each candidate
+  std::vector<std::string> selected_effects;
+  FitResult final_fit;
+};
+
+// The scenario a data file describes: from the config when given (its [data] ignored), else from
+// the data header with the paper's rubber defaults; the walls made of the spheres' material.
+Scenario fit_scenario(const MeasuredData& data, const std::optional<Scenario>& config);
+
+FitResult fit(const Scenario& scenario, const MeasuredData& data, const std::vector<std::string>& effects,
+              const FitOptions& options);
+Diagnosis diagnose(const Scenario& scenario, const MeasuredData& data, const FitOptions& options);
+
+// DIR/diagnosis.json (keys: baseline, candidates, selected_effects, error_before, error_after,
+// residual_structure_before, residual_structure_after), DIR/report.md and the plots.
+void write_diagnosis(const Diagnosis& d, const MeasuredData& data, const std::string& directory,
+                     const std::string& python);
+
+// `fit --list-effects`: the library with each effect's parameters and source.
+std::string effect_library_text();
+
+}  // namespace roughgas::compare
