@@ -1,0 +1,72 @@
+// The fit-diagnose machinery on data whose generating model is known. (The acceptance test of the
+// loop issue uses particle simulations; this one checks the statistics on the theory itself.)
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <random>
+
+#include "compare/diagnosis.hpp"
+#include "kinetic_theory/box_model.hpp"
+
+using namespace roughgas;
+using namespace roughgas::compare;
+
+namespace {
+
+Scenario box_scenario() {
+  Scenario s = load_scenario(std::string(ROUGHGAS_SOURCE_DIR) + "/data/scenarios/drop57.toml");
+  s.contact.tangential = s.wall.tangential = TangentialModel::constant;  // fast closed-form rates
+  s.contact.tangential_restitution = s.wall.tangential_restitution = 0.2;
+  s.wall = s.contact;
+  s.data.file.clear();
+  return s;
+}
+
+MeasuredData synthetic(const Scenario& truth, std::uint64_t seed) {
+  MeasuredData d;
+  d.path = "synthetic";
+  d.particles = truth.particles.count;
+  d.box = truth.box.size;
+  d.diameter = truth.particles.diameter;
+  d.mass = truth.particles.mass;
+  d.moment_of_inertia = truth.particles.moment_of_inertia;
+  d.observed_translational_dof = d.observed_rotational_dof = 3;
+  std::vector<double> t;
+  for (int k = 0; k <= 18; ++k) t.push_back(0.25 * k);
+  const Series s = kinetic_theory::run(truth, t);
+  std::mt19937_64 rng(seed);
+  std::normal_distribution<double> g(0.0, 1.0);
+  d.columns["time"] = t;
+  for (auto [name, values] : {std::pair{"translational_energy", &s.translational_energy}, {"rotational_energy", &s.rotational_energy}}) {
+    for (double v : *values) {
+      d.columns[name].push_back(v * (1 + 0.02 * g(rng)));
+      d.columns[std::string(name) + "_sigma"].push_back(0.02 * v);
+    }
+  }
+  return d;
+}
+
+}  // namespace
+
+TEST(Diagnosis, FindsAHiddenRollingResistanceAndNothingInTheControl) {
+  FitOptions o;
+  o.candidates = {"rolling_resistance", "air_drag_linear", "wall_dissipation"};
+  o.max_effects = 1;
+  Scenario truth = box_scenario();
+  truth.effects.push_back({"rolling_resistance", {{"coefficient", 0.05}}});
+  const MeasuredData with_effect = synthetic(truth, 1);
+  const Diagnosis d = diagnose(fit_scenario(with_effect, box_scenario()), with_effect, o);
+  ASSERT_EQ(d.selected_effects, std::vector<std::string>{"rolling_resistance"});
+  EXPECT_LT(d.final_fit.rms_relative_error, 0.5 * d.baseline.rms_relative_error);
+  bool structured = false;
+  for (const auto& s : d.baseline.structure) structured |= s.systematic;
+  EXPECT_TRUE(structured) << "the baseline residual must show the missing effect";
+  const double fitted = d.final_fit.fitted.back().value;
+  EXPECT_EQ(d.final_fit.fitted.back().key, "effects.rolling_resistance.coefficient");
+  EXPECT_NEAR(fitted, 0.05, 4 * d.final_fit.fitted.back().sigma + 0.005);
+
+  const MeasuredData control = synthetic(box_scenario(), 2);
+  const Diagnosis c = diagnose(fit_scenario(control, box_scenario()), control, o);
+  EXPECT_TRUE(c.selected_effects.empty());
+  EXPECT_NEAR(c.baseline.chi2_per_dof, 1.0, 0.6);  // 2 % noise, 2 % sigmas
+}
