@@ -7,6 +7,7 @@
 #include <numeric>
 #include <random>
 
+#include "core/cell_grid.hpp"
 #include "core/error.hpp"
 
 namespace roughgas {
@@ -52,7 +53,6 @@ std::vector<Eigen::Vector3d> random_positions(const Scenario& s, std::mt19937_64
       c[a] = std::clamp(static_cast<int>(std::floor(x[a] / cell_size[a])), 0, cells[a] - 1);
     return c;
   };
-  auto index = [&](const Eigen::Vector3i& c) { return (c[2] * cells[1] + c[1]) * cells[0] + c[0]; };
 
   std::vector<Eigen::Vector3d> pos;
   pos.reserve(n);
@@ -70,30 +70,16 @@ std::vector<Eigen::Vector3d> random_positions(const Scenario& s, std::mt19937_64
     for (int a = 0; a < 3; ++a) x[a] = reg.lo[a] + (reg.hi[a] - reg.lo[a]) * u(rng);
     const Eigen::Vector3i c = cell_of(x);
     bool overlap = false;
-    for (int dz = -1; dz <= 1 && !overlap; ++dz)
-      for (int dy = -1; dy <= 1 && !overlap; ++dy)
-        for (int dx = -1; dx <= 1 && !overlap; ++dx) {
-          Eigen::Vector3i nc = c + Eigen::Vector3i(dx, dy, dz);
-          bool skip = false;
-          for (int a = 0; a < 3; ++a) {
-            if (nc[a] < 0 || nc[a] >= cells[a]) {
-              if (!reg.periodic) skip = true;
-              nc[a] = (nc[a] + cells[a]) % cells[a];
-            }
-          }
-          if (skip) continue;
-          for (int j : grid[index(nc)]) {
-            Eigen::Vector3d dr = x - pos[j];
-            if (reg.periodic)
-              for (int a = 0; a < 3; ++a) dr[a] -= reg.box[a] * std::round(dr[a] / reg.box[a]);
-            if (dr.squaredNorm() < d * d) {
-              overlap = true;
-              break;
-            }
-          }
-        }
+    for_each_neighbour_cell(c, cells, reg.periodic, [&](int cell) {
+      for (int j : grid[cell]) {
+        Eigen::Vector3d dr = x - pos[j];
+        if (reg.periodic)
+          for (int a = 0; a < 3; ++a) dr[a] -= reg.box[a] * std::round(dr[a] / reg.box[a]);
+        overlap = overlap || dr.squaredNorm() < d * d;
+      }
+    });
     if (overlap) continue;
-    grid[index(c)].push_back(static_cast<int>(pos.size()));
+    grid[cell_linear_index(c, cells)].push_back(static_cast<int>(pos.size()));
     pos.push_back(x);
   }
   return pos;

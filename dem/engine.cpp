@@ -7,6 +7,7 @@
 #include <limits>
 #include <numbers>
 
+#include "core/cell_grid.hpp"
 #include "core/error.hpp"
 #include "core/h5md.hpp"
 #include "core/hertz.hpp"
@@ -148,6 +149,20 @@ Simulation::Simulation(const Scenario& s, const ParticleState& init, std::uint64
   compute_forces();
 }
 
+// The force of a touching contact; a first touch opens the contact and counts the collision.
+ContactForce Simulation::touch(std::uint64_t key, const ContactModel& model, const ContactGeometry& c,
+                               std::uint64_t& counter) {
+  auto [it, fresh] = active_.try_emplace(key);
+  ActiveContact& a = it->second;
+  if (fresh) {
+    a.start_time = time_;
+    ++counter;
+  }
+  a.seen = step_;
+  a.max_overlap = std::max(a.max_overlap, c.overlap);
+  return contact_force(model, c, a.spring, dt_);
+}
+
 void Simulation::pair_contact(int i, int j, const Eigen::Vector3d& dr) {
   const double dist = dr.norm();
   const double r = species_.radius();
@@ -156,16 +171,8 @@ void Simulation::pair_contact(int i, int j, const Eigen::Vector3d& dr) {
   c.normal = dr / dist;
   c.relative_velocity = v_[i] - v_[j] - (r * (w_[i] + w_[j])).cross(c.normal);
   c.relative_spin = w_[i] - w_[j];
-  const std::uint64_t key = static_cast<std::uint64_t>(i) * x_.size() + static_cast<std::uint64_t>(j);
-  auto [it, fresh] = active_.try_emplace(key);
-  ActiveContact& a = it->second;
-  if (fresh) {
-    a.start_time = time_;
-    ++stats_.pair_contacts;
-  }
-  a.seen = step_;
-  a.max_overlap = std::max(a.max_overlap, c.overlap);
-  const ContactForce f = contact_force(pair_, c, a.spring, dt_);
+  const ContactForce f = touch(static_cast<std::uint64_t>(i) * x_.size() + static_cast<std::uint64_t>(j), pair_, c,
+                               stats_.pair_contacts);
   // The tangential force acts at the contact point, -R n from i and +R n from j: both spins turn
   // the same way (as in core/collision_rules.hpp).
   const Eigen::Vector3d lever = -r * c.normal.cross(f.force);
@@ -191,16 +198,7 @@ void Simulation::wall_contacts(int i) {
     c.normal[axis] = high ? -1.0 : 1.0;  // from the wall into the box
     c.relative_velocity = v_[i] - r * w_[i].cross(c.normal);
     c.relative_spin = w_[i];
-    const std::uint64_t key = x_.size() * x_.size() + 6ull * i + wall;
-    auto [it, fresh] = active_.try_emplace(key);
-    ActiveContact& a = it->second;
-    if (fresh) {
-      a.start_time = time_;
-      ++stats_.wall_contacts;
-    }
-    a.seen = step_;
-    a.max_overlap = std::max(a.max_overlap, c.overlap);
-    const ContactForce f = contact_force(wall_, c, a.spring, dt_);
+    const ContactForce f = touch(x_.size() * x_.size() + 6ull * i + wall, wall_, c, stats_.wall_contacts);
     force_[i] += f.force;
     contact_force_[i] += f.force;
     torque_[i] += -r * c.normal.cross(f.force) + f.torque;
@@ -243,33 +241,21 @@ void Simulation::compute_forces() {
   for (int i = 0; i < n; ++i) {
     if (periodic_)
       for (int a = 0; a < 3; ++a) x_[i][a] -= box_[a] * std::floor(x_[i][a] / box_[a]);
-    const Eigen::Vector3i c = cell_of(x_[i]);
-    const int k = (c[2] * cells_[1] + c[1]) * cells_[0] + c[0];
+    const int k = cell_linear_index(cell_of(x_[i]), cells_);
     cell_next_[i] = cell_head_[k];
     cell_head_[k] = i;
   }
   const double d2 = species_.diameter * species_.diameter;
   for (int i = 0; i < n; ++i) {
-    const Eigen::Vector3i c = cell_of(x_[i]);
-    for (int dz = -1; dz <= 1; ++dz)
-      for (int dy = -1; dy <= 1; ++dy)
-        for (int dx = -1; dx <= 1; ++dx) {
-          Eigen::Vector3i nc = c + Eigen::Vector3i(dx, dy, dz);
-          bool skip = false;
-          for (int a = 0; a < 3; ++a)
-            if (nc[a] < 0 || nc[a] >= cells_[a]) {
-              if (!periodic_ || cells_[a] < 3) skip = true;
-              nc[a] = (nc[a] + cells_[a]) % cells_[a];
-            }
-          if (skip) continue;
-          for (int j = cell_head_[(nc[2] * cells_[1] + nc[1]) * cells_[0] + nc[0]]; j >= 0; j = cell_next_[j]) {
-            if (j <= i) continue;
-            Eigen::Vector3d dr = x_[i] - x_[j];
-            if (periodic_)
-              for (int a = 0; a < 3; ++a) dr[a] -= box_[a] * std::round(dr[a] / box_[a]);
-            if (dr.squaredNorm() < d2) pair_contact(i, j, dr);
-          }
-        }
+    for_each_neighbour_cell(cell_of(x_[i]), cells_, periodic_, [&](int cell) {
+      for (int j = cell_head_[cell]; j >= 0; j = cell_next_[j]) {
+        if (j <= i) continue;
+        Eigen::Vector3d dr = x_[i] - x_[j];
+        if (periodic_)
+          for (int a = 0; a < 3; ++a) dr[a] -= box_[a] * std::round(dr[a] / box_[a]);
+        if (dr.squaredNorm() < d2) pair_contact(i, j, dr);
+      }
+    });
     if (!periodic_) wall_contacts(i);
   }
   body_forces();

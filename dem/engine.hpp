@@ -89,6 +89,7 @@ class Simulation {
   };
 
   void compute_forces();
+  ContactForce touch(std::uint64_t key, const ContactModel& model, const ContactGeometry& c, std::uint64_t& counter);
   void pair_contact(int i, int j, const Eigen::Vector3d& dr);
   void wall_contacts(int i);
   void body_forces();

@@ -9,6 +9,7 @@
 #include <cmath>
 #include <limits>
 
+#include "core/cell_grid.hpp"
 #include "core/collision_rules.hpp"
 #include "core/error.hpp"
 #include "core/h5md.hpp"
@@ -416,26 +417,15 @@ double Simulation::min_gap() const {
     if (!periodic_)
       for (int a = 0; a < 3; ++a)
         gap = std::min({gap, x[i][a] - species_.radius(), box_[a] - species_.radius() - x[i][a]});
-    const Eigen::Vector3i c = cell_coords(particles_[i].cell);
-    for (int dz = -1; dz <= 1; ++dz)
-      for (int dy = -1; dy <= 1; ++dy)
-        for (int dx = -1; dx <= 1; ++dx) {
-          Eigen::Vector3i nc = c + Eigen::Vector3i(dx, dy, dz);
-          bool skip = false;
-          for (int a = 0; a < 3; ++a)
-            if (nc[a] < 0 || nc[a] >= cells_[a]) {
-              if (!periodic_) skip = true;
-              nc[a] = (nc[a] + cells_[a]) % cells_[a];
-            }
-          if (skip) continue;
-          for (std::int32_t j = cell_head_[cell_index(nc)]; j >= 0; j = cell_next_[j]) {
-            if (static_cast<std::size_t>(j) <= i) continue;
-            Eigen::Vector3d dr = x[i] - x[j];
-            if (periodic_)
-              for (int a = 0; a < 3; ++a) dr[a] -= box_[a] * std::round(dr[a] / box_[a]);
-            gap = std::min(gap, dr.norm() - diameter_);
-          }
-        }
+    for_each_neighbour_cell(cell_coords(particles_[i].cell), cells_, periodic_, [&](int cell) {
+      for (std::int32_t j = cell_head_[cell]; j >= 0; j = cell_next_[j]) {
+        if (static_cast<std::size_t>(j) <= i) continue;
+        Eigen::Vector3d dr = x[i] - x[j];
+        if (periodic_)
+          for (int a = 0; a < 3; ++a) dr[a] -= box_[a] * std::round(dr[a] / box_[a]);
+        gap = std::min(gap, dr.norm() - diameter_);
+      }
+    });
   }
   return gap;
 }

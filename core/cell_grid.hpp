@@ -1,0 +1,29 @@
+#pragma once
+// The 3 x 3 x 3 block of cells around a cell of a regular grid, with periodic wrap where the box
+// is periodic (and the axis has at least three cells, so no neighbour is visited twice).
+#include <Eigen/Core>
+
+namespace roughgas {
+
+inline int cell_linear_index(const Eigen::Vector3i& c, const Eigen::Vector3i& cells) {
+  return (c[2] * cells[1] + c[1]) * cells[0] + c[0];
+}
+
+// Calls visit(linear index of the neighbour cell) for each cell of the block.
+template <class Visit>
+void for_each_neighbour_cell(const Eigen::Vector3i& c, const Eigen::Vector3i& cells, bool periodic, Visit&& visit) {
+  for (int dz = -1; dz <= 1; ++dz)
+    for (int dy = -1; dy <= 1; ++dy)
+      for (int dx = -1; dx <= 1; ++dx) {
+        Eigen::Vector3i nc = c + Eigen::Vector3i(dx, dy, dz);
+        bool inside = true;
+        for (int a = 0; a < 3; ++a)
+          if (nc[a] < 0 || nc[a] >= cells[a]) {
+            if (!periodic || cells[a] < 3) inside = false;
+            nc[a] = (nc[a] + cells[a]) % cells[a];
+          }
+        if (inside) visit(cell_linear_index(nc, cells));
+      }
+}
+
+}  // namespace roughgas
