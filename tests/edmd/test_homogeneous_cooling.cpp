@@ -84,4 +84,10 @@ INSTANTIATE_TEST_SUITE_P(
                       CoolingCase{0.8, 1.0, 1.2445, 0.01, 0.015, 8000},  // perfectly rough
                       CoolingCase{0.8, 0.0, 0.798, 0.04, 0.05, 8000},
                       CoolingCase{0.9, 0.0, 0.549, 0.04, 0.05, 8000},
-                      CoolingCase{0.8, 0.5, 1.021, 0.04, 0.05, 8000}));
+                      CoolingCase{0.8, 0.5, 1.021, 0.04, 0.05, 8000}),
+    [](const ::testing::TestParamInfo<CoolingCase>& info) {
+      std::string name = "e" + std::to_string(static_cast<int>(std::lround(100 * info.param.e))) + "_beta" +
+                         std::to_string(static_cast<int>(std::lround(100 * info.param.beta)));
+      for (char& c : name) if (c == '-') c = 'm';
+      return name;
+    });

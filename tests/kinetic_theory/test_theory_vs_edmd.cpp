@@ -69,7 +69,14 @@ TEST_P(TheoryVsEdmdPeriodic, HaffTimeAndRatio) {
 INSTANTIATE_TEST_SUITE_P(Pairs, TheoryVsEdmdPeriodic,
                          ::testing::Values(PeriodicCase{0.8, -1.0, -1.0, 0.0}, PeriodicCase{0.8, 1.0, -1.0, 0.015},
                                            PeriodicCase{0.9, 0.0, -1.0, 0.06}, PeriodicCase{0.8, 0.5, -1.0, 0.04},
-                                           PeriodicCase{0.8, 0.4, 0.5, 0.04}, PeriodicCase{0.9, 0.4, 0.2, 0.06}));
+                                           PeriodicCase{0.8, 0.4, 0.5, 0.04}, PeriodicCase{0.9, 0.4, 0.2, 0.06}),
+                         [](const ::testing::TestParamInfo<PeriodicCase>& info) {
+                           std::string name = "e" + std::to_string(std::lround(100 * info.param.e)) + "_beta" +
+                                              std::to_string(std::lround(100 * info.param.beta)) +
+                                              (info.param.mu >= 0 ? "_mu" + std::to_string(std::lround(100 * info.param.mu)) : "");
+                           for (char& c : name) if (c == '-') c = 'm';
+                           return name;
+                         });
 
 // The paper's box (30 x 30 x 40 cm, walls of the spheres' material but e_wall = 0.9), Walton
 // friction: theory against an ensemble of 16 EDMD runs. The differences are reported in the
