@@ -414,6 +414,16 @@ Diagnosis diagnose(const Scenario& scenario, const MeasuredData& data, const Fit
       if (e.name != "torsional_friction" && e.name != "clustering") candidates.push_back(e.name);
   std::vector<std::string> chosen;
   d.baseline = fit(scenario, data, chosen, options);
+  // A second start for the contact law, on the other side of the usual values: the cooling
+  // curves of e and mu trade off, and one start can end in a side minimum.
+  Scenario other = scenario;
+  other.contact.normal_restitution = scenario.contact.normal_restitution > 0.85 ? 0.7 : 0.95;
+  other.contact.friction_coefficient = scenario.contact.friction_coefficient > 0.3 ? 0.15 : 0.8;
+  other.contact.tangential_restitution = scenario.contact.tangential_restitution > 0.0 ? -0.3 : 0.5;
+  if (!options.fixed.count("contact.normal_restitution") || !options.fixed.count("contact.friction_coefficient")) {
+    FitResult second = fit(other, data, chosen, options);
+    if (second.chi2 < d.baseline.chi2) d.baseline = std::move(second);
+  }
   FitResult current = d.baseline;
   for (int round = 0; round < options.max_effects; ++round) {
     std::optional<FitResult> best;
