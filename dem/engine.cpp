@@ -12,7 +12,7 @@
 #include "core/h5md.hpp"
 #include "core/hertz.hpp"
 #include "core/progress.hpp"
-#include "kinetic_theory/viscoelastic.hpp"
+#include "core/viscoelastic.hpp"
 
 namespace roughgas::dem {
 
@@ -46,12 +46,12 @@ ContactModel build_model(const Scenario& s, const ContactLaw& law, const Contact
   m.damping.effective_mass = effective_mass;
   if (viscoelastic || law.damping == DampingModel::viscoelastic) {
     m.damping.model = DampingModel::viscoelastic;
-    const double kappa = kinetic_theory::viscoelastic_kappa(e_star, effective_radius, effective_mass);
+    const double kappa = viscoelastic_kappa(e_star, effective_radius, effective_mass);
     if (viscoelastic) {
       m.damping.coefficient = (*viscoelastic)["dissipation_time"];
     } else {
       // A such that eps(reference speed) = e: the smaller root of 1 - C1 x + C2 x^2 = e.
-      const double c1 = kinetic_theory::viscoelastic_c1(), c2 = kinetic_theory::viscoelastic_c2();
+      const double c1 = viscoelastic_c1(), c2 = viscoelastic_c2();
       const double disc = std::max(0.0, c1 * c1 - 4.0 * c2 * (1.0 - law.normal_restitution));
       const double x = (c1 - std::sqrt(disc)) / (2.0 * c2);
       m.damping.coefficient = x / (std::pow(kappa, 0.4) * std::pow(reference_speed, 0.2));

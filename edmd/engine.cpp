@@ -15,6 +15,7 @@
 #include "core/h5md.hpp"
 #include "core/hertz.hpp"
 #include "core/progress.hpp"
+#include "core/viscoelastic.hpp"
 
 namespace roughgas::edmd {
 
@@ -36,6 +37,17 @@ Simulation::Simulation(const Scenario& s)
                        ? s.edmd.collapse_time
                        : pair_contact_time(s.particles, s.contact,
                                            std::sqrt(4.0 * s.initial.translational_energy / s.particles.mass));
+  if (const EffectSpec* v = s.effect("velocity_dependent_restitution")) {
+    dissipation_time_ = (*v)["dissipation_time"];
+    const double r = s.particles.radius(), m = s.particles.mass;
+    pair_kappa_ = viscoelastic_kappa(
+        effective_modulus(s.contact.youngs_modulus, s.contact.poisson_ratio, s.contact.youngs_modulus,
+                          s.contact.poisson_ratio),
+        0.5 * r, 0.5 * m);
+    wall_kappa_ = viscoelastic_kappa(
+        effective_modulus(s.contact.youngs_modulus, s.contact.poisson_ratio, s.wall.youngs_modulus, s.wall.poisson_ratio),
+        r, m);
+  }
 }
 
 Simulation::Simulation(const Scenario& s, const ParticleState& init) : Simulation(s) {
@@ -271,8 +283,12 @@ void Simulation::process_pair(std::int32_t i, std::int32_t j, Recorder* recorder
   const bool protect = now_ - last_collision_[i] < collapse_time_ || now_ - last_collision_[j] < collapse_time_;
   static const ContactLaw elastic = elastic_smooth_law();
   const BodyInertia inertia = body_inertia(species_);
+  ContactLaw law = protect ? elastic : contact_;
+  if (!protect && dissipation_time_ > 0.0)
+    law.normal_restitution = viscoelastic_restitution(-(a.velocity - b.velocity).dot(n),
+                                                                      dissipation_time_, pair_kappa_);
   const PairCollision out = collide_pair({a.velocity, angular_velocity_[i]}, {b.velocity, angular_velocity_[j]},
-                                         n, inertia, inertia, protect ? elastic : contact_);
+                                         n, inertia, inertia, law);
   a.velocity = out.first.velocity;
   b.velocity = out.second.velocity;
   angular_velocity_[i] = out.first.angular_velocity;
@@ -298,8 +314,10 @@ void Simulation::process_wall(std::int32_t i, int wall, Recorder* recorder) {
   n[axis] = (wall % 2 == 1) ? -1.0 : 1.0;  // from the wall into the box
   const bool protect = now_ - last_collision_[i] < collapse_time_;
   static const ContactLaw elastic = elastic_smooth_law();
-  const WallCollision out =
-      collide_wall({p.velocity, angular_velocity_[i]}, n, body_inertia(species_), protect ? elastic : wall_law_);
+  ContactLaw law = protect ? elastic : wall_law_;
+  if (!protect && dissipation_time_ > 0.0)
+    law.normal_restitution = viscoelastic_restitution(-p.velocity.dot(n), dissipation_time_, wall_kappa_);
+  const WallCollision out = collide_wall({p.velocity, angular_velocity_[i]}, n, body_inertia(species_), law);
   p.velocity = out.body.velocity;
   angular_velocity_[i] = out.body.angular_velocity;
   ++p.collisions;
@@ -547,7 +565,10 @@ Simulation Simulation::from_checkpoint(const Scenario& s, const std::string& fil
 }
 
 std::vector<std::string> ignored_keys(const Scenario& s) {
-  std::vector<std::string> patterns = {"dem", "theory", "effects"};
+  // Effects with an EDMD form are used; the others are not (yet).
+  std::vector<std::string> patterns = {"dem", "theory"};
+  for (const auto& e : effect_library())
+    if (e.name != "velocity_dependent_restitution") patterns.push_back("effects." + e.name);
   for (const char* table : {"contact", "wall"})
     for (const char* key : {"normal_model", "damping", "tangential_model", "tangential_stiffness_ratio", "tangential_damping",
                             "rolling_friction", "twisting_friction"})

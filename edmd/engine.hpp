@@ -116,6 +116,9 @@ class Simulation {
 
   ParticleSpec species_;
   ContactLaw contact_, wall_law_;
+  // [effects.velocity_dependent_restitution]: e = eps(g_n) per collision (Schwager & Poeschel
+  // 1998), with the dissipation time A and the kappa of each contact type; A = 0 when off.
+  double dissipation_time_ = 0.0, pair_kappa_ = 0.0, wall_kappa_ = 0.0;
   bool periodic_;
   Eigen::Vector3d box_;
   double diameter_, diameter2_;

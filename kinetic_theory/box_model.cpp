@@ -12,7 +12,7 @@
 #include "core/error.hpp"
 #include "core/hertz.hpp"
 #include "kinetic_theory/homogeneous_cooling.hpp"
-#include "kinetic_theory/viscoelastic.hpp"
+#include "core/viscoelastic.hpp"
 
 namespace roughgas::kinetic_theory {
 

@@ -8,7 +8,7 @@
 
 #include "core/hertz.hpp"
 #include "dem/engine.hpp"
-#include "kinetic_theory/viscoelastic.hpp"
+#include "core/viscoelastic.hpp"
 #include "tests/test_support.hpp"
 
 using namespace roughgas;
@@ -136,11 +136,11 @@ TEST(DemImpact, ViscoelasticRestitutionFollowsTheSeries) {
   const double a = 2e-5;  // dissipation time, s
   const Scenario s = pair_scenario({"contact.friction_coefficient=0", "effects.velocity_dependent_restitution.dissipation_time=2e-5"});
   const double e_star = effective_modulus(50e6, 0.45, 50e6, 0.45);
-  const double kappa = kinetic_theory::viscoelastic_kappa(e_star, 0.25 * s.particles.diameter, 0.5 * s.particles.mass);
+  const double kappa = viscoelastic_kappa(e_star, 0.25 * s.particles.diameter, 0.5 * s.particles.mass);
   double previous = 1.0;
   for (double v : {0.02, 0.2, 2.0}) {
     const Impact i = collide(s, v, 0.0);
-    const double series = kinetic_theory::viscoelastic_restitution(v, a, kappa);
+    const double series = viscoelastic_restitution(v, a, kappa);
     // Second-order series (Schwager & Poeschel 1998); the third-order term is below 1e-3 here.
     EXPECT_NEAR(i.restitution, series, 3e-3) << "v " << v;
     EXPECT_LT(i.restitution, previous);  // harder impacts dissipate more

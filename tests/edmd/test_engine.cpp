@@ -6,7 +6,9 @@
 
 #include "core/error.hpp"
 #include "core/initial_state.hpp"
+#include "core/hertz.hpp"
 #include "edmd/engine.hpp"
+#include "core/viscoelastic.hpp"
 #include "tests/test_support.hpp"
 
 using namespace roughgas;
@@ -178,4 +180,25 @@ TEST(Engine, ResumedRunIsIdenticalToAnUninterruptedOne) {
   s.contact.normal_restitution = 0.7;
   s.resolved_toml += "# changed\n";
   EXPECT_THROW(edmd::run(s, 0, false, nullptr, resume), InputError);
+}
+
+TEST(Engine, VelocityDependentRestitutionFollowsTheViscoelasticSeries) {
+  // One head-on collision of two spheres: the restitution is eps(g) at the impact speed.
+  Scenario s = scenario_from(periodic_gas(2, 0.001, 1.0, -1.0, 0.0, 1.0, "[effects.velocity_dependent_restitution]\n"
+                                                                       "dissipation_time = 1e-5\n"),
+                             {"edmd.collapse_time=0"});
+  ParticleState st;
+  const double g = 0.8;  // m/s
+  st.position = {Eigen::Vector3d(0.10, 0.05, 0.05), Eigen::Vector3d(0.05, 0.05, 0.05)};
+  st.velocity = {Eigen::Vector3d(-g / 2, 0, 0), Eigen::Vector3d(g / 2, 0, 0)};
+  st.angular_velocity = {Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero()};
+  edmd::Simulation sim(s, st);
+  sim.run(0.06);  // the spheres meet at t = 0.05 s
+  ASSERT_EQ(sim.statistics().pair_collisions, 1u);
+  const auto after = sim.state();
+  const double e_star = effective_modulus(s.contact.youngs_modulus, s.contact.poisson_ratio, s.contact.youngs_modulus,
+                                          s.contact.poisson_ratio);
+  const double kappa = viscoelastic_kappa(e_star, 0.5 * s.particles.radius(), 0.5 * s.particles.mass);
+  EXPECT_NEAR((after.velocity[0] - after.velocity[1]).x() / g, viscoelastic_restitution(g, 1e-5, kappa), 1e-12);
+  EXPECT_LT((after.velocity[0] - after.velocity[1]).x() / g, 0.99);
 }

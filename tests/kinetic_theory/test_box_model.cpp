@@ -11,7 +11,7 @@
 #include "core/hertz.hpp"
 #include "kinetic_theory/box_model.hpp"
 #include "kinetic_theory/homogeneous_cooling.hpp"
-#include "kinetic_theory/viscoelastic.hpp"
+#include "core/viscoelastic.hpp"
 #include "tests/test_support.hpp"
 
 using namespace roughgas;

@@ -8,7 +8,7 @@
 #include <cmath>
 #include <numbers>
 
-namespace roughgas::kinetic_theory {
+namespace roughgas {
 
 // C1 = Gamma(3/5) sqrt(pi) / (2^{1/5} 5^{2/5} Gamma(21/10)), C2 = (3/5) C1^2.
 inline double viscoelastic_c1() {
@@ -40,4 +40,4 @@ inline double viscoelastic_cooling_time(double dissipation_time, double kappa, d
                 dissipation_time * std::pow(kappa, 0.4) * n_sigma2_chi * std::pow(temperature / mass, 0.6));
 }
 
-}  // namespace roughgas::kinetic_theory
+}  // namespace roughgas
