@@ -7,6 +7,8 @@
 #include <atomic>
 #include <chrono>
 #include <cmath>
+#include <filesystem>
+#include <fstream>
 #include <thread>
 
 #include "core/error.hpp"
@@ -79,6 +81,8 @@ double interpolate_loglog(const std::vector<double>& t, const std::vector<double
   return (1 - w) * y[k - 1] + w * y[k];
 }
 
+}  // namespace
+
 double interpolate(const std::vector<double>& t, const std::vector<double>& y, double x) {
   if (x <= t.front()) return y.front();
   if (x >= t.back()) return y.back();
@@ -86,8 +90,6 @@ double interpolate(const std::vector<double>& t, const std::vector<double>& y, d
   const double w = (x - t[k - 1]) / (t[k] - t[k - 1]);
   return (1 - w) * y[k - 1] + w * y[k];
 }
-
-}  // namespace
 
 ModelResult run_model(const Scenario& s, const std::string& model, int realizations, const MeasuredData* data,
                       bool show_progress) {
@@ -240,6 +242,16 @@ ScenarioComparison compare_scenario(const Scenario& s, const std::vector<std::st
     c.summaries[m] = sum;
   }
   return c;
+}
+
+void write_text_file(const std::string& path, const std::string& text) {
+  const std::string temp = path + ".partial";
+  {
+    std::ofstream out(temp, std::ios::trunc);
+    out << text;
+    if (!out) throw InputError(fmt::format("cannot write '{}'", temp));
+  }
+  std::filesystem::rename(temp, path);
 }
 
 }  // namespace roughgas::compare

@@ -1,5 +1,7 @@
 #include "compare/diagnosis.hpp"
 
+#include "compare/comparison.hpp"
+
 #include <fmt/format.h>
 #include <gsl/gsl_blas.h>
 #include <gsl/gsl_errno.h>
@@ -151,14 +153,7 @@ std::map<std::string, std::vector<double>> predict(const Scenario& s, const Meas
       series.collisions_wall[i] /= r;
     }
   }
-  auto at = [&](const std::vector<double>& y, double t) {
-    const auto& ts = series.time;
-    if (t <= ts.front()) return y.front();
-    if (t >= ts.back()) return y.back();
-    const std::size_t k = std::upper_bound(ts.begin(), ts.end(), t) - ts.begin();
-    const double w = (t - ts[k - 1]) / (ts[k] - ts[k - 1]);
-    return (1 - w) * y[k - 1] + w * y[k];
-  };
+  auto at = [&](const std::vector<double>& y, double t) { return interpolate(series.time, y, t); };
   std::map<std::string, std::vector<double>> out;
   for (auto [name, axes, comps] :
        {std::tuple{std::string("translational_energy"), d.translational_axes(), &series.translational_energy_components},
@@ -475,15 +470,6 @@ nlohmann::json structure_json(const FitResult& r) {
   return j;
 }
 
-void write_text(const std::filesystem::path& path, const std::string& text) {
-  const std::filesystem::path temp = path.string() + ".partial";
-  {
-    std::ofstream out(temp);
-    if (!out) throw InputError(fmt::format("cannot write '{}'", temp.string()));
-    out << text;
-  }
-  std::filesystem::rename(temp, path);
-}
 
 }  // namespace
 
@@ -508,7 +494,7 @@ void write_diagnosis(const Diagnosis& d, const MeasuredData& data, const std::st
   j["error_after"] = {{"rms_relative_error", d.final_fit.rms_relative_error}};
   j["residual_structure_before"] = structure_json(d.baseline);
   j["residual_structure_after"] = structure_json(d.final_fit);
-  write_text(fs::path(directory) / "diagnosis.json", j.dump(2) + "\n");
+  write_text_file((fs::path(directory) / "diagnosis.json").string(), j.dump(2) + "\n");
 
   // Curves for the plots: data, baseline and final model, residuals.
   nlohmann::json curves;
@@ -519,7 +505,7 @@ void write_diagnosis(const Diagnosis& d, const MeasuredData& data, const std::st
   curves["residual_before"] = d.baseline.residual;
   curves["residual_after"] = d.final_fit.residual;
   curves["selected_effects"] = d.selected_effects;
-  write_text(fs::path(directory) / "curves.json", curves.dump() + "\n");
+  write_text_file((fs::path(directory) / "curves.json").string(), curves.dump() + "\n");
   const std::string script = (fs::path(ROUGHGAS_SOURCE_DIR) / "compare" / "fit_plots.py").string();
   const std::string command = fmt::format("'{}' '{}' '{}'", python, script, directory);
   if (std::system(command.c_str()) != 0) throw InputError(fmt::format("plotting failed: {}", command));
@@ -546,7 +532,7 @@ void write_diagnosis(const Diagnosis& d, const MeasuredData& data, const std::st
                       b.log_trend_t, a.log_trend_slope, a.log_trend_t, b.systematic ? "yes" : "no", a.systematic ? "yes" : "no");
   }
   md << "\n![fit](fit.png)\n";
-  write_text(fs::path(directory) / "report.md", md.str());
+  write_text_file((fs::path(directory) / "report.md").string(), md.str());
 }
 
 std::string effect_library_text() {

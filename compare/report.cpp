@@ -19,18 +19,6 @@ namespace {
 
 namespace fs = std::filesystem;
 
-// Writes `text` to `path` through a temporary file and a rename.
-void write_file(const fs::path& path, const std::string& text, std::ios::openmode mode = std::ios::out) {
-  const fs::path temp = path.string() + ".partial";
-  {
-    std::ofstream out(temp, mode | std::ios::trunc);
-    if (!out) throw InputError(fmt::format("cannot write '{}'", temp.string()));
-    out << text;
-    if (!out) throw InputError(fmt::format("cannot write '{}'", temp.string()));
-  }
-  fs::rename(temp, path);
-}
-
 nlohmann::json to_json(const Summary& s) {
   nlohmann::json j;
   j["tau"] = s.haff.tau;
@@ -189,7 +177,7 @@ void write_report(const std::vector<ScenarioComparison>& comparisons, const std:
       sc["data"]["source"] = c.data->source;
     }
   }
-  write_file(dir / "summary.json", summary.dump(2) + "\n");
+  write_text_file((dir / "summary.json").string(), summary.dump(2) + "\n");
 
   // Plots from results.h5 and summary.json (matplotlib, Agg backend).
   const fs::path script = fs::path(ROUGHGAS_SOURCE_DIR) / "compare" / "plots.py";
@@ -231,8 +219,8 @@ void write_report(const std::vector<ScenarioComparison>& comparisons, const std:
         "E(t) = E0/(1 + t/tau)^2 over the data's time window (ensemble standard errors as weights for the "
         "particle models); E_R/E_T at the listed times; N_pp/N_wall at the end of the window.\n";
   html << "</body></html>\n";
-  write_file(dir / "report.md", md.str());
-  write_file(dir / "report.html", html.str());
+  write_text_file((dir / "report.md").string(), md.str());
+  write_text_file((dir / "report.html").string(), html.str());
 }
 
 }  // namespace roughgas::compare

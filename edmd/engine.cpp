@@ -269,6 +269,15 @@ void Simulation::advance_particle(std::int32_t i) {
   p.time = now_;
 }
 
+// The contact law of one collision: the scenario's, with the viscoelastic restitution at this
+// impact speed when [effects.velocity_dependent_restitution] is on.
+ContactLaw Simulation::law_at(const ContactLaw& law, double impact_speed, double kappa) const {
+  if (dissipation_time_ <= 0.0) return law;
+  ContactLaw out = law;
+  out.normal_restitution = viscoelastic_restitution(impact_speed, dissipation_time_, kappa);
+  return out;
+}
+
 void Simulation::process_pair(std::int32_t i, std::int32_t j, Recorder* recorder) {
   if (i > j) std::swap(i, j);  // canonical order, as in scan_cells
   advance_particle(i);
@@ -283,12 +292,9 @@ void Simulation::process_pair(std::int32_t i, std::int32_t j, Recorder* recorder
   const bool protect = now_ - last_collision_[i] < collapse_time_ || now_ - last_collision_[j] < collapse_time_;
   static const ContactLaw elastic = elastic_smooth_law();
   const BodyInertia inertia = body_inertia(species_);
-  ContactLaw law = protect ? elastic : contact_;
-  if (!protect && dissipation_time_ > 0.0)
-    law.normal_restitution = viscoelastic_restitution(-(a.velocity - b.velocity).dot(n),
-                                                                      dissipation_time_, pair_kappa_);
   const PairCollision out = collide_pair({a.velocity, angular_velocity_[i]}, {b.velocity, angular_velocity_[j]},
-                                         n, inertia, inertia, law);
+                                         n, inertia, inertia,
+                                         protect ? elastic : law_at(contact_, -(a.velocity - b.velocity).dot(n), pair_kappa_));
   a.velocity = out.first.velocity;
   b.velocity = out.second.velocity;
   angular_velocity_[i] = out.first.angular_velocity;
@@ -314,10 +320,8 @@ void Simulation::process_wall(std::int32_t i, int wall, Recorder* recorder) {
   n[axis] = (wall % 2 == 1) ? -1.0 : 1.0;  // from the wall into the box
   const bool protect = now_ - last_collision_[i] < collapse_time_;
   static const ContactLaw elastic = elastic_smooth_law();
-  ContactLaw law = protect ? elastic : wall_law_;
-  if (!protect && dissipation_time_ > 0.0)
-    law.normal_restitution = viscoelastic_restitution(-p.velocity.dot(n), dissipation_time_, wall_kappa_);
-  const WallCollision out = collide_wall({p.velocity, angular_velocity_[i]}, n, body_inertia(species_), law);
+  const WallCollision out = collide_wall({p.velocity, angular_velocity_[i]}, n, body_inertia(species_),
+                                         protect ? elastic : law_at(wall_law_, -p.velocity.dot(n), wall_kappa_));
   p.velocity = out.body.velocity;
   angular_velocity_[i] = out.body.angular_velocity;
   ++p.collisions;

@@ -108,6 +108,7 @@ class Simulation {
   void predict_after_crossing(std::int32_t i, int axis, int direction);
   void schedule(std::int32_t i);
 
+  ContactLaw law_at(const ContactLaw& law, double impact_speed, double kappa) const;
   void process_pair(std::int32_t i, std::int32_t j, Recorder* recorder);
   void process_wall(std::int32_t i, int wall, Recorder* recorder);
   void process_crossing(std::int32_t i);

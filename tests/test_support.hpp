@@ -26,6 +26,12 @@ inline Line fit_line(const std::vector<double>& x, const std::vector<double>& y)
   return {(sy - slope * sx) / n, slope};
 }
 
+// The paper's rubber spheres as a [particles] table (d = 3.5 cm, m = 22.4 g, I = 27.4 g cm^2).
+inline std::string rubber_spheres(int count) {
+  return "[particles]\ncount = " + std::to_string(count) +
+         "\ndiameter = 0.035\nmass = 0.0224\nmoment_of_inertia = 2.74e-6\n";
+}
+
 // Haff's law E = E0/(1 + t/tau)^2 fitted over t in [t_min, t_max] as the straight line
 // sqrt(E(0)/E(t)) = c (1 + t/tau): tau = intercept/slope, E0 free through c.
 struct HaffFit {

@@ -13,13 +13,30 @@ function(expect_failure expected_text)
   endif()
 endfunction()
 
+# The H5MD layout of a written file, checked with h5py (skipped with a warning without h5py).
+function(check_h5md file)
+  execute_process(COMMAND ${PYTHON} ${SOURCE}/tests/core/check_h5md.py ${file} ${ARGN} --parameters
+                  RESULT_VARIABLE rc OUTPUT_VARIABLE pyout ERROR_VARIABLE pyerr)
+  if(rc EQUAL 2)
+    message(WARNING "h5py not available: H5MD structure of ${file} not checked")
+  elseif(NOT rc EQUAL 0)
+    message(FATAL_ERROR "H5MD check of ${file} failed:\n${pyout}\n${pyerr}")
+  endif()
+endfunction()
+
+# A run that must succeed.
+function(run_ok label)
+  execute_process(COMMAND ${ROUGHGAS} ${ARGN} RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
+  if(NOT rc EQUAL 0)
+    message(FATAL_ERROR "${label} failed (${rc}):\n${out}\n${err}")
+  endif()
+  set(stdout "${out}" PARENT_SCOPE)
+  set(stderr "${err}" PARENT_SCOPE)
+endfunction()
+
 set(out ${WORK}/drop57.h5)
 file(REMOVE ${out})
-execute_process(COMMAND ${ROUGHGAS} run --model edmd ${SOURCE}/data/scenarios/drop57.toml -o ${out}
-                RESULT_VARIABLE rc OUTPUT_VARIABLE stdout ERROR_VARIABLE stderr)
-if(NOT rc EQUAL 0)
-  message(FATAL_ERROR "roughgas run failed (${rc}):\n${stdout}\n${stderr}")
-endif()
+run_ok("roughgas run --model edmd" run --model edmd ${SOURCE}/data/scenarios/drop57.toml -o ${out})
 if(NOT stderr STREQUAL "")
   message(FATAL_ERROR "not on a terminal, the run must stay quiet on stderr:\n${stderr}")
 endif()
@@ -27,53 +44,28 @@ file(GLOB leftovers ${WORK}/*.partial-*)
 if(leftovers)
   message(FATAL_ERROR "temporary files left behind: ${leftovers}")
 endif()
-execute_process(COMMAND ${PYTHON} ${SOURCE}/tests/core/check_h5md.py ${out}
-                        --observable translational_energy --observable rotational_energy
-                        --observable collisions_particle --observable collisions_wall --parameters
-                RESULT_VARIABLE rc OUTPUT_VARIABLE pyout ERROR_VARIABLE pyerr)
-if(rc EQUAL 2)
-  message(WARNING "h5py not available: H5MD structure not checked with h5py")
-elseif(NOT rc EQUAL 0)
-  message(FATAL_ERROR "H5MD check failed:\n${pyout}\n${pyerr}")
-endif()
+check_h5md(${out} --observable translational_energy --observable rotational_energy
+           --observable collisions_particle --observable collisions_wall)
 
 # The theory writes the same observables in the same layout.
 set(theory_out ${WORK}/drop57_theory.h5)
-execute_process(COMMAND ${ROUGHGAS} run --model theory ${SOURCE}/data/scenarios/drop57.toml -o ${theory_out}
-                RESULT_VARIABLE rc OUTPUT_VARIABLE stdout ERROR_VARIABLE stderr)
-if(NOT rc EQUAL 0)
-  message(FATAL_ERROR "roughgas run --model theory failed (${rc}):\n${stdout}\n${stderr}")
-endif()
+run_ok("roughgas run --model theory" run --model theory ${SOURCE}/data/scenarios/drop57.toml -o ${theory_out})
 string(FIND "${stdout}" "homogeneous cooling: T_r/T_t" pos)
 if(pos EQUAL -1)
   message(FATAL_ERROR "the theory run does not report its homogeneous cooling state:\n${stdout}")
 endif()
-execute_process(COMMAND ${PYTHON} ${SOURCE}/tests/core/check_h5md.py ${theory_out}
-                        --observable translational_energy --observable rotational_energy
-                        --observable collisions_particle --observable collisions_wall --observable sonine_a20 --parameters
-                RESULT_VARIABLE rc OUTPUT_VARIABLE pyout ERROR_VARIABLE pyerr)
-if(NOT rc EQUAL 0 AND NOT rc EQUAL 2)
-  message(FATAL_ERROR "H5MD check of the theory output failed:\n${pyout}\n${pyerr}")
-endif()
+check_h5md(${theory_out} --observable translational_energy --observable rotational_energy
+           --observable collisions_particle --observable collisions_wall --observable sonine_a20)
 
 # The DEM writes the same observables plus its contacts and sensors.
 set(dem_out ${WORK}/drop57_dem.h5)
-execute_process(COMMAND ${ROUGHGAS} run --model dem ${SOURCE}/data/scenarios/drop57.toml -o ${dem_out}
-                        --set run.duration=1.0 --set output.histogram_times=[0.5] --set dem.sensor_particles=[3]
-                RESULT_VARIABLE rc OUTPUT_VARIABLE stdout ERROR_VARIABLE stderr)
-if(NOT rc EQUAL 0)
-  message(FATAL_ERROR "roughgas run --model dem failed (${rc}):\n${stdout}\n${stderr}")
-endif()
+run_ok("roughgas run --model dem" run --model dem ${SOURCE}/data/scenarios/drop57.toml -o ${dem_out}
+       --set run.duration=1.0 --set output.histogram_times=[0.5] --set dem.sensor_particles=[3])
 string(FIND "${stderr}" "dem does not use: contact.tangential" pos)
 if(pos EQUAL -1)
   message(FATAL_ERROR "the DEM run does not say which keys it ignores:\n${stderr}")
 endif()
-execute_process(COMMAND ${PYTHON} ${SOURCE}/tests/core/check_h5md.py ${dem_out}
-                        --observable translational_energy --observable collisions_particle --parameters
-                RESULT_VARIABLE rc OUTPUT_VARIABLE pyout ERROR_VARIABLE pyerr)
-if(NOT rc EQUAL 0 AND NOT rc EQUAL 2)
-  message(FATAL_ERROR "H5MD check of the DEM output failed:\n${pyout}\n${pyerr}")
-endif()
+check_h5md(${dem_out} --observable translational_energy --observable collisions_particle)
 execute_process(COMMAND ${PYTHON} -c "import h5py,sys; f=h5py.File(sys.argv[1]); assert f['contacts/duration'].shape[0] > 0; assert f['sensors/particle_3/acceleration'].shape[1] == 3; assert f['sensors/particle_3/time'].shape[0] > 1500"
                         ${dem_out} RESULT_VARIABLE rc OUTPUT_VARIABLE pyout ERROR_VARIABLE pyerr)
 if(NOT rc EQUAL 0)
@@ -95,12 +87,8 @@ endif()
 # roughgas compare: the report's files, and a corrupt data file refused with its line.
 set(cmp ${WORK}/compare)
 file(REMOVE_RECURSE ${cmp})
-execute_process(COMMAND ${ROUGHGAS} compare ${SOURCE}/data/scenarios/drop57.toml --models theory,edmd
-                        --realizations 2 -o ${cmp} -q
-                RESULT_VARIABLE rc OUTPUT_VARIABLE stdout ERROR_VARIABLE stderr)
-if(NOT rc EQUAL 0)
-  message(FATAL_ERROR "roughgas compare failed (${rc}):\n${stdout}\n${stderr}")
-endif()
+run_ok("roughgas compare" compare ${SOURCE}/data/scenarios/drop57.toml --models theory,edmd --realizations 2
+       -o ${cmp} -q)
 foreach(f results.h5 summary.json report.md report.html drop57.png drop57.pdf)
   if(NOT EXISTS ${cmp}/${f})
     message(FATAL_ERROR "roughgas compare did not write ${f}")

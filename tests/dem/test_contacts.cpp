@@ -23,12 +23,7 @@ Scenario pair_scenario(const std::vector<std::string>& set) {
   return scenario_from(R"(
 [box]
 size = [1.0, 1.0, 1.0]
-[particles]
-count = 2
-diameter = 0.035
-mass = 0.0224
-moment_of_inertia = 2.74e-6
-[contact]
+)" + roughgas::testing::rubber_spheres(2) + R"([contact]
 normal_restitution = 0.8
 tangential = "coulomb"
 friction_coefficient = 0.5
@@ -201,12 +196,7 @@ TEST(DemWall, WallRestitutionAndContactCount) {
   Scenario s = scenario_from(R"(
 [box]
 size = [0.3, 0.3, 0.3]
-[particles]
-count = 1
-diameter = 0.035
-mass = 0.0224
-moment_of_inertia = 2.74e-6
-[contact]
+)" + roughgas::testing::rubber_spheres(1) + R"([contact]
 normal_restitution = 0.8
 [wall]
 normal_restitution = 0.6

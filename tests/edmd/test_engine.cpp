@@ -57,12 +57,7 @@ TEST(Engine, ElasticWallsKeepEverySphereInsideAndConserveEnergy) {
 [box]
 size = [0.30, 0.30, 0.40]
 boundary = "walls"
-[particles]
-count = 300
-diameter = 0.035
-mass = 0.0224
-moment_of_inertia = 2.74e-6
-[contact]
+)" + roughgas::testing::rubber_spheres(300) + R"([contact]
 normal_restitution = 1.0
 tangential = "constant"
 tangential_restitution = 1.0

@@ -147,12 +147,7 @@ TEST(BoxModel, WallsOfTheSameMaterialLeaveTheRatioUnchanged) {
   const std::string same_walls = R"(
 [box]
 size = [0.30, 0.30, 0.40]
-[particles]
-count = 57
-diameter = 0.035
-mass = 0.0224
-moment_of_inertia = 2.74e-6
-[contact]
+)" + roughgas::testing::rubber_spheres(57) + R"([contact]
 normal_restitution = 0.8
 tangential_restitution = 0.2
 [initial]
@@ -236,12 +231,7 @@ TEST(Effects, ResidualAccelerationLimits) {
   const Scenario s = scenario_from(R"(
 [box]
 size = [0.3, 0.3, 0.4]
-[particles]
-count = 57
-diameter = 0.035
-mass = 0.0224
-moment_of_inertia = 2.74e-6
-[contact]
+)" + roughgas::testing::rubber_spheres(57) + R"([contact]
 normal_restitution = 0.8
 [initial]
 translational_energy = 1e-3
