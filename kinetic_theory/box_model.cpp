@@ -79,11 +79,11 @@ Derivatives BoxModel::derivatives(double t_t, double t_r) const {
   if (t_t == 0.0) return d;
   // Per particle dE/dt = (omega/2) <dE>_pair (two partners share a collision) and
   // nu_w <dE>_wall; dT = (2/3) dE.
-  const EnergyChange pair = mean_energy_change(pair_geometry(p, t_t, t_r), pair_law_, pair_restitution_);
+  const EnergyChange pair = impact_average(pair_table_, pair_law_, pair_restitution_, t_t, t_r);
   d.translational_temperature = omega / 3.0 * pair.translational;
   d.rotational_temperature = omega / 3.0 * pair.rotational;
   if (nu > 0.0) {
-    const EnergyChange wall = mean_energy_change(wall_geometry(p, t_t, t_r), wall_law_, wall_restitution_);
+    const EnergyChange wall = impact_average(wall_table_, wall_law_, wall_restitution_, t_t, t_r);
     d.translational_temperature += 2.0 / 3.0 * nu * wall.translational;
     d.rotational_temperature += 2.0 / 3.0 * nu * wall.rotational;
   }
@@ -102,6 +102,34 @@ Derivatives BoxModel::derivatives(double t_t, double t_r) const {
     }
   }
   return d;
+}
+
+EnergyChange BoxModel::impact_average(ScaledTable& table, const ContactLaw& law, const RestitutionLaw& restitution,
+                                      double t_t, double t_r) const {
+  const ParticleSpec& p = scenario_.particles;
+  auto direct = [&](double tt, double tr) {
+    return mean_energy_change(table.walls ? wall_geometry(p, tt, tr) : pair_geometry(p, tt, tr), law, restitution);
+  };
+  constexpr double kStep = 1.0 / 64.0;  // grid spacing in ln(theta)
+  const double theta = t_r / t_t;
+  if (law.tangential != TangentialModel::coulomb || restitution || !(theta > 1e-8 && theta < 1e8))
+    return direct(t_t, t_r);
+  const double u = std::log(theta) / kStep;
+  const long k = static_cast<long>(std::floor(u));
+  const double x = u - static_cast<double>(k);  // in [0, 1): nodes k-1, k, k+1, k+2
+  const double w[4] = {-x * (x - 1) * (x - 2) / 6, (x + 1) * (x - 1) * (x - 2) / 2, -(x + 1) * x * (x - 2) / 2,
+                       (x + 1) * x * (x - 1) / 6};
+  EnergyChange out{0.0, 0.0};
+  for (int j = 0; j < 4; ++j) {
+    auto it = table.nodes.find(k - 1 + j);
+    if (it == table.nodes.end())
+      it = table.nodes.emplace(k - 1 + j, direct(1.0, std::exp(static_cast<double>(k - 1 + j) * kStep))).first;
+    out.translational += w[j] * it->second.translational;
+    out.rotational += w[j] * it->second.rotational;
+  }
+  out.translational *= t_t;
+  out.rotational *= t_t;
+  return out;
 }
 
 HomogeneousCooling BoxModel::homogeneous_cooling() const {

@@ -6,6 +6,7 @@
 // where <dE> are the mean energy changes per collision of impact_averages.hpp, omega the
 // Enskog pair collision frequency and nu_w the effusion rate onto the walls (theory notes §1,
 // §5a, §7), each with the finite-box corrections of TheorySpec.
+#include <unordered_map>
 #include <vector>
 
 #include "core/observables.hpp"
@@ -58,6 +59,19 @@ class BoxModel {
   double pair_rate_ = 0.0;  // omega / sqrt(T_t/m)
   double wall_rate_ = 0.0;  // nu_w / sqrt(T_t/m)
   std::vector<const EffectSpec*> additive_;
+
+  // With a speed-independent restitution every impact average is T_t times a function of
+  // theta = T_r/T_t alone (the rules are homogeneous of degree one in the velocities). For the
+  // Walton law, whose averages need quadrature, that function is tabulated lazily on a uniform
+  // grid in ln(theta) and read by cubic Lagrange interpolation (relative error below 1e-9,
+  // tests/kinetic_theory/test_box_model.cpp): a fit integrates the equations thousands of times.
+  struct ScaledTable {
+    bool walls = false;  // wall geometry, else pair
+    std::unordered_map<long, EnergyChange> nodes;
+  };
+  EnergyChange impact_average(ScaledTable& table, const ContactLaw& law, const RestitutionLaw& restitution,
+                              double translational_temperature, double rotational_temperature) const;
+  mutable ScaledTable pair_table_{false, {}}, wall_table_{true, {}};
 };
 
 // Scenario keys the kinetic theory does not use (particle-level settings, other models' tables).

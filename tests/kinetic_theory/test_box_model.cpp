@@ -255,3 +255,24 @@ acceleration = 0.1
   // No walls, no effect.
   EXPECT_EQ(info.theory_rates(spec, {1e-3, 0.6e-3, 5.0, 0.0, e, e, &s}).translational, 0.0);
 }
+
+// The tabulated Walton averages against the direct quadrature, pairs and walls, across ratios
+// far apart and temperatures over eight decades (the table is scale-free).
+TEST(BoxModel, TabulatedWaltonAveragesMatchTheQuadrature) {
+  const Scenario s = load_scenario(std::string(ROUGHGAS_SOURCE_DIR) + "/data/scenarios/drop57.toml");
+  const BoxModel model(s);
+  std::mt19937_64 rng(7);
+  std::uniform_real_distribution<double> log_theta(std::log(1e-3), std::log(1e3)), log_t(std::log(1e-9), std::log(1e-1));
+  for (int k = 0; k < 200; ++k) {
+    const double t_t = std::exp(log_t(rng)), t_r = t_t * std::exp(log_theta(rng));
+    const Derivatives d = model.derivatives(t_t, t_r);
+    const EnergyChange pair = mean_energy_change(pair_geometry(s.particles, t_t, t_r), s.contact);
+    const EnergyChange wall = mean_energy_change(wall_geometry(s.particles, t_t, t_r), s.wall);
+    const double omega = model.pair_collision_frequency(t_t), nu = model.wall_collision_frequency(t_t);
+    const double dt = omega / 3.0 * pair.translational + 2.0 / 3.0 * nu * wall.translational;
+    const double dr = omega / 3.0 * pair.rotational + 2.0 / 3.0 * nu * wall.rotational;
+    const double scale = omega * (t_t + t_r);  // the size of the terms
+    EXPECT_NEAR(d.translational_temperature, dt, 1e-9 * scale) << t_t << " " << t_r;
+    EXPECT_NEAR(d.rotational_temperature, dr, 1e-9 * scale) << t_t << " " << t_r;
+  }
+}
