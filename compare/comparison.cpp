@@ -29,8 +29,9 @@ Series run_one(const Scenario& s, const std::string& model, int realization) {
   throw InputError(fmt::format("unknown model '{}': allowed edmd, dem, theory", model));
 }
 
-// Named observables of one realization.
-std::map<std::string, std::vector<double>> observables(const Series& s, const MeasuredData* data) {
+}  // namespace
+
+std::map<std::string, std::vector<double>> named_observables(const Series& s, const MeasuredData* data) {
   std::map<std::string, std::vector<double>> o;
   o["translational_energy"] = s.translational_energy;
   o["rotational_energy"] = s.rotational_energy;
@@ -56,6 +57,8 @@ std::map<std::string, std::vector<double>> observables(const Series& s, const Me
   }
   return o;
 }
+
+namespace {
 
 std::vector<double> intervals(const Series& s, int particles) {
   std::vector<double> last(static_cast<std::size_t>(particles), -1.0), out;
@@ -128,7 +131,7 @@ ModelResult run_model(const Scenario& s, const std::string& model, int realizati
   r.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   std::vector<std::map<std::string, std::vector<double>>> obs;
   for (const auto& run : runs) {
-    obs.push_back(observables(run, data));
+    obs.push_back(named_observables(run, data));
     const auto iv = intervals(run, s.particles.count);
     r.collision_intervals.insert(r.collision_intervals.end(), iv.begin(), iv.end());
   }
@@ -147,6 +150,7 @@ ModelResult run_model(const Scenario& s, const std::string& model, int realizati
     r.mean[name] = std::move(mean);
     r.standard_error[name] = std::move(se);
   }
+  r.runs = std::move(obs);
   return r;
 }
 

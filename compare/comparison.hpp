@@ -7,6 +7,7 @@
 
 #include "compare/fit.hpp"
 #include "compare/measured_data.hpp"
+#include "core/observables.hpp"
 #include "core/scenario.hpp"
 
 namespace roughgas::compare {
@@ -19,6 +20,7 @@ struct ModelResult {
   int realizations = 1;
   std::vector<double> time;
   std::map<std::string, std::vector<double>> mean, standard_error;
+  std::vector<std::map<std::string, std::vector<double>>> runs;  // each realization's observables
   std::vector<double> collision_intervals;  // s, between consecutive collisions of one particle
   double wall_seconds = 0.0;
 };
@@ -27,6 +29,9 @@ struct ModelResult {
 // cores, results in realization order so the ensemble is the same whatever the scheduling.
 ModelResult run_model(const Scenario& scenario, const std::string& model, int realizations,
                       const MeasuredData* data, bool show_progress);
+
+// The named observables of ModelResult for one run (the observed parts when data are given).
+std::map<std::string, std::vector<double>> named_observables(const Series& series, const MeasuredData* data);
 
 // The numbers of the report's table for one model or for the data.
 struct Summary {

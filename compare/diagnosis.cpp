@@ -3,6 +3,7 @@
 #include "compare/comparison.hpp"
 
 #include <fmt/format.h>
+#include <fmt/ranges.h>
 #include <gsl/gsl_blas.h>
 #include <gsl/gsl_errno.h>
 #include <gsl/gsl_multifit_nlinear.h>
@@ -57,7 +58,8 @@ void set_key(Scenario& s, const std::string& key, double v) {
 
 bool walls_follow_contact(const Scenario& s) { return s.effect("wall_dissipation") == nullptr; }
 
-// The walls of the paper's DEM are of the spheres' material; wall_dissipation gives them their own.
+// The walls of the paper's DEM are of the spheres' material; wall_dissipation gives them their
+// own (every model reads them through wall_contact_law).
 void apply(Scenario& s, const std::vector<FittedParameter>& p, const FitOptions& o) {
   for (const auto& [k, v] : o.fixed)
     if (k.rfind("effects.", 0) != 0 || s.effect(k.substr(8, k.find('.', 8) - 8))) set_key(s, k, v);
@@ -69,12 +71,6 @@ void apply(Scenario& s, const std::vector<FittedParameter>& p, const FitOptions&
       if (o.fixed.count(std::string("wall.") + k)) set_key(s, std::string("wall.") + k, o.fixed.at(std::string("wall.") + k));
     s.wall.youngs_modulus = keep.youngs_modulus;
     s.wall.poisson_ratio = keep.poisson_ratio;
-  } else {
-    const EffectSpec& w = *s.effect("wall_dissipation");
-    s.wall.normal_restitution = w["normal_restitution"];
-    s.wall.tangential = TangentialModel::coulomb;
-    s.wall.tangential_restitution = w["tangential_restitution"];
-    s.wall.friction_coefficient = w["friction_coefficient"];
   }
 }
 
@@ -120,54 +116,196 @@ std::vector<Observed> observables(const MeasuredData& d) {
   return out;
 }
 
-// The model's prediction of each observable at the data's times.
-std::map<std::string, std::vector<double>> predict(const Scenario& s, const MeasuredData& d, const std::string& model) {
-  Series series;
-  if (model == "theory") {
-    series = kinetic_theory::run(s, d.time());
-  } else {
-    // Particle models: an ensemble of run.realizations on a linear grid, interpolated.
-    Scenario sc = s;
-    sc.run.duration = d.time().back();
-    sc.run.spacing = SampleSpacing::linear;
-    sc.run.samples = 200;
-    sc.output.histogram_times.clear();
-    sc.output.collision_log = false;
-    sc.output.snapshots = 0;
-    const int r = std::max(1, sc.run.realizations);
-    for (int k = 0; k < r; ++k) {
-      const Series one = model == "dem" ? dem::run(sc, k).series : edmd::run(sc, k);
-      if (k == 0) series = one;
-      else
-        for (std::size_t i = 0; i < one.time.size(); ++i) {
-          series.translational_energy_components[i] += one.translational_energy_components[i];
-          series.rotational_energy_components[i] += one.rotational_energy_components[i];
-          series.collisions_particle[i] += one.collisions_particle[i];
-          series.collisions_wall[i] += one.collisions_wall[i];
-        }
-    }
-    for (std::size_t i = 0; i < series.time.size(); ++i) {
-      series.translational_energy_components[i] /= r;
-      series.rotational_energy_components[i] /= r;
-      series.collisions_particle[i] /= r;
-      series.collisions_wall[i] /= r;
-    }
+using Curves = std::map<std::string, std::vector<double>>;  // observable -> values at the data's times
+
+// Energies in the components the data observe, collisions as they are, at the data's times,
+// from named observables (compare/comparison.hpp) sampled at `time`.
+Curves curves_at(const std::map<std::string, std::vector<double>>& o, const std::vector<double>& time,
+                 const MeasuredData& d) {
+  Curves out;
+  for (auto [name, source] : {std::pair{"translational_energy", "translational_energy_observed"},
+                              {"rotational_energy", "rotational_energy_observed"},
+                              {"collisions_particle", "collisions_particle"},
+                              {"collisions_wall", "collisions_wall"}})
+    for (double t : d.time()) out[name].push_back(interpolate(time, o.at(source), t));
+  return out;
+}
+
+Curves theory_curves(const Scenario& s, const MeasuredData& d) {
+  const Series series = kinetic_theory::run(s, d.time());
+  return curves_at(named_observables(series, &d), series.time, d);
+}
+
+// The ensemble mean of a particle model (run.realizations runs, all cores), sampled densely
+// on a linear grid and interpolated to the data's times; and, per observable, the lag-1
+// autocorrelation of the realizations' deviations from the mean in units of their spread
+// (pooled over realizations and times): the finite-N noise of a cooling gas is smooth in time.
+struct Ensemble {
+  Curves mean;
+  std::map<std::string, double> noise_lag1;
+};
+
+Ensemble ensemble_curves(const Scenario& s, const MeasuredData& d, const std::string& model) {
+  Scenario sc = s;
+  sc.run.duration = d.time().back();
+  sc.run.spacing = SampleSpacing::linear;
+  sc.run.samples = std::max<int>(200, 4 * static_cast<int>(d.time().size()));
+  sc.output.histogram_times.clear();
+  sc.output.collision_log = false;
+  sc.output.snapshots = 0;
+  const ModelResult r = run_model(sc, model, std::max(1, sc.run.realizations), &d, false);
+  Ensemble e;
+  e.mean = curves_at(r.mean, r.time, d);
+  std::vector<Curves> runs;
+  for (const auto& run : r.runs) runs.push_back(curves_at(run, r.time, d));
+  for (const auto& [name, mean] : e.mean) {
+    std::vector<double> spread(mean.size(), 0.0);
+    for (const auto& run : runs)
+      for (std::size_t i = 0; i < mean.size(); ++i) spread[i] += std::pow(run.at(name)[i] - mean[i], 2);
+    double num = 0, den = 0;
+    for (const auto& run : runs)
+      for (std::size_t i = 0; i + 1 < mean.size(); ++i) {
+        if (spread[i] <= 0 || spread[i + 1] <= 0) continue;
+        const double a = (run.at(name)[i] - mean[i]) / std::sqrt(spread[i]);
+        const double b = (run.at(name)[i + 1] - mean[i + 1]) / std::sqrt(spread[i + 1]);
+        num += a * b;
+        den += 0.5 * (a * a + b * b);
+      }
+    e.noise_lag1[name] = runs.size() > 1 && den > 0 ? std::clamp(num / den, 0.0, 0.99) : 0.0;
   }
-  auto at = [&](const std::vector<double>& y, double t) { return interpolate(series.time, y, t); };
-  std::map<std::string, std::vector<double>> out;
-  for (auto [name, axes, comps] :
-       {std::tuple{std::string("translational_energy"), d.translational_axes(), &series.translational_energy_components},
-        {std::string("rotational_energy"), d.rotational_axes(), &series.rotational_energy_components}}) {
-    std::vector<double> y(series.time.size(), 0.0);
-    for (std::size_t i = 0; i < y.size(); ++i)
-      for (int a : axes) y[i] += (*comps)[i][a];
-    for (double t : d.time()) out[name].push_back(at(y, t));
-  }
-  for (double t : d.time()) {
-    out["collisions_particle"].push_back(at(series.collisions_particle, t));
-    out["collisions_wall"].push_back(at(series.collisions_wall, t));
+  return e;
+}
+
+// The scenario without the effects `model` has no face for: a correction computed from it
+// leaves those effects to the theory alone.
+Scenario with_faces_of(const Scenario& s, const std::string& model) {
+  Scenario out = s;
+  std::erase_if(out.effects, [&](const EffectSpec& e) { return !has_face(*find_effect(e.name), model); });
+  return out;
+}
+
+// Output space mapping (Bandler et al., IEEE Trans. MTT 52, 337 (2004)): the particle model
+// at parameters p is the theory at p times a correction c(t) = particle/theory measured at a
+// nearby p0. The theory carries the parameter dependence smoothly, the ensemble its bias
+// (Maxwellian closure, walls, finite N); ln c is smoothed by a least-squares cubic in
+// ln(1 + t/t1), t1 the data's first time step, so the ensemble's noise does not enter the fit.
+EnsembleCorrection correction(const Scenario& s, const MeasuredData& d, const std::string& model) {
+  const Scenario faced = with_faces_of(s, model);
+  const Ensemble ensemble = ensemble_curves(faced, d, model);
+  const Curves& particle = ensemble.mean;
+  const Curves theory = theory_curves(faced, d);
+  const std::vector<double>& time = d.time();
+  const double t1 = time.size() > 1 ? std::max(time[1] - time[0], 1e-12) : 1.0;
+  EnsembleCorrection out;
+  out.noise_lag1 = ensemble.noise_lag1;
+  out.realizations = std::max(1, s.run.realizations);
+  for (const auto& [name, th] : theory) {
+    const std::vector<double>& pa = particle.at(name);
+    std::vector<double> x, y;
+    for (std::size_t i = 0; i < th.size(); ++i)
+      if (th[i] > 0 && pa[i] > 0) {
+        x.push_back(std::log1p(time[i] / t1));
+        y.push_back(std::log(pa[i] / th[i]));
+      }
+    const int degree = std::min<int>(3, static_cast<int>(x.size()) - 1);
+    Eigen::VectorXd coef = Eigen::VectorXd::Zero(std::max(degree + 1, 1));
+    if (degree >= 0) {
+      Eigen::MatrixXd a(x.size(), degree + 1);
+      for (std::size_t i = 0; i < x.size(); ++i)
+        for (int k = 0; k <= degree; ++k) a(i, k) = std::pow(x[i], k);
+      coef = a.colPivHouseholderQr().solve(Eigen::Map<const Eigen::VectorXd>(y.data(), y.size()));
+    }
+    for (double t : time) {
+      double ln_c = 0;
+      for (int k = 0; k <= degree; ++k) ln_c += coef[k] * std::pow(std::log1p(t / t1), k);
+      out.factor[name].push_back(std::exp(ln_c));
+    }
   }
   return out;
+}
+
+// The model's prediction: the theory, times the particle model's correction when one is given.
+Curves predict(const Scenario& s, const MeasuredData& d, const EnsembleCorrection* correction) {
+  Curves out = theory_curves(s, d);
+  if (correction)
+    for (auto& [name, y] : out)
+      for (std::size_t i = 0; i < y.size(); ++i) y[i] *= correction->factor.at(name)[i];
+  return out;
+}
+
+// Which parameters of an effect the fit frees: its strengths; the others would only make the
+// problem degenerate (a drag coefficient beside the gas density, a correlation time). For Newton
+// drag the sphere's C_D and C_M are known and the residual gas's density is not (an evacuated
+// drop capsule, a parabolic-flight cabin).
+bool is_free(const std::string& effect, const std::string& parameter) {
+  static const std::map<std::string, std::vector<std::string>> strengths = {
+      {"air_drag_linear", {"viscosity"}},
+      {"air_drag_quadratic", {"air_density"}},
+      {"rolling_resistance", {"coefficient"}},
+      {"torsional_friction", {"coefficient"}},
+      {"velocity_dependent_restitution", {"dissipation_time"}},
+      {"wall_dissipation", {"normal_restitution", "friction_coefficient"}},
+      {"residual_acceleration", {"acceleration"}},
+      {"clustering", {"density_variance"}}};
+  const auto it = strengths.find(effect);
+  return it != strengths.end() && std::find(it->second.begin(), it->second.end(), parameter) != it->second.end();
+}
+
+// Weighted chi2 of a scenario against the data (the theory, corrected when given).
+double chi2_of(const Scenario& s, const MeasuredData& d, const EnsembleCorrection* correction) {
+  Curves pred;
+  try {
+    pred = predict(s, d, correction);
+  } catch (const std::exception&) {
+    return kInf;
+  }
+  double chi2 = 0;
+  for (const auto& o : observables(d))
+    for (std::size_t i = 0; i < o.value.size(); ++i) chi2 += std::pow((pred[o.name][i] - o.value[i]) / o.sigma[i], 2);
+  return std::isfinite(chi2) ? chi2 : kInf;
+}
+
+// The scenario with a candidate effect switched on at a starting strength worth fitting from:
+// the best of a log-spaced scan of its first strength over its allowed range, the rest held.
+// Without it a default far off (1e-6 g for the residual acceleration, whose rates go as a^2)
+// leaves the solver where the gradient vanishes.
+Scenario with_candidate(const Scenario& current, const std::string& name, const MeasuredData& d,
+                        const EnsembleCorrection* correction) {
+  Scenario s = current;
+  if (s.effect(name)) return s;
+  const EffectInfo& info = *find_effect(name);
+  EffectSpec spec{name, {}};
+  for (const auto& par : info.parameters) spec.parameters[par.name] = par.default_value;
+  if (name == "wall_dissipation") {
+    // From walls of the spheres' material, the baseline's, so the candidate nests it.
+    spec.parameters["normal_restitution"] = std::clamp(s.contact.normal_restitution, 0.01, 0.99);
+    spec.parameters["tangential_restitution"] = s.contact.tangential_restitution;
+    spec.parameters["friction_coefficient"] = std::max(s.contact.friction_coefficient, 1e-3);
+    s.effects.push_back(spec);
+    return s;
+  }
+  s.effects.push_back(spec);
+  const EffectParameter* strength = nullptr;
+  for (const auto& par : info.parameters)
+    if (is_free(name, par.name)) {
+      strength = &par;
+      break;
+    }
+  if (!strength) return s;
+  const double top = std::isinf(strength->maximum) ? 1e6 * strength->default_value : strength->maximum;
+  double best = chi2_of(s, d, correction), best_value = strength->default_value;
+  for (int k = 0; k <= 16; ++k) {
+    const double v = top * std::pow(10.0, -0.5 * k);
+    if (v <= strength->minimum) break;
+    s.effects.back().parameters[strength->name] = v;
+    const double c = chi2_of(s, d, correction);
+    if (c < best) {
+      best = c;
+      best_value = v;
+    }
+  }
+  s.effects.back().parameters[strength->name] = best_value;
+  return s;
 }
 
 ResidualStructure structure_of(const std::string& name, const std::vector<double>& r,
@@ -228,6 +366,7 @@ struct Problem {
   std::vector<FittedParameter> params;
   std::vector<Observed> obs;
   std::size_t residual_count = 0;
+  const EnsembleCorrection* correction = nullptr;  // particle models: the space-mapping correction
 };
 
 std::vector<FittedParameter> with_values(const Problem& p, const gsl_vector* x) {
@@ -242,7 +381,7 @@ int residual_function(const gsl_vector* x, void* params, gsl_vector* f) {
   apply(s, with_values(p, x), p.options);
   std::map<std::string, std::vector<double>> pred;
   try {
-    pred = predict(s, *p.data, p.options.model);
+    pred = predict(s, *p.data, p.correction);
   } catch (const std::exception&) {
     return GSL_EDOM;
   }
@@ -258,7 +397,8 @@ FitResult evaluate(const Problem& p, const std::vector<FittedParameter>& fitted)
   r.fitted = fitted;
   r.scenario = p.base;
   apply(r.scenario, fitted, p.options);
-  r.prediction = predict(r.scenario, *p.data, p.options.model);
+  r.prediction = predict(r.scenario, *p.data, p.correction);
+  if (p.correction) r.correction = *p.correction;
   double sum_rel = 0;
   int n_rel = 0;
   for (const auto& o : p.obs) {
@@ -277,7 +417,21 @@ FitResult evaluate(const Problem& p, const std::vector<FittedParameter>& fitted)
   const int k = static_cast<int>(fitted.size());
   r.chi2_per_dof = r.chi2 / std::max(1, r.points - k);
   r.rms_relative_error = n_rel ? std::sqrt(sum_rel / n_rel) : 0.0;
-  r.bic = r.chi2 + k * std::log(static_cast<double>(r.points));
+  // Time-correlated noise carries less information than its count of points: with lag-1
+  // autocorrelation rho (measured on the particle ensemble; 0 for the theory, whose data sigmas
+  // are taken as independent) an observable's chi2 and points count (1 - rho)/(1 + rho) times,
+  // the AR(1) effective sample size (Bretherton et al., J. Climate 12, 1990 (1999), eq. 31).
+  double chi2_effective = 0, points_effective = 0;
+  for (const auto& o : p.obs) {
+    const double rho = p.correction ? p.correction->noise_lag1.at(o.name) : 0.0;
+    const double f = (1 - rho) / (1 + rho);
+    double chi2 = 0;
+    for (double x : r.residual[o.name]) chi2 += x * x;
+    chi2_effective += f * chi2;
+    points_effective += f * static_cast<double>(o.value.size());
+  }
+  r.effective_points = points_effective;
+  r.bic = chi2_effective + k * std::log(std::max(points_effective, 2.0));
   return r;
 }
 
@@ -295,22 +449,6 @@ std::vector<FittedParameter> baseline_parameters(const Scenario& s, const FitOpt
   add("initial.translational_energy", s.initial.translational_energy, 0.0, kInf);
   add("initial.rotational_energy", std::max(s.initial.rotational_energy, 1e-3 * s.initial.translational_energy), 0.0, kInf);
   return p;
-}
-
-// Which parameters of an effect the fit frees: its strengths; the others (an air density beside
-// a drag coefficient, a correlation time) would only make the problem degenerate.
-bool is_free(const std::string& effect, const std::string& parameter) {
-  static const std::map<std::string, std::vector<std::string>> strengths = {
-      {"air_drag_linear", {"viscosity"}},
-      {"air_drag_quadratic", {"drag_coefficient", "moment_coefficient"}},
-      {"rolling_resistance", {"coefficient"}},
-      {"torsional_friction", {"coefficient"}},
-      {"velocity_dependent_restitution", {"dissipation_time"}},
-      {"wall_dissipation", {"normal_restitution", "friction_coefficient"}},
-      {"residual_acceleration", {"acceleration"}},
-      {"clustering", {"density_variance"}}};
-  const auto it = strengths.find(effect);
-  return it != strengths.end() && std::find(it->second.begin(), it->second.end(), parameter) != it->second.end();
 }
 
 }  // namespace
@@ -340,9 +478,13 @@ Scenario fit_scenario(const MeasuredData& d, const std::optional<Scenario>& conf
   return s;
 }
 
-FitResult fit(const Scenario& scenario, const MeasuredData& data, const std::vector<std::string>& effects,
-              const FitOptions& options) {
+namespace {
+
+// One weighted least-squares fit of the theory (times `correction`, when given).
+FitResult fit_surrogate(const Scenario& scenario, const MeasuredData& data, const std::vector<std::string>& effects,
+                        const FitOptions& options, const EnsembleCorrection* correction) {
   Problem p;
+  p.correction = correction;
   p.base = scenario;
   p.data = &data;
   p.options = options;
@@ -352,17 +494,7 @@ FitResult fit(const Scenario& scenario, const MeasuredData& data, const std::vec
   for (const auto& name : effects) {
     const EffectInfo* info = find_effect(name);
     if (!info) throw InputError(fmt::format("unknown effect '{}'", name));
-    if (!p.base.effect(name)) {
-      EffectSpec spec{name, {}};
-      for (const auto& par : info->parameters) spec.parameters[par.name] = par.default_value;
-      if (name == "wall_dissipation") {
-        // Start from walls of the spheres' material, the baseline's, so the candidate nests it.
-        spec.parameters["normal_restitution"] = std::clamp(p.base.contact.normal_restitution, 0.01, 0.99);
-        spec.parameters["tangential_restitution"] = p.base.contact.tangential_restitution;
-        spec.parameters["friction_coefficient"] = std::max(p.base.contact.friction_coefficient, 1e-3);
-      }
-      p.base.effects.push_back(spec);
-    }
+    if (!p.base.effect(name)) p.base = with_candidate(p.base, name, data, correction);
     for (const auto& par : info->parameters) {
       const std::string key = "effects." + name + "." + par.name;
       if (options.fixed.count(key) || !is_free(name, par.name)) continue;
@@ -401,6 +533,92 @@ FitResult fit(const Scenario& scenario, const MeasuredData& data, const std::vec
   return evaluate(p, fitted);
 }
 
+bool is_particle_model(const FitOptions& o) { return o.model == "edmd" || o.model == "dem"; }
+
+// A selected effect must also be there: a strength at least 3 sigma (scaled by sqrt(chi2/dof)
+// where the fit is poor) above zero, where the effect vanishes (a Wald test beside the BIC, which
+// a correlated residual can fool). Walls of their own have no zero; the BIC decides alone.
+bool strength_significant(const FitResult& r, const std::string& effect) {
+  if (effect == "wall_dissipation") return true;
+  const std::string prefix = "effects." + effect + ".";
+  const double scale = std::max(1.0, std::sqrt(r.chi2_per_dof));
+  for (const auto& p : r.fitted)
+    if (p.key.rfind(prefix, 0) == 0 && p.lower == 0.0 && p.value > 3.0 * scale * p.sigma) return true;
+  return false;
+}
+
+// The space-mapping iterations from a fit: measure the correction at the current parameters,
+// refit the corrected theory, until no parameter moves by more than a third of its sigma. The
+// result is the corrected theory at its parameters, with the correction measured that close to
+// them; a fresh ensemble at the final parameters verifies it (FitResult::verification).
+FitResult refine(FitResult r, const MeasuredData& data, const std::vector<std::string>& effects, const FitOptions& options) {
+  constexpr int kIterations = 8;
+  std::vector<double> last_step(r.fitted.size(), 0.0);
+  for (int it = 0; it < kIterations; ++it) {
+    const EnsembleCorrection c = correction(r.scenario, data, options.model);
+    FitResult next = fit_surrogate(r.scenario, data, effects, options, &c);
+    double moved = 0;
+    bool extrapolated = false;
+    for (std::size_t k = 0; k < next.fitted.size(); ++k) {
+      const double step = next.fitted[k].value - r.fitted[k].value;
+      // In units of sigma scaled by sqrt(chi2/dof) where the fit is poor (then the covariance
+      // understates how well the data fix a parameter).
+      const double scale = std::max(1.0, std::sqrt(next.chi2_per_dof));
+      // A parameter held at a bound has no sigma: there a move of 1e-4 of the value counts as one.
+      const FittedParameter& fp = next.fitted[k];
+      const double span = std::isinf(fp.upper) ? std::abs(fp.value) : fp.upper - fp.lower;
+      moved = std::max(moved, std::abs(step) / std::max({scale * fp.sigma, 1e-4 * (std::abs(fp.value) + span), 1e-300}));
+      // Where the theory's face of a parameter is stronger than the particle model's, the
+      // iteration creeps geometrically toward the fixed point; Aitken's delta-squared jumps to
+      // its limit (steps of one sign shrinking by a ratio q: the rest is step q/(1-q)); a ratio
+      // nearer one is more likely the ensemble's noise than creep, and is not extrapolated.
+      const double q = last_step[k] != 0 ? step / last_step[k] : 0.0;
+      if (q > 0.2 && q < 0.75 && it + 2 < kIterations) {  // at most three steps ahead; the last iterations only refit
+        const FittedParameter& p = next.fitted[k];
+        const double margin = std::isinf(p.upper) ? 0.0 : 1e-6 * (p.upper - p.lower);
+        next.fitted[k].value = std::clamp(p.value + step * q / (1 - q), p.lower + margin, p.upper - margin);
+        extrapolated = true;
+        last_step[k] = 0;
+      } else {
+        last_step[k] = step;
+      }
+    }
+    if (extrapolated) apply(next.scenario, next.fitted, options);
+    if (options.progress)
+      fmt::print(stderr, "  {} space mapping [{}] iteration {}: chi2/dof {:.2f}, largest move {:.2f} sigma{}\n", options.model,
+                 fmt::join(effects, ", "), it + 1, next.chi2_per_dof, moved, extrapolated ? " (extrapolated)" : "");
+    r = std::move(next);
+    if (moved < 1.0 / 3.0 && !extrapolated) break;
+  }
+  Problem p;
+  p.base = r.scenario;
+  p.data = &data;
+  p.options = options;
+  p.options.fixed.clear();  // r.scenario already holds every value
+  p.obs = observables(data);
+  for (const auto& o : p.obs) p.residual_count += o.value.size();
+  const EnsembleCorrection c = correction(r.scenario, data, options.model);
+  p.correction = &c;
+  const FitResult check = evaluate(p, r.fitted);
+  r.verification = Verification{true, check.chi2_per_dof, check.rms_relative_error};
+  return r;
+}
+
+FitOptions theory_of(const FitOptions& o) {
+  FitOptions t = o;
+  t.model = "theory";
+  return t;
+}
+
+}  // namespace
+
+FitResult fit(const Scenario& scenario, const MeasuredData& data, const std::vector<std::string>& effects,
+              const FitOptions& options) {
+  if (!is_particle_model(options)) return fit_surrogate(scenario, data, effects, options, nullptr);
+  FitResult start = fit_surrogate(scenario, data, effects, theory_of(options), nullptr);
+  return refine(start, data, effects, options);
+}
+
 Diagnosis diagnose(const Scenario& scenario, const MeasuredData& data, const FitOptions& options) {
   Diagnosis d;
   std::vector<std::string> candidates = options.candidates;
@@ -408,7 +626,8 @@ Diagnosis diagnose(const Scenario& scenario, const MeasuredData& data, const Fit
     for (const auto& e : effect_library())
       if (e.name != "torsional_friction" && e.name != "clustering") candidates.push_back(e.name);
   std::vector<std::string> chosen;
-  d.baseline = fit(scenario, data, chosen, options);
+  const FitOptions theory = theory_of(options);
+  FitResult start = fit_surrogate(scenario, data, chosen, theory, nullptr);
   // A second start for the contact law, on the other side of the usual values: the cooling
   // curves of e and mu trade off, and one start can end in a side minimum.
   Scenario other = scenario;
@@ -416,11 +635,19 @@ Diagnosis diagnose(const Scenario& scenario, const MeasuredData& data, const Fit
   other.contact.friction_coefficient = scenario.contact.friction_coefficient > 0.3 ? 0.15 : 0.8;
   other.contact.tangential_restitution = scenario.contact.tangential_restitution > 0.0 ? -0.3 : 0.5;
   if (!options.fixed.count("contact.normal_restitution") || !options.fixed.count("contact.friction_coefficient")) {
-    FitResult second = fit(other, data, chosen, options);
-    if (second.chi2 < d.baseline.chi2) d.baseline = std::move(second);
+    FitResult second = fit_surrogate(other, data, chosen, theory, nullptr);
+    if (second.chi2 < start.chi2) start = std::move(second);
   }
+  const bool particles = is_particle_model(options);
+  d.baseline = particles ? refine(start, data, chosen, options) : start;
   FitResult current = d.baseline;
   for (int round = 0; round < options.max_effects; ++round) {
+    // For a particle model the candidates are fitted on the current correction (each effect by
+    // its theory face) and measured against the current model refitted on that same correction,
+    // so that what a candidate gains is its own and not the correction's shift between nearby
+    // parameters; the winner is then refined with its particle face and compared in full.
+    const FitResult reference =
+        particles ? fit_surrogate(current.scenario, data, chosen, options, &current.correction) : current;
     std::optional<FitResult> best;
     std::string best_name;
     for (const auto& name : candidates) {
@@ -428,7 +655,8 @@ Diagnosis diagnose(const Scenario& scenario, const MeasuredData& data, const Fit
       std::vector<std::string> with = chosen;
       with.push_back(name);
       // From the current best fit: the candidate starts where the baseline ended.
-      FitResult r = fit(current.scenario, data, with, options);
+      FitResult r = fit_surrogate(current.scenario, data, with, options, particles ? &current.correction : nullptr);
+      if (options.progress) fmt::print(stderr, "  candidate {}: BIC {:.1f} (reference {:.1f})\n", name, r.bic, reference.bic);
       if (round == 0) {
         d.candidates.push_back(r);
         d.candidate_effects.push_back(name);
@@ -438,8 +666,20 @@ Diagnosis diagnose(const Scenario& scenario, const MeasuredData& data, const Fit
         best_name = name;
       }
     }
-    // Selected only if significant: BIC lower by more than the threshold.
-    if (!best || current.bic - best->bic <= options.significance_bic) break;
+    // Selected only if significant: BIC lower by more than the threshold, strength non-zero.
+    if (!best || reference.bic - best->bic <= options.significance_bic || !strength_significant(*best, best_name)) break;
+    if (particles) {
+      std::vector<std::string> with = chosen;
+      with.push_back(best_name);
+      best = refine(*best, data, with, options);
+      // Paired: the model without the effect refitted on the winner's own correction, so that
+      // the comparison does not see the ensemble noise between two corrections.
+      const FitResult paired = fit_surrogate(current.scenario, data, chosen, options, &best->correction);
+      if (options.progress)
+        fmt::print(stderr, "  {} refined: BIC {:.1f} against {:.1f} without it on the same correction\n", best_name,
+                   best->bic, paired.bic);
+      if (paired.bic - best->bic <= options.significance_bic || !strength_significant(*best, best_name)) break;
+    }
     chosen.push_back(best_name);
     d.selected_effects.push_back(best_name);
     current = *best;
@@ -531,6 +771,14 @@ void write_diagnosis(const Diagnosis& d, const MeasuredData& data, const std::st
                       b.observable, b.runs_z, a.runs_z, b.lag1_autocorrelation, a.lag1_autocorrelation, b.log_trend_slope,
                       b.log_trend_t, a.log_trend_slope, a.log_trend_t, b.systematic ? "yes" : "no", a.systematic ? "yes" : "no");
   }
+  if (d.baseline.verification.done)
+    md << fmt::format("\nThe {} fits are the kinetic theory times the ensemble's correction measured at (within a third of a "
+                      "sigma of) the fitted values, {} realizations (output space mapping). A fresh ensemble at the fitted "
+                      "values gives: baseline chi2/dof {:.2f}, rms {:.3f}; final chi2/dof {:.2f}, rms {:.3f} (its own finite-N "
+                      "noise added). Significance counts the ensemble's time-correlated noise: effective points {:.1f} of {}.\n",
+                      d.baseline.model, d.baseline.correction.realizations, d.baseline.verification.chi2_per_dof,
+                      d.baseline.verification.rms_relative_error, d.final_fit.verification.chi2_per_dof,
+                      d.final_fit.verification.rms_relative_error, d.baseline.effective_points, d.baseline.points);
   md << "\n![fit](fit.png)\n";
   write_text_file((fs::path(directory) / "report.md").string(), md.str());
 }
@@ -538,7 +786,9 @@ void write_diagnosis(const Diagnosis& d, const MeasuredData& data, const std::st
 std::string effect_library_text() {
   std::ostringstream out;
   for (const auto& e : effect_library()) {
-    out << e.name << ": " << e.summary << "\n  source: " << e.citation << "\n  theory: " << e.theory_face << "\n";
+    out << e.name << ": " << e.summary << "\n  source: " << e.citation << "\n  theory: " << e.theory_face
+        << "\n  dem: " << (e.dem_face.empty() ? "none" : e.dem_face) << "\n  edmd: " << (e.edmd_face.empty() ? "none" : e.edmd_face)
+        << "\n";
     for (const auto& p : e.parameters)
       out << fmt::format("    {} [{}] default {} in [{}, {}]: {}\n", p.name, p.unit, p.default_value, p.minimum,
                          p.maximum, p.meaning);

@@ -32,6 +32,22 @@ struct ResidualStructure {
   bool systematic = false;       // |runs z| > 2, lag-1 autocorrelation > 2/sqrt(n), or |trend t| > 3
 };
 
+// Particle models: the factor particle ensemble / theory at the fitted values, per observable
+// at the data's times (output space mapping), and the ensemble's noise autocorrelation.
+struct EnsembleCorrection {
+  std::map<std::string, std::vector<double>> factor;
+  std::map<std::string, double> noise_lag1;  // lag-1 autocorrelation of the finite-N noise between data points
+  int realizations = 0;
+};
+
+// A particle-model fit checked by a fresh ensemble at its final parameters (the ensemble's own
+// noise, about sqrt(2/realizations) of the data's at equal size, enters here).
+struct Verification {
+  bool done = false;
+  double chi2_per_dof = 0.0;
+  double rms_relative_error = 0.0;
+};
+
 struct FitResult {
   std::string model;
   std::vector<FittedParameter> fitted;
@@ -39,11 +55,14 @@ struct FitResult {
   int points = 0;
   double chi2_per_dof = 0.0;
   double rms_relative_error = 0.0;  // sqrt(mean (model/data - 1)^2) over every data point
-  double bic = 0.0;                 // chi2 + k ln n (Schwarz 1978)
+  double bic = 0.0;                 // chi2 + k ln n (Schwarz 1978), both over effective points
+  double effective_points = 0.0;    // n, less for time-correlated noise (particle models)
   std::vector<ResidualStructure> structure;
   std::map<std::string, std::vector<double>> prediction;  // observable -> model at the data's times
   std::map<std::string, std::vector<double>> residual;    // observable -> (model - data)/sigma
   Scenario scenario;                                       // with the fitted values
+  EnsembleCorrection correction;  // empty for the theory
+  Verification verification;      // particle models
 };
 
 struct FitOptions {
@@ -52,6 +71,7 @@ struct FitOptions {
   double significance_bic = 10.0;       // an effect is selected when it lowers BIC by more ("very strong", Kass & Raftery 1995)
   int max_effects = 2;
   std::vector<std::string> candidates;  // empty: every effect with a theory face or collision-model face
+  bool progress = false;                // one line per stage on stderr
 };
 
 struct Diagnosis {
@@ -66,6 +86,9 @@ struct Diagnosis {
 // the data header with the paper's rubber defaults; the walls made of the spheres' material.
 Scenario fit_scenario(const MeasuredData& data, const std::optional<Scenario>& config);
 
+// The weighted least-squares fit of `effects` on top of the scenario's contact law. For
+// model "edmd" or "dem" the theory's fit is refined by output space mapping until the particle
+// ensemble (run.realizations runs) itself fits.
 FitResult fit(const Scenario& scenario, const MeasuredData& data, const std::vector<std::string>& effects,
               const FitOptions& options);
 Diagnosis diagnose(const Scenario& scenario, const MeasuredData& data, const FitOptions& options);

@@ -14,6 +14,7 @@
 
 #include "compare/comparison.hpp"
 #include "compare/diagnosis.hpp"
+#include "compare/synthetic.hpp"
 #include "core/error.hpp"
 #include "core/h5md.hpp"
 #include "core/observables.hpp"
@@ -185,6 +186,7 @@ int fit_command(const FitCommandOptions& o) {
   const roughgas::Scenario s = roughgas::compare::fit_scenario(data, config);
   roughgas::compare::FitOptions options;
   options.model = o.model;
+  options.progress = !o.quiet;
   for (const auto& f : o.fixes) {
     const auto eq = f.find('=');
     double v = 0;
@@ -206,14 +208,43 @@ int fit_command(const FitCommandOptions& o) {
     fmt::print("baseline ({}): chi2/dof = {:.2f}, rms relative error = {:.3f}\n", d.baseline.model,
                d.baseline.chi2_per_dof, d.baseline.rms_relative_error);
     for (const auto& p : d.baseline.fitted) fmt::print("  {} = {:.4g} +- {:.2g}\n", p.key, p.value, p.sigma);
+    if (d.baseline.verification.done)
+      fmt::print("  fresh {} ensemble at these values: chi2/dof = {:.2f}, rms = {:.3f}; effective points {:.1f} of {}\n",
+                 d.baseline.model, d.baseline.verification.chi2_per_dof, d.baseline.verification.rms_relative_error,
+                 d.baseline.effective_points, d.baseline.points);
     for (std::size_t i = 0; i < d.candidates.size(); ++i)
       fmt::print("  + {:<32} BIC {:9.1f} (baseline {:.1f}), rms {:.3f}\n", d.candidate_effects[i], d.candidates[i].bic,
                  d.baseline.bic, d.candidates[i].rms_relative_error);
+    if (!d.selected_effects.empty()) {
+      fmt::print("final fit with {}: chi2/dof = {:.2f}\n", fmt::join(d.selected_effects, ", "), d.final_fit.chi2_per_dof);
+      for (const auto& p : d.final_fit.fitted) fmt::print("  {} = {:.4g} +- {:.2g}\n", p.key, p.value, p.sigma);
+    }
     fmt::print("selected: {}; error before {:.3f}, after {:.3f}; wrote {}/diagnosis.json, report.md, fit.png ({:.0f} s)\n",
                d.selected_effects.empty() ? std::string("none") : fmt::format("{}", fmt::join(d.selected_effects, ", ")),
                d.baseline.rms_relative_error, d.final_fit.rms_relative_error, o.output,
                std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
   }
+  return 0;
+}
+
+struct SynthesizeOptions {
+  std::string scenario;
+  std::vector<std::string> overrides;
+  roughgas::compare::SyntheticOptions synthetic;
+  std::string output;
+  bool quiet = false;
+};
+
+int synthesize_command(const SynthesizeOptions& o) {
+  const roughgas::Scenario s = roughgas::load_scenario(o.scenario, o.overrides);
+  if (o.output.empty()) throw roughgas::InputError("synthesize: -o FILE.csv is required");
+  const auto start = std::chrono::steady_clock::now();
+  const roughgas::compare::MeasuredData d = roughgas::compare::synthesize(s, o.synthetic);
+  roughgas::compare::write_measured_data(d, o.output);
+  if (!o.quiet)
+    fmt::print("{} ensemble of {} realizations of {}, {} sample times: wrote {} ({:.1f} s)\n", o.synthetic.model,
+               o.synthetic.realizations, s.source, d.time().size(), o.output,
+               std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
   return 0;
 }
 
@@ -278,11 +309,32 @@ int main(int argc, char** argv) {
   fit_cmd->add_flag("--list-effects", fitopt.list_effects, "Print the effect library with parameters and sources");
   fit_cmd->add_flag("-q,--quiet", fitopt.quiet, "No summary");
 
+  SynthesizeOptions syn;
+  CLI::App* syn_cmd = app.add_subcommand(
+      "synthesize", "Write measured-like data (the measured-data CSV format) from an ensemble of particle simulations; "
+                    "the scenario's effects act but are not written into the file");
+  syn_cmd->add_option("scenario", syn.scenario, "Scenario file (TOML, SI units); its [run] schedule gives the sample times")
+      ->required()
+      ->check(CLI::ExistingFile);
+  syn_cmd->add_option("--model", syn.synthetic.model, "Particle model")->check(CLI::IsMember({"dem", "edmd"}))->capture_default_str();
+  syn_cmd->add_option("--realizations", syn.synthetic.realizations, "Realizations averaged (at least 2)")
+      ->check(CLI::Range(2, 100000))
+      ->capture_default_str();
+  syn_cmd->add_option("--relative-error-floor", syn.synthetic.relative_error_floor,
+                      "Smallest sigma as a fraction of the value")
+      ->check(CLI::Range(0.0, 0.999))
+      ->capture_default_str();
+  syn_cmd->add_option("--set", syn.overrides,
+                      "Override a scenario key: --set effects.rolling_resistance.coefficient=0.05 --set initial.seed=3 (repeatable)");
+  syn_cmd->add_option("-o,--output", syn.output, "Output CSV file")->required();
+  syn_cmd->add_flag("-q,--quiet", syn.quiet, "No summary");
+
   CLI11_PARSE(app, argc, argv);
   try {
     if (run_cmd->parsed()) return run_command(run);
     if (compare_cmd->parsed()) return compare_command(cmp);
     if (fit_cmd->parsed()) return fit_command(fitopt);
+    if (syn_cmd->parsed()) return synthesize_command(syn);
   } catch (const roughgas::InputError& e) {
     std::fprintf(stderr, "roughgas: error: %s\n", e.what());
     return 2;

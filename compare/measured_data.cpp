@@ -12,6 +12,7 @@
 
 #include "core/error.hpp"
 #include "core/h5md.hpp"
+#include "compare/comparison.hpp"
 
 namespace roughgas::compare {
 
@@ -232,6 +233,28 @@ MeasuredData read_measured_data(const std::string& path) {
   const bool hdf5 = path.size() > 3 && (path.compare(path.size() - 3, 3, ".h5") == 0 ||
                                         (path.size() > 5 && path.compare(path.size() - 5, 5, ".hdf5") == 0));
   return hdf5 ? read_hdf5(path) : read_csv(path);
+}
+
+void write_measured_data(const MeasuredData& d, const std::string& path) {
+  std::ostringstream out;
+  out << "# roughgas measured-data v1\n";
+  out << fmt::format("# N: {}\n# box: [{:.10g}, {:.10g}, {:.10g}]\n", d.particles, d.box[0], d.box[1], d.box[2]);
+  out << fmt::format("# diameter: {:.10g}\n# mass: {:.10g}\n# moment_of_inertia: {:.10g}\n", d.diameter, d.mass,
+                     d.moment_of_inertia);
+  out << fmt::format("# observed_translational_dof: {}\n# observed_rotational_dof: {}\n", d.observed_translational_dof,
+                     d.observed_rotational_dof);
+  if (!d.observed_axes.empty()) out << "# observed_axes: " << d.observed_axes << "\n";
+  out << "# source: " << d.source << "\n";
+  std::vector<std::string> present;
+  for (const auto& c : kMeasuredColumns)
+    if (d.has(c)) present.push_back(c);
+  out << fmt::format("{}\n", fmt::join(present, ","));
+  for (std::size_t i = 0; i < d.time().size(); ++i) {
+    std::vector<std::string> row;
+    for (const auto& c : present) row.push_back(fmt::format("{:.10g}", d[c][i]));
+    out << fmt::format("{}\n", fmt::join(row, ","));
+  }
+  write_text_file(path, out.str());
 }
 
 }  // namespace roughgas::compare

@@ -34,6 +34,10 @@ struct MeasuredData {
 // Throws InputError naming the file, the line (CSV) and what was expected.
 MeasuredData read_measured_data(const std::string& path);
 
+// Writes `data` as CSV in the same format (header keys, then the present columns in the order
+// of kMeasuredColumns), through a temporary file and a rename.
+void write_measured_data(const MeasuredData& data, const std::string& path);
+
 extern const std::vector<std::string> kMeasuredColumns;
 
 }  // namespace roughgas::compare

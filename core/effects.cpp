@@ -18,4 +18,9 @@ const EffectInfo* find_effect(std::string_view name) {
   return nullptr;
 }
 
+bool has_face(const EffectInfo& e, const std::string& model) {
+  if (model == "theory") return true;  // every effect is built from its theory face first
+  return !(model == "dem" ? e.dem_face : e.edmd_face).empty();
+}
+
 }  // namespace roughgas

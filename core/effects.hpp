@@ -52,6 +52,8 @@ struct EffectInfo {
   // act by changing the collision model itself (their theory face lives in kinetic_theory/).
   TemperatureRates (*theory_rates)(const EffectSpec& spec, const TheoryState& state) = nullptr;
   std::string theory_face;  // one line: how kinetic theory includes it
+  std::string dem_face;     // one line: how the DEM includes it; empty: it does not
+  std::string edmd_face;    // the same for the EDMD
 };
 
 // An effect switched on in a scenario, every parameter resolved (defaults filled in).
@@ -62,6 +64,8 @@ struct EffectSpec {
 };
 
 const std::vector<EffectInfo>& effect_library();
+// Whether `model` ("theory", "dem", "edmd") has a face of the effect.
+bool has_face(const EffectInfo& effect, const std::string& model);
 const EffectInfo* find_effect(std::string_view name);
 
 // One factory per file in core/effects/.
@@ -73,5 +77,10 @@ EffectInfo velocity_dependent_restitution_effect();
 EffectInfo wall_dissipation_effect();
 EffectInfo residual_acceleration_effect();
 EffectInfo clustering_effect();
+
+struct ContactLaw;
+// The sphere-wall law of a scenario: [wall], or the walls' own values of wall_dissipation
+// (Walton at the wall). Every model reads the walls through this.
+ContactLaw wall_contact_law(const Scenario& scenario);
 
 }  // namespace roughgas

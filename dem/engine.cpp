@@ -108,11 +108,7 @@ Simulation::Simulation(const Scenario& s, const ParticleState& init, std::uint64
   stats_.design_impact_speed = s.dem.max_impact_speed > 0 ? s.dem.max_impact_speed : std::max(2.0 * fastest, 1e-6);
   const double reference = std::sqrt(4.0 * s.initial.translational_energy / m);  // rms relative speed
 
-  ContactLaw wall_law = s.wall;
-  if (const EffectSpec* w = s.effect("wall_dissipation")) {
-    wall_law.normal_restitution = (*w)["normal_restitution"];
-    wall_law.friction_coefficient = (*w)["friction_coefficient"];
-  }
+  const ContactLaw wall_law = wall_contact_law(s);
   pair_ = build_model(s, s.contact, s.contact, s.contact, 0.5 * m, 0.5 * r, 0.5 * inertia, reference);
   wall_ = build_model(s, wall_law, s.contact, s.wall, m, r, inertia, reference);
   stats_.contact_time = std::min(contact_duration(pair_, stats_.design_impact_speed),

@@ -26,7 +26,7 @@ constexpr double kInf = std::numeric_limits<double>::infinity();
 Simulation::Simulation(const Scenario& s)
     : species_(s.particles),
       contact_(s.contact),
-      wall_law_(s.wall),
+      wall_law_(wall_contact_law(s)),
       periodic_(s.box.boundary == Boundary::periodic),
       box_(s.box.size),
       diameter_(s.particles.diameter),
@@ -569,10 +569,10 @@ Simulation Simulation::from_checkpoint(const Scenario& s, const std::string& fil
 }
 
 std::vector<std::string> ignored_keys(const Scenario& s) {
-  // Effects with an EDMD form are used; the others are not (yet).
+  // Effects with an EDMD face are used; the others are not (yet).
   std::vector<std::string> patterns = {"dem", "theory"};
   for (const auto& e : effect_library())
-    if (e.name != "velocity_dependent_restitution") patterns.push_back("effects." + e.name);
+    if (!has_face(e, "edmd")) patterns.push_back("effects." + e.name);
   for (const char* table : {"contact", "wall"})
     for (const char* key : {"normal_model", "damping", "tangential_model", "tangential_stiffness_ratio", "tangential_damping",
                             "rolling_friction", "twisting_friction"})

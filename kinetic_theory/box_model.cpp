@@ -16,7 +16,7 @@
 
 namespace roughgas::kinetic_theory {
 
-BoxModel::BoxModel(const Scenario& s) : scenario_(s), pair_law_(s.contact), wall_law_(s.wall) {
+BoxModel::BoxModel(const Scenario& s) : scenario_(s), pair_law_(s.contact), wall_law_(wall_contact_law(s)) {
   const ParticleSpec& p = s.particles;
   const bool walls = s.box.boundary == Boundary::walls;
   const double volume = accessible_volume(s);
@@ -38,12 +38,6 @@ BoxModel::BoxModel(const Scenario& s) : scenario_(s), pair_law_(s.contact), wall
     wall_rate_ *= 1.0 + 4.0 * phi * chi;
   }
   if (const EffectSpec* c = s.effect("clustering")) pair_rate_ *= 1.0 + (*c)["density_variance"];
-  if (const EffectSpec* w = s.effect("wall_dissipation")) {
-    wall_law_.normal_restitution = (*w)["normal_restitution"];
-    wall_law_.tangential = TangentialModel::coulomb;
-    wall_law_.tangential_restitution = (*w)["tangential_restitution"];
-    wall_law_.friction_coefficient = (*w)["friction_coefficient"];
-  }
   if (const EffectSpec* v = s.effect("velocity_dependent_restitution")) {
     const double a = (*v)["dissipation_time"];
     const double pair_kappa = viscoelastic_kappa(

@@ -30,3 +30,10 @@ add_test(NAME cli.edmd_drop57
          COMMAND ${CMAKE_COMMAND} -DROUGHGAS=$<TARGET_FILE:roughgas> -DSOURCE=${PROJECT_SOURCE_DIR}
                  -DWORK=${CMAKE_CURRENT_BINARY_DIR}/cli -DPYTHON=${ROUGHGAS_PYTHON}
                  -P ${CMAKE_CURRENT_SOURCE_DIR}/compare/cli_run.cmake)
+
+# The acceptance test of `roughgas fit`: DEM-generated data with a hidden effect (one ctest case
+# per effect, so they spread over the cores).
+add_executable(test_hidden_effect compare/test_hidden_effect.cpp)
+target_link_libraries(test_hidden_effect PRIVATE roughgas_compare GTest::gtest GTest::gtest_main)
+target_compile_definitions(test_hidden_effect PRIVATE ROUGHGAS_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+gtest_discover_tests(test_hidden_effect DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 900 LABELS hidden_effect)

@@ -26,7 +26,9 @@ EffectInfo air_drag_linear_effect() {
           "Stokes, Trans. Camb. Phil. Soc. 9, 8 (1851); Lamb, Hydrodynamics (1932) §334",
           {{"viscosity", "Pa s", 1.81e-5, 0.0, 1.0, "dynamic viscosity of the gas (air at 20 C: 1.81e-5)"}},
           theory,
-          "dT_t/dt -= (6 pi mu d/m) T_t, dT_r/dt -= (16 pi mu R^3/I) T_r"};
+          "dT_t/dt -= (6 pi mu d/m) T_t, dT_r/dt -= (16 pi mu R^3/I) T_r",
+          "body force -6 pi mu R v and torque -8 pi mu R^3 w on every sphere",
+          ""};
 }
 
 }  // namespace roughgas

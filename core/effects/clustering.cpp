@@ -10,7 +10,9 @@ EffectInfo clustering_effect() {
           "Goldhirsch & Zanetti, PRL 70, 1619 (1993); theory notes §5f",
           {{"density_variance", "1", 0.1, 0.0, 10.0, "<dn^2>/n^2 of the number density"}},
           nullptr,
-          "multiplies the pair collision frequency by 1 + <dn^2>/n^2"};
+          "multiplies the pair collision frequency by 1 + <dn^2>/n^2",
+          "",
+          ""};
 }
 
 }  // namespace roughgas

@@ -33,7 +33,9 @@ EffectInfo residual_acceleration_effect() {
            {"correlation_time", "s", std::numeric_limits<double>::infinity(), 1e-9,
             std::numeric_limits<double>::infinity(), "correlation time of the jitter (inf: a constant acceleration)"}},
           theory,
-          "dT_t/dt += (2/9) m (1+e_w)^2 a^2 t_j/(1 + nu_w t_j)"};
+          "dT_t/dt += (2/9) m (1+e_w)^2 a^2 t_j/(1 + nu_w t_j)",
+          "uniform body force m a(t) (steady along -z, or an Ornstein-Uhlenbeck jitter)",
+          ""};
 }
 
 }  // namespace roughgas

@@ -9,19 +9,44 @@ namespace roughgas {
 
 namespace {
 
-// Torque mu_r R* F_n against the relative rolling rate (Ai et al. 2011, model A). Per collision
-// the loss is mu_r R* J_n <|Omega_t|> with J_n = m*(1+e) g_n; Maxwellian averages give
-// dT_r/dt = -(pi (1+e)/(12 sqrt q)) mu_r omega sqrt(T_t T_r) (theory notes §5b) for pairs and
-// -(pi (1+e_w)/(3 sqrt q)) mu_r nu_w sqrt(T_t T_r) at the walls (R* = R, m* = m, Omega = w).
+// The torque never reverses the relative rolling within a contact, so one collision removes
+// min(mu_r R* J_n |Omega_t|, I* |Omega_t|^2 / 2) (I* = I/2 for a pair, I at a wall). With the
+// flux-weighted normal speed and the Gaussian tangential spin of a Maxwellian gas the mean is
+// c G(r): c = <I* |Omega_t|^2/2> the loss when every collision stops the rolling, u the
+// uncapped mean loss, r = u/c, and
+//   G(r) = (1/2) int_0^inf X e^{-X^2/2} [2 - e^{-s^2/2}(s^2 + 2) + s (s e^{-s^2/2} + sqrt(pi/2) erfc(s/sqrt2))] dX,
+// s = 4 r X / pi (the inner average over |Omega_t| in closed form; derived here). G -> r for
+// small r (the uncapped law) and -> 1 for large r.
+double capped_fraction(double r) {
+  if (!(r > 0)) return 0.0;
+  const int n = 400;  // Simpson on [0, 10]: the weight is below 1e-21 beyond
+  const double h = 10.0 / n;
+  double sum = 0;
+  for (int i = 0; i <= n; ++i) {
+    const double x = i * h, s = 4.0 * r * x / std::numbers::pi, e = std::exp(-0.5 * s * s);
+    const double inner = 2.0 - e * (s * s + 2.0) + s * (s * e + std::sqrt(std::numbers::pi / 2) * std::erfc(s / std::sqrt(2.0)));
+    sum += (i == 0 || i == n ? 1 : (i % 2 ? 4 : 2)) * x * std::exp(-0.5 * x * x) * inner;
+  }
+  return 0.5 * sum * h / 3.0;
+}
+
+// Torque mu_r R* F_n against the relative rolling rate (Ai et al. 2011, model A). Uncapped, the
+// loss per collision is mu_r R* J_n <|Omega_t|> with J_n = m*(1+e) g_n; Maxwellian averages give
+// dT_r/dt = -(pi (1+e)/(12 sqrt q)) mu_r omega sqrt(T_t T_r) for pairs (theory notes §5b) and
+// -(pi (1+e_w)/(3 sqrt q)) mu_r nu_w sqrt(T_t T_r) at the walls; the caps are (omega/3) T_r and
+// (2/3) nu_w T_r (every collision stopping the relative rolling).
 TemperatureRates theory(const EffectSpec& spec, const TheoryState& s) {
   const double q = s.scenario->particles.reduced_inertia();
   const double mu_r = spec["coefficient"];
-  const double root = std::sqrt(s.translational_temperature * s.rotational_temperature);
+  const double t_r = s.rotational_temperature;
+  const double root = std::sqrt(s.translational_temperature * t_r);
   const double pi = std::numbers::pi;
-  return {0.0, -(pi * (1.0 + s.pair_normal_restitution) / (12.0 * std::sqrt(q))) * mu_r *
-                       s.pair_collision_frequency * root -
-                   (pi * (1.0 + s.wall_normal_restitution) / (3.0 * std::sqrt(q))) * mu_r *
-                       s.wall_collision_frequency * root};
+  auto capped = [](double uncapped, double cap) { return cap > 0 ? cap * capped_fraction(uncapped / cap) : 0.0; };
+  const double pair = capped((pi * (1.0 + s.pair_normal_restitution) / (12.0 * std::sqrt(q))) * mu_r * s.pair_collision_frequency * root,
+                             s.pair_collision_frequency / 3.0 * t_r);
+  const double wall = capped((pi * (1.0 + s.wall_normal_restitution) / (3.0 * std::sqrt(q))) * mu_r * s.wall_collision_frequency * root,
+                             2.0 / 3.0 * s.wall_collision_frequency * t_r);
+  return {0.0, -(pair + wall)};
 }
 
 }  // namespace
@@ -32,7 +57,10 @@ EffectInfo rolling_resistance_effect() {
           "Ai, Chen, Rotter & Ooi, Powder Technol. 206, 269 (2011), model A",
           {{"coefficient", "1", 0.05, 0.0, 1.0, "rolling friction coefficient mu_r"}},
           theory,
-          "dT_r/dt -= pi(1+e)/(12 sqrt q) mu_r omega sqrt(T_t T_r) + pi(1+e_w)/(3 sqrt q) mu_r nu_w sqrt(T_t T_r)"};
+          "dT_r/dt -= c G(u/c) for pairs and walls: u = pi(1+e)/(12 sqrt q) mu_r omega sqrt(T_t T_r), c = omega T_r/3 (walls: "
+          "pi(1+e_w)/(3 sqrt q) mu_r nu_w sqrt(T_t T_r), 2 nu_w T_r/3); G(r) -> r uncapped, -> 1 when every contact stops the rolling",
+          "rolling sub-model: torque mu_r R* F_n against the relative rolling",
+          ""};
 }
 
 }  // namespace roughgas

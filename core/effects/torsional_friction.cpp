@@ -28,7 +28,9 @@ EffectInfo torsional_friction_effect() {
           {{"coefficient", "1", 0.5, 0.0, 10.0, "sliding friction coefficient over the contact disc"},
            {"contact_radius_ratio", "1", 0.02, 0.0, 0.5, "contact radius over diameter, a/sigma"}},
           theory,
-          "dT_r/dt -= (omega/3)(3 pi/8)(a/sigma)(1+e) mu sqrt(T_t T_r/q)"};
+          "dT_r/dt -= (omega/3)(3 pi/8)(a/sigma)(1+e) mu sqrt(T_t T_r/q)",
+          "twisting sub-model: torque against the relative spin about the normal",
+          ""};
 }
 
 }  // namespace roughgas

@@ -11,7 +11,9 @@ EffectInfo velocity_dependent_restitution_effect() {
           {{"dissipation_time", "s", 1e-4, 0.0, 1.0,
             "the material's dissipative constant A (viscous relaxation time of the Hertz contact)"}},
           nullptr,
-          "replaces the constant normal restitution of pair and wall contacts by eps(g_n) inside the impact averages"};
+          "replaces the constant normal restitution of pair and wall contacts by eps(g_n) inside the impact averages",
+          "viscoelastic damping sub-model (Brilliantov et al. 1996)",
+          "eps(g_n) of each impact in the collision rule"};
 }
 
 }  // namespace roughgas

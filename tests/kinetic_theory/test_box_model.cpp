@@ -2,6 +2,7 @@
 // law, the Coulomb-friction regimes of the theory notes §3, viscoelastic cooling, the wall
 // terms and the effect terms against Monte Carlo averages.
 #include <gtest/gtest.h>
+#include <fmt/format.h>
 
 #include <cmath>
 #include <numbers>
@@ -202,29 +203,34 @@ TEST(Effects, DragTermsAreMaxwellianAveragesOfTheForces) {
 }
 
 TEST(Effects, RollingResistanceIsTheFluxWeightedTorqueWork) {
-  const Scenario s = scenario_from(periodic_gas(10, 0.01, 0.8, 0.0, 0.7, 1.0, "[effects.rolling_resistance]\n"));
-  const ParticleSpec& p = s.particles;
-  const double tt = 1e-3, tr = 0.7e-3, omega = 10.0, e = 0.8, mu_r = 0.05;
-  const TheoryState state{tt, tr, omega, 0.0, e, e, &s};
-  // Per collision the torque mu_r R* F_n works against the relative rolling rate |Omega_t|:
-  // loss mu_r R* m*(1+e) g_n |Omega_t| with R* = R/2, m* = m/2; flux-weighted Monte Carlo.
-  std::mt19937_64 rng(4);
-  std::normal_distribution<double> g(0.0, 1.0);
-  double weight = 0, loss = 0;
-  for (int k = 0; k < 400000; ++k) {
-    const Eigen::Vector3d n = Eigen::Vector3d(g(rng), g(rng), g(rng)).normalized();
-    const Eigen::Vector3d v12 = std::sqrt(2 * tt / p.mass) * Eigen::Vector3d(g(rng), g(rng), g(rng));
-    const Eigen::Vector3d w12 = std::sqrt(2 * tr / p.moment_of_inertia) * Eigen::Vector3d(g(rng), g(rng), g(rng));
-    const double gn = -v12.dot(n);
-    if (gn <= 0) continue;
-    const double rolling = (w12 - w12.dot(n) * n).norm();
-    weight += gn;
-    loss += gn * mu_r * (p.radius() / 2) * (p.mass / 2) * (1 + e) * gn * rolling;
+  // Per collision the torque mu_r R* F_n works against the relative rolling rate |Omega_t| until
+  // it stops it: loss min(mu_r R* m*(1+e) g_n |Omega_t|, (I/2)|Omega_t|^2/2) with R* = R/2,
+  // m* = m/2; flux-weighted Monte Carlo, from nearly uncapped to fully capped.
+  for (auto [mu_r, tr] : {std::pair{0.05, 0.7e-3}, {0.2, 0.1e-3}, {1.0, 1e-6}}) {
+    const Scenario s = scenario_from(periodic_gas(10, 0.01, 0.8, 0.0, 0.7, 1.0,
+                                                  fmt::format("[effects.rolling_resistance]\ncoefficient = {}\n", mu_r)));
+    const ParticleSpec& p = s.particles;
+    const double tt = 1e-3, omega = 10.0, e = 0.8;
+    const TheoryState state{tt, tr, omega, 0.0, e, e, &s};
+    std::mt19937_64 rng(4);
+    std::normal_distribution<double> g(0.0, 1.0);
+    double weight = 0, loss = 0;
+    for (int k = 0; k < 400000; ++k) {
+      const Eigen::Vector3d n = Eigen::Vector3d(g(rng), g(rng), g(rng)).normalized();
+      const Eigen::Vector3d v12 = std::sqrt(2 * tt / p.mass) * Eigen::Vector3d(g(rng), g(rng), g(rng));
+      const Eigen::Vector3d w12 = std::sqrt(2 * tr / p.moment_of_inertia) * Eigen::Vector3d(g(rng), g(rng), g(rng));
+      const double gn = -v12.dot(n);
+      if (gn <= 0) continue;
+      const double rolling = (w12 - w12.dot(n) * n).norm();
+      weight += gn;
+      loss += gn * std::min(mu_r * (p.radius() / 2) * (p.mass / 2) * (1 + e) * gn * rolling,
+                            0.25 * p.moment_of_inertia * rolling * rolling);
+    }
+    const double expected = -(omega / 3.0) * loss / weight;  // dT_r/dt = (omega/3) <dE_r>
+    const TemperatureRates got = find_effect("rolling_resistance")->theory_rates(*s.effect("rolling_resistance"), state);
+    EXPECT_NEAR(got.rotational / expected, 1.0, 0.01) << "mu_r " << mu_r << " T_r " << tr;
+    EXPECT_EQ(got.translational, 0.0);
   }
-  const double expected = -(omega / 3.0) * loss / weight;  // dT_r/dt = (omega/3) <dE_r>
-  const TemperatureRates got = find_effect("rolling_resistance")->theory_rates(*s.effect("rolling_resistance"), state);
-  EXPECT_NEAR(got.rotational / expected, 1.0, 0.01);
-  EXPECT_EQ(got.translational, 0.0);
 }
 
 TEST(Effects, ResidualAccelerationLimits) {

@@ -1,0 +1,26 @@
+#pragma once
+// Measured-like data from the particle simulations: an ensemble of a scenario through EDMD or
+// DEM, written in the measured-data format with the noise of finite N. The scenario's effects
+// act in the simulation but are not written into the file (its header names the model, the
+// realizations and the seed only), so `roughgas fit` must find them from the curves.
+#include <cstdint>
+#include <string>
+
+#include "compare/measured_data.hpp"
+#include "core/scenario.hpp"
+
+namespace roughgas::compare {
+
+struct SyntheticOptions {
+  std::string model = "dem";  // "dem" or "edmd"
+  int realizations = 8;       // averaged, as the drops of a campaign; at least 2 (the sigmas)
+  double relative_error_floor = 0.01;  // sigma >= this fraction of the value (a measurement's resolution)
+};
+
+// Sample times from the scenario's [run] schedule; the seed is initial.seed (realization k uses
+// the seed derived from it and k, as everywhere). Columns: time, translational_energy(_sigma),
+// rotational_energy(_sigma) over all three axes, collisions_particle, collisions_wall; sigma
+// the standard error of the ensemble mean, floored.
+MeasuredData synthesize(const Scenario& scenario, const SyntheticOptions& options);
+
+}  // namespace roughgas::compare
