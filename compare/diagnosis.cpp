@@ -535,16 +535,18 @@ FitResult fit_surrogate(const Scenario& scenario, const MeasuredData& data, cons
 
 bool is_particle_model(const FitOptions& o) { return o.model == "edmd" || o.model == "dem"; }
 
-// A selected effect must also be there: a strength at least 3 sigma (scaled by sqrt(chi2/dof)
-// where the fit is poor) above zero, where the effect vanishes (a Wald test beside the BIC, which
-// a correlated residual can fool). Walls of their own have no zero; the BIC decides alone.
-bool strength_significant(const FitResult& r, const std::string& effect) {
+// A selected effect must also be there: switched off at the fitted values of everything else it
+// must cost more than the BIC threshold in (effective) chi2. The BIC alone can pass an effect
+// whose strength went to zero when a correlated residual moved the other parameters. Walls of
+// their own have no off switch that keeps the rest; the BIC decides alone.
+bool strength_significant(const FitResult& r, const std::string& effect, const MeasuredData& data,
+                          const FitOptions& options) {
   if (effect == "wall_dissipation") return true;
-  const std::string prefix = "effects." + effect + ".";
-  const double scale = std::max(1.0, std::sqrt(r.chi2_per_dof));
-  for (const auto& p : r.fitted)
-    if (p.key.rfind(prefix, 0) == 0 && p.lower == 0.0 && p.value > 3.0 * scale * p.sigma) return true;
-  return false;
+  Scenario off = r.scenario;
+  std::erase_if(off.effects, [&](const EffectSpec& e) { return e.name == effect; });
+  const double chi2_off = chi2_of(off, data, r.correction.factor.empty() ? nullptr : &r.correction);
+  const double weight = r.points > 0 ? r.effective_points / r.points : 1.0;
+  return weight * (chi2_off - r.chi2) > options.significance_bic;
 }
 
 // The space-mapping iterations from a fit: measure the correction at the current parameters,
@@ -621,6 +623,7 @@ FitResult fit(const Scenario& scenario, const MeasuredData& data, const std::vec
 
 Diagnosis diagnose(const Scenario& scenario, const MeasuredData& data, const FitOptions& options) {
   Diagnosis d;
+  d.declared_wall_restitution = scenario.wall.normal_restitution;
   std::vector<std::string> candidates = options.candidates;
   if (candidates.empty())
     for (const auto& e : effect_library())
@@ -667,7 +670,7 @@ Diagnosis diagnose(const Scenario& scenario, const MeasuredData& data, const Fit
       }
     }
     // Selected only if significant: BIC lower by more than the threshold, strength non-zero.
-    if (!best || reference.bic - best->bic <= options.significance_bic || !strength_significant(*best, best_name)) break;
+    if (!best || reference.bic - best->bic <= options.significance_bic || !strength_significant(*best, best_name, data, options)) break;
     if (particles) {
       std::vector<std::string> with = chosen;
       with.push_back(best_name);
@@ -678,7 +681,7 @@ Diagnosis diagnose(const Scenario& scenario, const MeasuredData& data, const Fit
       if (options.progress)
         fmt::print(stderr, "  {} refined: BIC {:.1f} against {:.1f} without it on the same correction\n", best_name,
                    best->bic, paired.bic);
-      if (paired.bic - best->bic <= options.significance_bic || !strength_significant(*best, best_name)) break;
+      if (paired.bic - best->bic <= options.significance_bic || !strength_significant(*best, best_name, data, options)) break;
     }
     chosen.push_back(best_name);
     d.selected_effects.push_back(best_name);
@@ -710,6 +713,37 @@ nlohmann::json structure_json(const FitResult& r) {
   return j;
 }
 
+
+// The fitted values against what is known of them, one line each.
+std::string plausibility(const Diagnosis& d) {
+  std::ostringstream out;
+  for (const FitResult* r : {&d.baseline, &d.final_fit}) {
+    if (r == &d.final_fit && d.selected_effects.empty()) break;
+    const std::string which = r == &d.baseline ? "baseline" : "final";
+    for (const auto& p : r->fitted) {
+      const double v = p.value;
+      std::string note;
+      const double tolerance = 1e-6 * (std::isinf(p.upper) ? std::abs(v) : p.upper - p.lower);
+      if (std::abs(v - p.upper) <= tolerance || std::abs(v - p.lower) <= tolerance)
+        note = "at its bound: the data ask for more than the range allows";
+      else if (p.key == "contact.normal_restitution" && walls_follow_contact(r->scenario) && d.declared_wall_restitution > 0 &&
+               std::abs(v - d.declared_wall_restitution) > 3 * std::max(p.sigma, 0.01))
+        note = fmt::format("the walls share it, but the scenario's sphere-wall restitution is {:.3g}: the walls then dissipate {}",
+                           d.declared_wall_restitution, v < d.declared_wall_restitution ? "more than that says" : "less than that says");
+      else if (p.key == "effects.air_drag_linear.viscosity")
+        note = fmt::format("{:.3g} times the viscosity of air at 20 C (1.81e-5 Pa s)", v / 1.81e-5);
+      else if (p.key == "effects.air_drag_quadratic.air_density")
+        note = fmt::format("{:.3g} times the density of air at 1 atm (1.2 kg/m3); a drop capsule is evacuated", v / 1.2);
+      else if (p.key == "effects.residual_acceleration.acceleration")
+        note = fmt::format("{:.3g} g (drop towers about 1e-6 g, parabolic flights up to 1e-2 g)", v / 9.81);
+      else if (p.key == "effects.rolling_resistance.coefficient")
+        note = "rolling friction of rubber: of order 0.01-0.1 (theory notes: about 0.05)";
+      if (!note.empty()) out << fmt::format("- {} {} = {:.4g}: {}\n", which, p.key, v, note);
+    }
+  }
+  const std::string text = out.str();
+  return text.empty() ? "Nothing to remark.\n" : text;
+}
 
 }  // namespace
 
@@ -779,7 +813,7 @@ void write_diagnosis(const Diagnosis& d, const MeasuredData& data, const std::st
                       d.baseline.model, d.baseline.correction.realizations, d.baseline.verification.chi2_per_dof,
                       d.baseline.verification.rms_relative_error, d.final_fit.verification.chi2_per_dof,
                       d.final_fit.verification.rms_relative_error, d.baseline.effective_points, d.baseline.points);
-  md << "\n![fit](fit.png)\n";
+  md << "\n## Plausibility of the fitted values\n\n" << plausibility(d) << "\n![fit](fit.png)\n";
   write_text_file((fs::path(directory) / "report.md").string(), md.str());
 }
 

@@ -80,6 +80,7 @@ struct Diagnosis {
   std::vector<std::string> candidate_effects;   // the effect of each candidate
   std::vector<std::string> selected_effects;
   FitResult final_fit;
+  double declared_wall_restitution = 0.0;  // the scenario's [wall] value, for the plausibility notes
 };
 
 // The scenario a data file describes: from the config when given (its [data] ignored), else from

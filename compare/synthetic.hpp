@@ -17,6 +17,9 @@ struct SyntheticOptions {
   double relative_error_floor = 0.01;  // sigma >= this fraction of the value (a measurement's resolution)
 };
 
+// A data file's header for the scenario's box and spheres, all three axes observed; no columns.
+MeasuredData measured_data_header(const Scenario& scenario, const std::string& source);
+
 // Sample times from the scenario's [run] schedule; the seed is initial.seed (realization k uses
 // the seed derived from it and k, as everywhere). Columns: time, translational_energy(_sigma),
 // rotational_energy(_sigma) over all three axes, collisions_particle, collisions_wall; sigma

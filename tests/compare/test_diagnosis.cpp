@@ -1,11 +1,13 @@
 // The fit-diagnose machinery on data whose generating model is known. (The acceptance test of the
 // loop issue uses particle simulations; this one checks the statistics on the theory itself.)
 #include <gtest/gtest.h>
+#include <fmt/format.h>
 
 #include <cmath>
 #include <random>
 
 #include "compare/diagnosis.hpp"
+#include "compare/synthetic.hpp"
 #include "kinetic_theory/box_model.hpp"
 
 using namespace roughgas;
@@ -23,14 +25,7 @@ Scenario box_scenario() {
 }
 
 MeasuredData synthetic(const Scenario& truth, std::uint64_t seed) {
-  MeasuredData d;
-  d.path = "synthetic";
-  d.particles = truth.particles.count;
-  d.box = truth.box.size;
-  d.diameter = truth.particles.diameter;
-  d.mass = truth.particles.mass;
-  d.moment_of_inertia = truth.particles.moment_of_inertia;
-  d.observed_translational_dof = d.observed_rotational_dof = 3;
+  MeasuredData d = measured_data_header(truth, "kinetic theory with 2 % Gaussian noise");
   std::vector<double> t;
   for (int k = 0; k <= 18; ++k) t.push_back(0.25 * k);
   const Series s = kinetic_theory::run(truth, t);
@@ -56,7 +51,13 @@ TEST(Diagnosis, FindsAHiddenRollingResistanceAndNothingInTheControl) {
   truth.effects.push_back({"rolling_resistance", {{"coefficient", 0.05}}});
   const MeasuredData with_effect = synthetic(truth, 1);
   const Diagnosis d = diagnose(fit_scenario(with_effect, box_scenario()), with_effect, o);
-  ASSERT_EQ(d.selected_effects, std::vector<std::string>{"rolling_resistance"});
+  std::string table = fmt::format("baseline BIC {:.1f}\n", d.baseline.bic);
+  for (std::size_t i = 0; i < d.candidates.size(); ++i) {
+    table += fmt::format("{} BIC {:.1f}:", d.candidate_effects[i], d.candidates[i].bic);
+    for (const auto& p : d.candidates[i].fitted) table += fmt::format(" {}={:.4g}+-{:.2g}", p.key, p.value, p.sigma);
+    table += "\n";
+  }
+  ASSERT_EQ(d.selected_effects, std::vector<std::string>{"rolling_resistance"}) << table;
   EXPECT_LT(d.final_fit.rms_relative_error, 0.5 * d.baseline.rms_relative_error);
   bool structured = false;
   for (const auto& s : d.baseline.structure) structured |= s.systematic;

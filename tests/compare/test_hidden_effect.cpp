@@ -4,7 +4,7 @@
 // hidden effect (and nothing for the control), and the error after must be at most half the
 // error before.
 //
-// Each case's strength is its stated detection threshold times a factor, 2 by default; the
+// Each case's strength is its stated detection threshold times a factor, 1 by default; the
 // environment sets other cases: ROUGHGAS_HIDDEN_FACTOR (>= 1) and ROUGHGAS_HIDDEN_SEED (added
 // to each case's seed), so any strength above the threshold and any seed can be checked.
 #include <gtest/gtest.h>
@@ -50,8 +50,8 @@ TEST_P(HiddenEffect, FitSelectsItAndHalvesTheError) {
   const HiddenCase& c = GetParam();
   if (!c.passes && !std::getenv("ROUGHGAS_HIDDEN_ALL"))
     GTEST_SKIP() << c.effect << ": not found by the fit yet (README \"Hidden-effect test\"); ROUGHGAS_HIDDEN_ALL=1 runs it";
-  const double factor = env_number("ROUGHGAS_HIDDEN_FACTOR", 2.0);
-  ASSERT_GE(factor, 1.0) << "ROUGHGAS_HIDDEN_FACTOR: strengths below the detection threshold are not promised";
+  const double factor = env_number("ROUGHGAS_HIDDEN_FACTOR", 1.0);
+  ASSERT_GT(factor, 0.0) << "ROUGHGAS_HIDDEN_FACTOR must be positive (below 1 is below the detection threshold)";
   const auto seed = c.seed + static_cast<std::uint64_t>(env_number("ROUGHGAS_HIDDEN_SEED", 0));
   const std::string config = std::string(ROUGHGAS_SOURCE_DIR) + "/data/scenarios/hidden_effect.toml";
 
@@ -91,14 +91,14 @@ INSTANTIATE_TEST_SUITE_P(
     Library, HiddenEffect,
     ::testing::Values(
         HiddenCase{"", true, {}, 101},
-        HiddenCase{"air_drag_linear", true, [](double f) { return std::vector<std::pair<std::string, double>>{{"viscosity", 2.5e-3 * f}}; }, 102},
-        HiddenCase{"air_drag_quadratic", false, [](double f) { return std::vector<std::pair<std::string, double>>{{"air_density", 150.0 * f}}; }, 103},
-        HiddenCase{"rolling_resistance", true, [](double f) { return std::vector<std::pair<std::string, double>>{{"coefficient", 0.1 * f}}; }, 104},
-        HiddenCase{"velocity_dependent_restitution", false, [](double f) { return std::vector<std::pair<std::string, double>>{{"dissipation_time", 3e-4 * f}}; }, 105},
-        // Walls smoother and more elastic than the spheres: friction mu_w = 0.5 / (1 + 4 f).
-        HiddenCase{"wall_dissipation", true, [](double f) { return std::vector<std::pair<std::string, double>>{{"normal_restitution", 0.95}, {"friction_coefficient", 0.5 / (1.0 + 4.0 * f)}}; }, 106},
-        // g-jitter of a parabolic flight: rms 0.15 f m/s^2 (0.015 f g), correlation time 0.05 s.
-        HiddenCase{"residual_acceleration", false, [](double f) { return std::vector<std::pair<std::string, double>>{{"acceleration", 0.15 * f}, {"correlation_time", 0.05}}; }, 107}),
+        HiddenCase{"air_drag_linear", true, [](double f) { return std::vector<std::pair<std::string, double>>{{"viscosity", 5e-3 * f}}; }, 102},
+        HiddenCase{"air_drag_quadratic", false, [](double f) { return std::vector<std::pair<std::string, double>>{{"air_density", 300.0 * f}}; }, 103},
+        HiddenCase{"rolling_resistance", true, [](double f) { return std::vector<std::pair<std::string, double>>{{"coefficient", 0.2 * f}}; }, 104},
+        HiddenCase{"velocity_dependent_restitution", false, [](double f) { return std::vector<std::pair<std::string, double>>{{"dissipation_time", 6e-4 * f}}; }, 105},
+        // Walls smoother and more elastic than the spheres: friction mu_w = 0.5 / (1 + 8 f).
+        HiddenCase{"wall_dissipation", true, [](double f) { return std::vector<std::pair<std::string, double>>{{"normal_restitution", 0.95}, {"friction_coefficient", 0.5 / (1.0 + 8.0 * f)}}; }, 106},
+        // g-jitter of a parabolic flight: rms 0.3 f m/s^2 (0.03 f g), correlation time 0.05 s.
+        HiddenCase{"residual_acceleration", false, [](double f) { return std::vector<std::pair<std::string, double>>{{"acceleration", 0.3 * f}, {"correlation_time", 0.05}}; }, 107}),
     case_name);
 
 }  // namespace

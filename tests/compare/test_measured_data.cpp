@@ -2,10 +2,13 @@
 // with the line and what was expected.
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <cstdio>
 #include <fstream>
 
 #include "compare/measured_data.hpp"
+#include "compare/synthetic.hpp"
+#include "edmd/engine.hpp"
 #include "core/error.hpp"
 #include "core/h5md.hpp"
 
@@ -105,4 +108,33 @@ TEST(MeasuredData, MalformedFilesAreRefusedWithTheLine) {
   EXPECT_NE(error_of("j.csv", kHeader + "time,translational_energy,translational_energy_sigma\n0,1e-3,0\n")
                 .find("translational_energy_sigma = 0 is zero"),
             std::string::npos);
+}
+
+// Synthetic data from a particle ensemble: the file reads back, the ensemble mean is what the
+// model gives (two EDMD realizations averaged by hand), sigma the standard error floored at 1 %,
+// and the file names no effect.
+TEST(MeasuredData, SynthesizedEnsembleReadsBackAndIsTheEnsembleMean) {
+  Scenario s = load_scenario(std::string(ROUGHGAS_SOURCE_DIR) + "/data/scenarios/hidden_effect.toml",
+                             {"run.duration=1.0", "run.samples=5", "effects.velocity_dependent_restitution.dissipation_time=2e-4"});
+  SyntheticOptions o;
+  o.model = "edmd";
+  o.realizations = 2;
+  const MeasuredData d = synthesize(s, o);
+  const std::string path = std::string(ROUGHGAS_BINARY_DIR) + "/synthetic_roundtrip.csv";
+  write_measured_data(d, path);
+  const MeasuredData back = read_measured_data(path);
+  EXPECT_EQ(back.particles, 57);
+  EXPECT_EQ(back.source.find("velocity_dependent"), std::string::npos);
+  ASSERT_EQ(back.time().size(), 5u);
+  const Series a = edmd::run(s, 0), b = edmd::run(s, 1);
+  for (std::size_t i = 0; i < 5; ++i) {
+    const double mean = 0.5 * (a.translational_energy[i] + b.translational_energy[i]);
+    EXPECT_NEAR(back["translational_energy"][i], mean, 1e-9 * mean);
+    const double se = std::abs(a.translational_energy[i] - b.translational_energy[i]) / 2.0;  // sd/sqrt(2) of two
+    EXPECT_NEAR(back["translational_energy_sigma"][i], std::max(se, 0.01 * mean), 1e-9 * mean + 1e-9 * se);
+    EXPECT_NEAR(back["collisions_particle"][i], 0.5 * (a.collisions_particle[i] + b.collisions_particle[i]), 1e-9);
+  }
+  o.realizations = 1;
+  EXPECT_THROW(synthesize(s, o), InputError);
+  std::remove(path.c_str());
 }
