@@ -98,3 +98,20 @@ file(WRITE ${WORK}/bad.csv "# roughgas measured-data v1\n# N: 57\n# box: [0.3, 0
 expect_failure("bad.csv:12: column 'translational_energy': 'x' is not a number" compare
                ${SOURCE}/data/scenarios/drop57.toml --models theory -o ${WORK}/compare_bad
                --set data.file=\"${WORK}/bad.csv\")
+
+# roughgas synthesize: a measured-data file the reader takes back; a fit of it through the CLI.
+set(syn ${WORK}/synthetic.csv)
+file(REMOVE ${syn})
+run_ok("roughgas synthesize" synthesize ${SOURCE}/data/scenarios/hidden_effect.toml --model edmd --realizations 2
+       --set run.duration=2.0 --set run.samples=9 --set effects.rolling_resistance.coefficient=0.1 -o ${syn} -q)
+file(READ ${syn} text)
+if(NOT text MATCHES "^# roughgas measured-data v1" OR text MATCHES "rolling")
+  message(FATAL_ERROR "roughgas synthesize wrote an unexpected file (or named its effect):\n${text}")
+endif()
+run_ok("roughgas fit on synthesized data" fit --data ${syn} --config ${SOURCE}/data/scenarios/hidden_effect.toml
+       -o ${WORK}/fit_synthetic -q)
+if(NOT EXISTS ${WORK}/fit_synthetic/diagnosis.json)
+  message(FATAL_ERROR "roughgas fit did not write diagnosis.json")
+endif()
+expect_failure("realizations: Value 1 not in range" synthesize ${SOURCE}/data/scenarios/hidden_effect.toml
+               --realizations 1 -o ${WORK}/one.csv)
