@@ -556,6 +556,7 @@ bool strength_significant(const FitResult& r, const std::string& effect, const M
 FitResult refine(FitResult r, const MeasuredData& data, const std::vector<std::string>& effects, const FitOptions& options) {
   constexpr int kIterations = 8;
   std::vector<double> last_step(r.fitted.size(), 0.0);
+  std::optional<FitResult> best;
   for (int it = 0; it < kIterations; ++it) {
     const EnsembleCorrection c = correction(r.scenario, data, options.model);
     FitResult next = fit_surrogate(r.scenario, data, effects, options, &c);
@@ -589,9 +590,13 @@ FitResult refine(FitResult r, const MeasuredData& data, const std::vector<std::s
     if (options.progress)
       fmt::print(stderr, "  {} space mapping [{}] iteration {}: chi2/dof {:.2f}, largest move {:.2f} sigma{}\n", options.model,
                  fmt::join(effects, ", "), it + 1, next.chi2_per_dof, moved, extrapolated ? " (extrapolated)" : "");
+    // The ensemble's noise can carry the iteration away from a good point: the result is the
+    // iterate that fitted best (each on the correction it was fitted with).
+    if (!extrapolated && (!best || next.chi2 < best->chi2)) best = next;
     r = std::move(next);
     if (moved < 1.0 / 3.0 && !extrapolated) break;
   }
+  if (best) r = std::move(*best);
   Problem p;
   p.base = r.scenario;
   p.data = &data;
