@@ -369,6 +369,19 @@ struct Problem {
   const EnsembleCorrection* correction = nullptr;  // particle models: the space-mapping correction
 };
 
+// The residual problem of a scenario against the data, before any parameter is chosen.
+Problem make_problem(const Scenario& scenario, const MeasuredData& data, const FitOptions& options,
+                     const EnsembleCorrection* correction) {
+  Problem p;
+  p.base = scenario;
+  p.data = &data;
+  p.options = options;
+  p.obs = observables(data);
+  for (const auto& o : p.obs) p.residual_count += o.value.size();
+  p.correction = correction;
+  return p;
+}
+
 std::vector<FittedParameter> with_values(const Problem& p, const gsl_vector* x) {
   std::vector<FittedParameter> out = p.params;
   for (std::size_t k = 0; k < out.size(); ++k) out[k].value = to_external(out[k], gsl_vector_get(x, k));
@@ -401,35 +414,33 @@ FitResult evaluate(const Problem& p, const std::vector<FittedParameter>& fitted)
   if (p.correction) r.correction = *p.correction;
   double sum_rel = 0;
   int n_rel = 0;
-  for (const auto& o : p.obs) {
-    auto& res = r.residual[o.name];
-    for (std::size_t i = 0; i < o.value.size(); ++i) {
-      res.push_back((r.prediction[o.name][i] - o.value[i]) / o.sigma[i]);
-      r.chi2 += res.back() * res.back();
-      if (o.value[i] > 0) {
-        sum_rel += std::pow(r.prediction[o.name][i] / o.value[i] - 1.0, 2);
-        ++n_rel;
-      }
-    }
-    r.structure.push_back(structure_of(o.name, res, r.prediction[o.name], o.value, p.data->time()));
-  }
-  r.points = static_cast<int>(p.residual_count);
-  const int k = static_cast<int>(fitted.size());
-  r.chi2_per_dof = r.chi2 / std::max(1, r.points - k);
-  r.rms_relative_error = n_rel ? std::sqrt(sum_rel / n_rel) : 0.0;
   // Time-correlated noise carries less information than its count of points: with lag-1
   // autocorrelation rho (measured on the particle ensemble; 0 for the theory, whose data sigmas
   // are taken as independent) an observable's chi2 and points count (1 - rho)/(1 + rho) times,
   // the AR(1) effective sample size (Bretherton et al., J. Climate 12, 1990 (1999), eq. 31).
   double chi2_effective = 0, points_effective = 0;
   for (const auto& o : p.obs) {
+    auto& res = r.residual[o.name];
+    double chi2 = 0;
+    for (std::size_t i = 0; i < o.value.size(); ++i) {
+      res.push_back((r.prediction[o.name][i] - o.value[i]) / o.sigma[i]);
+      chi2 += res.back() * res.back();
+      r.chi2 += res.back() * res.back();  // summed in this order (bit-for-bit reproducible fits)
+      if (o.value[i] > 0) {
+        sum_rel += std::pow(r.prediction[o.name][i] / o.value[i] - 1.0, 2);
+        ++n_rel;
+      }
+    }
     const double rho = p.correction ? p.correction->noise_lag1.at(o.name) : 0.0;
     const double f = (1 - rho) / (1 + rho);
-    double chi2 = 0;
-    for (double x : r.residual[o.name]) chi2 += x * x;
     chi2_effective += f * chi2;
     points_effective += f * static_cast<double>(o.value.size());
+    r.structure.push_back(structure_of(o.name, res, r.prediction[o.name], o.value, p.data->time()));
   }
+  r.points = static_cast<int>(p.residual_count);
+  const int k = static_cast<int>(fitted.size());
+  r.chi2_per_dof = r.chi2 / std::max(1, r.points - k);
+  r.rms_relative_error = n_rel ? std::sqrt(sum_rel / n_rel) : 0.0;
   r.effective_points = points_effective;
   r.bic = chi2_effective + k * std::log(std::max(points_effective, 2.0));
   return r;
@@ -483,13 +494,7 @@ namespace {
 // One weighted least-squares fit of the theory (times `correction`, when given).
 FitResult fit_surrogate(const Scenario& scenario, const MeasuredData& data, const std::vector<std::string>& effects,
                         const FitOptions& options, const EnsembleCorrection* correction) {
-  Problem p;
-  p.correction = correction;
-  p.base = scenario;
-  p.data = &data;
-  p.options = options;
-  p.obs = observables(data);
-  for (const auto& o : p.obs) p.residual_count += o.value.size();
+  Problem p = make_problem(scenario, data, options, correction);
   p.params = baseline_parameters(scenario, options);
   for (const auto& name : effects) {
     const EffectInfo* info = find_effect(name);
@@ -597,15 +602,9 @@ FitResult refine(FitResult r, const MeasuredData& data, const std::vector<std::s
     if (moved < 1.0 / 3.0 && !extrapolated) break;
   }
   if (best) r = std::move(*best);
-  Problem p;
-  p.base = r.scenario;
-  p.data = &data;
-  p.options = options;
-  p.options.fixed.clear();  // r.scenario already holds every value
-  p.obs = observables(data);
-  for (const auto& o : p.obs) p.residual_count += o.value.size();
   const EnsembleCorrection c = correction(r.scenario, data, options.model);
-  p.correction = &c;
+  Problem p = make_problem(r.scenario, data, options, &c);
+  p.options.fixed.clear();  // r.scenario already holds every value
   const FitResult check = evaluate(p, r.fitted);
   r.verification = Verification{true, check.chi2_per_dof, check.rms_relative_error};
   return r;
