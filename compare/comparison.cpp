@@ -9,6 +9,7 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <limits>
 #include <thread>
 
 #include "core/error.hpp"
@@ -161,7 +162,13 @@ Summary summarize(const std::vector<double>& time, const std::vector<double>& tr
   Summary out;
   out.window_start = window_start;
   out.window_end = window_end;
-  out.haff = fit_haff(time, translational, translational_sigma, window_start, window_end);
+  try {
+    out.haff = fit_haff(time, translational, translational_sigma, window_start, window_end);
+  } catch (const InputError&) {
+    // A gas heated by an effect (g-jitter) has no Haff time; the rest of the summary stands.
+    constexpr double nan = std::numeric_limits<double>::quiet_NaN();
+    out.haff = HaffFit{nan, nan, nan, nan, nan, !translational_sigma.empty(), false};
+  }
   out.ratio_times = ratio_times;
   if (!rotational.empty())
     for (double t : ratio_times) out.ratio_rot_trans.push_back(interpolate(time, rotational, t) / interpolate(time, translational, t));

@@ -277,11 +277,23 @@ Scenario with_candidate(const Scenario& current, const std::string& name, const 
   EffectSpec spec{name, {}};
   for (const auto& par : info.parameters) spec.parameters[par.name] = par.default_value;
   if (name == "wall_dissipation") {
-    // From walls of the spheres' material, the baseline's, so the candidate nests it.
-    spec.parameters["normal_restitution"] = std::clamp(s.contact.normal_restitution, 0.01, 0.99);
+    // The best of a small grid that holds the walls of the spheres' material (the baseline's, so
+    // the candidate nests it) and walls more elastic or smoother: from the baseline's own point
+    // a compromise of e and mu shared by both contacts can sit where the walls' gradient is flat.
     spec.parameters["tangential_restitution"] = s.contact.tangential_restitution;
-    spec.parameters["friction_coefficient"] = std::max(s.contact.friction_coefficient, 1e-3);
     s.effects.push_back(spec);
+    const double e = std::clamp(s.contact.normal_restitution, 0.01, 0.99), mu = std::max(s.contact.friction_coefficient, 1e-3);
+    double best = kInf;
+    std::pair<double, double> best_walls{e, mu};
+    for (double e_w : {e, 0.5 * (e + 1.0), 0.25 * (e + 3.0)})
+      for (double mu_w : {mu, 0.3 * mu, 0.1 * mu}) {
+        s.effects.back().parameters["normal_restitution"] = e_w;
+        s.effects.back().parameters["friction_coefficient"] = mu_w;
+        const double c = chi2_of(s, d, correction);
+        if (c < best) best = c, best_walls = {e_w, mu_w};
+      }
+    s.effects.back().parameters["normal_restitution"] = best_walls.first;
+    s.effects.back().parameters["friction_coefficient"] = best_walls.second;
     return s;
   }
   s.effects.push_back(spec);
@@ -452,11 +464,12 @@ std::vector<FittedParameter> baseline_parameters(const Scenario& s, const FitOpt
   auto add = [&](const std::string& key, double value, double lo, double hi) {
     if (!o.fixed.count(key)) p.push_back({key, value, 0.0, lo, hi});
   };
-  add("contact.normal_restitution", std::clamp(s.contact.normal_restitution, 0.05, 0.99), 0.0, 1.0);
+  // From the scenario's values (fit_surrogate starts bounded ones just inside their ranges).
+  add("contact.normal_restitution", s.contact.normal_restitution, 0.0, 1.0);
   if (s.contact.tangential == TangentialModel::coulomb)
-    add("contact.friction_coefficient", std::max(s.contact.friction_coefficient, 0.05), 0.0, 5.0);
+    add("contact.friction_coefficient", s.contact.friction_coefficient, 0.0, 5.0);
   else
-    add("contact.tangential_restitution", std::clamp(s.contact.tangential_restitution, -0.95, 0.95), -1.0, 1.0);
+    add("contact.tangential_restitution", s.contact.tangential_restitution, -1.0, 1.0);
   add("initial.translational_energy", s.initial.translational_energy, 0.0, kInf);
   add("initial.rotational_energy", std::max(s.initial.rotational_energy, 1e-3 * s.initial.translational_energy), 0.0, kInf);
   return p;
@@ -506,8 +519,13 @@ FitResult fit_surrogate(const Scenario& scenario, const MeasuredData& data, cons
       p.params.push_back({key, (*p.base.effect(name))[par.name], 0.0, par.minimum, par.maximum});
     }
   }
+  // Viscoelastic spheres have no constant restitution: e(g) replaces it in every model, and a
+  // free e would only be a dead parameter charged to the BIC.
+  if (p.base.effect("velocity_dependent_restitution"))
+    std::erase_if(p.params, [](const FittedParameter& q) { return q.key == "contact.normal_restitution"; });
   const std::size_t n = p.residual_count, k = p.params.size();
   if (n <= k) throw InputError(fmt::format("{}: {} data points cannot fix {} parameters", data.path, n, k));
+  if (k == 0) return evaluate(p, {});  // every parameter held: the model as it stands
   gsl_multifit_nlinear_fdf fdf{};
   fdf.f = residual_function;
   fdf.df = nullptr;  // forward differences
@@ -518,7 +536,13 @@ FitResult fit_surrogate(const Scenario& scenario, const MeasuredData& data, cons
   params.h_df = 1e-5;
   gsl_multifit_nlinear_workspace* w = gsl_multifit_nlinear_alloc(gsl_multifit_nlinear_trust, &params, n, k);
   gsl_vector* x0 = gsl_vector_alloc(k);
-  for (std::size_t i = 0; i < k; ++i) gsl_vector_set(x0, i, to_internal(p.params[i], p.params[i].value));
+  // A start at a bound has no gradient through the logistic map (a baseline at e = 1 would hold a
+  // candidate there): starts lie at least 1e-3 of the range inside.
+  for (std::size_t i = 0; i < k; ++i) {
+    const FittedParameter& q = p.params[i];
+    const double inset = std::isinf(q.upper) ? 0.0 : 1e-3 * (q.upper - q.lower);
+    gsl_vector_set(x0, i, to_internal(q, std::isinf(q.upper) ? q.value : std::clamp(q.value, q.lower + inset, q.upper - inset)));
+  }
   gsl_error_handler_t* old = gsl_set_error_handler_off();
   gsl_multifit_nlinear_init(x0, &fdf, w);
   int info = 0;
@@ -554,60 +578,82 @@ bool strength_significant(const FitResult& r, const std::string& effect, const M
   return weight * (chi2_off - r.chi2) > options.significance_bic;
 }
 
-// The space-mapping iterations from a fit: measure the correction at the current parameters,
-// refit the corrected theory, until no parameter moves by more than a third of its sigma. The
-// result is the corrected theory at its parameters, with the correction measured that close to
-// them; a fresh ensemble at the final parameters verifies it (FitResult::verification).
-FitResult refine(FitResult r, const MeasuredData& data, const std::vector<std::string>& effects, const FitOptions& options) {
-  constexpr int kIterations = 8;
-  std::vector<double> last_step(r.fitted.size(), 0.0);
-  std::optional<FitResult> best;
-  for (int it = 0; it < kIterations; ++it) {
-    const EnsembleCorrection c = correction(r.scenario, data, options.model);
-    FitResult next = fit_surrogate(r.scenario, data, effects, options, &c);
+// The particle model at `values`: the corrected theory with the correction measured there, so
+// the prediction is the smoothed ensemble itself (sigmas carried over from `sigmas`).
+FitResult particle_fit_at(const Scenario& around, const std::vector<FittedParameter>& values, const MeasuredData& data,
+                          const FitOptions& options) {
+  Scenario s = around;
+  apply(s, values, options);
+  const EnsembleCorrection c = correction(s, data, options.model);
+  return evaluate(make_problem(s, data, options, &c), values);
+}
+
+// Trust-region output space mapping (Bakr, Bandler, Biernacki, Chen & Madsen, IEEE Trans. MTT
+// 46, 2412 (1998)): the corrected theory proposes a step, the particle ensemble at the trial
+// point decides. A trial is accepted only if the particle model itself fits better there, else
+// the step is shortened; an accepted step lets the next one grow, up to 1.5 proposals (where the
+// theory's face of a parameter is stronger than the particle model's the proposals fall short). So the
+// particle model's chi2 falls monotonically and cannot run away as a zero-order iteration can
+// where the theory's parameter dependence differs from the ensemble's. The ensembles keep the
+// scenario's seeds (common random numbers: the noise is the same at every trial). Ends when a
+// proposal moves no parameter by more than a third of its sigma, or the step has shrunk below 1/16;
+// a fresh ensemble (other seeds) at the result verifies it (FitResult::verification).
+FitResult refine(const FitResult& start, const MeasuredData& data, const std::vector<std::string>& effects,
+                 const FitOptions& options) {
+  constexpr int kEnsembles = 10;
+  FitResult current = particle_fit_at(start.scenario, start.fitted, data, options);
+  double length = 1.0;  // the trial step as a fraction of the proposal's
+  std::optional<FitResult> proposal;
+  for (int ensembles = 1; ensembles < kEnsembles; ++ensembles) {
+    if (!proposal) proposal = fit_surrogate(current.scenario, data, effects, options, &current.correction);
     double moved = 0;
-    bool extrapolated = false;
-    for (std::size_t k = 0; k < next.fitted.size(); ++k) {
-      const double step = next.fitted[k].value - r.fitted[k].value;
+    std::vector<FittedParameter> trial = current.fitted;
+    for (std::size_t k = 0; k < trial.size(); ++k) {
+      const FittedParameter& to = proposal->fitted[k];
+      trial[k].sigma = to.sigma;
       // In units of sigma scaled by sqrt(chi2/dof) where the fit is poor (then the covariance
-      // understates how well the data fix a parameter).
-      const double scale = std::max(1.0, std::sqrt(next.chi2_per_dof));
-      // A parameter held at a bound has no sigma: there a move of 1e-4 of the value counts as one.
-      const FittedParameter& fp = next.fitted[k];
-      const double span = std::isinf(fp.upper) ? std::abs(fp.value) : fp.upper - fp.lower;
-      moved = std::max(moved, std::abs(step) / std::max({scale * fp.sigma, 1e-4 * (std::abs(fp.value) + span), 1e-300}));
-      // Where the theory's face of a parameter is stronger than the particle model's, the
-      // iteration creeps geometrically toward the fixed point; Aitken's delta-squared jumps to
-      // its limit (steps of one sign shrinking by a ratio q: the rest is step q/(1-q)); a ratio
-      // nearer one is more likely the ensemble's noise than creep, and is not extrapolated.
-      const double q = last_step[k] != 0 ? step / last_step[k] : 0.0;
-      if (q > 0.2 && q < 0.75 && it + 2 < kIterations) {  // at most three steps ahead; the last iterations only refit
-        const FittedParameter& p = next.fitted[k];
-        const double margin = std::isinf(p.upper) ? 0.0 : 1e-6 * (p.upper - p.lower);
-        next.fitted[k].value = std::clamp(p.value + step * q / (1 - q), p.lower + margin, p.upper - margin);
-        extrapolated = true;
-        last_step[k] = 0;
-      } else {
-        last_step[k] = step;
-      }
+      // understates how well the data fix a parameter); at a bound, where there is no sigma, a
+      // move of 1e-4 of the value counts as one.
+      const double scale = std::max(1.0, std::sqrt(proposal->chi2_per_dof));
+      const double span = std::isinf(to.upper) ? std::abs(to.value) : to.upper - to.lower;
+      moved = std::max(moved, std::abs(to.value - trial[k].value) /
+                                  std::max({scale * to.sigma, 1e-4 * (std::abs(to.value) + span), 1e-300}));
+      // Along the line in the bounded maps' coordinates, so every trial stays in range.
+      const double x0 = to_internal(trial[k], trial[k].value), x1 = to_internal(to, to.value);
+      trial[k].value = to_external(trial[k], x0 + length * (x1 - x0));
     }
-    if (extrapolated) apply(next.scenario, next.fitted, options);
+    if (moved < 1.0 / 3.0) {
+      for (std::size_t k = 0; k < current.fitted.size(); ++k) current.fitted[k].sigma = proposal->fitted[k].sigma;
+      break;
+    }
+    // A trial where the theory fails (an impact average that does not converge) is rejected.
+    std::optional<FitResult> next;
+    try {
+      next = particle_fit_at(current.scenario, trial, data, options);
+    } catch (const std::runtime_error&) {
+    }
+    // On the raw chi2, the surrogate's objective (the effective weights come from each ensemble's
+    // own noise and would differ between trials).
+    const bool accepted = next && next->chi2 < current.chi2;
     if (options.progress)
-      fmt::print(stderr, "  {} space mapping [{}] iteration {}: chi2/dof {:.2f}, largest move {:.2f} sigma{}\n", options.model,
-                 fmt::join(effects, ", "), it + 1, next.chi2_per_dof, moved, extrapolated ? " (extrapolated)" : "");
-    // The ensemble's noise can carry the iteration away from a good point: the result is the
-    // iterate that fitted best (each on the correction it was fitted with).
-    if (!extrapolated && (!best || next.chi2 < best->chi2)) best = next;
-    r = std::move(next);
-    if (moved < 1.0 / 3.0 && !extrapolated) break;
+      fmt::print(stderr, "  {} space mapping [{}] ensemble {}: step {:.3g} of a proposal {:.2f} sigma away, chi2/dof {:.2f} -> {:.2f}{}\n",
+                 options.model, fmt::join(effects, ", "), ensembles + 1, length, moved, current.chi2_per_dof,
+                 next ? next->chi2_per_dof : kInf, accepted ? "" : " (rejected)");
+    if (accepted) {
+      current = std::move(*next);
+      proposal.reset();
+      // Up to 1.5: for a quadratic chi2 any step below twice the proposal's still descends.
+      length = std::min(2 * length, 1.5);
+    } else {
+      length = std::min(length, 1.0) / 4;
+      if (length < 1.0 / 16) break;
+    }
   }
-  if (best) r = std::move(*best);
-  const EnsembleCorrection c = correction(r.scenario, data, options.model);
-  Problem p = make_problem(r.scenario, data, options, &c);
-  p.options.fixed.clear();  // r.scenario already holds every value
-  const FitResult check = evaluate(p, r.fitted);
-  r.verification = Verification{true, check.chi2_per_dof, check.rms_relative_error};
-  return r;
+  Scenario fresh = current.scenario;
+  fresh.initial.seed += 7919;  // other realizations than the fit's
+  const FitResult check = particle_fit_at(fresh, current.fitted, data, options);
+  current.verification = Verification{true, check.chi2_per_dof, check.rms_relative_error};
+  return current;
 }
 
 FitOptions theory_of(const FitOptions& o) {
@@ -652,7 +698,10 @@ Diagnosis diagnose(const Scenario& scenario, const MeasuredData& data, const Fit
     // For a particle model the candidates are fitted on the current correction (each effect by
     // its theory face) and measured against the current model refitted on that same correction,
     // so that what a candidate gains is its own and not the correction's shift between nearby
-    // parameters; the winner is then refined with its particle face and compared in full.
+    // parameters; the winner is then refined with its particle face and compared in full. (Judging
+    // every candidate by an ensemble at its own fitted point instead was tried: the surrogate's
+    // optimum is not the particle model's to the precision of a BIC difference of 10, so nested
+    // candidates came out worse than the model without them.)
     const FitResult reference =
         particles ? fit_surrogate(current.scenario, data, chosen, options, &current.correction) : current;
     std::optional<FitResult> best;
@@ -661,14 +710,29 @@ Diagnosis diagnose(const Scenario& scenario, const MeasuredData& data, const Fit
       if (std::find(chosen.begin(), chosen.end(), name) != chosen.end()) continue;
       std::vector<std::string> with = chosen;
       with.push_back(name);
-      // From the current best fit: the candidate starts where the baseline ended.
-      FitResult r = fit_surrogate(current.scenario, data, with, options, particles ? &current.correction : nullptr);
-      if (options.progress) fmt::print(stderr, "  candidate {}: BIC {:.1f} (reference {:.1f})\n", name, r.bic, reference.bic);
+      // From the current best fit, where the baseline ended, and from the declared contact law:
+      // a baseline that bent e and mu to mimic the effect (e -> 1 against a heating) can hold
+      // the candidate in a side minimum.
+      const EnsembleCorrection* on = particles ? &current.correction : nullptr;
+      std::optional<FitResult> r = fit_surrogate(current.scenario, data, with, options, on);
+      Scenario declared = current.scenario;
+      declared.contact = scenario.contact;
+      const ContactLaw& now = current.scenario.contact;
+      if (now.normal_restitution != declared.contact.normal_restitution ||
+          now.friction_coefficient != declared.contact.friction_coefficient ||
+          now.tangential_restitution != declared.contact.tangential_restitution) {
+        FitResult other = fit_surrogate(declared, data, with, options, on);
+        if (options.progress)
+          fmt::print(stderr, "  candidate {}: BIC {:.1f} from the baseline's solution, {:.1f} from the declared contact law\n",
+                     name, r->bic, other.bic);
+        if (other.chi2 < r->chi2) r = std::move(other);
+      }
+      if (options.progress) fmt::print(stderr, "  candidate {}: BIC {:.1f} (reference {:.1f})\n", name, r->bic, reference.bic);
       if (round == 0) {
-        d.candidates.push_back(r);
+        d.candidates.push_back(*r);
         d.candidate_effects.push_back(name);
       }
-      if (!best || r.bic < best->bic) {
+      if (!best || r->bic < best->bic) {
         best = r;
         best_name = name;
       }

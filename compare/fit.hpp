@@ -13,6 +13,7 @@ struct HaffFit {
   double tau_sigma = 0.0;
   double chi2_per_dof = 0.0;  // with the given sigmas; 1 when the fit was unweighted
   bool weighted = false;
+  bool converged = true;  // false: the energy does not follow Haff's law (a driven gas); the numbers are NaN
 };
 
 // sigma empty: relative residuals (weights 1/E), and the uncertainties are scaled by the

@@ -64,6 +64,11 @@ std::string verdict(const ScenarioComparison& c) {
   double best_tau_dev = 1e300, best_rot_dev = 1e300;
   for (const auto& m : c.models) {
     const Summary& s = c.summaries.at(m.model);
+    if (!s.haff.converged || !d.haff.converged) {
+      p << fmt::format("{}: no Haff time to compare ({} not cool by Haff's law over the window). ", m.model,
+                       s.haff.converged ? "the data do" : "it does");
+      continue;
+    }
     const double dt = s.haff.tau - d.haff.tau;
     const double combined = std::hypot(s.haff.tau_sigma, d.haff.tau_sigma);
     p << fmt::format("{} cools with tau = {:.3f} s ({} from the data, {} the combined uncertainty of {:.3f} s)", m.model,
@@ -83,7 +88,7 @@ std::string verdict(const ScenarioComparison& c) {
     p << ". ";
     if (std::abs(*s.tau_deviation) < best_tau_dev) best_tau_dev = std::abs(*s.tau_deviation), best_tau = m.model;
   }
-  p << fmt::format("Closest in the translational cooling: {} ({}). ", best_tau, percent(best_tau_dev));
+  if (!best_tau.empty()) p << fmt::format("Closest in the translational cooling: {} ({}). ", best_tau, percent(best_tau_dev));
   if (!best_rot.empty()) p << fmt::format("Closest in the rotational share: {} (within {:.0f} %).", best_rot, 100 * best_rot_dev);
   return p.str();
 }

@@ -71,3 +71,29 @@ TEST(Diagnosis, FindsAHiddenRollingResistanceAndNothingInTheControl) {
   EXPECT_TRUE(c.selected_effects.empty());
   EXPECT_NEAR(c.baseline.chi2_per_dof, 1.0, 0.6);  // 2 % noise, 2 % sigmas
 }
+
+// The particle-model fit (trust-region space mapping) on data made by the same particle model at
+// known parameters: it must give them back within their uncertainties. EDMD ensembles of the
+// hidden-effect box, the data's seeds other than the fit's.
+TEST(Diagnosis, ParticleModelFitRecoversTheGeneratingParameters) {
+  const std::string config = std::string(ROUGHGAS_SOURCE_DIR) + "/data/scenarios/hidden_effect.toml";
+  const Scenario truth = load_scenario(config, {"initial.seed=31", "run.realizations=16"});
+  SyntheticOptions so;
+  so.model = "edmd";
+  so.realizations = 16;
+  const MeasuredData data = synthesize(truth, so);
+  FitOptions o;
+  o.model = "edmd";
+  Scenario start = fit_scenario(data, load_scenario(config, {"run.realizations=16"}));
+  start.contact.normal_restitution = 0.9;  // away from the truth (0.8, 0.5)
+  start.contact.friction_coefficient = 0.2;
+  const FitResult r = fit(start, data, {}, o);
+  std::string table = fmt::format("chi2/dof {:.2f}, fresh ensemble {:.2f}:", r.chi2_per_dof, r.verification.chi2_per_dof);
+  for (const auto& p : r.fitted) table += fmt::format(" {}={:.4g}+-{:.2g}", p.key, p.value, p.sigma);
+  std::printf("%s\n", table.c_str());
+  ASSERT_EQ(r.fitted[0].key, "contact.normal_restitution");
+  ASSERT_EQ(r.fitted[1].key, "contact.friction_coefficient");
+  EXPECT_NEAR(r.fitted[0].value, truth.contact.normal_restitution, 3 * r.fitted[0].sigma + 0.005) << table;
+  EXPECT_NEAR(r.fitted[1].value, truth.contact.friction_coefficient, 3 * r.fitted[1].sigma + 0.02) << table;
+  EXPECT_LT(r.verification.chi2_per_dof, 3.0) << table;
+}

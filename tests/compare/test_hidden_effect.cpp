@@ -67,9 +67,11 @@ TEST_P(HiddenEffect, FitSelectsItAndHalvesTheError) {
   EXPECT_EQ(data.source.find(c.effect.empty() ? "effects" : c.effect), std::string::npos)
       << "the file must not declare the effect";
 
+  // The fit's DEM ensembles are four times the data's: their noise then adds a quarter of the
+  // data's variance to the comparison (roughgas fit --set run.realizations=32 does the same).
   FitOptions o;
   o.model = "dem";
-  const Diagnosis d = diagnose(fit_scenario(data, load_scenario(config)), data, o);
+  const Diagnosis d = diagnose(fit_scenario(data, load_scenario(config, {"run.realizations=32"})), data, o);
   std::string table;
   for (std::size_t i = 0; i < d.candidates.size(); ++i)
     table += fmt::format("  {} BIC {:.1f} rms {:.3f}\n", d.candidate_effects[i], d.candidates[i].bic,
@@ -92,13 +94,13 @@ INSTANTIATE_TEST_SUITE_P(
     ::testing::Values(
         HiddenCase{"", true, {}, 101},
         HiddenCase{"air_drag_linear", true, [](double f) { return std::vector<std::pair<std::string, double>>{{"viscosity", 5e-3 * f}}; }, 102},
-        HiddenCase{"air_drag_quadratic", false, [](double f) { return std::vector<std::pair<std::string, double>>{{"air_density", 300.0 * f}}; }, 103},
+        HiddenCase{"air_drag_quadratic", true, [](double f) { return std::vector<std::pair<std::string, double>>{{"air_density", 300.0 * f}}; }, 103},
         HiddenCase{"rolling_resistance", true, [](double f) { return std::vector<std::pair<std::string, double>>{{"coefficient", 0.2 * f}}; }, 104},
         HiddenCase{"velocity_dependent_restitution", false, [](double f) { return std::vector<std::pair<std::string, double>>{{"dissipation_time", 6e-4 * f}}; }, 105},
         // Walls smoother and more elastic than the spheres: friction mu_w = 0.5 / (1 + 8 f).
-        HiddenCase{"wall_dissipation", true, [](double f) { return std::vector<std::pair<std::string, double>>{{"normal_restitution", 0.95}, {"friction_coefficient", 0.5 / (1.0 + 8.0 * f)}}; }, 106},
-        // g-jitter of a parabolic flight: rms 0.3 f m/s^2 (0.03 f g), correlation time 0.05 s.
-        HiddenCase{"residual_acceleration", false, [](double f) { return std::vector<std::pair<std::string, double>>{{"acceleration", 0.3 * f}, {"correlation_time", 0.05}}; }, 107}),
+        HiddenCase{"wall_dissipation", false, [](double f) { return std::vector<std::pair<std::string, double>>{{"normal_restitution", 0.95}, {"friction_coefficient", 0.5 / (1.0 + 8.0 * f)}}; }, 106},
+        // g-jitter of a parabolic flight: rms 0.6 f m/s^2 (0.06 f g), correlation time 0.05 s.
+        HiddenCase{"residual_acceleration", false, [](double f) { return std::vector<std::pair<std::string, double>>{{"acceleration", 0.6 * f}, {"correlation_time", 0.05}}; }, 107}),
     case_name);
 
 }  // namespace

@@ -249,15 +249,28 @@ acceleration = 0.1
 )");
   const EffectSpec& spec = *s.effect("residual_acceleration");
   const EffectInfo& info = *find_effect("residual_acceleration");
-  const double nu = 2.0, e = 0.8, m = s.particles.mass;
-  // Constant acceleration: the wall has gained <u^2> = 2 a^2/nu^2 since the last hit.
-  const TemperatureRates constant = info.theory_rates(spec, {1e-3, 0.6e-3, 5.0, nu, e, e, &s});
-  EXPECT_NEAR(constant.translational, (2.0 / 3.0) * nu * 0.5 * m * (1 + e) * (1 + e) * (2 * 0.01 / (nu * nu)) / 3.0, 1e-15);
-  // Short correlation time t_j: <u^2> = 2 a^2 t_j/nu (a random walk of the wall's velocity).
+  const double nu = 2.0, e = 0.8, m = s.particles.mass, a2 = 0.01;
+  // A steady field (correlation time inf, the default) does bounded work on a confined gas: no heating.
+  EXPECT_EQ(info.theory_rates(spec, {1e-3, 0.6e-3, 5.0, nu, e, e, &s}).translational, 0.0);
+  // Fast jitter (t_j far below the wall hits and the sloshing period): every sphere's velocity
+  // diffuses, the power is m a^2 t_j per sphere and dT_t/dt two thirds of it.
   EffectSpec jitter = spec;
   jitter.parameters["correlation_time"] = 1e-6;
   const TemperatureRates fast = info.theory_rates(jitter, {1e-3, 0.6e-3, 5.0, nu, e, e, &s});
-  EXPECT_NEAR(fast.translational / ((2.0 / 3.0) * nu * 0.5 * m * (1 + e) * (1 + e) * (2 * 0.01 * 1e-6 / nu) / 3.0), 1.0, 1e-5);
+  EXPECT_NEAR(fast.translational / ((2.0 / 3.0) * m * a2 * 1e-6), 1.0, 1e-5);
+  EXPECT_EQ(fast.rotational, 0.0);
+  // Unconfined (a box far larger than the sphere's flights): a free particle whose velocity the
+  // wall hits relax at rate nu, power m a^2 t_j/(1 + nu t_j).
+  Scenario wide = s;
+  wide.box.size = Eigen::Vector3d::Constant(1e7);
+  jitter.parameters["correlation_time"] = 0.5;
+  const TemperatureRates free = info.theory_rates(jitter, {1e-3, 0.6e-3, 5.0, nu, e, e, &wide});
+  EXPECT_NEAR(free.translational / ((2.0 / 3.0) * m * a2 * 0.5 / (1 + nu * 0.5)), 1.0, 1e-6);
+  // Confinement cuts slow jitter: at t_j = 2 s in the 0.3-0.4 m box (sloshing omega t_j about 5)
+  // the gas takes less than a fifth of the free particle's power.
+  jitter.parameters["correlation_time"] = 2.0;
+  const double slow_free = info.theory_rates(jitter, {1e-3, 0.6e-3, 5.0, nu, e, e, &wide}).translational;
+  EXPECT_LT(info.theory_rates(jitter, {1e-3, 0.6e-3, 5.0, nu, e, e, &s}).translational, 0.2 * slow_free);
   // No walls, no effect.
   EXPECT_EQ(info.theory_rates(spec, {1e-3, 0.6e-3, 5.0, 0.0, e, e, &s}).translational, 0.0);
 }
