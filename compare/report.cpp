@@ -102,8 +102,9 @@ std::string table(const ScenarioComparison& c) {
                    times);
   t << "|---|---|---|---|---|---|---|---|\n";
   auto row = [&](const std::string& name, const Summary& s) {
-    t << fmt::format("| {} | {:.3f} +- {:.3f} | {:.3e} +- {:.1e} | {} | {:.2f} | {:.2f}, {:.2f} | {} | {} |\n", name,
-                     s.haff.tau, s.haff.tau_sigma, s.haff.initial_energy, s.haff.initial_energy_sigma,
+    t << fmt::format("| {} | {} | {} | {} | {:.2f} | {:.2f}, {:.2f} | {} | {} |\n", name,
+                     s.haff.converged ? fmt::format("{:.3f} +- {:.3f}", s.haff.tau, s.haff.tau_sigma) : "no Haff law",
+                     s.haff.converged ? fmt::format("{:.3e} +- {:.1e}", s.haff.initial_energy, s.haff.initial_energy_sigma) : "-",
                      ratios(s.ratio_rot_trans), s.collision_ratio, s.collisions_particle_coefficient,
                      s.collisions_wall_coefficient, s.tau_deviation ? percent(*s.tau_deviation) : "-",
                      s.rms_relative_error ? fmt::format("{:.3f}", *s.rms_relative_error) : "-");

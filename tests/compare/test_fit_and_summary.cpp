@@ -54,6 +54,23 @@ TEST(HaffFit, UncertaintiesMatchTheScatterOfRepeatedFits) {
   EXPECT_NEAR(mean_chi2, 1.0, 0.1);
 }
 
+// A gas heated by g-jitter warms up: no Haff law fits (tau would be negative or unfixed). The fit
+// says so, and the summary of such a run stands without a Haff time instead of aborting.
+TEST(HaffFit, AHeatedGasHasNoHaffTime) {
+  std::vector<double> t, e, zero;
+  for (int k = 0; k <= 20; ++k) {
+    t.push_back(0.25 * k);
+    e.push_back(1e-3 * (1.0 + 0.3 * t.back()));
+    zero.push_back(0.0);
+  }
+  EXPECT_THROW(fit_haff(t, e, {}, 0.0, 5.0), InputError);
+  const Summary s = summarize(t, e, {}, e, zero, zero, {1.0}, 0.0, 5.0);
+  EXPECT_FALSE(s.haff.converged);
+  EXPECT_TRUE(std::isnan(s.haff.tau));
+  ASSERT_EQ(s.ratio_rot_trans.size(), 1u);
+  EXPECT_DOUBLE_EQ(s.ratio_rot_trans[0], 1.0);
+}
+
 TEST(HaffFit, TooFewPointsIsAnError) {
   EXPECT_THROW(fit_haff({0, 1}, {1, 0.5}, {}, 0, 1), InputError);
 }
