@@ -579,7 +579,7 @@ bool strength_significant(const FitResult& r, const std::string& effect, const M
 }
 
 // The particle model at `values`: the corrected theory with the correction measured there, so
-// the prediction is the smoothed ensemble itself (sigmas carried over from `sigmas`).
+// the prediction is the smoothed ensemble itself (the sigmas are those `values` carry).
 FitResult particle_fit_at(const Scenario& around, const std::vector<FittedParameter>& values, const MeasuredData& data,
                           const FitOptions& options) {
   Scenario s = around;
@@ -714,7 +714,7 @@ Diagnosis diagnose(const Scenario& scenario, const MeasuredData& data, const Fit
       // a baseline that bent e and mu to mimic the effect (e -> 1 against a heating) can hold
       // the candidate in a side minimum.
       const EnsembleCorrection* on = particles ? &current.correction : nullptr;
-      std::optional<FitResult> r = fit_surrogate(current.scenario, data, with, options, on);
+      FitResult r = fit_surrogate(current.scenario, data, with, options, on);
       Scenario declared = current.scenario;
       declared.contact = scenario.contact;
       const ContactLaw& now = current.scenario.contact;
@@ -724,15 +724,15 @@ Diagnosis diagnose(const Scenario& scenario, const MeasuredData& data, const Fit
         FitResult other = fit_surrogate(declared, data, with, options, on);
         if (options.progress)
           fmt::print(stderr, "  candidate {}: BIC {:.1f} from the baseline's solution, {:.1f} from the declared contact law\n",
-                     name, r->bic, other.bic);
-        if (other.chi2 < r->chi2) r = std::move(other);
+                     name, r.bic, other.bic);
+        if (other.chi2 < r.chi2) r = std::move(other);
       }
-      if (options.progress) fmt::print(stderr, "  candidate {}: BIC {:.1f} (reference {:.1f})\n", name, r->bic, reference.bic);
+      if (options.progress) fmt::print(stderr, "  candidate {}: BIC {:.1f} (reference {:.1f})\n", name, r.bic, reference.bic);
       if (round == 0) {
-        d.candidates.push_back(*r);
+        d.candidates.push_back(r);
         d.candidate_effects.push_back(name);
       }
-      if (!best || r->bic < best->bic) {
+      if (!best || r.bic < best->bic) {
         best = r;
         best_name = name;
       }
