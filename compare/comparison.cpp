@@ -167,7 +167,10 @@ Summary summarize(const std::vector<double>& time, const std::vector<double>& tr
   } catch (const InputError&) {
     // A gas heated by an effect (g-jitter) has no Haff time; the rest of the summary stands.
     constexpr double nan = std::numeric_limits<double>::quiet_NaN();
-    out.haff = HaffFit{nan, nan, nan, nan, nan, !translational_sigma.empty(), false};
+    out.haff.initial_energy = out.haff.tau = out.haff.initial_energy_sigma = out.haff.tau_sigma = nan;
+    out.haff.chi2_per_dof = nan;
+    out.haff.weighted = !translational_sigma.empty();
+    out.haff.converged = false;
   }
   out.ratio_times = ratio_times;
   if (!rotational.empty())
