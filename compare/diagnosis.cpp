@@ -599,9 +599,16 @@ FitResult particle_fit_at(const Scenario& around, const std::vector<FittedParame
 // proposal moves no parameter by more than a third of its sigma, or the step has shrunk below 1/16;
 // a fresh ensemble (other seeds) at the result verifies it (FitResult::verification).
 FitResult refine(const FitResult& start, const MeasuredData& data, const std::vector<std::string>& effects,
-                 const FitOptions& options) {
+                 const FitOptions& options, const std::vector<FittedParameter>* also_from = nullptr) {
   constexpr int kEnsembles = 10;
   FitResult current = particle_fit_at(start.scenario, start.fitted, data, options);
+  if (also_from) {
+    FitResult other = particle_fit_at(start.scenario, *also_from, data, options);
+    if (options.progress)
+      fmt::print(stderr, "  {} space mapping [{}]: chi2/dof {:.2f} at the surrogate's optimum, {:.2f} at the nested start\n",
+                 options.model, fmt::join(effects, ", "), current.chi2_per_dof, other.chi2_per_dof);
+    if (other.chi2 < current.chi2) current = std::move(other);
+  }
   double length = 1.0;  // the trial step as a fraction of the proposal's
   std::optional<FitResult> proposal;
   for (int ensembles = 1; ensembles < kEnsembles; ++ensembles) {
@@ -654,6 +661,19 @@ FitResult refine(const FitResult& start, const MeasuredData& data, const std::ve
   const FitResult check = particle_fit_at(fresh, current.fitted, data, options);
   current.verification = Verification{true, check.chi2_per_dof, check.rms_relative_error};
   return current;
+}
+
+// A wall_dissipation candidate's parameters moved to the nested point: the current fit's values,
+// and the walls' own restitution and friction equal to the spheres'.
+std::vector<FittedParameter> walls_of_the_spheres(const FitResult& candidate, const FitResult& current) {
+  std::vector<FittedParameter> out = candidate.fitted;
+  for (auto& p : out) {
+    for (const auto& q : current.fitted)
+      if (q.key == p.key) p.value = q.value;
+    if (p.key == "effects.wall_dissipation.normal_restitution") p.value = current.scenario.contact.normal_restitution;
+    if (p.key == "effects.wall_dissipation.friction_coefficient") p.value = current.scenario.contact.friction_coefficient;
+  }
+  return out;
 }
 
 FitOptions theory_of(const FitOptions& o) {
@@ -742,7 +762,13 @@ Diagnosis diagnose(const Scenario& scenario, const MeasuredData& data, const Fit
     if (particles) {
       std::vector<std::string> with = chosen;
       with.push_back(best_name);
-      best = refine(*best, data, with, options);
+      // Walls of their own start also from walls of the spheres' material (the current fit's
+      // values), where the candidate nests the model without it: the theory's Walton walls and
+      // the DEM's Hertz-Mindlin walls differ most where the walls differ from the spheres, and the
+      // surrogate's optimum can lie farther from the particle model's than the model without walls.
+      std::optional<std::vector<FittedParameter>> nested;
+      if (best_name == "wall_dissipation") nested = walls_of_the_spheres(*best, current);
+      best = refine(*best, data, with, options, nested ? &*nested : nullptr);
       // Paired: the model without the effect refitted on the winner's own correction, so that
       // the comparison does not see the ensemble noise between two corrections.
       const FitResult paired = fit_surrogate(current.scenario, data, chosen, options, &best->correction);

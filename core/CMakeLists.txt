@@ -5,6 +5,7 @@ add_library(roughgas_core
   h5md.cpp
   progress.cpp
   effects.cpp
+  viscoelastic.cpp
   effects/air_drag_linear.cpp
   effects/air_drag_quadratic.cpp
   effects/rolling_resistance.cpp
@@ -16,4 +17,4 @@ add_library(roughgas_core
 )
 target_include_directories(roughgas_core PUBLIC ${PROJECT_SOURCE_DIR} ${HDF5_INCLUDE_DIRS})
 target_compile_definitions(roughgas_core PUBLIC ${HDF5_DEFINITIONS} ROUGHGAS_VERSION="${PROJECT_VERSION}")
-target_link_libraries(roughgas_core PUBLIC Eigen3::Eigen tomlplusplus::tomlplusplus fmt::fmt ${HDF5_LIBRARIES})
+target_link_libraries(roughgas_core PUBLIC Eigen3::Eigen tomlplusplus::tomlplusplus fmt::fmt GSL::gsl ${HDF5_LIBRARIES})

@@ -1,10 +1,10 @@
 #pragma once
 // Viscoelastic spheres (Brilliantov, Spahn, Hertzsch & Poeschel, PRE 53, 5382 (1996)): the
-// normal restitution depends on the impact speed g,
-//   eps(g) = 1 - C1 A kappa^{2/5} g^{1/5} + C2 A^2 kappa^{4/5} g^{2/5}
-// (Schwager & Poeschel, PRE 57, 650 (1998); Ramirez et al., PRE 60, 4465 (1999)), and a gas of
+// normal force rho (xi^{3/2} + (3/2) A xi^{1/2} xi') makes the restitution a function of the
+// impact speed g through delta = A kappa^{2/5} g^{1/5} alone, with the series
+//   eps = 1 - C1 delta + C2 delta^2 + ...
+// (Schwager & Poeschel, PRE 57, 650 (1998); Ramirez et al., PRE 60, 4465 (1999)); a gas of
 // them cools as T = T0 (1 + t/tau0)^{-5/3} (theory notes §4).
-#include <algorithm>
 #include <cmath>
 #include <numbers>
 
@@ -22,13 +22,17 @@ inline double viscoelastic_kappa(double effective_mod, double effective_radius, 
   return std::pow(1.5, 1.5) * 2.0 * effective_mod * std::sqrt(effective_radius) / effective_mass;
 }
 
-// The series to second order. Beyond delta g^{1/5} = C1/(2 C2), where the truncated series
-// would turn up again, the restitution is held at its minimum: the series is meant for
-// 1 - eps below about 0.4.
+// eps(delta) of the contact integrated exactly (to the return of the overlap to zero, as the DEM
+// does), for every delta: the series above is its expansion for small delta and, truncated at
+// second order, has a minimum of 0.583 at delta = 0.72, where the exact eps is 0.45 and falls on
+// towards 0. Tabulated once on first use (core/viscoelastic.cpp).
+double viscoelastic_restitution_of(double delta);
+
+// The delta whose restitution is eps (the inverse of viscoelastic_restitution_of).
+double viscoelastic_delta_for(double restitution);
+
 inline double viscoelastic_restitution(double impact_speed, double dissipation_time, double kappa) {
-  const double c1 = viscoelastic_c1(), c2 = viscoelastic_c2();
-  const double x = std::min(dissipation_time * std::pow(kappa, 0.4) * std::pow(impact_speed, 0.2), c1 / (2.0 * c2));
-  return std::clamp(1.0 - c1 * x + c2 * x * x, 0.0, 1.0);
+  return viscoelastic_restitution_of(dissipation_time * std::pow(kappa, 0.4) * std::pow(impact_speed, 0.2));
 }
 
 // 1/tau0 = (2/5) sqrt(pi) 4^{11/10} Gamma(21/10) C1 A kappa^{2/5} n sigma^2 chi (T0/m)^{3/5}, the

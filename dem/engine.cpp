@@ -50,11 +50,9 @@ ContactModel build_model(const Scenario& s, const ContactLaw& law, const Contact
     if (viscoelastic) {
       m.damping.coefficient = (*viscoelastic)["dissipation_time"];
     } else {
-      // A such that eps(reference speed) = e: the smaller root of 1 - C1 x + C2 x^2 = e.
-      const double c1 = viscoelastic_c1(), c2 = viscoelastic_c2();
-      const double disc = std::max(0.0, c1 * c1 - 4.0 * c2 * (1.0 - law.normal_restitution));
-      const double x = (c1 - std::sqrt(disc)) / (2.0 * c2);
-      m.damping.coefficient = x / (std::pow(kappa, 0.4) * std::pow(reference_speed, 0.2));
+      // A such that eps(reference speed) = e.
+      m.damping.coefficient = viscoelastic_delta_for(law.normal_restitution) /
+                              (std::pow(kappa, 0.4) * std::pow(reference_speed, 0.2));
     }
   } else {
     m.damping.model = DampingModel::constant_restitution;

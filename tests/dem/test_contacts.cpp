@@ -143,6 +143,40 @@ TEST(DemImpact, ViscoelasticRestitutionFollowsTheSeries) {
   }
 }
 
+TEST(DemImpact, StrongViscoelasticDampingFollowsTheExactRestitution) {
+  // delta = A kappa^{2/5} g^{1/5} from 0.25 to 1.2, where the second-order series fails (its
+  // minimum is 0.583): the DEM's contact integration against the tabulated exact contact.
+  const double e_star = effective_modulus(50e6, 0.45, 50e6, 0.45);
+  const Scenario probe = pair_scenario({});
+  const double kappa = viscoelastic_kappa(e_star, 0.25 * probe.particles.diameter, 0.5 * probe.particles.mass);
+  for (double a : {1e-4, 3e-4}) {
+    const Scenario s = pair_scenario({"contact.friction_coefficient=0",
+                                      "effects.velocity_dependent_restitution.dissipation_time=" + std::to_string(a)});
+    for (double v : {0.1, 1.0}) {
+      const Impact i = collide(s, v, 0.0);
+      const double delta = a * std::pow(kappa, 0.4) * std::pow(v, 0.2);
+      EXPECT_NEAR(i.restitution, viscoelastic_restitution(v, a, kappa), 2e-3) << "v " << v << ", delta " << delta;
+    }
+  }
+}
+
+TEST(Viscoelastic, ExactRestitutionHasTheSeriesAsItsSmallDampingLimit) {
+  // Schwager & Poeschel 1998: eps = 1 - C1 delta + C2 delta^2 + O(delta^3).
+  const double c1 = viscoelastic_c1(), c2 = viscoelastic_c2();
+  double previous = 1.0;
+  for (double delta : {0.005, 0.01, 0.02, 0.05, 0.1}) {
+    const double eps = viscoelastic_restitution_of(delta);
+    EXPECT_NEAR(eps, 1.0 - c1 * delta + c2 * delta * delta, 2.0 * delta * delta * delta) << "delta " << delta;
+    EXPECT_LT(eps, previous);
+    previous = eps;
+    EXPECT_NEAR(viscoelastic_delta_for(eps), delta, 1e-9);
+  }
+  EXPECT_EQ(viscoelastic_restitution_of(0.0), 1.0);
+  // Below the truncated series' minimum of 0.583 (the DEM test above checks the values there).
+  EXPECT_LT(viscoelastic_restitution_of(1.0), 0.4);
+  EXPECT_LT(viscoelastic_restitution_of(4.0), 0.01);
+}
+
 TEST(DemImpact, SlidingBranchIsWalton) {
   // Low friction, glancing impacts: the contact slides throughout and Walton's
   // beta = -1 + mu (1+e)(1 + 1/q) / tan psi holds (theory notes §3).
