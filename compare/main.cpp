@@ -32,7 +32,7 @@ struct RunOptions {
   std::vector<std::string> overrides;
   std::uint64_t realization = 0;
   bool quiet = false;
-  roughgas::edmd::CheckpointOptions checkpoint;
+  roughgas::CheckpointOptions checkpoint;
 };
 
 void print_series(const roughgas::Series& s) {
@@ -82,7 +82,7 @@ int run_command(const RunOptions& o) {
   if (o.model == "theory") {
     series = roughgas::kinetic_theory::run(scenario);
   } else if (o.model == "dem") {
-    dem = roughgas::dem::run(scenario, o.realization, !o.quiet);
+    dem = roughgas::dem::run(scenario, o.realization, !o.quiet, o.checkpoint);
     series = dem.series;
   } else {
     series = roughgas::edmd::run(scenario, o.realization, !o.quiet, &stats, o.checkpoint);

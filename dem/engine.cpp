@@ -6,6 +6,10 @@
 #include <cmath>
 #include <limits>
 #include <numbers>
+#include <chrono>
+#include <optional>
+#include <sstream>
+#include <tuple>
 
 #include "core/cell_grid.hpp"
 #include "core/error.hpp"
@@ -336,7 +340,6 @@ void Simulation::run(double end_time, Recorder* recorder, Progress* progress) {
     record_sensors();
     if (progress) progress->update(time_, static_cast<double>(stats_.steps * n));
   }
-  if (progress) progress->finish(time_, static_cast<double>(stats_.steps * n));
 }
 
 ParticleState Simulation::state() const { return {x_, v_, w_}; }
@@ -363,22 +366,177 @@ std::size_t Simulation::bytes_per_particle() const {
   return bytes / n;
 }
 
-Output run(const Scenario& scenario, std::uint64_t realization, bool show_progress) {
+namespace {
+
+constexpr const char* kCheckpoint = "/checkpoint/dem/";
+
+std::vector<double> as_doubles(const std::vector<Eigen::Quaterniond>& q) {
+  std::vector<double> out;
+  for (const auto& x : q) out.insert(out.end(), {x.w(), x.x(), x.y(), x.z()});
+  return out;
+}
+
+}  // namespace
+
+void Simulation::write_checkpoint(h5md::Writer& out) const {
+  const std::string g = kCheckpoint;
+  const std::size_t n = x_.size();
+  out.write_dataset(g + "position", flatten(x_), {n, 3});
+  out.write_dataset(g + "velocity", flatten(v_), {n, 3});
+  out.write_dataset(g + "angular_velocity", flatten(w_), {n, 3});
+  // The forces of the last step, not a fresh evaluation: that would advance the springs again.
+  out.write_dataset(g + "force", flatten(force_), {n, 3});
+  out.write_dataset(g + "torque", flatten(torque_), {n, 3});
+  out.write_dataset(g + "contact_force", flatten(contact_force_), {n, 3});
+  out.write_dataset(g + "orientation", as_doubles(orientation_), {n, 4});
+  out.write_dataset(g + "scalars", std::vector<double>{time_, elastic_energy_, next_sensor_time_, field_.x(), field_.y(), field_.z()});
+  out.write_dataset(g + "counters", std::vector<std::int64_t>{static_cast<std::int64_t>(step_),
+                                                              static_cast<std::int64_t>(stats_.steps),
+                                                              static_cast<std::int64_t>(stats_.pair_contacts),
+                                                              static_cast<std::int64_t>(stats_.wall_contacts)});
+  std::vector<std::int64_t> key, seen;
+  std::vector<Eigen::Vector3d> spring;
+  std::vector<double> start, overlap;
+  for (const auto& [k, a] : active_) {
+    key.push_back(static_cast<std::int64_t>(k));
+    seen.push_back(static_cast<std::int64_t>(a.seen));
+    spring.push_back(a.spring);
+    start.push_back(a.start_time);
+    overlap.push_back(a.max_overlap);
+  }
+  out.write_dataset(g + "open/key", key);
+  out.write_dataset(g + "open/seen", seen);
+  out.write_dataset(g + "open/spring", flatten(spring), {key.size(), 3});
+  out.write_dataset(g + "open/start_time", start);
+  out.write_dataset(g + "open/max_overlap", overlap);
+  std::vector<double> f_start, f_duration, f_overlap;
+  std::vector<std::int64_t> f_first, f_second;
+  for (const ContactRecord& c : finished_) {
+    f_start.push_back(c.start_time);
+    f_duration.push_back(c.duration);
+    f_overlap.push_back(c.max_overlap);
+    f_first.push_back(c.first);
+    f_second.push_back(c.second);
+  }
+  out.write_dataset(g + "finished/start_time", f_start);
+  out.write_dataset(g + "finished/duration", f_duration);
+  out.write_dataset(g + "finished/max_overlap", f_overlap);
+  out.write_dataset(g + "finished/first", f_first);
+  out.write_dataset(g + "finished/second", f_second);
+  for (std::size_t k = 0; k < sensors_.size(); ++k) {
+    const std::string t = fmt::format("{}sensor_{}/", g, k);
+    out.write_dataset(t + "time", sensors_[k].time);
+    out.write_dataset(t + "acceleration", flatten(sensors_[k].acceleration), {sensors_[k].time.size(), 3});
+    out.write_dataset(t + "angular_velocity", flatten(sensors_[k].angular_velocity), {sensors_[k].time.size(), 3});
+  }
+  std::ostringstream generator;
+  generator << rng_;
+  out.write_string_attribute(g, "generator", generator.str());
+}
+
+Simulation Simulation::from_checkpoint(const Scenario& s, const std::string& file, std::uint64_t seed) {
+  Simulation sim(s, initial_state(s, seed), seed);
+  const std::string g = kCheckpoint;
+  const std::size_t n = sim.x_.size();
+  auto vectors = [&](const std::string& name, std::size_t count) {
+    const auto v = h5md::read_double_dataset(file, g + name);
+    if (v.size() != 3 * count)
+      throw InputError(fmt::format("checkpoint '{}' is corrupt: {} holds {} numbers, expected {}", file, g + name, v.size(), 3 * count));
+    return unflatten(v, 0, count);
+  };
+  sim.x_ = vectors("position", n);
+  sim.v_ = vectors("velocity", n);
+  sim.w_ = vectors("angular_velocity", n);
+  sim.force_ = vectors("force", n);
+  sim.torque_ = vectors("torque", n);
+  sim.contact_force_ = vectors("contact_force", n);
+  const auto q = h5md::read_double_dataset(file, g + "orientation");
+  const auto scalars = h5md::read_double_dataset(file, g + "scalars");
+  const auto counters = h5md::read_double_dataset(file, g + "counters");
+  if (q.size() != 4 * n || scalars.size() != 6 || counters.size() != 4)
+    throw InputError(fmt::format("checkpoint '{}' does not hold the DEM state of {} particles of scenario '{}'", file, n, s.name));
+  for (std::size_t i = 0; i < n; ++i) sim.orientation_[i] = Eigen::Quaterniond(q[4 * i], q[4 * i + 1], q[4 * i + 2], q[4 * i + 3]);
+  sim.time_ = scalars[0];
+  sim.elastic_energy_ = scalars[1];
+  sim.next_sensor_time_ = scalars[2];
+  sim.field_ = Eigen::Vector3d(scalars[3], scalars[4], scalars[5]);
+  sim.step_ = static_cast<std::uint64_t>(counters[0]);
+  sim.stats_.steps = static_cast<std::uint64_t>(counters[1]);
+  sim.stats_.pair_contacts = static_cast<std::uint64_t>(counters[2]);
+  sim.stats_.wall_contacts = static_cast<std::uint64_t>(counters[3]);
+  const auto key = h5md::read_double_dataset(file, g + "open/key");
+  const auto seen = h5md::read_double_dataset(file, g + "open/seen");
+  const auto start = h5md::read_double_dataset(file, g + "open/start_time");
+  const auto overlap = h5md::read_double_dataset(file, g + "open/max_overlap");
+  if (seen.size() != key.size() || start.size() != key.size() || overlap.size() != key.size())
+    throw InputError(fmt::format("checkpoint '{}' is corrupt: open-contact arrays of different sizes", file));
+  const auto spring = vectors("open/spring", key.size());
+  sim.active_.clear();
+  for (std::size_t k = 0; k < key.size(); ++k)
+    sim.active_[static_cast<std::uint64_t>(key[k])] = ActiveContact{spring[k], start[k], overlap[k], static_cast<std::uint64_t>(seen[k])};
+  const auto f_start = h5md::read_double_dataset(file, g + "finished/start_time");
+  const auto f_duration = h5md::read_double_dataset(file, g + "finished/duration");
+  const auto f_overlap = h5md::read_double_dataset(file, g + "finished/max_overlap");
+  const auto f_first = h5md::read_double_dataset(file, g + "finished/first");
+  const auto f_second = h5md::read_double_dataset(file, g + "finished/second");
+  if (f_duration.size() != f_start.size() || f_overlap.size() != f_start.size() || f_first.size() != f_start.size() ||
+      f_second.size() != f_start.size())
+    throw InputError(fmt::format("checkpoint '{}' is corrupt: finished-contact arrays of different sizes", file));
+  sim.finished_.clear();
+  for (std::size_t k = 0; k < f_start.size(); ++k)
+    sim.finished_.push_back({f_start[k], f_duration[k], static_cast<std::int32_t>(f_first[k]),
+                             static_cast<std::int32_t>(f_second[k]), f_overlap[k]});
+  for (std::size_t k = 0; k < sim.sensors_.size(); ++k) {
+    const std::string t = fmt::format("sensor_{}/", k);
+    SensorTrack& track = sim.sensors_[k];
+    track.time = h5md::read_double_dataset(file, g + t + "time");
+    track.acceleration = vectors(t + "acceleration", track.time.size());
+    track.angular_velocity = vectors(t + "angular_velocity", track.time.size());
+  }
+  std::istringstream generator(h5md::read_string_attribute(file, g, "generator"));
+  generator >> sim.rng_;
+  if (!generator) throw InputError(fmt::format("checkpoint '{}' is corrupt: the random generator's state does not read", file));
+  return sim;
+}
+
+Output run(const Scenario& scenario, std::uint64_t realization, bool show_progress, const CheckpointOptions& checkpoint) {
   const std::uint64_t seed = realization_seed(scenario.initial.seed, realization);
-  Simulation sim(scenario, initial_state(scenario, seed), seed);
   Recorder recorder(scenario);
+  std::optional<Simulation> sim;
+  if (!checkpoint.resume.empty()) {
+    require_same_scenario(checkpoint.resume, scenario);
+    sim.emplace(Simulation::from_checkpoint(scenario, checkpoint.resume, seed));
+    recorder.resume(read_series(checkpoint.resume));
+  } else {
+    sim.emplace(scenario, initial_state(scenario, seed), seed);
+  }
   Progress progress(fmt::format("dem {}#{}", scenario.name, realization), scenario.run.duration, show_progress);
-  sim.run(scenario.run.duration, &recorder, &progress);
-  sim.close_contacts();  // those still touching at the end, with their duration so far
+  if (checkpoint.path.empty()) {
+    sim->run(scenario.run.duration, &recorder, &progress);
+  } else {
+    // Slices of steps between looks at the clock.
+    const double slice = sim->time_step() * static_cast<double>(std::max<std::uint64_t>(
+                                                1, checkpoint.work_per_slice / std::max(1, scenario.particles.count)));
+    CheckpointWriter writer(checkpoint);
+    while (sim->time() + 0.5 * sim->time_step() < scenario.run.duration) {
+      sim->run(std::min(scenario.run.duration, sim->time() + slice), &recorder, &progress);
+      if (sim->time() + 0.5 * sim->time_step() >= scenario.run.duration) break;  // done: the result supersedes a checkpoint
+      writer.maybe_write(*sim, recorder, scenario);
+    }
+  }
+  progress.finish(sim->time(), static_cast<double>(sim->statistics().steps) * scenario.particles.count);
+  sim->close_contacts();  // those still touching at the end, with their duration so far
   Output out;
   out.series = recorder.take();
-  out.contacts = sim.contacts();
-  std::sort(out.contacts.begin(), out.contacts.end(),
-            [](const ContactRecord& a, const ContactRecord& b) { return a.start_time < b.start_time; });
+  out.contacts = sim->contacts();
+  // A total order: contacts opened in one step would otherwise keep the order of a hash map's buckets.
+  std::sort(out.contacts.begin(), out.contacts.end(), [](const ContactRecord& a, const ContactRecord& b) {
+    return std::tie(a.start_time, a.first, a.second) < std::tie(b.start_time, b.first, b.second);
+  });
   if (scenario.output.collision_log)
     for (const ContactRecord& c : out.contacts) out.series.collision_log.push_back({c.start_time, c.first, c.second});
-  out.sensors = sim.sensors();
-  out.statistics = sim.statistics();
+  out.sensors = sim->sensors();
+  out.statistics = sim->statistics();
   return out;
 }
 

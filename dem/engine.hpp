@@ -12,6 +12,7 @@
 #include <unordered_map>
 #include <vector>
 
+#include "core/checkpoint.hpp"
 #include "core/initial_state.hpp"
 #include "core/observables.hpp"
 #include "core/scenario.hpp"
@@ -60,8 +61,14 @@ class Simulation {
  public:
   Simulation(const Scenario& scenario, const ParticleState& initial, std::uint64_t seed);
 
-  // Advances to end_time, sampling on the way (recorder may be null).
+  // Advances to end_time, sampling on the way (recorder may be null). Runs in slices continue
+  // bit for bit.
   void run(double end_time, Recorder* recorder = nullptr, Progress* progress = nullptr);
+
+  // The whole state under /checkpoint/dem/ (positions to open contacts' springs, the jitter's
+  // generator, the finished contacts and sensor tracks), and a simulation continued from it.
+  void write_checkpoint(h5md::Writer& out) const;
+  static Simulation from_checkpoint(const Scenario& scenario, const std::string& file, std::uint64_t seed);
   double time() const { return time_; }
   double time_step() const { return dt_; }
 
@@ -130,7 +137,8 @@ class Simulation {
   std::vector<Eigen::Vector3d> sample_position_;
 };
 
-Output run(const Scenario& scenario, std::uint64_t realization = 0, bool show_progress = false);
+Output run(const Scenario& scenario, std::uint64_t realization = 0, bool show_progress = false,
+           const CheckpointOptions& checkpoint = {});
 
 // Scenario keys the DEM does not use: the rigid-body tangential law (a soft contact's tangential
 // restitution emerges from its spring), other models' tables, theory-only effect parameters.

@@ -585,11 +585,7 @@ Series run(const Scenario& scenario, std::uint64_t realization, bool show_progre
   Recorder recorder(scenario);
   std::optional<Simulation> sim;
   if (!checkpoint.resume.empty()) {
-    const std::string stored = h5md::read_string_attribute(checkpoint.resume, "/parameters", "scenario_toml");
-    if (stored != scenario.resolved_toml)
-      throw InputError(fmt::format("checkpoint '{}' was written for a different scenario than '{}' "
-                                   "(with the --set overrides given); resume with the same ones",
-                                   checkpoint.resume, scenario.source));
+    require_same_scenario(checkpoint.resume, scenario);
     sim.emplace(Simulation::from_checkpoint(scenario, checkpoint.resume));
     recorder.resume(read_series(checkpoint.resume));
   } else {
@@ -599,17 +595,10 @@ Series run(const Scenario& scenario, std::uint64_t realization, bool show_progre
   if (checkpoint.path.empty()) {
     sim->run(scenario.run.duration, &recorder, &progress);
   } else {
-    // Slices of events between looks at the clock; a checkpoint when the interval has passed.
-    auto last = std::chrono::steady_clock::now();
-    while (!sim->run(scenario.run.duration, &recorder, &progress, checkpoint.events_per_slice)) {
-      const auto now = std::chrono::steady_clock::now();
-      if (std::chrono::duration<double>(now - last).count() < checkpoint.interval) continue;
-      h5md::Writer out(checkpoint.path);
-      write_series(out, recorder.series(), scenario);
-      sim->write_checkpoint(out);
-      out.commit();
-      last = now;
-    }
+    // Slices of events between looks at the clock.
+    CheckpointWriter writer(checkpoint);
+    while (!sim->run(scenario.run.duration, &recorder, &progress, checkpoint.work_per_slice))
+      writer.maybe_write(*sim, recorder, scenario);
   }
   if (statistics) *statistics = sim->statistics();
   return recorder.take();

@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "core/initial_state.hpp"
+#include "core/checkpoint.hpp"
 #include "core/observables.hpp"
 #include "core/scenario.hpp"
 #include "edmd/calendar_queue.hpp"
@@ -146,12 +147,6 @@ std::vector<std::string> ignored_keys(const Scenario& scenario);
 
 // Checkpointing of a long run: every `interval` seconds of wall-clock the state and the
 // samples so far are written (atomically) to `path`; `resume` names a checkpoint to start from.
-struct CheckpointOptions {
-  std::string path;
-  double interval = 300.0;  // s of wall-clock
-  std::string resume;
-  std::uint64_t events_per_slice = 1u << 20;  // events between looks at the clock
-};
 
 // One realization of a scenario through EDMD: initial state from the realization's seed, the
 // run to run.duration with the scenario's sample schedule.

@@ -282,3 +282,52 @@ TEST(DemImpact, ViscousTangentialModelStopsOrSlides) {
   const Impact glancing = collide(s, 0.5, 8.0);
   EXPECT_NEAR(glancing.tangential_restitution, -1 + 0.5 * (1 + glancing.restitution) * (1 + 1 / q) / 8.0, 0.01);
 }
+
+TEST(DemCheckpoint, ResumedRunIsIdenticalToAnUninterruptedOne) {
+  // Walls, open contacts with spring history, the jitter's random generator, sensors: every
+  // piece of state a checkpoint must carry.
+  const std::string checkpoint = ROUGHGAS_BINARY_DIR "/tests/dem_resume_test_checkpoint.h5";
+  std::remove(checkpoint.c_str());
+  const Scenario s = load_scenario(std::string(ROUGHGAS_SOURCE_DIR) + "/data/scenarios/hidden_effect.toml",
+                                   {"run.duration=0.6", "run.samples=13", "output.histogram_times=[]",
+                                    "dem.sensor_particles=[3]", "effects.residual_acceleration.acceleration=0.6",
+                                    "effects.residual_acceleration.correlation_time=0.05"});
+  const dem::Output uninterrupted = dem::run(s, 2);
+  CheckpointOptions write;
+  write.path = checkpoint;
+  write.interval = 0.0;  // after every slice: the file left behind is some slices before the end
+  write.work_per_slice = 57 * 500;
+  const dem::Output with_checkpoints = dem::run(s, 2, false, write);
+  ASSERT_LT(read_series(checkpoint).time.size(), uninterrupted.series.time.size());
+  ASSERT_GT(read_series(checkpoint).time.size(), 1u);
+  CheckpointOptions resume;
+  resume.resume = checkpoint;
+  const dem::Output resumed = dem::run(s, 2, false, resume);
+  for (const dem::Output* other : {&with_checkpoints, &resumed}) {
+    SCOPED_TRACE(other == &resumed ? "resumed" : "with checkpoints");
+    EXPECT_EQ(other->series.translational_energy, uninterrupted.series.translational_energy);
+    EXPECT_EQ(other->series.rotational_energy, uninterrupted.series.rotational_energy);
+    EXPECT_EQ(other->series.collisions_wall, uninterrupted.series.collisions_wall);
+    EXPECT_EQ(other->statistics.steps, uninterrupted.statistics.steps);
+    ASSERT_EQ(other->contacts.size(), uninterrupted.contacts.size());
+    for (std::size_t k = 0; k < other->contacts.size(); ++k) {
+      EXPECT_EQ(other->contacts[k].start_time, uninterrupted.contacts[k].start_time) << k;
+      EXPECT_EQ(other->contacts[k].max_overlap, uninterrupted.contacts[k].max_overlap) << k;
+    }
+    ASSERT_EQ(other->sensors.size(), 1u);
+    EXPECT_EQ(other->sensors[0].time, uninterrupted.sensors[0].time);
+    ASSERT_EQ(other->sensors[0].acceleration.size(), uninterrupted.sensors[0].acceleration.size());
+    EXPECT_EQ(other->sensors[0].acceleration.back(), uninterrupted.sensors[0].acceleration.back());
+  }
+  // Another scenario's checkpoint is refused, naming both.
+  Scenario other = s;
+  other.resolved_toml += "# changed\n";
+  other.source = "other.toml";
+  try {
+    dem::run(other, 2, false, resume);
+    ADD_FAILURE() << "resumed another scenario's checkpoint";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("other.toml"), std::string::npos) << e.what();
+  }
+  std::remove(checkpoint.c_str());
+}

@@ -144,12 +144,12 @@ TEST(Engine, ResumedRunIsIdenticalToAnUninterruptedOne) {
   s.output.collision_log = true;
   const Series uninterrupted = edmd::run(s, 0);
   // Checkpoint after every slice: the file left behind is the state some slices before the end.
-  edmd::CheckpointOptions write;
+  CheckpointOptions write;
   write.path = checkpoint;
   write.interval = 0.0;
-  write.events_per_slice = 2000;
+  write.work_per_slice = 2000;
   const Series with_checkpoints = edmd::run(s, 0, false, nullptr, write);
-  edmd::CheckpointOptions resume;
+  CheckpointOptions resume;
   resume.resume = checkpoint;
   const Series resumed = edmd::run(s, 0, false, nullptr, resume);
   ASSERT_GT(read_series(checkpoint).time.size(), 1u);
