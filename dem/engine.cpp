@@ -6,7 +6,6 @@
 #include <cmath>
 #include <limits>
 #include <numbers>
-#include <chrono>
 #include <optional>
 #include <sstream>
 #include <tuple>
@@ -376,6 +375,31 @@ std::vector<double> as_doubles(const std::vector<Eigen::Quaterniond>& q) {
   return out;
 }
 
+// The finished contacts under `group` (start_time, duration, max_overlap, first, second), in the
+// output and in a checkpoint alike.
+void write_contact_records(h5md::Writer& out, const std::string& group, const std::vector<ContactRecord>& contacts) {
+  std::vector<double> start, duration, overlap;
+  std::vector<std::int64_t> first, second;
+  for (const ContactRecord& c : contacts) {
+    start.push_back(c.start_time);
+    duration.push_back(c.duration);
+    overlap.push_back(c.max_overlap);
+    first.push_back(c.first);
+    second.push_back(c.second);
+  }
+  out.write_dataset(group + "start_time", start, {}, "s");
+  out.write_dataset(group + "duration", duration, {}, "s");
+  out.write_dataset(group + "max_overlap", overlap, {}, "m");
+  out.write_dataset(group + "first", first);
+  out.write_dataset(group + "second", second);
+}
+
+void write_sensor_track(h5md::Writer& out, const std::string& group, const SensorTrack& s) {
+  out.write_dataset(group + "time", s.time, {}, "s");
+  out.write_dataset(group + "acceleration", flatten(s.acceleration), {s.time.size(), 3}, "m s-2");
+  out.write_dataset(group + "angular_velocity", flatten(s.angular_velocity), {s.time.size(), 3}, "rad s-1");
+}
+
 }  // namespace
 
 void Simulation::write_checkpoint(h5md::Writer& out) const {
@@ -409,26 +433,8 @@ void Simulation::write_checkpoint(h5md::Writer& out) const {
   out.write_dataset(g + "open/spring", flatten(spring), {key.size(), 3});
   out.write_dataset(g + "open/start_time", start);
   out.write_dataset(g + "open/max_overlap", overlap);
-  std::vector<double> f_start, f_duration, f_overlap;
-  std::vector<std::int64_t> f_first, f_second;
-  for (const ContactRecord& c : finished_) {
-    f_start.push_back(c.start_time);
-    f_duration.push_back(c.duration);
-    f_overlap.push_back(c.max_overlap);
-    f_first.push_back(c.first);
-    f_second.push_back(c.second);
-  }
-  out.write_dataset(g + "finished/start_time", f_start);
-  out.write_dataset(g + "finished/duration", f_duration);
-  out.write_dataset(g + "finished/max_overlap", f_overlap);
-  out.write_dataset(g + "finished/first", f_first);
-  out.write_dataset(g + "finished/second", f_second);
-  for (std::size_t k = 0; k < sensors_.size(); ++k) {
-    const std::string t = fmt::format("{}sensor_{}/", g, k);
-    out.write_dataset(t + "time", sensors_[k].time);
-    out.write_dataset(t + "acceleration", flatten(sensors_[k].acceleration), {sensors_[k].time.size(), 3});
-    out.write_dataset(t + "angular_velocity", flatten(sensors_[k].angular_velocity), {sensors_[k].time.size(), 3});
-  }
+  write_contact_records(out, g + "finished/", finished_);
+  for (std::size_t k = 0; k < sensors_.size(); ++k) write_sensor_track(out, fmt::format("{}sensor_{}/", g, k), sensors_[k]);
   std::ostringstream generator;
   generator << rng_;
   out.write_string_attribute(g, "generator", generator.str());
@@ -548,27 +554,12 @@ std::vector<std::string> ignored_keys(const Scenario& s) {
 }
 
 void write_extras(h5md::Writer& out, const Output& o) {
-  std::vector<double> start, duration, overlap;
-  std::vector<std::int64_t> first, second;
-  for (const ContactRecord& c : o.contacts) {
-    start.push_back(c.start_time);
-    duration.push_back(c.duration);
-    overlap.push_back(c.max_overlap);
-    first.push_back(c.first);
-    second.push_back(c.second);
-  }
-  out.write_dataset("/contacts/start_time", start, {}, "s");
-  out.write_dataset("/contacts/duration", duration, {}, "s");
-  out.write_dataset("/contacts/max_overlap", overlap, {}, "m");
-  out.write_dataset("/contacts/first", first);
-  out.write_dataset("/contacts/second", second);
+  write_contact_records(out, "/contacts/", o.contacts);
   out.write_string_attribute("/contacts", "description",
                              "every finished contact, first touch to separation; second = -1 - w for wall w");
   for (const SensorTrack& s : o.sensors) {
     const std::string g = fmt::format("/sensors/particle_{}/", s.particle);
-    out.write_dataset(g + "time", s.time, {}, "s");
-    out.write_dataset(g + "acceleration", flatten(s.acceleration), {s.time.size(), 3}, "m s-2");
-    out.write_dataset(g + "angular_velocity", flatten(s.angular_velocity), {s.time.size(), 3}, "rad s-1");
+    write_sensor_track(out, g, s);
     out.write_string_attribute(g, "frame", "particle (body) frame, from the orientation quaternion");
   }
   out.write_double_attribute("/contacts", "time_step", o.statistics.time_step);
