@@ -28,6 +28,7 @@ namespace roughgas::compare {
 namespace {
 
 constexpr double kInf = std::numeric_limits<double>::infinity();
+constexpr double kWhiteJitterTime = 0.01;  // s: the g-jitter candidate's correlation time (with_candidate)
 
 // Setting a dotted key of the scenario struct.
 void set_key(Scenario& s, const std::string& key, double v) {
@@ -245,7 +246,7 @@ bool is_free(const std::string& effect, const std::string& parameter) {
       {"torsional_friction", {"coefficient"}},
       {"velocity_dependent_restitution", {"dissipation_time"}},
       {"wall_dissipation", {"normal_restitution", "friction_coefficient"}},
-      {"residual_acceleration", {"acceleration"}},
+      {"residual_acceleration", {"acceleration", "stream_dissipation"}},
       {"clustering", {"density_variance"}}};
   const auto it = strengths.find(effect);
   return it != strengths.end() && std::find(it->second.begin(), it->second.end(), parameter) != it->second.end();
@@ -296,6 +297,11 @@ Scenario with_candidate(const Scenario& current, const std::string& name, const 
     s.effects.back().parameters["friction_coefficient"] = best_walls.second;
     return s;
   }
+  // The library's default is a steady field, which a confined gas only settles in (no heating,
+  // nothing to fit). Jitter faster than the wall relaxation (1/gamma_i, about 0.3 s here) and
+  // the samples heats by its low-frequency power m a^2 t_j alone, so the candidate is white
+  // jitter of 0.01 s and the fitted acceleration measures that power (report: "power").
+  if (name == "residual_acceleration") spec.parameters["correlation_time"] = kWhiteJitterTime;
   s.effects.push_back(spec);
   const EffectParameter* strength = nullptr;
   for (const auto& par : info.parameters)
@@ -304,19 +310,28 @@ Scenario with_candidate(const Scenario& current, const std::string& name, const 
       break;
     }
   if (!strength) return s;
+  // The jitter's second free parameter, the share of its heat the counter-streams dissipate, is a
+  // dimensionless share the data may put anywhere in [0, 1]: scanned beside the strength, since a
+  // start at its bound has no gradient.
+  const std::vector<double> shares = name == "residual_acceleration" ? std::vector<double>{0.0, 0.4, 0.8} : std::vector<double>{};
   const double top = std::isinf(strength->maximum) ? 1e6 * strength->default_value : strength->maximum;
-  double best = chi2_of(s, d, correction), best_value = strength->default_value;
-  for (int k = 0; k <= 16; ++k) {
-    const double v = top * std::pow(10.0, -0.5 * k);
-    if (v <= strength->minimum) break;
-    s.effects.back().parameters[strength->name] = v;
-    const double c = chi2_of(s, d, correction);
-    if (c < best) {
-      best = c;
-      best_value = v;
+  double best = chi2_of(s, d, correction), best_value = strength->default_value, best_share = shares.empty() ? 0.0 : shares[0];
+  for (std::size_t j = 0; j < std::max<std::size_t>(shares.size(), 1); ++j) {
+    if (!shares.empty()) s.effects.back().parameters["stream_dissipation"] = shares[j];
+    for (int k = 0; k <= 16; ++k) {
+      const double v = top * std::pow(10.0, -0.5 * k);
+      if (v <= strength->minimum) break;
+      s.effects.back().parameters[strength->name] = v;
+      const double c = chi2_of(s, d, correction);
+      if (c < best) {
+        best = c;
+        best_value = v;
+        if (!shares.empty()) best_share = shares[j];
+      }
     }
   }
   s.effects.back().parameters[strength->name] = best_value;
+  if (!shares.empty()) s.effects.back().parameters["stream_dissipation"] = best_share;
   return s;
 }
 
@@ -829,7 +844,10 @@ std::string plausibility(const Diagnosis& d) {
       else if (p.key == "effects.air_drag_quadratic.air_density")
         note = fmt::format("{:.3g} times the density of air at 1 atm (1.2 kg/m3); a drop capsule is evacuated", v / 1.2);
       else if (p.key == "effects.residual_acceleration.acceleration")
-        note = fmt::format("{:.3g} g (drop towers about 1e-6 g, parabolic flights up to 1e-2 g)", v / 9.81);
+        note = fmt::format("{:.3g} g (drop towers about 1e-6 g, parabolic flights up to 1e-2 g) at a correlation time of {:.3g} s: "
+                           "a jitter power m a^2 t_j of {:.3g} W per sphere",
+                           v / 9.81, r->scenario.effect("residual_acceleration")->parameters.at("correlation_time"),
+                           r->scenario.particles.mass * v * v * r->scenario.effect("residual_acceleration")->parameters.at("correlation_time"));
       else if (p.key == "effects.rolling_resistance.coefficient")
         note = "rolling friction of rubber: of order 0.01-0.1 (theory notes: about 0.05)";
       if (!note.empty()) out << fmt::format("- {} {} = {:.4g}: {}\n", which, p.key, v, note);

@@ -8,6 +8,7 @@
 // In a scenario an effect is switched on by its table, e.g.
 //   [effects.rolling_resistance]
 //   coefficient = 0.05
+#include <array>
 #include <map>
 #include <string>
 #include <string_view>
@@ -34,11 +35,19 @@ struct TheoryState {
   double pair_normal_restitution;    // e of the pair contact at this temperature
   double wall_normal_restitution;
   const Scenario* scenario;
+  // Kinetic energy of the gas's coherent (centre-of-mass) motion along each box axis, J per
+  // particle: (1/2) m <V_i^2>. Only an effect that drives the whole gas (g-jitter) fills it.
+  std::array<double, 3> bulk_energy{};
 };
 
 struct TemperatureRates {
   double translational = 0.0;  // dT_t/dt, J/s
   double rotational = 0.0;     // dT_r/dt, J/s
+  std::array<double, 3> bulk_energy{};  // d/dt of TheoryState::bulk_energy, J/s per particle
+  // Relative increase of the pair collision frequency (and with it of every pair term) from an
+  // inhomogeneous density the effect makes, and extra wall hits per particle per s.
+  double pair_collision_enhancement = 0.0;
+  double wall_collisions = 0.0;
 };
 
 struct EffectSpec;

@@ -63,37 +63,43 @@ double BoxModel::wall_collision_frequency(double t_t) const {
   return wall_rate_ * std::sqrt(std::max(t_t, 0.0) / scenario_.particles.mass);
 }
 
-Derivatives BoxModel::derivatives(double t_t, double t_r) const {
+Derivatives BoxModel::derivatives(double t_t, double t_r, const std::array<double, 3>& bulk) const {
   t_t = std::max(t_t, 0.0);
   t_r = std::max(t_r, 0.0);
   const ParticleSpec& p = scenario_.particles;
-  const double omega = pair_collision_frequency(t_t);
   const double nu = wall_collision_frequency(t_t);
+  double omega = pair_collision_frequency(t_t);
   Derivatives d{0.0, 0.0, omega, nu};
   if (t_t == 0.0) return d;
-  // Per particle dE/dt = (omega/2) <dE>_pair (two partners share a collision) and
-  // nu_w <dE>_wall; dT = (2/3) dE.
-  const EnergyChange pair = impact_average(pair_table_, pair_law_, pair_restitution_, t_t, t_r);
-  d.translational_temperature = omega / 3.0 * pair.translational;
-  d.rotational_temperature = omega / 3.0 * pair.rotational;
-  if (nu > 0.0) {
-    const EnergyChange wall = impact_average(wall_table_, wall_law_, wall_restitution_, t_t, t_r);
-    d.translational_temperature += 2.0 / 3.0 * nu * wall.translational;
-    d.rotational_temperature += 2.0 / 3.0 * nu * wall.rotational;
-  }
   if (!additive_.empty()) {
     // Effects see the restitution at the thermal normal impact speed sqrt(pi T/m) (pair) for
-    // the laws that carry e as a prefactor.
+    // the laws that carry e as a prefactor, and the homogeneous gas's collision frequencies.
     const double thermal = std::sqrt(std::numbers::pi * t_t / p.mass);
     const TheoryState state{t_t, t_r, omega, nu,
                             pair_restitution_ ? pair_restitution_(thermal) : pair_law_.normal_restitution,
                             wall_restitution_ ? wall_restitution_(thermal / std::sqrt(2.0)) : wall_law_.normal_restitution,
-                            &scenario_};
+                            &scenario_, bulk};
+    double enhancement = 0.0;
     for (const EffectSpec* e : additive_) {
       const TemperatureRates r = find_effect(e->name)->theory_rates(*e, state);
       d.translational_temperature += r.translational;
       d.rotational_temperature += r.rotational;
+      for (int i = 0; i < 3; ++i) d.bulk_energy[i] += r.bulk_energy[i];
+      enhancement += r.pair_collision_enhancement;
+      d.wall_collisions += r.wall_collisions;
     }
+    omega *= 1.0 + enhancement;
+    d.pair_collisions = omega;
+  }
+  // Per particle dE/dt = (omega/2) <dE>_pair (two partners share a collision) and
+  // nu_w <dE>_wall; dT = (2/3) dE.
+  const EnergyChange pair = impact_average(pair_table_, pair_law_, pair_restitution_, t_t, t_r);
+  d.translational_temperature += omega / 3.0 * pair.translational;
+  d.rotational_temperature += omega / 3.0 * pair.rotational;
+  if (nu > 0.0) {
+    const EnergyChange wall = impact_average(wall_table_, wall_law_, wall_restitution_, t_t, t_r);
+    d.translational_temperature += 2.0 / 3.0 * nu * wall.translational;
+    d.rotational_temperature += 2.0 / 3.0 * nu * wall.rotational;
   }
   return d;
 }
@@ -181,11 +187,12 @@ namespace {
 
 int rhs(double, const double y[], double dydt[], void* params) {
   const auto& model = *static_cast<const BoxModel*>(params);
-  const Derivatives d = model.derivatives(y[0], y[1]);
+  const Derivatives d = model.derivatives(y[0], y[1], {y[4], y[5], y[6]});
   dydt[0] = d.translational_temperature;
   dydt[1] = d.rotational_temperature;
   dydt[2] = d.pair_collisions;
   dydt[3] = d.wall_collisions;
+  for (int i = 0; i < 3; ++i) dydt[4 + i] = d.bulk_energy[i];
   return GSL_SUCCESS;
 }
 
@@ -204,8 +211,9 @@ Series run(const Scenario& s) { return run(s, sample_times(s.run)); }
 
 Series run(const Scenario& s, const std::vector<double>& times) {
   const BoxModel model(s);
-  double y[4] = {2.0 / 3.0 * s.initial.translational_energy, 2.0 / 3.0 * s.initial.rotational_energy, 0.0, 0.0};
-  gsl_odeiv2_system system{rhs, nullptr, 4, const_cast<BoxModel*>(&model)};
+  // The initial state is at rest as a whole: no centre-of-mass flow.
+  double y[7] = {2.0 / 3.0 * s.initial.translational_energy, 2.0 / 3.0 * s.initial.rotational_energy, 0.0, 0.0, 0.0, 0.0, 0.0};
+  gsl_odeiv2_system system{rhs, nullptr, 7, const_cast<BoxModel*>(&model)};
   // Absolute tolerance far below any temperature that matters, relative control does the work.
   const double abs_tol = 1e-30;
   gsl_odeiv2_driver* driver = gsl_odeiv2_driver_alloc_y_new(&system, gsl_odeiv2_step_rk8pd,
@@ -222,12 +230,14 @@ Series run(const Scenario& s, const std::vector<double>& times) {
                                      gsl_strerror(status), s.source));
       }
     }
-    const double e_t = 1.5 * y[0], e_r = 1.5 * y[1];
+    // The particle models measure E_T in the box's frame: the thermal part (isotropic) and the flow.
+    const Eigen::Vector3d flow(y[4], y[5], y[6]);
+    const double e_r = 1.5 * y[1];
     out.time.push_back(times[k]);
     out.step.push_back(static_cast<std::int64_t>(k));
-    out.translational_energy.push_back(e_t);
+    out.translational_energy.push_back(1.5 * y[0] + flow.sum());
     out.rotational_energy.push_back(e_r);
-    out.translational_energy_components.push_back(Eigen::Vector3d::Constant(e_t / 3.0));  // isotropic
+    out.translational_energy_components.push_back(Eigen::Vector3d::Constant(0.5 * y[0]) + flow);
     out.rotational_energy_components.push_back(Eigen::Vector3d::Constant(e_r / 3.0));
     out.collisions_particle.push_back(y[2]);
     out.collisions_wall.push_back(y[3]);

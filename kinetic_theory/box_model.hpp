@@ -1,11 +1,13 @@
 #pragma once
 // Kinetic theory of a scenario: the temperature equations of rough spheres in a periodic or
-// walled box, integrated in time. State: T_t, T_r (J) and the cumulative collisions per
-// particle with partners and with walls.
+// walled box, integrated in time. State: T_t, T_r (J), the cumulative collisions per particle
+// with partners and with walls, and the energy of the gas's centre-of-mass motion along each
+// axis (zero unless an effect drives it; the observed E_T is 3 T_t/2 plus its sum).
 //   dT/dt = (omega/3) <dE>_pair + (2/3) nu_w <dE>_wall + effects
 // where <dE> are the mean energy changes per collision of impact_averages.hpp, omega the
 // Enskog pair collision frequency and nu_w the effusion rate onto the walls (theory notes §1,
 // §5a, §7), each with the finite-box corrections of TheorySpec.
+#include <array>
 #include <unordered_map>
 #include <vector>
 
@@ -20,6 +22,7 @@ struct Derivatives {
   double rotational_temperature;     // J/s
   double pair_collisions;            // per particle per s
   double wall_collisions;            // per particle per s
+  std::array<double, 3> bulk_energy{};  // J/s per particle, by axis
 };
 
 // A fixed point theta* = T_r/T_t of the cooling at a given temperature: where the two
@@ -42,7 +45,9 @@ class BoxModel {
  public:
   explicit BoxModel(const Scenario& scenario);
 
-  Derivatives derivatives(double translational_temperature, double rotational_temperature) const;
+  // bulk_energy: the centre-of-mass flow's kinetic energy by axis, J per particle.
+  Derivatives derivatives(double translational_temperature, double rotational_temperature,
+                          const std::array<double, 3>& bulk_energy = {}) const;
   double pair_collision_frequency(double translational_temperature) const;
   double wall_collision_frequency(double translational_temperature) const;
 

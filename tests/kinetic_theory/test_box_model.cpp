@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 #include <fmt/format.h>
 
+#include <array>
 #include <cmath>
 #include <numbers>
 #include <random>
@@ -233,8 +234,11 @@ TEST(Effects, RollingResistanceIsTheFluxWeightedTorqueWork) {
   }
 }
 
-TEST(Effects, ResidualAccelerationLimits) {
-  const Scenario s = scenario_from(R"(
+namespace {
+
+// 57 rubber spheres in the drop box under g-jitter; `extra` adds tables or keys.
+Scenario jitter_box(const std::string& extra) {
+  return scenario_from(R"(
 [box]
 size = [0.3, 0.3, 0.4]
 )" + roughgas::testing::rubber_spheres(57) + R"([contact]
@@ -244,35 +248,149 @@ translational_energy = 1e-3
 rotational_energy = 0.6e-3
 [run]
 duration = 1.0
-[effects.residual_acceleration]
-acceleration = 0.1
-)");
+)" + extra);
+}
+
+}  // namespace
+
+TEST(Effects, ResidualAccelerationLimits) {
+  const Scenario s = jitter_box("[effects.residual_acceleration]\nacceleration = 0.1\n");
   const EffectSpec& spec = *s.effect("residual_acceleration");
   const EffectInfo& info = *find_effect("residual_acceleration");
-  const double nu = 2.0, e = 0.8, m = s.particles.mass, a2 = 0.01;
+  const double nu = 2.0, e = 0.8, m = s.particles.mass, a2 = 0.01, t_t = 1e-3;
+  auto rates = [&](const EffectSpec& j, const Scenario& sc, std::array<double, 3> flow, double e_w = 0.8) {
+    return info.theory_rates(j, {t_t, 0.6e-3, 5.0, nu, e, e_w, &sc, flow});
+  };
+  auto sum = [](const std::array<double, 3>& x) { return x[0] + x[1] + x[2]; };
   // A steady field (correlation time inf, the default) does bounded work on a confined gas: no heating.
-  EXPECT_EQ(info.theory_rates(spec, {1e-3, 0.6e-3, 5.0, nu, e, e, &s}).translational, 0.0);
-  // Fast jitter (t_j far below the wall hits and the sloshing period): every sphere's velocity
-  // diffuses, the power is m a^2 t_j per sphere and dT_t/dt two thirds of it.
+  EXPECT_EQ(sum(rates(spec, s, {}).bulk_energy), 0.0);
+  // Fast jitter (t_j far below the wall relaxation and the sloshing period): every sphere's
+  // velocity diffuses at the same rate, power m a^2 t_j per sphere, all of it into the coherent
+  // flow, none into heat while there is no flow yet.
   EffectSpec jitter = spec;
   jitter.parameters["correlation_time"] = 1e-6;
-  const TemperatureRates fast = info.theory_rates(jitter, {1e-3, 0.6e-3, 5.0, nu, e, e, &s});
-  EXPECT_NEAR(fast.translational / ((2.0 / 3.0) * m * a2 * 1e-6), 1.0, 1e-5);
+  const TemperatureRates fast = rates(jitter, s, {});
+  EXPECT_NEAR(sum(fast.bulk_energy) / (m * a2 * 1e-6), 1.0, 1e-5);
+  EXPECT_EQ(fast.translational, 0.0);
   EXPECT_EQ(fast.rotational, 0.0);
-  // Unconfined (a box far larger than the sphere's flights): a free particle whose velocity the
-  // wall hits relax at rate nu, power m a^2 t_j/(1 + nu t_j).
+  // A slow flow (Mach 1e-3) relaxes at 2 gamma_i, gamma_i = 4 (1 + e_w)(A_i/A) nu_w, and the walls
+  // keep (3/4)(1 - e_w) of it: the first order of the drifting Maxwellian's effusion fluxes.
+  const Eigen::Vector3d reach = s.box.size.array() - s.particles.diameter;
+  const double area = 2.0 * (reach.x() * reach.y() + reach.y() * reach.z() + reach.z() * reach.x());
+  const double slow = 1e-6 * 0.5 * t_t;  // E_i = (1/2) m V^2 with V = 1e-3 sigma
+  jitter.parameters["acceleration"] = 0.0;
+  for (const double e_w : {0.5, 0.8, 1.0}) {
+    const TemperatureRates relax = rates(jitter, s, {slow, slow, slow}, e_w);
+    double loss = 0.0;
+    for (int i = 0; i < 3; ++i) {
+      const double gamma = 4.0 * (1.0 + e_w) * (reach.prod() / reach[i] / area) * nu;
+      EXPECT_NEAR(-relax.bulk_energy[i] / (2.0 * gamma * slow), 1.0, 1e-5) << "axis " << i << " e_w " << e_w;
+      loss += 2.0 * gamma * slow;
+    }
+    EXPECT_NEAR(1.5 * relax.translational / ((1.0 - 0.75 * (1.0 - e_w)) * loss), 1.0, 1e-5) << "e_w " << e_w;
+  }
+  // Elastic walls at any Mach number dissipate nothing: what leaves the flow is heat.
+  for (const double mach : {0.3, 1.0, 3.0, 10.0}) {
+    const double flow = 0.5 * mach * mach * t_t;
+    const TemperatureRates r = rates(jitter, s, {flow, 0.0, 2.0 * flow}, 1.0);
+    EXPECT_NEAR(1.5 * r.translational / -sum(r.bulk_energy), 1.0, 1e-12) << "Mach " << mach;
+  }
+  // A fast flow (Mach 30) strikes each wall whole: loss (1 + e_w) m V^3 n_w/n per unit volume, i.e.
+  // per sphere (1 + e_w) m V^3 (A_i/V) c_w with c_w the contact factor nu_w sqrt(2 pi m/T)/(A/V);
+  // the walls keep (1 - e_w)/2 of it.
+  {
+    const double mach = 30.0, flow = 0.5 * mach * mach * t_t, v = mach * std::sqrt(t_t / m);
+    const TemperatureRates r = rates(jitter, s, {flow, 0.0, 0.0}, e);
+    const double contact_rate = nu * std::sqrt(2.0 * std::numbers::pi * m / t_t) / area;  // nu_w per unit wall area and speed
+    const double expected = (1.0 + e) * m * v * v * v * (reach.prod() / reach[0]) * contact_rate;
+    EXPECT_NEAR(-r.bulk_energy[0] / expected, 1.0, 2.0 / (mach * mach));
+    EXPECT_NEAR(1.5 * r.translational / ((1.0 - 0.5 * (1.0 - e)) * expected), 1.0, 3.0 / (mach * mach));
+  }
+  // stream_dissipation takes its share of the heat.
+  jitter.parameters["stream_dissipation"] = 0.7;
+  const double cut = rates(jitter, s, {slow, slow, slow}).translational;
+  jitter.parameters["stream_dissipation"] = 0.0;
+  EXPECT_NEAR(cut / rates(jitter, s, {slow, slow, slow}).translational, 0.3, 1e-12);
+  // Unconfined (a box far larger than the spheres' flights): no sloshing, the power is that of a
+  // free particle relaxed at gamma: (m a^2/3) sum_i t_j/(1 + gamma_i t_j).
   Scenario wide = s;
   wide.box.size = Eigen::Vector3d::Constant(1e7);
+  jitter.parameters["acceleration"] = 0.1;
   jitter.parameters["correlation_time"] = 0.5;
-  const TemperatureRates free = info.theory_rates(jitter, {1e-3, 0.6e-3, 5.0, nu, e, e, &wide});
-  EXPECT_NEAR(free.translational / ((2.0 / 3.0) * m * a2 * 0.5 / (1 + nu * 0.5)), 1.0, 1e-6);
+  const double gamma_cube = 4.0 * (1.0 + e) / 6.0 * nu;
+  EXPECT_NEAR(sum(rates(jitter, wide, {}).bulk_energy) / (m * a2 * 0.5 / (1 + gamma_cube * 0.5)), 1.0, 1e-6);
   // Confinement cuts slow jitter: at t_j = 2 s in the 0.3-0.4 m box (sloshing omega t_j about 5)
   // the gas takes less than a fifth of the free particle's power.
   jitter.parameters["correlation_time"] = 2.0;
-  const double slow_free = info.theory_rates(jitter, {1e-3, 0.6e-3, 5.0, nu, e, e, &wide}).translational;
-  EXPECT_LT(info.theory_rates(jitter, {1e-3, 0.6e-3, 5.0, nu, e, e, &s}).translational, 0.2 * slow_free);
+  EXPECT_LT(sum(rates(jitter, s, {}).bulk_energy), 0.2 * sum(rates(jitter, wide, {}).bulk_energy));
   // No walls, no effect.
-  EXPECT_EQ(info.theory_rates(spec, {1e-3, 0.6e-3, 5.0, 0.0, e, e, &s}).translational, 0.0);
+  EXPECT_EQ(sum(info.theory_rates(spec, {1e-3, 0.6e-3, 5.0, 0.0, e, e, &s, {}}).bulk_energy), 0.0);
+}
+
+// Rough walls rub the flow: with elastic walls (e_w = 1) that dissipate nothing in the normal
+// direction, a slow flow along x loses 2 eta E per hit on the four walls parallel to it, of which
+// the spin takes q ((1 + beta)/(1 + q))^2 E, the thermal motion eta^2 E, and the rest,
+// (1 - beta^2) q/(1 + q) E, the sticking impacts dissipate (energy of Walton's sticking rule).
+TEST(Effects, RoughWallsTurnTheFlowIntoSpinAndHeat) {
+  const Scenario s = jitter_box(R"([wall]
+normal_restitution = 1.0
+tangential = "constant"
+tangential_restitution = 0.3
+[effects.residual_acceleration]
+acceleration = 0.0
+correlation_time = 0.01
+)");
+  const double nu = 2.0, t_t = 1e-3, flow = 1e-6 * 0.5 * t_t, q = s.particles.reduced_inertia(), beta = 0.3;
+  const TemperatureRates r = find_effect("residual_acceleration")->theory_rates(*s.effect("residual_acceleration"),
+                                                                                 {t_t, 0.6e-3, 5.0, nu, 0.8, 1.0, &s, {flow, 0.0, 0.0}});
+  const Eigen::Vector3d reach = s.box.size.array() - s.particles.diameter;
+  const double area = 2.0 * (reach.x() * reach.y() + reach.y() * reach.z() + reach.z() * reach.x());
+  const double rubbing = nu * 2.0 * (reach.x() * reach.y() + reach.x() * reach.z()) / area;  // hits on the y and z walls
+  const double eta = (1 + beta) * q / (1 + q), normal = 8.0 * 2.0 * (reach.y() * reach.z() / area) * nu * flow;
+  const double spin = q * std::pow((1 + beta) / (1 + q), 2) * flow * rubbing;
+  EXPECT_NEAR(-r.bulk_energy[0] / (normal + 2.0 * eta * flow * rubbing), 1.0, 1e-5);
+  EXPECT_NEAR(1.5 * r.rotational / spin, 1.0, 1e-12);
+  EXPECT_NEAR(1.5 * r.translational / (normal + eta * eta * flow * rubbing), 1.0, 1e-5);
+  const double dissipated = -r.bulk_energy[0] - 1.5 * (r.translational + r.rotational);
+  EXPECT_NEAR(dissipated / ((1 - beta * beta) * q / (1 + q) * flow * rubbing), 1.0, 1e-3);
+}
+
+// Energy conservation of the integrated equations: elastic smooth spheres in elastic smooth walls
+// under fast jitter gain exactly the jitter's power m a^2 t_j per sphere, first in the flow,
+// which the walls turn into heat; E_T observed is both.
+TEST(BoxModel, JitterOnAnElasticGasAddsExactlyItsPower) {
+  const Scenario s = scenario_from(R"(
+[box]
+size = [0.3, 0.3, 0.4]
+)" + roughgas::testing::rubber_spheres(57) + R"([contact]
+normal_restitution = 1.0
+tangential = "constant"
+tangential_restitution = -1.0
+[wall]
+normal_restitution = 1.0
+tangential = "constant"
+tangential_restitution = -1.0
+[initial]
+translational_energy = 1e-3
+rotational_energy = 0.6e-3
+[run]
+duration = 5.0
+samples = 11
+[effects.residual_acceleration]
+acceleration = 0.5
+correlation_time = 1e-5
+)");
+  const Series out = run(s);
+  const double power = s.particles.mass * 0.25 * 1e-5;
+  for (std::size_t k = 0; k < out.time.size(); ++k) {
+    EXPECT_NEAR(out.translational_energy[k] - 1e-3, power * out.time[k], 1e-4 * power * out.time[k] + 1e-15) << out.time[k];
+    EXPECT_NEAR(out.rotational_energy[k], 0.6e-3, 1e-12);
+  }
+  // The flow is in the box's frame: its energy shows in the components, largest along the long
+  // axis z, whose walls are the smallest and relax it least.
+  const Eigen::Vector3d late = out.translational_energy_components.back();
+  EXPECT_GT(late.z(), late.x());
+  EXPECT_NEAR(late.x(), late.y(), 1e-9 * late.x());
 }
 
 // The tabulated Walton averages against the direct quadrature, pairs and walls, across ratios
