@@ -252,6 +252,10 @@ bool is_free(const std::string& effect, const std::string& parameter) {
   return it != strengths.end() && std::find(it->second.begin(), it->second.end(), parameter) != it->second.end();
 }
 
+// Parameters that only the theory's face of an effect has (closures of the surrogate), which the
+// particle models do not read (dem::ignored_keys).
+bool surrogate_only(const std::string& key) { return key == "effects.residual_acceleration.stream_dissipation"; }
+
 // Weighted chi2 of a scenario against the data (the theory, corrected when given).
 double chi2_of(const Scenario& s, const MeasuredData& d, const EnsembleCorrection* correction) {
   Curves pred;
@@ -627,7 +631,20 @@ FitResult refine(const FitResult& start, const MeasuredData& data, const std::ve
   double length = 1.0;  // the trial step as a fraction of the proposal's
   std::optional<FitResult> proposal;
   for (int ensembles = 1; ensembles < kEnsembles; ++ensembles) {
-    if (!proposal) proposal = fit_surrogate(current.scenario, data, effects, options, &current.correction);
+    if (!proposal) {
+      // A parameter of the theory alone (a closure of its face) moves the surrogate and not the
+      // particle model, so a proposal that used it would promise what no trial delivers: it is
+      // held where the theory put it, and the proposal moves the others.
+      FitOptions held = options;
+      for (const auto& q : current.fitted)
+        if (surrogate_only(q.key)) held.fixed[q.key] = q.value;
+      proposal = fit_surrogate(current.scenario, data, effects, held, &current.correction);
+      std::vector<FittedParameter> aligned = current.fitted;
+      for (auto& q : aligned)
+        for (const auto& r : proposal->fitted)
+          if (r.key == q.key) q = r;
+      proposal->fitted = std::move(aligned);
+    }
     double moved = 0;
     std::vector<FittedParameter> trial = current.fitted;
     for (std::size_t k = 0; k < trial.size(); ++k) {

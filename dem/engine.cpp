@@ -550,7 +550,8 @@ std::vector<std::string> ignored_keys(const Scenario& s) {
   return given_keys_matching(s, {"contact.tangential", "contact.tangential_restitution", "wall.tangential",
                                  "wall.tangential_restitution", "edmd", "theory", "effects.clustering",
                                  "effects.torsional_friction.contact_radius_ratio",
-                                 "effects.wall_dissipation.tangential_restitution"});
+                                 "effects.wall_dissipation.tangential_restitution",
+                                 "effects.residual_acceleration.stream_dissipation"});
 }
 
 void write_extras(h5md::Writer& out, const Output& o) {
