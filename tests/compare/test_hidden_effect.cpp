@@ -30,6 +30,10 @@ struct HiddenCase {
   // The effect's settings at `factor` times the detection threshold.
   std::function<std::vector<std::pair<std::string, double>>(double factor)> settings;
   std::uint64_t seed;
+  // Realizations averaged into the data (the scenario's 8 unless given): under g-jitter the
+  // gas's coherent flow is one random number per realization, so 8 leave the truth itself at
+  // rms 0.115 against the data (32 other realizations at the true values), near the halving bound.
+  int data_realizations = 0;
 };
 
 double env_number(const char* name, double fallback) {
@@ -61,14 +65,15 @@ TEST_P(HiddenEffect, FitSelectsItAndHalvesTheError) {
   const Scenario truth = load_scenario(config, overrides);
   SyntheticOptions so;
   so.model = "dem";
-  so.realizations = truth.run.realizations;
+  so.realizations = c.data_realizations > 0 ? c.data_realizations : truth.run.realizations;
   const MeasuredData data = synthesize(truth, so);
   for (const auto& [name, column] : data.columns) ASSERT_EQ(column.size(), data.time().size()) << name;
   EXPECT_EQ(data.source.find(c.effect.empty() ? "effects" : c.effect), std::string::npos)
       << "the file must not declare the effect";
 
-  // The fit's DEM ensembles are four times the data's: their noise then adds a quarter of the
-  // data's variance to the comparison (roughgas fit --set run.realizations=32 does the same).
+  // The fit's DEM ensembles are four times the data's (twice for the jitter's 16): their noise
+  // then adds a quarter (a half) of the data's variance to the comparison (roughgas fit --set
+  // run.realizations=32 does the same).
   FitOptions o;
   o.model = "dem";
   const Diagnosis d = diagnose(fit_scenario(data, load_scenario(config, {"run.realizations=32"})), data, o);
@@ -100,7 +105,7 @@ INSTANTIATE_TEST_SUITE_P(
         // Walls smoother and more elastic than the spheres: friction mu_w = 0.5 / (1 + 8 f).
         HiddenCase{"wall_dissipation", false, [](double f) { return std::vector<std::pair<std::string, double>>{{"normal_restitution", 0.95}, {"friction_coefficient", 0.5 / (1.0 + 8.0 * f)}}; }, 106},
         // g-jitter of a parabolic flight: rms 0.6 f m/s^2 (0.06 f g), correlation time 0.05 s.
-        HiddenCase{"residual_acceleration", false, [](double f) { return std::vector<std::pair<std::string, double>>{{"acceleration", 0.6 * f}, {"correlation_time", 0.05}}; }, 107}),
+        HiddenCase{"residual_acceleration", true, [](double f) { return std::vector<std::pair<std::string, double>>{{"acceleration", 0.6 * f}, {"correlation_time", 0.05}}; }, 107, 16}),
     case_name);
 
 }  // namespace
