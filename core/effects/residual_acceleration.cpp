@@ -64,14 +64,15 @@ TemperatureRates theory(const EffectSpec& spec, const TheoryState& s) {
   const double eta = (1.0 + beta) * q / (1.0 + q);
   TemperatureRates out;
   for (int i = 0; i < 3; ++i) {
-    const double walls = std::sqrt(2.0 * std::numbers::pi) * (reach.prod() / reach[i] / area) * s.wall_collision_frequency;
+    const double share = reach.prod() / reach[i] / area;  // A_i/A
+    const double walls = std::sqrt(2.0 * std::numbers::pi) * share * s.wall_collision_frequency;
     const double linear_damping = 4.0 * (1.0 + e_w) * walls / std::sqrt(2.0 * std::numbers::pi);
     const double flow = std::max(s.bulk_energy[i], 0.0);
     const double u = std::sqrt(2.0 * flow / m / sigma2);
     const double relaxed = (1.0 + e_w) * m * sigma2 * u * signed_square(u) * walls;  // -F V_i
     const double at_walls = (1.0 - e_w * e_w) * 0.5 * m * sigma2 * (absolute_cube(u) - absolute_cube(0.0)) * walls;
     // Hits per particle and second on the four walls parallel to axis i, at rest: nu_w (1 - 2 A_i/A).
-    const double rubbing = s.wall_collision_frequency * (1.0 - 2.0 * reach.prod() / reach[i] / area);
+    const double rubbing = s.wall_collision_frequency * (1.0 - 2.0 * share);
     // The flow's momentum relaxation rate, (relaxed/(2 E_i), the linear one while there is no flow) + rubbing.
     const double damping = (u > 1e-8 ? relaxed / (2.0 * flow) : linear_damping) + eta * rubbing;
     const double omega = std::numbers::pi * sound / scenario.box.size[i];
