@@ -17,6 +17,7 @@
 #include "core/progress.hpp"
 #include "dem/engine.hpp"
 #include "edmd/engine.hpp"
+#include "dem/impact.hpp"
 #include "kinetic_theory/box_model.hpp"
 
 namespace roughgas::compare {
@@ -24,7 +25,7 @@ namespace roughgas::compare {
 namespace {
 
 Series run_one(const Scenario& s, const std::string& model, int realization) {
-  if (model == "theory") return kinetic_theory::run(s);
+  if (model == "theory") return kinetic_theory::run(dem::with_dem_contact_face(s));
   if (model == "dem") return dem::run(s, static_cast<std::uint64_t>(realization)).series;
   if (model == "edmd") return edmd::run(s, static_cast<std::uint64_t>(realization));
   throw InputError(fmt::format("unknown model '{}': allowed edmd, dem, theory", model));

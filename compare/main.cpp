@@ -21,6 +21,7 @@
 #include "core/scenario.hpp"
 #include "dem/engine.hpp"
 #include "edmd/engine.hpp"
+#include "dem/impact.hpp"
 #include "kinetic_theory/box_model.hpp"
 
 namespace {
@@ -80,7 +81,7 @@ int run_command(const RunOptions& o) {
   roughgas::dem::Output dem;
   roughgas::Series series;
   if (o.model == "theory") {
-    series = roughgas::kinetic_theory::run(scenario);
+    series = roughgas::kinetic_theory::run(roughgas::dem::with_dem_contact_face(scenario));
   } else if (o.model == "dem") {
     dem = roughgas::dem::run(scenario, o.realization, !o.quiet, o.checkpoint);
     series = dem.series;

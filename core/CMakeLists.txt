@@ -6,6 +6,7 @@ add_library(roughgas_core
   progress.cpp
   effects.cpp
   viscoelastic.cpp
+  soft_tangential.cpp
   effects/air_drag_linear.cpp
   effects/air_drag_quadratic.cpp
   effects/rolling_resistance.cpp

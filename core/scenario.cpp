@@ -470,6 +470,7 @@ std::string resolve(toml::table t, const Scenario& s) {
   auto& theory = ensure_table(t, "theory");
   theory.insert_or_assign("box_corrections", s.theory.box_corrections);
   theory.insert_or_assign("relative_tolerance", s.theory.relative_tolerance);
+  theory.insert_or_assign("dem_contact_face", s.theory.dem_contact_face);
 
   for (const auto& e : s.effects) {
     auto& table = ensure_table(ensure_table(t, "effects"), e.name);
@@ -609,8 +610,9 @@ Scenario parse_scenario(const std::string& toml_text, const std::string& source_
   if (auto t = cmp.numbers("ratio_times", non_negative())) s.compare.ratio_times = std::move(*t);
 
   const Section theory = top.sub("theory");
-  theory.check_keys({"box_corrections", "relative_tolerance"});
+  theory.check_keys({"box_corrections", "relative_tolerance", "dem_contact_face"});
   if (auto b = theory.boolean("box_corrections")) s.theory.box_corrections = *b;
+  if (auto b = theory.boolean("dem_contact_face")) s.theory.dem_contact_face = *b;
   if (auto t = theory.number("relative_tolerance", Range{0.0, 1e-2, true, false})) s.theory.relative_tolerance = *t;
 
   const Section effects = top.sub("effects");

@@ -3,6 +3,7 @@
 // parsed from TOML (SI units throughout) and validated. Every model consumes this struct.
 #include <Eigen/Core>
 #include <cstdint>
+#include <memory>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -10,6 +11,8 @@
 #include "core/effects.hpp"
 
 namespace roughgas {
+
+class SoftTangentialRestitution;
 
 enum class Boundary { walls, periodic };
 enum class TangentialModel { constant, coulomb };
@@ -52,6 +55,10 @@ struct ContactLaw {
   double tangential_damping = 1.0;           // tangential over normal damping ratio
   double rolling_friction = 0.0;             // mu_r, rolling resistance torque mu_r R* F_n
   double twisting_friction = 0.0;            // friction over the contact disc, torque (3 pi/16) mu a F_n
+  // Not read from a scenario file: the DEM contact's beta(chi), measured by single impacts when
+  // [theory] dem_contact_face is set; it replaces Walton's rule of a coulomb law in the theory
+  // (core/soft_tangential.hpp). The particle models ignore it.
+  std::shared_ptr<const SoftTangentialRestitution> soft_tangential;
 };
 
 struct InitialSpec {
@@ -98,6 +105,9 @@ struct TheorySpec {
   // partners a wall cuts off, wall rate x (1 + 4 phi chi) for the contact density at a hard wall.
   bool box_corrections = true;
   double relative_tolerance = 1e-10;  // GSL odeiv2 error control
+  // Coulomb laws with the DEM contact's measured beta(chi) in place of Walton's beta_0
+  // (ContactLaw::soft_tangential, attached by dem::with_dem_contact_face in roughgas run/compare).
+  bool dem_contact_face = false;
 };
 
 struct EdmdSpec {

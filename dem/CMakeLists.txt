@@ -1,2 +1,2 @@
-add_library(roughgas_dem engine.cpp)
+add_library(roughgas_dem engine.cpp impact.cpp)
 target_link_libraries(roughgas_dem PUBLIC roughgas_core roughgas_kinetic_theory)

@@ -17,6 +17,11 @@
 namespace roughgas::kinetic_theory {
 
 BoxModel::BoxModel(const Scenario& s) : scenario_(s), pair_law_(s.contact), wall_law_(wall_contact_law(s)) {
+  for (const ContactLaw* law : {&pair_law_, &wall_law_})
+    if (s.theory.dem_contact_face && law->tangential == TangentialModel::coulomb && !law->soft_tangential)
+      throw InputError(fmt::format("{}: theory.dem_contact_face = true needs the DEM contacts' beta(chi), which roughgas run "
+                                   "--model theory and roughgas compare measure; roughgas fit does not (allowed there: false)",
+                                   s.source));
   const ParticleSpec& p = s.particles;
   const bool walls = s.box.boundary == Boundary::walls;
   const double volume = accessible_volume(s);

@@ -1,5 +1,7 @@
 #include "kinetic_theory/impact_averages.hpp"
 
+#include "core/soft_tangential.hpp"
+
 #include <gsl/gsl_errno.h>
 #include <gsl/gsl_integration.h>
 
@@ -37,8 +39,15 @@ void tangential_at(double x, double e, const ImpactGeometry& g, const ContactLaw
     return;
   }
   const double c = law.friction_coefficient * (1.0 + e) * g.inverse_mass_tangential / g.inverse_mass_normal;
-  if (b0 == 0.0 || sg2 == 0.0) {  // no tangential impulse ever, or no tangential velocity
+  if ((b0 == 0.0 && !law.soft_tangential) || sg2 == 0.0) {  // no tangential impulse ever, or no tangential velocity
     t1 = t2 = 0.0;
+    return;
+  }
+  if (law.soft_tangential) {
+    // The soft contact's beta(chi), chi = u/(c x): t_k = s_g^2 g_k(c x / s_g) (core/soft_tangential.hpp).
+    const double r = c * x / std::sqrt(sg2);
+    t1 = sg2 * law.soft_tangential->g1(r);
+    t2 = sg2 * law.soft_tangential->g2(r);
     return;
   }
   const double u_switch = c * x / b0;

@@ -12,7 +12,8 @@
 // with T1 = <(1+beta) u^2>, T2 = <(1+beta)^2 u^2>. For constant e and beta these reduce to the
 // Huthmann-Zippelius coefficients (theory notes §1) and the wall terms of §5a; for Walton's
 // beta = min{beta0, -1 + mu (1+e)(K_t/K_n) x/u} the inner u-integrals are closed forms and the
-// x-integral is done by GSL quadrature.
+// x-integral is done by GSL quadrature; a soft contact's measured beta(chi) (ContactLaw::
+// soft_tangential) enters through its tabulated u-moments the same way.
 #include <functional>
 
 #include "core/scenario.hpp"

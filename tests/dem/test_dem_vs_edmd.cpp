@@ -9,6 +9,7 @@
 #include <random>
 
 #include "dem/engine.hpp"
+#include "dem/impact.hpp"
 #include "edmd/engine.hpp"
 #include "tests/test_support.hpp"
 
@@ -17,34 +18,14 @@ using roughgas::testing::fit_haff;
 
 namespace {
 
-// Tangential restitution of one DEM impact (no spin, relative contact speed 0.4 m/s) at impact
-// angle tan psi = |g_t|/|g_n|; the contact normal at separation measures the outgoing velocity.
+// Tangential restitution of one DEM impact (no spin, relative contact speed 0.4 m/s, 200 steps
+// per contact) at impact angle tan psi = |g_t|/|g_n|.
 double dem_tangential_restitution(const Scenario& drop, double tan_psi) {
   Scenario s = drop;
-  s.box.boundary = Boundary::periodic;
-  s.box.size = Eigen::Vector3d::Constant(1.0);
-  s.particles.count = 2;
   s.dem.time_step_safety = 0.005;
   s.dem.max_impact_speed = 0.4;
-  s.effects.clear();
-  const double d = s.particles.diameter, r = 0.5 * d;
-  const double vn = 0.4 / std::sqrt(1 + tan_psi * tan_psi), vt = vn * tan_psi;
-  ParticleState st;
-  st.position = {Eigen::Vector3d(0.5 + d + 1e-6, 0.5, 0.5), Eigen::Vector3d(0.5, 0.5, 0.5)};
-  st.velocity = {Eigen::Vector3d(-vn, vt, 0), Eigen::Vector3d::Zero()};
-  st.angular_velocity = {Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero()};
-  dem::Simulation sim(s, st, 1);
-  Eigen::Vector3d n(1, 0, 0);
-  for (;;) {
-    sim.run(sim.time() + sim.time_step());
-    const ParticleState p = sim.state();
-    const Eigen::Vector3d dr = p.position[0] - p.position[1];
-    if (dr.norm() < d) n = dr.normalized();
-    else if (sim.statistics().pair_contacts > 0) break;
-  }
-  const ParticleState p = sim.state();
-  const Eigen::Vector3d g = p.velocity[0] - p.velocity[1] - (r * (p.angular_velocity[0] + p.angular_velocity[1])).cross(n);
-  return -(g - g.dot(n) * n).dot(Eigen::Vector3d(0, 1, 0)) / vt;
+  s.initial.translational_energy = 0.25 * s.particles.mass * 0.4 * 0.4;  // sqrt(4 E/m) = 0.4 m/s
+  return dem::single_impact(s, false, tan_psi).tangential_restitution;
 }
 
 // The rigid-body beta_0 that gives Walton's rule (same e and mu) the DEM's mean loss of

@@ -3,10 +3,15 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <memory>
 #include <cstdio>
 #include <random>
 
 #include "core/collision_rules.hpp"
+#include "core/error.hpp"
+#include "core/scenario.hpp"
+#include "core/soft_tangential.hpp"
+#include "kinetic_theory/box_model.hpp"
 #include "kinetic_theory/homogeneous_cooling.hpp"
 #include "kinetic_theory/impact_averages.hpp"
 
@@ -110,6 +115,37 @@ TEST(ImpactAverages, WaltonTendsToConstantBetaAsFrictionGrows) {
 }
 
 // The theory notes §3 closed form (X, Y with arccot), derived independently of this code.
+TEST(ImpactAverages, TabulatedWaltonCurveReproducesWaltonsClosedForms) {
+  // beta(chi) sampled from Walton's own rule, min{beta_0, -1 + 1/chi}, must give the averages of
+  // the closed-form u-integrals (tables: 0.02 decades in r, Simpson in s, log-linear chi).
+  for (double beta0 : {-0.3, 0.08, 0.6}) {
+    std::vector<double> chi, beta;
+    for (double c = 1e-3; c < 1e3; c *= 1.02) chi.push_back(c), beta.push_back(std::min(beta0, -1.0 + 1.0 / c));
+    ContactLaw walton = law(0.8, TangentialModel::coulomb, beta0, 0.5);
+    ContactLaw tabulated = walton;
+    tabulated.soft_tangential = std::make_shared<const SoftTangentialRestitution>(chi, beta);
+    for (bool wall : {false, true})
+      for (double theta : {0.1, 1.0, 10.0}) {
+        const ImpactGeometry g = wall ? wall_geometry(kSphere, 1e-4, theta * 1e-4) : pair_geometry(kSphere, 1e-4, theta * 1e-4);
+        const EnergyChange a = mean_energy_change(g, walton), b = mean_energy_change(g, tabulated);
+        // Relative to the energy exchanged: spin-rich, the translational net is a small difference.
+        const double scale = std::abs(a.translational) + std::abs(a.rotational);
+        EXPECT_NEAR(b.translational, a.translational, 1e-3 * scale) << beta0 << " " << wall << " " << theta;
+        EXPECT_NEAR(b.rotational, a.rotational, 1e-3 * scale) << beta0 << " " << wall << " " << theta;
+      }
+  }
+}
+
+TEST(ImpactAverages, DemContactFaceWithoutItsCurveIsAnInputError) {
+  Scenario s;
+  s.source = "x.toml";
+  s.particles = kSphere;
+  s.contact = law(0.8, TangentialModel::coulomb, 0.08, 0.5);
+  s.wall = s.contact;
+  s.theory.dem_contact_face = true;
+  EXPECT_THROW(BoxModel{s}, InputError);
+}
+
 TEST(ImpactAverages, WaltonPairMatchesTheNotesClosedForm) {
   const double m = kSphere.mass, q = kSphere.reduced_inertia();
   for (double mu : {0.1, 0.3, 0.5, 1.0})

@@ -1,0 +1,36 @@
+#pragma once
+// The tangential restitution of a soft frictional contact as a function of the impact angle.
+// A Mindlin spring with a Coulomb limit has no single beta_0: micro-slip makes beta depend on the
+// impact angle (Maw, Barber & Fawcett, Wear 38, 101 (1976)). In Walton's scaled angle
+// chi = |g_t| / (mu (1+e) (K_t/K_n) g_n) his rule is beta = min{beta_0, -1 + 1/chi}; for the
+// spring-dashpot contact of dem/ the tangential equations are homogeneous in (spring, g_t, mu)
+// at a given normal force history, so beta is a function of chi alone, measured once by single
+// impacts (dem/impact.hpp) and used by the kinetic theory in place of Walton's rule when the
+// theory is the DEM's surrogate (compare/: roughgas fit --model dem).
+#include <vector>
+
+namespace roughgas {
+
+class SoftTangentialRestitution {
+ public:
+  // beta at ascending chi; below the first chi beta stays the first value (the contact sticks),
+  // beyond the last it is gross sliding, -1 + 1/chi.
+  SoftTangentialRestitution(std::vector<double> chi, std::vector<double> beta);
+
+  double beta(double chi) const;
+  // Moments over a 2-D Gaussian tangential contact velocity of unit variance per component,
+  // s with density s exp(-s^2/2), at a scaled normal speed r = mu (1+e) (K_t/K_n) x / s_g:
+  // g1(r) = <(1 + beta(s/r)) s^2>, g2(r) = <(1 + beta(s/r))^2 s^2> (kinetic_theory/impact_averages).
+  double g1(double r) const { return moment(g1_, r, 1); }
+  double g2(double r) const { return moment(g2_, r, 2); }
+
+  const std::vector<double>& chi() const { return chi_; }
+  const std::vector<double>& beta_values() const { return beta_; }
+
+ private:
+  double moment(const std::vector<double>& table, double r, int power) const;
+  std::vector<double> chi_, beta_;
+  std::vector<double> g1_, g2_;  // on ln r = kLnRMin + k kLnRStep
+};
+
+}  // namespace roughgas

@@ -1,0 +1,113 @@
+#include "dem/impact.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <memory>
+#include <stdexcept>
+
+#include "core/initial_state.hpp"
+#include "dem/engine.hpp"
+
+namespace roughgas::dem {
+
+namespace {
+
+// The scenario's contacts alone: no body forces, no rolling or twisting torque.
+Scenario contact_only(const Scenario& scenario) {
+  Scenario s = scenario;
+  std::erase_if(s.effects, [](const EffectSpec& e) {
+    return e.name != "velocity_dependent_restitution" && e.name != "wall_dissipation";
+  });
+  for (ContactLaw* law : {&s.contact, &s.wall}) law->rolling_friction = law->twisting_friction = 0.0;
+  return s;
+}
+
+}  // namespace
+
+ImpactOutcome single_impact(const Scenario& scenario, bool wall, double tan_psi) {
+  Scenario s = contact_only(scenario);
+  const double d = s.particles.diameter, r = 0.5 * d;
+  const double speed = std::sqrt(4.0 * s.initial.translational_energy / s.particles.mass);
+  if (!(speed > 0)) throw std::invalid_argument("single_impact: the scenario has no translational energy");
+  const double vn = speed / std::sqrt(1 + tan_psi * tan_psi), vt = vn * tan_psi;
+  if (!(s.dem.max_impact_speed > 0)) s.dem.max_impact_speed = speed;
+  s.box.size = Eigen::Vector3d::Constant(20.0 * d);
+  ParticleState st;
+  if (wall) {
+    s.box.boundary = Boundary::walls;
+    s.particles.count = 1;
+    st.position = {Eigen::Vector3d(r + 1e-9, 10 * d, 10 * d)};
+    st.velocity = {Eigen::Vector3d(-vn, vt, 0)};
+    st.angular_velocity = {Eigen::Vector3d::Zero()};
+  } else {
+    s.box.boundary = Boundary::periodic;
+    s.particles.count = 2;
+    st.position = {Eigen::Vector3d(10 * d + d + 1e-9, 10 * d, 10 * d), Eigen::Vector3d(10 * d, 10 * d, 10 * d)};
+    st.velocity = {Eigen::Vector3d(-vn, vt, 0), Eigen::Vector3d::Zero()};
+    st.angular_velocity = {Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero()};
+  }
+  Simulation sim(s, st, 1);
+  Eigen::Vector3d n(1, 0, 0);  // wall: fixed; pair: the last contact normal
+  auto touching = [&](const ParticleState& p) {
+    if (wall) return p.position[0].x() < r;
+    const Eigen::Vector3d dr = p.position[0] - p.position[1];
+    if (dr.norm() < d) n = dr.normalized();
+    return dr.norm() < d;
+  };
+  bool touched = false;
+  for (long step = 0;; ++step) {
+    sim.run(sim.time() + sim.time_step());
+    const bool now = touching(sim.state());
+    if (touched && !now) break;
+    touched = touched || now;
+    if (step > 10000000) throw std::runtime_error("single_impact: the contact did not end");
+  }
+  const ParticleState p = sim.state();
+  Eigen::Vector3d g = p.velocity[0] - r * p.angular_velocity[0].cross(n);
+  if (!wall) g -= p.velocity[1] + r * p.angular_velocity[1].cross(n);
+  return {g.dot(n) / vn, -(g - g.dot(n) * n).dot(Eigen::Vector3d(0, 1, 0)) / vt};
+}
+
+SoftTangentialRestitution tangential_restitution_curve(const Scenario& scenario, bool wall) {
+  Scenario s = scenario;
+  // The gas's own time step (its discretization is part of what its contacts do): the engine
+  // sets it from twice the fastest contact point of the first realization's start.
+  if (!(s.dem.max_impact_speed > 0)) {
+    const ParticleState start = initial_state(scenario, realization_seed(scenario.initial.seed, 0));
+    double fastest = 0.0;
+    for (std::size_t i = 0; i < start.velocity.size(); ++i)
+      fastest = std::max(fastest, start.velocity[i].norm() + s.particles.radius() * start.angular_velocity[i].norm());
+    s.dem.max_impact_speed = 2.0 * fastest;
+  }
+  const double stretch = 1.0 + 1.0 / s.particles.reduced_inertia();  // K_t/K_n, pair and wall alike
+  std::vector<double> chi, beta;
+  // From sticking (chi = 0.01) to the sliding limit chi = 1/(1 + beta_0) and past it
+  // (gross sliding from first touch, exactly Walton's -1 + 1/chi, from a few times beyond).
+  // At the law's own friction: the spring's homogeneity makes beta a function of chi, but a soft
+  // pair contact also turns its normal while the spheres slide past each other, by an angle
+  // that grows with tan psi itself (glancing impacts gain normal speed: e above its value).
+  const ContactLaw law = wall ? wall_contact_law(s) : s.contact;
+  const double mu = std::max(law.friction_coefficient, 1e-3);
+  for (double x = 0.01; x < 20.0; x *= 1.25) {
+    const double tan_psi = x * mu * (1.0 + law.normal_restitution) * stretch;  // chi from the impact's own e below
+    const ImpactOutcome o = single_impact(s, wall, tan_psi);
+    const double c = tan_psi / (mu * (1.0 + o.normal_restitution) * stretch);
+    if (!chi.empty() && c <= chi.back()) continue;
+    chi.push_back(c);
+    beta.push_back(o.tangential_restitution);
+  }
+  return SoftTangentialRestitution(std::move(chi), std::move(beta));
+}
+
+Scenario with_dem_contact_face(const Scenario& scenario) {
+  Scenario s = scenario;
+  if (!s.theory.dem_contact_face) return s;
+  if (s.contact.tangential == TangentialModel::coulomb)
+    s.contact.soft_tangential = std::make_shared<const SoftTangentialRestitution>(tangential_restitution_curve(scenario, false));
+  // wall_contact_law() keeps the [wall] table's curve when an effect replaces its numbers.
+  if (wall_contact_law(scenario).tangential == TangentialModel::coulomb)
+    s.wall.soft_tangential = std::make_shared<const SoftTangentialRestitution>(tangential_restitution_curve(scenario, true));
+  return s;
+}
+
+}  // namespace roughgas::dem
