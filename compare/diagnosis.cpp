@@ -25,6 +25,50 @@
 
 namespace roughgas::compare {
 
+Eigen::MatrixXd shrunk_correlation(const Eigen::MatrixXd& deviations) {
+  const Eigen::Index m = deviations.rows(), n = deviations.cols();
+  Eigen::MatrixXd out = Eigen::MatrixXd::Identity(n, n);
+  if (m < 3) return out;
+  const double mm = static_cast<double>(m);
+  Eigen::MatrixXd x = deviations;  // standardized
+  std::vector<bool> varies(static_cast<std::size_t>(n));
+  for (Eigen::Index j = 0; j < n; ++j) {
+    const double sd = std::sqrt(x.col(j).squaredNorm() / (mm - 1));
+    varies[j] = sd > 0;  // t = 0: every realization starts alike
+    if (varies[j]) x.col(j) /= sd; else x.col(j).setZero();
+  }
+  const Eigen::MatrixXd corr = x.transpose() * x / (mm - 1);
+  // lambda = sum Var(r_ij) / sum r_ij^2 over i != j, Var(r_ij) = m/(m-1)^3 sum_k (w_kij - mean w_ij)^2,
+  // w_kij = x_ki x_kj (Schaefer & Strimmer 2005, appendix A, target D).
+  double variance = 0, square = 0;
+  for (Eigen::Index i = 0; i < n; ++i)
+    for (Eigen::Index j = 0; j < n; ++j) {
+      if (i == j || !varies[i] || !varies[j]) continue;
+      const Eigen::ArrayXd w = x.col(i).array() * x.col(j).array();
+      variance += mm / std::pow(mm - 1, 3) * (w - w.mean()).square().sum();
+      square += corr(i, j) * corr(i, j);
+    }
+  const double shrinkage = square > 0 ? std::clamp(variance / square, 0.0, 1.0) : 1.0;
+  for (Eigen::Index i = 0; i < n; ++i)
+    for (Eigen::Index j = 0; j < n; ++j)
+      if (i != j && varies[i] && varies[j]) out(i, j) = (1 - shrinkage) * corr(i, j);
+  return out;
+}
+
+double generalized_chi2(const std::vector<double>& z, const std::vector<double>& sigma, const EnsembleCorrection* c) {
+  const Eigen::Map<const Eigen::VectorXd> zv(z.data(), static_cast<Eigen::Index>(z.size()));
+  if (!c || c->noise_correlation.rows() != zv.size()) return zv.squaredNorm();
+  Eigen::MatrixXd cov = c->noise_correlation;
+  std::vector<double> ratio;  // s_i / (sqrt(R) sigma_i)
+  for (std::size_t i = 0; i < z.size(); ++i)
+    ratio.push_back(c->noise_spread[i] / (std::sqrt(static_cast<double>(std::max(1, c->realizations))) * sigma[i]));
+  for (Eigen::Index i = 0; i < cov.rows(); ++i)
+    for (Eigen::Index j = 0; j < cov.cols(); ++j) cov(i, j) *= 1.0 + ratio[i] * ratio[j];
+  const Eigen::LLT<Eigen::MatrixXd> llt(cov);
+  if (llt.info() != Eigen::Success) return zv.squaredNorm();
+  return zv.dot(llt.solve(zv));
+}
+
 namespace {
 
 constexpr double kInf = std::numeric_limits<double>::infinity();
@@ -138,12 +182,13 @@ Curves theory_curves(const Scenario& s, const MeasuredData& d) {
 }
 
 // The ensemble mean of a particle model (run.realizations runs, all cores), sampled densely
-// on a linear grid and interpolated to the data's times; and, per observable, the lag-1
-// autocorrelation of the realizations' deviations from the mean in units of their spread
-// (pooled over realizations and times): the finite-N noise of a cooling gas is smooth in time.
+// on a linear grid and interpolated to the data's times; and its finite-N noise, smooth in time
+// (a cooling gas remembers its fluctuations): the correlation between every pair of data points
+// (shrunk_correlation, observables() order) and each point's single-realization spread.
 struct Ensemble {
   Curves mean;
-  std::map<std::string, double> noise_lag1;
+  Eigen::MatrixXd noise_correlation;
+  std::vector<double> noise_spread;
 };
 
 Ensemble ensemble_curves(const Scenario& s, const MeasuredData& d, const std::string& model) {
@@ -159,21 +204,21 @@ Ensemble ensemble_curves(const Scenario& s, const MeasuredData& d, const std::st
   e.mean = curves_at(r.mean, r.time, d);
   std::vector<Curves> runs;
   for (const auto& run : r.runs) runs.push_back(curves_at(run, r.time, d));
-  for (const auto& [name, mean] : e.mean) {
-    std::vector<double> spread(mean.size(), 0.0);
-    for (const auto& run : runs)
-      for (std::size_t i = 0; i < mean.size(); ++i) spread[i] += std::pow(run.at(name)[i] - mean[i], 2);
-    double num = 0, den = 0;
-    for (const auto& run : runs)
-      for (std::size_t i = 0; i + 1 < mean.size(); ++i) {
-        if (spread[i] <= 0 || spread[i + 1] <= 0) continue;
-        const double a = (run.at(name)[i] - mean[i]) / std::sqrt(spread[i]);
-        const double b = (run.at(name)[i + 1] - mean[i + 1]) / std::sqrt(spread[i + 1]);
-        num += a * b;
-        den += 0.5 * (a * a + b * b);
-      }
-    e.noise_lag1[name] = runs.size() > 1 && den > 0 ? std::clamp(num / den, 0.0, 0.99) : 0.0;
+  std::vector<double> mean;
+  std::vector<std::pair<std::string, std::size_t>> point;
+  for (const auto& o : observables(d))
+    for (std::size_t i = 0; i < o.value.size(); ++i) {
+      mean.push_back(e.mean.at(o.name)[i]);
+      point.emplace_back(o.name, i);
+    }
+  const Eigen::Index n = static_cast<Eigen::Index>(point.size()), m = static_cast<Eigen::Index>(runs.size());
+  Eigen::MatrixXd x = Eigen::MatrixXd::Zero(m, n);  // deviations from the mean
+  e.noise_spread.assign(point.size(), 0.0);
+  for (Eigen::Index j = 0; j < n; ++j) {
+    for (Eigen::Index k = 0; k < m; ++k) x(k, j) = runs[k].at(point[j].first)[point[j].second] - mean[j];
+    e.noise_spread[j] = m > 1 ? std::sqrt(x.col(j).squaredNorm() / static_cast<double>(m - 1)) : 0.0;
   }
+  e.noise_correlation = shrunk_correlation(x);
   return e;
 }
 
@@ -198,7 +243,8 @@ EnsembleCorrection correction(const Scenario& s, const MeasuredData& d, const st
   const std::vector<double>& time = d.time();
   const double t1 = time.size() > 1 ? std::max(time[1] - time[0], 1e-12) : 1.0;
   EnsembleCorrection out;
-  out.noise_lag1 = ensemble.noise_lag1;
+  out.noise_correlation = ensemble.noise_correlation;
+  out.noise_spread = ensemble.noise_spread;
   out.realizations = std::max(1, s.run.realizations);
   for (const auto& [name, th] : theory) {
     const std::vector<double>& pa = particle.at(name);
@@ -445,35 +491,27 @@ FitResult evaluate(const Problem& p, const std::vector<FittedParameter>& fitted)
   if (p.correction) r.correction = *p.correction;
   double sum_rel = 0;
   int n_rel = 0;
-  // Time-correlated noise carries less information than its count of points: with lag-1
-  // autocorrelation rho (measured on the particle ensemble; 0 for the theory, whose data sigmas
-  // are taken as independent) an observable's chi2 and points count (1 - rho)/(1 + rho) times,
-  // the AR(1) effective sample size (Bretherton et al., J. Climate 12, 1990 (1999), eq. 31).
-  double chi2_effective = 0, points_effective = 0;
+  std::vector<double> z, sigma;
   for (const auto& o : p.obs) {
     auto& res = r.residual[o.name];
-    double chi2 = 0;
     for (std::size_t i = 0; i < o.value.size(); ++i) {
       res.push_back((r.prediction[o.name][i] - o.value[i]) / o.sigma[i]);
-      chi2 += res.back() * res.back();
+      z.push_back(res.back());
+      sigma.push_back(o.sigma[i]);
       r.chi2 += res.back() * res.back();  // summed in this order (bit-for-bit reproducible fits)
       if (o.value[i] > 0) {
         sum_rel += std::pow(r.prediction[o.name][i] / o.value[i] - 1.0, 2);
         ++n_rel;
       }
     }
-    const double rho = p.correction ? p.correction->noise_lag1.at(o.name) : 0.0;
-    const double f = (1 - rho) / (1 + rho);
-    chi2_effective += f * chi2;
-    points_effective += f * static_cast<double>(o.value.size());
     r.structure.push_back(structure_of(o.name, res, r.prediction[o.name], o.value, p.data->time()));
   }
   r.points = static_cast<int>(p.residual_count);
   const int k = static_cast<int>(fitted.size());
   r.chi2_per_dof = r.chi2 / std::max(1, r.points - k);
   r.rms_relative_error = n_rel ? std::sqrt(sum_rel / n_rel) : 0.0;
-  r.effective_points = points_effective;
-  r.bic = chi2_effective + k * std::log(std::max(points_effective, 2.0));
+  r.generalized_chi2 = generalized_chi2(z, sigma, p.correction);
+  r.bic = r.generalized_chi2 + k * std::log(std::max(r.points, 2));
   return r;
 }
 
@@ -584,7 +622,7 @@ FitResult fit_surrogate(const Scenario& scenario, const MeasuredData& data, cons
 bool is_particle_model(const FitOptions& o) { return o.model == "edmd" || o.model == "dem"; }
 
 // A selected effect must also be there: switched off at the fitted values of everything else it
-// must cost more than the BIC threshold in (effective) chi2. The BIC alone can pass an effect
+// must cost more than the BIC threshold in generalized chi2. The BIC alone can pass an effect
 // whose strength went to zero when a correlated residual moved the other parameters. Walls of
 // their own have no off switch that keeps the rest; the BIC decides alone.
 bool strength_significant(const FitResult& r, const std::string& effect, const MeasuredData& data,
@@ -592,9 +630,20 @@ bool strength_significant(const FitResult& r, const std::string& effect, const M
   if (effect == "wall_dissipation") return true;
   Scenario off = r.scenario;
   std::erase_if(off.effects, [&](const EffectSpec& e) { return e.name == effect; });
-  const double chi2_off = chi2_of(off, data, r.correction.factor.empty() ? nullptr : &r.correction);
-  const double weight = r.points > 0 ? r.effective_points / r.points : 1.0;
-  return weight * (chi2_off - r.chi2) > options.significance_bic;
+  const EnsembleCorrection* c = r.correction.factor.empty() ? nullptr : &r.correction;
+  Curves pred;
+  try {
+    pred = predict(off, data, c);
+  } catch (const std::exception&) {
+    return true;  // the model cannot run without it
+  }
+  std::vector<double> z, sigma;
+  for (const auto& o : observables(data))
+    for (std::size_t i = 0; i < o.value.size(); ++i) {
+      z.push_back((pred[o.name][i] - o.value[i]) / o.sigma[i]);
+      sigma.push_back(o.sigma[i]);
+    }
+  return generalized_chi2(z, sigma, c) - r.generalized_chi2 > options.significance_bic;
 }
 
 // The particle model at `values`: the corrected theory with the correction measured there, so
@@ -671,8 +720,8 @@ FitResult refine(const FitResult& start, const MeasuredData& data, const std::ve
       next = particle_fit_at(current.scenario, trial, data, options);
     } catch (const std::runtime_error&) {
     }
-    // On the raw chi2, the surrogate's objective (the effective weights come from each ensemble's
-    // own noise and would differ between trials).
+    // On the weighted chi2, the surrogate's objective (the generalized chi2's noise model comes
+    // from each ensemble and would differ between trials).
     const bool accepted = next && next->chi2 < current.chi2;
     if (options.progress)
       fmt::print(stderr, "  {} space mapping [{}] ensemble {}: step {:.3g} of a proposal {:.2f} sigma away, chi2/dof {:.2f} -> {:.2f}{}\n",
@@ -815,6 +864,26 @@ Diagnosis diagnose(const Scenario& scenario, const MeasuredData& data, const Fit
     // Stop when the residual has no structure left.
     if (std::none_of(current.structure.begin(), current.structure.end(), [](const auto& s) { return s.systematic; })) break;
   }
+  // Backward elimination (stepwise selection, Efroymson 1960): with a later effect in, an earlier
+  // one must still earn its place, refitted without it on the same correction. Two sinks that
+  // look alike (Stokes drag and rolling resistance both drain translation and spin) can let the
+  // wrong one in first and the right one second.
+  for (std::size_t k = 0; chosen.size() >= 2 && k + 1 < chosen.size(); ++k) {
+    const std::string name = chosen[k];
+    std::vector<std::string> without = chosen;
+    without.erase(without.begin() + static_cast<std::ptrdiff_t>(k));
+    Scenario reduced_scenario = current.scenario;
+    std::erase_if(reduced_scenario.effects, [&](const EffectSpec& e) { return e.name == name; });
+    const FitResult reduced =
+        fit_surrogate(reduced_scenario, data, without, options, particles ? &current.correction : nullptr);
+    if (options.progress)
+      fmt::print(stderr, "  without {}: BIC {:.1f} against {:.1f} with it\n", name, reduced.bic, current.bic);
+    if (reduced.bic - current.bic > options.significance_bic) continue;
+    chosen = without;
+    std::erase(d.selected_effects, name);
+    current = particles ? refine(reduced, data, chosen, options) : reduced;
+    k = static_cast<std::size_t>(-1);  // from the first again (the loop's ++k)
+  }
   d.final_fit = current;
   return d;
 }
@@ -938,10 +1007,11 @@ void write_diagnosis(const Diagnosis& d, const MeasuredData& data, const std::st
     md << fmt::format("\nThe {} fits are the kinetic theory times the ensemble's correction measured at (within a third of a "
                       "sigma of) the fitted values, {} realizations (output space mapping). A fresh ensemble at the fitted "
                       "values gives: baseline chi2/dof {:.2f}, rms {:.3f}; final chi2/dof {:.2f}, rms {:.3f} (its own finite-N "
-                      "noise added). Significance counts the ensemble's time-correlated noise: effective points {:.1f} of {}.\n",
+                      "noise added). The BIC counts the ensemble's time-correlated noise between the {} points (generalized chi2, baseline {:.1f} "
+                      "against its weighted chi2 {:.1f}).\n",
                       d.baseline.model, d.baseline.correction.realizations, d.baseline.verification.chi2_per_dof,
                       d.baseline.verification.rms_relative_error, d.final_fit.verification.chi2_per_dof,
-                      d.final_fit.verification.rms_relative_error, d.baseline.effective_points, d.baseline.points);
+                      d.final_fit.verification.rms_relative_error, d.baseline.points, d.baseline.generalized_chi2, d.baseline.chi2);
   md << "\n## Plausibility of the fitted values\n\n" << plausibility(d) << "\n![fit](fit.png)\n";
   write_text_file((fs::path(directory) / "report.md").string(), md.str());
 }

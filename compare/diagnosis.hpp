@@ -2,6 +2,7 @@
 // Closing the loop with measured data: fit a model's free parameters to every observable of a
 // data file, test the residual for structure, fit each candidate effect of the library on top,
 // rank them by BIC, add the significant one, refit, and report the error before and after.
+#include <Eigen/Core>
 #include <map>
 #include <optional>
 #include <string>
@@ -36,7 +37,10 @@ struct ResidualStructure {
 // at the data's times (output space mapping), and the ensemble's noise autocorrelation.
 struct EnsembleCorrection {
   std::map<std::string, std::vector<double>> factor;
-  std::map<std::string, double> noise_lag1;  // lag-1 autocorrelation of the finite-N noise between data points
+  // The ensemble's finite-N noise between data points, in observables() order: correlation
+  // (shrunk) and single-realization spread (compare/diagnosis.cpp, ensemble_curves).
+  Eigen::MatrixXd noise_correlation;
+  std::vector<double> noise_spread;
   int realizations = 0;
 };
 
@@ -55,8 +59,8 @@ struct FitResult {
   int points = 0;
   double chi2_per_dof = 0.0;
   double rms_relative_error = 0.0;  // sqrt(mean (model/data - 1)^2) over every data point
-  double bic = 0.0;                 // chi2 + k ln n (Schwarz 1978), both over effective points
-  double effective_points = 0.0;    // n, less for time-correlated noise (particle models)
+  double bic = 0.0;                 // generalized chi2 + k ln n (Schwarz 1978)
+  double generalized_chi2 = 0.0;    // with the particle ensemble's noise correlation between points; chi2 for the theory
   std::vector<ResidualStructure> structure;
   std::map<std::string, std::vector<double>> prediction;  // observable -> model at the data's times
   std::map<std::string, std::vector<double>> residual;    // observable -> (model - data)/sigma
@@ -82,6 +86,21 @@ struct Diagnosis {
   FitResult final_fit;
   double declared_wall_restitution = 0.0;  // the scenario's [wall] value, for the plausibility notes
 };
+
+// The correlation of finite-N noise between data points from the realizations' deviations
+// from their mean (rows: realizations, columns: points), shrunk toward the identity by the
+// Schaefer-Strimmer intensity (Stat. Appl. Genet. Mol. Biol. 4, 32 (2005), target D): a few
+// tens of realizations cannot fix a matrix of a hundred points. Points without spread (t = 0,
+// where every realization starts alike) are independent of the rest.
+Eigen::MatrixXd shrunk_correlation(const Eigen::MatrixXd& deviations);
+
+// z^T S^{-1} z for residuals z = (model - data)/sigma in observables() order. For a particle
+// model the points share the ensemble's time-correlated finite-N noise, S_ij = C_ij (1 +
+// s_i s_j/(R sigma_i sigma_j)): the data's noise with the ensemble's correlation C, plus the
+// model's own (the spread s of one realization over the R of the correction); z.z without one.
+// Counting every point as independent would take a slow drift of the noise for evidence: this
+// is the generalized least-squares chi2 (Aitken, Proc. R. Soc. Edinb. 55, 42 (1935)).
+double generalized_chi2(const std::vector<double>& z, const std::vector<double>& sigma, const EnsembleCorrection* c);
 
 // The scenario a data file describes: from the config when given (its [data] ignored), else from
 // the data header with the paper's rubber defaults; the walls made of the spheres' material.

@@ -210,9 +210,9 @@ int fit_command(const FitCommandOptions& o) {
                d.baseline.chi2_per_dof, d.baseline.rms_relative_error);
     for (const auto& p : d.baseline.fitted) fmt::print("  {} = {:.4g} +- {:.2g}\n", p.key, p.value, p.sigma);
     if (d.baseline.verification.done)
-      fmt::print("  fresh {} ensemble at these values: chi2/dof = {:.2f}, rms = {:.3f}; effective points {:.1f} of {}\n",
+      fmt::print("  fresh {} ensemble at these values: chi2/dof = {:.2f}, rms = {:.3f}; generalized chi2 {:.1f} (weighted {:.1f})\n",
                  d.baseline.model, d.baseline.verification.chi2_per_dof, d.baseline.verification.rms_relative_error,
-                 d.baseline.effective_points, d.baseline.points);
+                 d.baseline.generalized_chi2, d.baseline.chi2);
     for (std::size_t i = 0; i < d.candidates.size(); ++i)
       fmt::print("  + {:<32} BIC {:9.1f} (baseline {:.1f}), rms {:.3f}\n", d.candidate_effects[i], d.candidates[i].bic,
                  d.baseline.bic, d.candidates[i].rms_relative_error);

@@ -97,3 +97,58 @@ TEST(Diagnosis, ParticleModelFitRecoversTheGeneratingParameters) {
   EXPECT_NEAR(r.fitted[1].value, truth.contact.friction_coefficient, 3 * r.fitted[1].sigma + 0.02) << table;
   EXPECT_LT(r.verification.chi2_per_dof, 3.0) << table;
 }
+
+TEST(NoiseModel, GeneralizedChi2OfAnAutoregressiveNoiseIsTheTridiagonalForm) {
+  // For C_ij = rho^|i-j| the inverse is tridiagonal: z^T C^{-1} z = (sum z_i^2 + rho^2 sum_{1<i<n}
+  // z_i^2 - 2 rho sum z_i z_{i+1}) / (1 - rho^2) (the AR(1) likelihood).
+  const int n = 30;
+  const double rho = 0.8;
+  EnsembleCorrection c;
+  c.realizations = 32;
+  c.noise_correlation.resize(n, n);
+  for (int i = 0; i < n; ++i)
+    for (int j = 0; j < n; ++j) c.noise_correlation(i, j) = std::pow(rho, std::abs(i - j));
+  c.noise_spread.assign(n, 0.0);  // no model noise
+  std::mt19937_64 rng(5);
+  std::normal_distribution<double> g(0.0, 1.0);
+  std::vector<double> z(n), sigma(n, 1.0);
+  for (auto& v : z) v = g(rng);
+  double sum = 0, inner = 0, lag = 0;
+  for (int i = 0; i < n; ++i) {
+    sum += z[i] * z[i];
+    if (i > 0 && i < n - 1) inner += z[i] * z[i];
+    if (i + 1 < n) lag += z[i] * z[i + 1];
+  }
+  EXPECT_NEAR(generalized_chi2(z, sigma, &c), (sum + rho * rho * inner - 2 * rho * lag) / (1 - rho * rho), 1e-9);
+  // The model's own noise: R realizations of spread s add s^2/R to every (co)variance.
+  c.noise_spread.assign(n, std::sqrt(32.0));  // s^2/R = sigma^2: the covariance doubles
+  EXPECT_NEAR(generalized_chi2(z, sigma, &c), 0.5 * (sum + rho * rho * inner - 2 * rho * lag) / (1 - rho * rho), 1e-9);
+  EXPECT_DOUBLE_EQ(generalized_chi2(z, sigma, nullptr), sum);
+}
+
+TEST(NoiseModel, ShrinkageRemovesSpuriousCorrelationAndKeepsARealOne) {
+  std::mt19937_64 rng(9);
+  std::normal_distribution<double> g(0.0, 1.0);
+  const int m = 32, n = 50;
+  // Independent points: the sample correlations are noise of order 1/sqrt(m) and go.
+  Eigen::MatrixXd independent(m, n);
+  for (int k = 0; k < m; ++k)
+    for (int j = 0; j < n; ++j) independent(k, j) = g(rng);
+  const Eigen::MatrixXd a = shrunk_correlation(independent);
+  EXPECT_LT((a - Eigen::MatrixXd::Identity(n, n)).cwiseAbs().maxCoeff(), 0.1);
+  // One common fluctuation with a little noise (correlation 0.99 between every pair): kept but for
+  // the intensity's own estimate, Var(x_i x_j) ~ 2/m over r^2 ~ 1, so about 0.99 (1 - 2/m).
+  Eigen::MatrixXd common(m, n);
+  for (int k = 0; k < m; ++k) {
+    const double shared = g(rng);
+    for (int j = 0; j < n; ++j) common(k, j) = shared + 0.1 * g(rng);
+  }
+  const Eigen::MatrixXd b = shrunk_correlation(common);
+  EXPECT_NEAR(b(0, n - 1), 0.99 * (1 - 2.0 / m), 0.03);
+  EXPECT_DOUBLE_EQ(b(3, 3), 1.0);
+  // A point without spread (t = 0) is independent of the rest.
+  common.col(0).setZero();
+  const Eigen::MatrixXd c = shrunk_correlation(common);
+  EXPECT_DOUBLE_EQ(c(0, 1), 0.0);
+  EXPECT_DOUBLE_EQ(c(0, 0), 1.0);
+}

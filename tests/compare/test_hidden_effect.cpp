@@ -101,6 +101,8 @@ INSTANTIATE_TEST_SUITE_P(
         HiddenCase{"air_drag_linear", true, [](double f) { return std::vector<std::pair<std::string, double>>{{"viscosity", 5e-3 * f}}; }, 102},
         HiddenCase{"air_drag_quadratic", true, [](double f) { return std::vector<std::pair<std::string, double>>{{"air_density", 300.0 * f}}; }, 103},
         HiddenCase{"rolling_resistance", true, [](double f) { return std::vector<std::pair<std::string, double>>{{"coefficient", 0.2 * f}}; }, 104},
+        // Selected with the generalized chi2 (dissipation time within 1 %), but the constant-e
+        // baseline already fits within the noise, so the error does not halve; 1529 s.
         HiddenCase{"velocity_dependent_restitution", false, [](double f) { return std::vector<std::pair<std::string, double>>{{"dissipation_time", 6e-4 * f}}; }, 105},
         // Walls smoother and more elastic than the spheres: friction mu_w = 0.5 / (1 + 8 f).
         HiddenCase{"wall_dissipation", false, [](double f) { return std::vector<std::pair<std::string, double>>{{"normal_restitution", 0.95}, {"friction_coefficient", 0.5 / (1.0 + 8.0 * f)}}; }, 106},
