@@ -36,4 +36,6 @@ add_test(NAME cli.edmd_drop57
 add_executable(test_hidden_effect compare/test_hidden_effect.cpp)
 target_link_libraries(test_hidden_effect PRIVATE roughgas_compare GTest::gtest GTest::gtest_main)
 target_compile_definitions(test_hidden_effect PRIVATE ROUGHGAS_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-gtest_discover_tests(test_hidden_effect DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 900 LABELS hidden_effect)
+# A case runs 2-10 min alone; under ctest -j2 on 2 cores the Newton-drag case took 863 s (CI check,
+# session 6): the limit guards against a hang, not against a slow machine.
+gtest_discover_tests(test_hidden_effect DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 1800 LABELS hidden_effect)
