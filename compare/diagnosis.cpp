@@ -303,6 +303,21 @@ bool is_free(const std::string& effect, const std::string& parameter) {
 bool surrogate_only(const std::string& key) { return key == "effects.residual_acceleration.stream_dissipation"; }
 
 // Weighted chi2 of a scenario against the data (the theory, corrected when given).
+// (model - data)/sigma at every data point in observables() order, beside the sigmas.
+struct Standardized {
+  std::vector<double> z, sigma;
+};
+
+Standardized standardized(const Curves& pred, const MeasuredData& d) {
+  Standardized out;
+  for (const auto& o : observables(d))
+    for (std::size_t i = 0; i < o.value.size(); ++i) {
+      out.z.push_back((pred.at(o.name)[i] - o.value[i]) / o.sigma[i]);
+      out.sigma.push_back(o.sigma[i]);
+    }
+  return out;
+}
+
 double chi2_of(const Scenario& s, const MeasuredData& d, const EnsembleCorrection* correction) {
   Curves pred;
   try {
@@ -311,8 +326,7 @@ double chi2_of(const Scenario& s, const MeasuredData& d, const EnsembleCorrectio
     return kInf;
   }
   double chi2 = 0;
-  for (const auto& o : observables(d))
-    for (std::size_t i = 0; i < o.value.size(); ++i) chi2 += std::pow((pred[o.name][i] - o.value[i]) / o.sigma[i], 2);
+  for (double z : standardized(pred, d).z) chi2 += z * z;
   return std::isfinite(chi2) ? chi2 : kInf;
 }
 
@@ -637,13 +651,8 @@ bool strength_significant(const FitResult& r, const std::string& effect, const M
   } catch (const std::exception&) {
     return true;  // the model cannot run without it
   }
-  std::vector<double> z, sigma;
-  for (const auto& o : observables(data))
-    for (std::size_t i = 0; i < o.value.size(); ++i) {
-      z.push_back((pred[o.name][i] - o.value[i]) / o.sigma[i]);
-      sigma.push_back(o.sigma[i]);
-    }
-  return generalized_chi2(z, sigma, c) - r.generalized_chi2 > options.significance_bic;
+  const Standardized off_residuals = standardized(pred, data);
+  return generalized_chi2(off_residuals.z, off_residuals.sigma, c) - r.generalized_chi2 > options.significance_bic;
 }
 
 // The particle model at `values`: the corrected theory with the correction measured there, so

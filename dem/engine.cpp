@@ -102,11 +102,7 @@ Simulation::Simulation(const Scenario& s, const ParticleState& init, std::uint64
   contact_force_.assign(n, Eigen::Vector3d::Zero());
 
   const double r = species_.radius(), m = species_.mass, inertia = species_.moment_of_inertia;
-  double fastest = 0.0;
-  for (std::size_t i = 0; i < n; ++i) fastest = std::max(fastest, v_[i].norm() + r * w_[i].norm());
-  // The largest impact speed of the run: a cooling gas never exceeds twice the fastest contact
-  // point at the start, unless something drives it (then set dem.max_impact_speed).
-  stats_.design_impact_speed = s.dem.max_impact_speed > 0 ? s.dem.max_impact_speed : std::max(2.0 * fastest, 1e-6);
+  stats_.design_impact_speed = design_impact_speed(s, init);
   const double reference = std::sqrt(4.0 * s.initial.translational_energy / m);  // rms relative speed
 
   const ContactLaw wall_law = wall_contact_law(s);
@@ -503,6 +499,14 @@ Simulation Simulation::from_checkpoint(const Scenario& s, const std::string& fil
   generator >> sim.rng_;
   if (!generator) throw InputError(fmt::format("checkpoint '{}' is corrupt: the random generator's state does not read", file));
   return sim;
+}
+
+double design_impact_speed(const Scenario& s, const ParticleState& initial) {
+  if (s.dem.max_impact_speed > 0) return s.dem.max_impact_speed;
+  double fastest = 0.0;
+  for (std::size_t i = 0; i < initial.velocity.size(); ++i)
+    fastest = std::max(fastest, initial.velocity[i].norm() + s.particles.radius() * initial.angular_velocity[i].norm());
+  return std::max(2.0 * fastest, 1e-6);
 }
 
 Output run(const Scenario& scenario, std::uint64_t realization, bool show_progress, const CheckpointOptions& checkpoint) {

@@ -57,6 +57,11 @@ struct Output {
   Statistics statistics;
 };
 
+// The largest impact speed of a run started from `initial`, which sets the time step:
+// dem.max_impact_speed when given, else twice the fastest contact point at the start (a cooling
+// gas never exceeds it unless something drives it).
+double design_impact_speed(const Scenario& scenario, const ParticleState& initial);
+
 class Simulation {
  public:
   Simulation(const Scenario& scenario, const ParticleState& initial, std::uint64_t seed);

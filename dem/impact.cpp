@@ -70,15 +70,9 @@ ImpactOutcome single_impact(const Scenario& scenario, bool wall, double tan_psi)
 
 SoftTangentialRestitution tangential_restitution_curve(const Scenario& scenario, bool wall) {
   Scenario s = scenario;
-  // The gas's own time step (its discretization is part of what its contacts do): the engine
-  // sets it from twice the fastest contact point of the first realization's start.
-  if (!(s.dem.max_impact_speed > 0)) {
-    const ParticleState start = initial_state(scenario, realization_seed(scenario.initial.seed, 0));
-    double fastest = 0.0;
-    for (std::size_t i = 0; i < start.velocity.size(); ++i)
-      fastest = std::max(fastest, start.velocity[i].norm() + s.particles.radius() * start.angular_velocity[i].norm());
-    s.dem.max_impact_speed = 2.0 * fastest;
-  }
+  // The gas's own time step (its discretization is part of what its contacts do), as the engine
+  // sets it for the first realization.
+  s.dem.max_impact_speed = design_impact_speed(scenario, initial_state(scenario, realization_seed(scenario.initial.seed, 0)));
   const double stretch = 1.0 + 1.0 / s.particles.reduced_inertia();  // K_t/K_n, pair and wall alike
   std::vector<double> chi, beta;
   // From sticking (chi = 0.01) to the sliding limit chi = 1/(1 + beta_0) and past it

@@ -18,7 +18,7 @@
 using namespace roughgas;
 
 TEST(DemVsTheory, CoherentFlowRelaxesAsTheJitterFacesSloshingMode) {
-  const double energy = 1e-4, drift = 0.03;  // J per particle, m/s along x: Mach 0.55
+  const double drift = 0.03;  // m/s along x: Mach 0.55 at the 1e-4 J per particle set below
   const Scenario s = load_scenario(std::string(ROUGHGAS_SOURCE_DIR) + "/data/scenarios/hidden_effect.toml",
                                    {"initial.translational_energy=1e-4", "initial.rotational_energy=0.6e-4"});
   constexpr int realizations = 64, samples = 16;
