@@ -53,8 +53,10 @@ BoxModel::BoxModel(const Scenario& s) : scenario_(s), pair_law_(s.contact), wall
         effective_modulus(s.contact.youngs_modulus, s.contact.poisson_ratio, s.wall.youngs_modulus,
                           s.wall.poisson_ratio),
         p.radius(), p.mass);
-    pair_restitution_ = [a, pair_kappa](double g) { return viscoelastic_restitution(g, a, pair_kappa); };
-    wall_restitution_ = [a, wall_kappa](double g) { return viscoelastic_restitution(g, a, wall_kappa); };
+    // delta = A kappa^{2/5} g^{1/5} (core/viscoelastic.hpp), its prefactor taken once.
+    const double pair_scale = a * std::pow(pair_kappa, 0.4), wall_scale = a * std::pow(wall_kappa, 0.4);
+    pair_restitution_ = [pair_scale](double g) { return viscoelastic_restitution_of(pair_scale * std::pow(g, 0.2)); };
+    wall_restitution_ = [wall_scale](double g) { return viscoelastic_restitution_of(wall_scale * std::pow(g, 0.2)); };
   }
   for (const auto& e : s.effects)
     if (find_effect(e.name)->theory_rates) additive_.push_back(&e);
@@ -115,22 +117,44 @@ EnergyChange BoxModel::impact_average(ScaledTable& table, const ContactLaw& law,
   auto direct = [&](double tt, double tr) {
     return mean_energy_change(table.walls ? wall_geometry(p, tt, tr) : pair_geometry(p, tt, tr), law, restitution);
   };
-  constexpr double kStep = 1.0 / 64.0;  // grid spacing in ln(theta)
+  // Grid spacings in ln(theta) and ln(T_t / 1 J). With a speed-dependent restitution each node
+  // costs three adaptive quadratures of eps(g), so that grid is coarser (relative error below
+  // 1e-6, tests/kinetic_theory/test_box_model.cpp; eps depends on T_t^{1/10} only).
+  const double step = restitution ? 1.0 / 8.0 : 1.0 / 64.0;
+  constexpr double kTemperatureStep = 1.0 / 2.0;
   const double theta = t_r / t_t;
-  if (law.tangential != TangentialModel::coulomb || restitution || !(theta > 1e-8 && theta < 1e8))
-    return direct(t_t, t_r);
-  const double u = std::log(theta) / kStep;
-  const long k = static_cast<long>(std::floor(u));
-  const double x = u - static_cast<double>(k);  // in [0, 1): nodes k-1, k, k+1, k+2
-  const double w[4] = {-x * (x - 1) * (x - 2) / 6, (x + 1) * (x - 1) * (x - 2) / 2, -(x + 1) * x * (x - 2) / 2,
-                       (x + 1) * x * (x - 1) / 6};
+  const bool quadrature = law.tangential == TangentialModel::coulomb || restitution;
+  if (!quadrature || !(theta > 1e-8 && theta < 1e8) || !(t_t > 1e-300 && t_t < 1e300)) return direct(t_t, t_r);
+  // Cubic Lagrange weights on the nodes k-1, k, k+1, k+2 around the fractional grid position u.
+  auto lagrange = [](double u, long& k, double w[4]) {
+    k = static_cast<long>(std::floor(u));
+    const double x = u - static_cast<double>(k);  // in [0, 1)
+    w[0] = -x * (x - 1) * (x - 2) / 6;
+    w[1] = (x + 1) * (x - 1) * (x - 2) / 2;
+    w[2] = -(x + 1) * x * (x - 2) / 2;
+    w[3] = (x + 1) * x * (x - 1) / 6;
+  };
+  long k_theta = 0, k_t = 0;
+  double w_theta[4], w_t[4] = {1.0, 0.0, 0.0, 0.0};
+  lagrange(std::log(theta) / step, k_theta, w_theta);
+  // A speed-dependent restitution breaks the scaling with T_t: the table gains a T_t axis.
+  if (restitution) lagrange(std::log(t_t) / kTemperatureStep, k_t, w_t);
+  const int temperature_nodes = restitution ? 4 : 1;
   EnergyChange out{0.0, 0.0};
-  for (int j = 0; j < 4; ++j) {
-    auto it = table.nodes.find(k - 1 + j);
-    if (it == table.nodes.end())
-      it = table.nodes.emplace(k - 1 + j, direct(1.0, std::exp(static_cast<double>(k - 1 + j) * kStep))).first;
-    out.translational += w[j] * it->second.translational;
-    out.rotational += w[j] * it->second.rotational;
+  for (int i = 0; i < temperature_nodes; ++i) {
+    const long it_index = restitution ? k_t - 1 + i : 0;
+    const double tt = restitution ? std::exp(static_cast<double>(it_index) * kTemperatureStep) : 1.0;
+    for (int j = 0; j < 4; ++j) {
+      const long ith = k_theta - 1 + j;
+      const std::int64_t key = (static_cast<std::int64_t>(it_index) << 32) ^ static_cast<std::int64_t>(static_cast<std::uint32_t>(ith));
+      auto node = table.nodes.find(key);
+      if (node == table.nodes.end()) {
+        EnergyChange e = direct(tt, tt * std::exp(static_cast<double>(ith) * step));
+        node = table.nodes.emplace(key, EnergyChange{e.translational / tt, e.rotational / tt}).first;
+      }
+      out.translational += w_t[i] * w_theta[j] * node->second.translational;
+      out.rotational += w_t[i] * w_theta[j] * node->second.rotational;
+    }
   }
   out.translational *= t_t;
   out.rotational *= t_t;

@@ -8,6 +8,7 @@
 // Enskog pair collision frequency and nu_w the effusion rate onto the walls (theory notes §1,
 // §5a, §7), each with the finite-box corrections of TheorySpec.
 #include <array>
+#include <cstdint>
 #include <unordered_map>
 #include <vector>
 
@@ -70,9 +71,11 @@ class BoxModel {
   // Walton law, whose averages need quadrature, that function is tabulated lazily on a uniform
   // grid in ln(theta) and read by cubic Lagrange interpolation (relative error below 1e-9,
   // tests/kinetic_theory/test_box_model.cpp): a fit integrates the equations thousands of times.
+  // A speed-dependent restitution (viscoelastic spheres) adds a second axis, ln T_t, and the
+  // interpolation becomes bicubic.
   struct ScaledTable {
     bool walls = false;  // wall geometry, else pair
-    std::unordered_map<long, EnergyChange> nodes;
+    std::unordered_map<std::int64_t, EnergyChange> nodes;  // key: T_t node (high 32 bits), theta node (low)
   };
   EnergyChange impact_average(ScaledTable& table, const ContactLaw& law, const RestitutionLaw& restitution,
                               double translational_temperature, double rotational_temperature) const;
