@@ -34,6 +34,8 @@ struct HiddenCase {
   // gas's coherent flow is one random number per realization, so 8 leave the truth itself at
   // rms 0.115 against the data (32 other realizations at the true values), near the halving bound.
   int data_realizations = 0;
+  // The record, where the scenario's 6 s is too short for the effect's signature (data and fit).
+  std::vector<std::string> run_settings = {};
 };
 
 double env_number(const char* name, double fallback) {
@@ -59,7 +61,8 @@ TEST_P(HiddenEffect, FitSelectsItAndHalvesTheError) {
   const auto seed = c.seed + static_cast<std::uint64_t>(env_number("ROUGHGAS_HIDDEN_SEED", 0));
   const std::string config = std::string(ROUGHGAS_SOURCE_DIR) + "/data/scenarios/hidden_effect.toml";
 
-  std::vector<std::string> overrides = {fmt::format("initial.seed={}", seed)};
+  std::vector<std::string> overrides = c.run_settings;
+  overrides.push_back(fmt::format("initial.seed={}", seed));
   if (!c.effect.empty())
     for (const auto& [key, value] : c.settings(factor)) overrides.push_back(fmt::format("effects.{}.{}={:.10g}", c.effect, key, value));
   const Scenario truth = load_scenario(config, overrides);
@@ -76,7 +79,9 @@ TEST_P(HiddenEffect, FitSelectsItAndHalvesTheError) {
   // run.realizations=32 does the same).
   FitOptions o;
   o.model = "dem";
-  const Diagnosis d = diagnose(fit_scenario(data, load_scenario(config, {"run.realizations=32"})), data, o);
+  std::vector<std::string> fit_overrides = c.run_settings;
+  fit_overrides.push_back("run.realizations=32");
+  const Diagnosis d = diagnose(fit_scenario(data, load_scenario(config, fit_overrides)), data, o);
   std::string table;
   for (std::size_t i = 0; i < d.candidates.size(); ++i)
     table += fmt::format("  {} BIC {:.1f} rms {:.3f}\n", d.candidate_effects[i], d.candidates[i].bic,
@@ -101,9 +106,12 @@ INSTANTIATE_TEST_SUITE_P(
         HiddenCase{"air_drag_linear", true, [](double f) { return std::vector<std::pair<std::string, double>>{{"viscosity", 5e-3 * f}}; }, 102},
         HiddenCase{"air_drag_quadratic", true, [](double f) { return std::vector<std::pair<std::string, double>>{{"air_density", 300.0 * f}}; }, 103},
         HiddenCase{"rolling_resistance", true, [](double f) { return std::vector<std::pair<std::string, double>>{{"coefficient", 0.2 * f}}; }, 104},
-        // Selected with the generalized chi2 (dissipation time within 1 %), but the constant-e
-        // baseline already fits within the noise, so the error does not halve; 1529 s.
-        HiddenCase{"velocity_dependent_restitution", false, [](double f) { return std::vector<std::pair<std::string, double>>{{"dissipation_time", 6e-4 * f}}; }, 105},
+        // A record of 12 s (49 points): over the scenario's 6 s the constant-e baseline fits
+        // within the noise (rms 0.042) and T ~ t^{-5/3} is not yet told from t^{-2}. Selected
+        // (twice measured), but the error halves only by hand (0.065 -> 0.031), not here
+        // (0.072 -> 0.053); 555 s.
+        HiddenCase{"velocity_dependent_restitution", false, [](double f) { return std::vector<std::pair<std::string, double>>{{"dissipation_time", 6e-4 * f}}; }, 105, 0,
+                   {"run.duration=12", "run.samples=49"}},
         // Walls smoother and more elastic than the spheres: friction mu_w = 0.5 / (1 + 8 f).
         HiddenCase{"wall_dissipation", false, [](double f) { return std::vector<std::pair<std::string, double>>{{"normal_restitution", 0.95}, {"friction_coefficient", 0.5 / (1.0 + 8.0 * f)}}; }, 106},
         // g-jitter of a parabolic flight: rms 0.6 f m/s^2 (0.06 f g), correlation time 0.05 s.
