@@ -31,8 +31,15 @@ double viscoelastic_restitution_of(double delta);
 // The delta whose restitution is eps (the inverse of viscoelastic_restitution_of).
 double viscoelastic_delta_for(double restitution);
 
+// A kappa^{2/5}: delta = scale g^{1/5}, a constant of the contact that a model may take once.
+inline double viscoelastic_delta_scale(double dissipation_time, double kappa) {
+  return dissipation_time * std::pow(kappa, 0.4);
+}
+inline double viscoelastic_restitution_at_scale(double impact_speed, double delta_scale) {
+  return viscoelastic_restitution_of(delta_scale * std::pow(impact_speed, 0.2));
+}
 inline double viscoelastic_restitution(double impact_speed, double dissipation_time, double kappa) {
-  return viscoelastic_restitution_of(dissipation_time * std::pow(kappa, 0.4) * std::pow(impact_speed, 0.2));
+  return viscoelastic_restitution_at_scale(impact_speed, viscoelastic_delta_scale(dissipation_time, kappa));
 }
 
 // 1/tau0 = (2/5) sqrt(pi) 4^{11/10} Gamma(21/10) C1 A kappa^{2/5} n sigma^2 chi (T0/m)^{3/5}, the

@@ -53,10 +53,9 @@ BoxModel::BoxModel(const Scenario& s) : scenario_(s), pair_law_(s.contact), wall
         effective_modulus(s.contact.youngs_modulus, s.contact.poisson_ratio, s.wall.youngs_modulus,
                           s.wall.poisson_ratio),
         p.radius(), p.mass);
-    // delta = A kappa^{2/5} g^{1/5} (core/viscoelastic.hpp), its prefactor taken once.
-    const double pair_scale = a * std::pow(pair_kappa, 0.4), wall_scale = a * std::pow(wall_kappa, 0.4);
-    pair_restitution_ = [pair_scale](double g) { return viscoelastic_restitution_of(pair_scale * std::pow(g, 0.2)); };
-    wall_restitution_ = [wall_scale](double g) { return viscoelastic_restitution_of(wall_scale * std::pow(g, 0.2)); };
+    const double pair_scale = viscoelastic_delta_scale(a, pair_kappa), wall_scale = viscoelastic_delta_scale(a, wall_kappa);
+    pair_restitution_ = [pair_scale](double g) { return viscoelastic_restitution_at_scale(g, pair_scale); };
+    wall_restitution_ = [wall_scale](double g) { return viscoelastic_restitution_at_scale(g, wall_scale); };
   }
   for (const auto& e : s.effects)
     if (find_effect(e.name)->theory_rates) additive_.push_back(&e);
