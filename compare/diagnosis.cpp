@@ -672,7 +672,8 @@ FitResult particle_fit_at(const Scenario& around, const std::vector<FittedParame
 // theory's face of a parameter is stronger than the particle model's the proposals fall short). So the
 // particle model's chi2 falls monotonically and cannot run away as a zero-order iteration can
 // where the theory's parameter dependence differs from the ensemble's. The ensembles keep the
-// scenario's seeds (common random numbers: the noise is the same at every trial). Ends when a
+// scenario's seeds (common random numbers: the same initial states at every trial; the chaotic
+// dynamics still decorrelate them, so near the optimum trials differ by noise). Ends when a
 // proposal moves no parameter by more than a third of its sigma, or the step has shrunk below 1/16;
 // a fresh ensemble (other seeds) at the result verifies it (FitResult::verification).
 FitResult refine(const FitResult& start, const MeasuredData& data, const std::vector<std::string>& effects,
@@ -704,6 +705,7 @@ FitResult refine(const FitResult& start, const MeasuredData& data, const std::ve
       proposal->fitted = std::move(aligned);
     }
     double moved = 0;
+    std::size_t farthest = 0;
     std::vector<FittedParameter> trial = current.fitted;
     for (std::size_t k = 0; k < trial.size(); ++k) {
       const FittedParameter& to = proposal->fitted[k];
@@ -713,8 +715,12 @@ FitResult refine(const FitResult& start, const MeasuredData& data, const std::ve
       // move of 1e-4 of the value counts as one.
       const double scale = std::max(1.0, std::sqrt(proposal->chi2_per_dof));
       const double span = std::isinf(to.upper) ? std::abs(to.value) : to.upper - to.lower;
-      moved = std::max(moved, std::abs(to.value - trial[k].value) /
-                                  std::max({scale * to.sigma, 1e-4 * (std::abs(to.value) + span), 1e-300}));
+      const double distance =
+          std::abs(to.value - trial[k].value) / std::max({scale * to.sigma, 1e-4 * (std::abs(to.value) + span), 1e-300});
+      if (distance > moved) {
+        moved = distance;
+        farthest = k;
+      }
       // Along the line in the bounded maps' coordinates, so every trial stays in range.
       const double x0 = to_internal(trial[k], trial[k].value), x1 = to_internal(to, to.value);
       trial[k].value = to_external(trial[k], x0 + length * (x1 - x0));
@@ -733,8 +739,9 @@ FitResult refine(const FitResult& start, const MeasuredData& data, const std::ve
     // from each ensemble and would differ between trials).
     const bool accepted = next && next->chi2 < current.chi2;
     if (options.progress)
-      fmt::print(stderr, "  {} space mapping [{}] ensemble {}: step {:.3g} of a proposal {:.2f} sigma away, chi2/dof {:.2f} -> {:.2f}{}\n",
-                 options.model, fmt::join(effects, ", "), ensembles + 1, length, moved, current.chi2_per_dof,
+      fmt::print(stderr, "  {} space mapping [{}] ensemble {}: step {:.3g} of a proposal {:.2f} sigma away ({} {:.4g} -> {:.4g}), chi2/dof {:.2f} -> {:.2f}{}\n",
+                 options.model, fmt::join(effects, ", "), ensembles + 1, length, moved, current.fitted[farthest].key,
+                 current.fitted[farthest].value, proposal->fitted[farthest].value, current.chi2_per_dof,
                  next ? next->chi2_per_dof : kInf, accepted ? "" : " (rejected)");
     if (accepted) {
       current = std::move(*next);

@@ -170,6 +170,8 @@ struct FitCommandOptions {
   std::string model = "theory";
   std::vector<std::string> fixes;
   std::vector<std::string> overrides;
+  std::vector<std::string> candidates;
+  int max_effects = 2;
   std::string output = "out/fit";
   bool list_effects = false;
   bool quiet = false;
@@ -188,6 +190,15 @@ int fit_command(const FitCommandOptions& o) {
   roughgas::compare::FitOptions options;
   options.model = o.model;
   options.progress = !o.quiet;
+  options.max_effects = o.max_effects;
+  for (const auto& c : o.candidates) {
+    if (!roughgas::find_effect(c)) {
+      std::string names;
+      for (const auto& e : roughgas::effect_library()) names += (names.empty() ? "" : ", ") + e.name;
+      throw roughgas::InputError(fmt::format("--candidates {}: no such effect (the library: {})", c, names));
+    }
+    options.candidates.push_back(c);
+  }
   for (const auto& f : o.fixes) {
     const auto eq = f.find('=');
     double v = 0;
@@ -306,6 +317,11 @@ int main(int argc, char** argv) {
       ->capture_default_str();
   fit_cmd->add_option("--fix", fitopt.fixes, "Hold a parameter: --fix contact.normal_restitution=0.8 (repeatable)");
   fit_cmd->add_option("--set", fitopt.overrides, "Override a key of the --config scenario (repeatable)");
+  fit_cmd->add_option("--candidates", fitopt.candidates,
+                      "Effects the diagnosis tries (repeatable; default the library's, see --list-effects)");
+  fit_cmd->add_option("--max-effects", fitopt.max_effects, "Effects the diagnosis may add (0: the baseline only)")
+      ->check(CLI::Range(0, 6))
+      ->capture_default_str();
   fit_cmd->add_option("-o,--output", fitopt.output, "Output directory")->capture_default_str();
   fit_cmd->add_flag("--list-effects", fitopt.list_effects, "Print the effect library with parameters and sources");
   fit_cmd->add_flag("-q,--quiet", fitopt.quiet, "No summary");

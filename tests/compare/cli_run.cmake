@@ -113,5 +113,24 @@ run_ok("roughgas fit on synthesized data" fit --data ${syn} --config ${SOURCE}/d
 if(NOT EXISTS ${WORK}/fit_synthetic/diagnosis.json)
   message(FATAL_ERROR "roughgas fit did not write diagnosis.json")
 endif()
+# --candidates restricts the library, --max-effects 0 fits the baseline alone.
+run_ok("roughgas fit --candidates" fit --data ${syn} --config ${SOURCE}/data/scenarios/hidden_effect.toml
+       --candidates rolling_resistance -o ${WORK}/fit_one -q)
+file(READ ${WORK}/fit_one/diagnosis.json json)
+string(JSON count LENGTH "${json}" candidates)
+string(JSON effect GET "${json}" candidates 0 effect)
+if(NOT count EQUAL 1 OR NOT effect STREQUAL "rolling_resistance")
+  message(FATAL_ERROR "fit --candidates rolling_resistance: candidates ${count}, first '${effect}'")
+endif()
+run_ok("roughgas fit --max-effects 0" fit --data ${syn} --config ${SOURCE}/data/scenarios/hidden_effect.toml
+       --max-effects 0 -o ${WORK}/fit_none -q)
+file(READ ${WORK}/fit_none/diagnosis.json json)
+string(JSON count LENGTH "${json}" candidates)
+string(JSON selected LENGTH "${json}" selected_effects)
+if(NOT count EQUAL 0 OR NOT selected EQUAL 0)
+  message(FATAL_ERROR "fit --max-effects 0: ${count} candidates, ${selected} selected")
+endif()
+expect_failure("--candidates rolling: no such effect (the library: air_drag_linear" fit --data ${syn} --candidates rolling
+               -o ${WORK}/fit_bad)
 expect_failure("realizations: Value 1 not in range" synthesize ${SOURCE}/data/scenarios/hidden_effect.toml
                --realizations 1 -o ${WORK}/one.csv)

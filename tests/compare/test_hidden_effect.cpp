@@ -6,7 +6,8 @@
 //
 // Each case's strength is its stated detection threshold times a factor, 1 by default; the
 // environment sets other cases: ROUGHGAS_HIDDEN_FACTOR (>= 1) and ROUGHGAS_HIDDEN_SEED (added
-// to each case's seed), so any strength above the threshold and any seed can be checked.
+// to each case's seed), so any strength above the threshold and any seed can be checked;
+// ROUGHGAS_HIDDEN_PROGRESS=1 prints the fit's progress (as roughgas fit does) to stderr.
 #include <gtest/gtest.h>
 
 #include <cstdlib>
@@ -79,6 +80,7 @@ TEST_P(HiddenEffect, FitSelectsItAndHalvesTheError) {
   // run.realizations=32 does the same).
   FitOptions o;
   o.model = "dem";
+  o.progress = std::getenv("ROUGHGAS_HIDDEN_PROGRESS") != nullptr;
   std::vector<std::string> fit_overrides = c.run_settings;
   fit_overrides.push_back("run.realizations=32");
   const Diagnosis d = diagnose(fit_scenario(data, load_scenario(config, fit_overrides)), data, o);
