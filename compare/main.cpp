@@ -191,14 +191,7 @@ int fit_command(const FitCommandOptions& o) {
   options.model = o.model;
   options.progress = !o.quiet;
   options.max_effects = o.max_effects;
-  for (const auto& c : o.candidates) {
-    if (!roughgas::find_effect(c)) {
-      std::string names;
-      for (const auto& e : roughgas::effect_library()) names += (names.empty() ? "" : ", ") + e.name;
-      throw roughgas::InputError(fmt::format("--candidates {}: no such effect (the library: {})", c, names));
-    }
-    options.candidates.push_back(c);
-  }
+  options.candidates = o.candidates;
   for (const auto& f : o.fixes) {
     const auto eq = f.find('=');
     double v = 0;
@@ -317,8 +310,11 @@ int main(int argc, char** argv) {
       ->capture_default_str();
   fit_cmd->add_option("--fix", fitopt.fixes, "Hold a parameter: --fix contact.normal_restitution=0.8 (repeatable)");
   fit_cmd->add_option("--set", fitopt.overrides, "Override a key of the --config scenario (repeatable)");
+  std::vector<std::string> effect_names;
+  for (const auto& e : roughgas::effect_library()) effect_names.push_back(e.name);
   fit_cmd->add_option("--candidates", fitopt.candidates,
-                      "Effects the diagnosis tries (repeatable; default the library's, see --list-effects)");
+                      "Effects the diagnosis tries (repeatable; default the library's, see --list-effects)")
+      ->check(CLI::IsMember(effect_names));
   fit_cmd->add_option("--max-effects", fitopt.max_effects, "Effects the diagnosis may add (0: the baseline only)")
       ->check(CLI::Range(0, 6))
       ->capture_default_str();

@@ -130,7 +130,7 @@ string(JSON selected LENGTH "${json}" selected_effects)
 if(NOT count EQUAL 0 OR NOT selected EQUAL 0)
   message(FATAL_ERROR "fit --max-effects 0: ${count} candidates, ${selected} selected")
 endif()
-expect_failure("--candidates rolling: no such effect (the library: air_drag_linear" fit --data ${syn} --candidates rolling
+expect_failure("--candidates: rolling not in {air_drag_linear,air_drag_quadratic,rolling_resistance" fit --data ${syn} --candidates rolling
                -o ${WORK}/fit_bad)
 expect_failure("realizations: Value 1 not in range" synthesize ${SOURCE}/data/scenarios/hidden_effect.toml
                --realizations 1 -o ${WORK}/one.csv)
