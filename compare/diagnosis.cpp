@@ -20,6 +20,7 @@
 
 #include "core/error.hpp"
 #include "dem/engine.hpp"
+#include "dem/impact.hpp"
 #include "edmd/engine.hpp"
 #include "kinetic_theory/box_model.hpp"
 
@@ -177,7 +178,7 @@ Curves curves_at(const std::map<std::string, std::vector<double>>& o, const std:
 }
 
 Curves theory_curves(const Scenario& s, const MeasuredData& d) {
-  const Series series = kinetic_theory::run(s, d.time());
+  const Series series = kinetic_theory::run(dem::with_dem_contact_face(s), d.time());
   return curves_at(named_observables(series, &d), series.time, d);
 }
 
@@ -773,6 +774,15 @@ std::vector<FittedParameter> walls_of_the_spheres(const FitResult& candidate, co
   return out;
 }
 
+// The scenario as the fit's surrogate sees it: [theory] dem_contact_face puts the DEM contact's
+// beta(chi) in place of Walton's rule; the EDMD's collisions are Walton's rule itself, so its
+// surrogate keeps that whatever the flag says.
+Scenario for_inner_model(const Scenario& s, const FitOptions& o) {
+  Scenario out = s;
+  if (o.model == "edmd") out.theory.dem_contact_face = false;
+  return out;
+}
+
 FitOptions theory_of(const FitOptions& o) {
   FitOptions t = o;
   t.model = "theory";
@@ -781,14 +791,16 @@ FitOptions theory_of(const FitOptions& o) {
 
 }  // namespace
 
-FitResult fit(const Scenario& scenario, const MeasuredData& data, const std::vector<std::string>& effects,
+FitResult fit(const Scenario& declared, const MeasuredData& data, const std::vector<std::string>& effects,
               const FitOptions& options) {
+  const Scenario scenario = for_inner_model(declared, options);
   if (!is_particle_model(options)) return fit_surrogate(scenario, data, effects, options, nullptr);
   FitResult start = fit_surrogate(scenario, data, effects, theory_of(options), nullptr);
   return refine(start, data, effects, options);
 }
 
-Diagnosis diagnose(const Scenario& scenario, const MeasuredData& data, const FitOptions& options) {
+Diagnosis diagnose(const Scenario& declared, const MeasuredData& data, const FitOptions& options) {
+  const Scenario scenario = for_inner_model(declared, options);
   Diagnosis d;
   d.declared_wall_restitution = scenario.wall.normal_restitution;
   std::vector<std::string> candidates = options.candidates;

@@ -99,7 +99,7 @@ int run_command(const RunOptions& o) {
                scenario.run.duration);
     print_series(series);
     if (o.model == "theory") {
-      print_homogeneous_cooling(scenario);
+      print_homogeneous_cooling(roughgas::dem::with_dem_contact_face(scenario));
       fmt::print("wall-clock {:.3f} s\n", wall);
     } else if (o.model == "dem") {
       const auto& st = dem.statistics;

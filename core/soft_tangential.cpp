@@ -21,19 +21,63 @@ SoftTangentialRestitution::SoftTangentialRestitution(std::vector<double> chi, st
     throw std::invalid_argument("soft tangential restitution: need >= 2 ascending positive chi, one beta each");
   g1_.resize(kRNodes);
   g2_.resize(kRNodes);
+  // The Simpson weights and ln s are the same at every r, and chi = s/r rises with s: one pass
+  // through the table per node instead of a search and a logarithm per point (the fit builds a
+  // curve at every evaluation of the DEM's surrogate).
   const double h = kSMax / kSIntervals;
-  for (int k = 0; k < kRNodes; ++k) {
-    const double r = std::exp(kLnRMin + k * kLnRStep);
-    double a1 = 0, a2 = 0;
+  struct Grid {
+    std::vector<double> weight, ln_s, inverse_s;
+  };
+  static const Grid grid = [h] {
+    Grid g{std::vector<double>(kSIntervals + 1, 0.0), std::vector<double>(kSIntervals + 1, 0.0),
+           std::vector<double>(kSIntervals + 1, 0.0)};
     for (int i = 1; i <= kSIntervals; ++i) {  // the s = 0 end contributes nothing
-      const double s = i * h, w = (i == kSIntervals ? 1.0 : (i % 2 ? 4.0 : 2.0)) * s * s * s * std::exp(-0.5 * s * s);
-      const double b = 1.0 + this->beta(s / r);
-      a1 += w * b;
-      a2 += w * b * b;
+      const double si = i * h;
+      g.weight[i] = (i == kSIntervals ? 1.0 : (i % 2 ? 4.0 : 2.0)) * si * si * si * std::exp(-0.5 * si * si);
+      g.ln_s[i] = std::log(si);
+      g.inverse_s[i] = 1.0 / si;
+    }
+    return g;
+  }();
+  std::vector<double> ln_chi(chi_.size());
+  std::transform(chi_.begin(), chi_.end(), ln_chi.begin(), [](double c) { return std::log(c); });
+  for (int k = 0; k < kRNodes; ++k) {
+    const double ln_r = kLnRMin + k * kLnRStep, r = std::exp(ln_r);
+    double a1 = 0, a2 = 0;
+    std::size_t j = 1;  // ln_chi[j - 1] <= ln chi < ln_chi[j] while inside the table
+    for (int i = 1; i <= kSIntervals; ++i) {
+      const double lc = grid.ln_s[i] - ln_r;
+      double b;  // beta(s/r), as beta() has it
+      if (lc <= ln_chi.front()) {
+        b = beta_.front();
+      } else if (lc >= ln_chi.back()) {
+        b = -1.0 + r * grid.inverse_s[i];
+      } else {
+        while (ln_chi[j] <= lc) ++j;
+        const double w = (lc - ln_chi[j - 1]) / (ln_chi[j] - ln_chi[j - 1]);
+        b = (1 - w) * beta_[j - 1] + w * beta_[j];
+      }
+      a1 += grid.weight[i] * (1.0 + b);
+      a2 += grid.weight[i] * (1.0 + b) * (1.0 + b);
     }
     g1_[k] = a1 * h / 3.0;
     g2_[k] = a2 * h / 3.0;
   }
+  // G_k(a) = int 2 u^2 exp(-u^2) g_k(a u) d ln u by the trapezoidal rule on ln u = j kLnRStep, the
+  // r grid's own spacing, so a u falls on a node of g_k; the integrand vanishes at both ends
+  // (below u = 1e-4 and above u = 6), where the rule converges faster than any power of the step.
+  const int j_low = static_cast<int>(std::floor(std::log(1e-4) / kLnRStep)), j_high = static_cast<int>(std::ceil(std::log(6.0) / kLnRStep));
+  flux_g1_.assign(kRNodes, 0.0);
+  flux_g2_.assign(kRNodes, 0.0);
+  for (int k = 0; k < kRNodes; ++k)
+    for (int j = j_low; j <= j_high; ++j) {
+      const double u = std::exp(j * kLnRStep), w = 2.0 * u * u * std::exp(-u * u) * kLnRStep;
+      const int node = k + j;
+      const bool inside = node >= 0 && node < kRNodes;
+      const double r = std::exp(kLnRMin + node * kLnRStep);
+      flux_g1_[k] += w * (inside ? g1_[node] : moment(g1_, r, 1));
+      flux_g2_[k] += w * (inside ? g2_[node] : moment(g2_, r, 2));
+    }
 }
 
 double SoftTangentialRestitution::beta(double chi) const {
@@ -58,6 +102,30 @@ double SoftTangentialRestitution::moment(const std::vector<double>& table, doubl
   const int k = static_cast<int>(u);
   const double w = u - k;
   return (1 - w) * table[k] + w * table[k + 1];
+}
+
+
+double SoftTangentialRestitution::flux_moment(const std::vector<double>& table, double a, int power) const {
+  if (!(a > 0)) return 0.0;
+  const double u = (std::log(a) - kLnRMin) / kLnRStep;
+  if (u <= 0) {
+    // Every impact slides: g_1 = r sqrt(pi/2), g_2 = r^2, and <u> = sqrt(pi)/2, <u^2> = 1.
+    return power == 1 ? a * std::sqrt(0.5 * std::numbers::pi) * 0.5 * std::sqrt(std::numbers::pi) : a * a;
+  }
+  if (u >= kRNodes - 1) {
+    const double b = 1.0 + beta_.front();  // every impact sticks
+    return 2.0 * (power == 1 ? b : b * b);
+  }
+  // Cubic Lagrange on the four nodes around a (linear at the table's ends): the fit's finite
+  // differences see a smooth function of e and mu.
+  const int k = std::clamp(static_cast<int>(u), 1, kRNodes - 3);
+  const double x = u - k;
+  if (x < 0 || x > 1) {
+    const int i = static_cast<int>(u);
+    return (1 - (u - i)) * table[i] + (u - i) * table[i + 1];
+  }
+  return -x * (x - 1) * (x - 2) / 6 * table[k - 1] + (x + 1) * (x - 1) * (x - 2) / 2 * table[k] -
+         (x + 1) * x * (x - 2) / 2 * table[k + 1] + (x + 1) * x * (x - 1) / 6 * table[k + 2];
 }
 
 }  // namespace roughgas

@@ -23,14 +23,21 @@ class SoftTangentialRestitution {
   // g1(r) = <(1 + beta(s/r)) s^2>, g2(r) = <(1 + beta(s/r))^2 s^2> (kinetic_theory/impact_averages).
   double g1(double r) const { return moment(g1_, r, 1); }
   double g2(double r) const { return moment(g2_, r, 2); }
+  // The same over the flux-weighted normal speed at a constant restitution, r = a u with u^2 an
+  // exponential variate: G_k(a) = int_0^inf 2 u exp(-u^2) g_k(a u) du, so that a theory of
+  // constant e needs no quadrature per impact average.
+  double flux_g1(double a) const { return flux_moment(flux_g1_, a, 1); }
+  double flux_g2(double a) const { return flux_moment(flux_g2_, a, 2); }
 
   const std::vector<double>& chi() const { return chi_; }
   const std::vector<double>& beta_values() const { return beta_; }
 
  private:
   double moment(const std::vector<double>& table, double r, int power) const;
+  double flux_moment(const std::vector<double>& table, double a, int power) const;
   std::vector<double> chi_, beta_;
-  std::vector<double> g1_, g2_;  // on ln r = kLnRMin + k kLnRStep
+  std::vector<double> g1_, g2_;            // on ln r = kLnRMin + k kLnRStep
+  std::vector<double> flux_g1_, flux_g2_;  // on ln a, the same grid
 };
 
 }  // namespace roughgas

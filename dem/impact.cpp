@@ -31,18 +31,20 @@ ImpactOutcome single_impact(const Scenario& scenario, bool wall, double tan_psi)
   if (!(speed > 0)) throw std::invalid_argument("single_impact: the scenario has no translational energy");
   const double vn = speed / std::sqrt(1 + tan_psi * tan_psi), vt = vn * tan_psi;
   if (!(s.dem.max_impact_speed > 0)) s.dem.max_impact_speed = speed;
-  s.box.size = Eigen::Vector3d::Constant(20.0 * d);
+  // A box of four diameters: the spheres move a fraction of a millimetre while in contact, and
+  // the engine clears its cell grid every step (a box of 20 diameters made that the impact's cost).
+  s.box.size = Eigen::Vector3d::Constant(4.0 * d);
   ParticleState st;
   if (wall) {
     s.box.boundary = Boundary::walls;
     s.particles.count = 1;
-    st.position = {Eigen::Vector3d(r + 1e-9, 10 * d, 10 * d)};
+    st.position = {Eigen::Vector3d(r + 1e-9, 2 * d, 2 * d)};
     st.velocity = {Eigen::Vector3d(-vn, vt, 0)};
     st.angular_velocity = {Eigen::Vector3d::Zero()};
   } else {
     s.box.boundary = Boundary::periodic;
     s.particles.count = 2;
-    st.position = {Eigen::Vector3d(10 * d + d + 1e-9, 10 * d, 10 * d), Eigen::Vector3d(10 * d, 10 * d, 10 * d)};
+    st.position = {Eigen::Vector3d(2 * d + d + 1e-9, 2 * d, 2 * d), Eigen::Vector3d(2 * d, 2 * d, 2 * d)};
     st.velocity = {Eigen::Vector3d(-vn, vt, 0), Eigen::Vector3d::Zero()};
     st.angular_velocity = {Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero()};
   }
@@ -60,7 +62,10 @@ ImpactOutcome single_impact(const Scenario& scenario, bool wall, double tan_psi)
     const bool now = touching(sim.state());
     if (touched && !now) break;
     touched = touched || now;
-    if (step > 10000000) throw std::runtime_error("single_impact: the contact did not end");
+    // An impact lasts tens of steps (time_step_safety of the contact time). Near e = 0 the damped
+    // spheres come to rest in contact and never part: no binary impact, so no beta(chi) there, and
+    // the theory that needs one fails (a fit rejects that trial) instead of stepping forever.
+    if (step > 20000) throw std::runtime_error("single_impact: the contact did not end within 20000 steps (normal restitution near 0?)");
   }
   const ParticleState p = sim.state();
   Eigen::Vector3d g = p.velocity[0] - r * p.angular_velocity[0].cross(n);

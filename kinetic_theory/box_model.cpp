@@ -19,8 +19,8 @@ namespace roughgas::kinetic_theory {
 BoxModel::BoxModel(const Scenario& s) : scenario_(s), pair_law_(s.contact), wall_law_(wall_contact_law(s)) {
   for (const ContactLaw* law : {&pair_law_, &wall_law_})
     if (s.theory.dem_contact_face && law->tangential == TangentialModel::coulomb && !law->soft_tangential)
-      throw InputError(fmt::format("{}: theory.dem_contact_face = true needs the DEM contacts' beta(chi), which roughgas run "
-                                   "--model theory and roughgas compare measure; roughgas fit does not (allowed there: false)",
+      throw InputError(fmt::format("{}: theory.dem_contact_face = true needs the DEM contacts' beta(chi), measured by "
+                                   "dem::with_dem_contact_face (as roughgas run, compare and fit do) before the theory runs",
                                    s.source));
   const ParticleSpec& p = s.particles;
   const bool walls = s.box.boundary == Boundary::walls;
@@ -247,6 +247,11 @@ Series run(const Scenario& s, const std::vector<double>& times) {
   gsl_odeiv2_driver* driver = gsl_odeiv2_driver_alloc_y_new(&system, gsl_odeiv2_step_rk8pd,
                                                              1e-6 * (times.size() > 1 ? times[1] : 1.0), abs_tol,
                                                              s.theory.relative_tolerance);
+  // The cooling's rates fall with time, so a sample interval takes tens of steps; a stiff corner
+  // of parameter space (a fit's trial with a strongly damped driven flow) would take millions.
+  // It fails instead (GSL_EMAXITER, the error below), which the fit treats as a rejected trial.
+  constexpr unsigned long kMaxStepsPerSample = 10000;
+  gsl_odeiv2_driver_set_nmax(driver, kMaxStepsPerSample);
   Series out;
   double t = 0.0;
   for (std::size_t k = 0; k < times.size(); ++k) {

@@ -107,8 +107,15 @@ Moments moments(const ImpactGeometry& g, const ContactLaw& law, const Restitutio
   // <x^2> = 2 s_v^2 for the flux-weighted normal speed.
   m.normal_loss = closed_normal ? (1.0 - law.normal_restitution * law.normal_restitution) * 2.0 * sv2
                                 : integrate({&g, &law, &restitution, 0});
+  const double sg2 = g.velocity_variance + g.spin_variance;
   if (closed_tangential) {
     tangential_at(0.0, law.normal_restitution, g, law, m.t1, m.t2);
+  } else if (law.soft_tangential && closed_normal && sg2 > 0.0) {
+    // r = c x / s_g with x^2 = 2 s_v^2 w, w exponential: the tabulated flux moments at a = c sqrt(2 s_v^2) / s_g.
+    const double c = law.friction_coefficient * (1.0 + law.normal_restitution) * g.inverse_mass_tangential / g.inverse_mass_normal;
+    const double a = c * std::sqrt(2.0 * sv2 / sg2);
+    m.t1 = sg2 * law.soft_tangential->flux_g1(a);
+    m.t2 = sg2 * law.soft_tangential->flux_g2(a);
   } else if (sv2 == 0.0) {
     m.t1 = m.t2 = 0.0;
   } else {

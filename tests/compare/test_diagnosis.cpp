@@ -8,6 +8,7 @@
 
 #include "compare/diagnosis.hpp"
 #include "compare/synthetic.hpp"
+#include "dem/impact.hpp"
 #include "kinetic_theory/box_model.hpp"
 
 using namespace roughgas;
@@ -28,7 +29,7 @@ MeasuredData synthetic(const Scenario& truth, std::uint64_t seed) {
   MeasuredData d = measured_data_header(truth, "kinetic theory with 2 % Gaussian noise");
   std::vector<double> t;
   for (int k = 0; k <= 18; ++k) t.push_back(0.25 * k);
-  const Series s = kinetic_theory::run(truth, t);
+  const Series s = kinetic_theory::run(dem::with_dem_contact_face(truth), t);
   std::mt19937_64 rng(seed);
   std::normal_distribution<double> g(0.0, 1.0);
   d.columns["time"] = t;
@@ -70,6 +71,27 @@ TEST(Diagnosis, FindsAHiddenRollingResistanceAndNothingInTheControl) {
   const Diagnosis c = diagnose(fit_scenario(control, box_scenario()), control, o);
   EXPECT_TRUE(c.selected_effects.empty());
   EXPECT_NEAR(c.baseline.chi2_per_dof, 1.0, 0.6);  // 2 % noise, 2 % sigmas
+}
+
+// With [theory] dem_contact_face the fit's theory carries the DEM contact's beta(chi) (the DEM's
+// surrogate in roughgas fit --model dem): data of that theory give back their e and mu. At this
+// box's mu = 0.5 Walton's matched beta_0 = 0.08 stands in for it; their spin transfer differs in
+// shape (the DEM contact sticks at beta = -0.28 and peaks at +0.27 in micro-slip).
+TEST(Diagnosis, TheoryFitCarriesTheDemContactFace) {
+  const Scenario truth =
+      load_scenario(std::string(ROUGHGAS_SOURCE_DIR) + "/data/scenarios/hidden_effect.toml", {"theory.dem_contact_face=true"});
+  const MeasuredData data = synthetic(truth, 3);
+  Scenario start = fit_scenario(data, truth);
+  start.contact.normal_restitution = 0.9;
+  start.contact.friction_coefficient = 0.2;
+  const FitResult r = fit(start, data, {}, FitOptions{});
+  std::string table = fmt::format("chi2/dof {:.2f}:", r.chi2_per_dof);
+  for (const auto& p : r.fitted) table += fmt::format(" {}={:.4g}+-{:.2g}", p.key, p.value, p.sigma);
+  ASSERT_EQ(r.fitted[0].key, "contact.normal_restitution");
+  ASSERT_EQ(r.fitted[1].key, "contact.friction_coefficient");
+  EXPECT_NEAR(r.fitted[0].value, 0.8, 3 * r.fitted[0].sigma) << table;
+  EXPECT_NEAR(r.fitted[1].value, 0.5, 3 * r.fitted[1].sigma) << table;
+  EXPECT_NEAR(r.chi2_per_dof, 1.0, 0.6) << table;  // 2 % noise, 2 % sigmas
 }
 
 // The particle-model fit (trust-region space mapping) on data made by the same particle model at

@@ -75,14 +75,19 @@ TEST_P(HiddenEffect, FitSelectsItAndHalvesTheError) {
   EXPECT_EQ(data.source.find(c.effect.empty() ? "effects" : c.effect), std::string::npos)
       << "the file must not declare the effect";
 
-  // The fit's DEM ensembles are four times the data's (twice for the jitter's 16): their noise
-  // then adds a quarter (a half) of the data's variance to the comparison (roughgas fit --set
-  // run.realizations=32 does the same).
+  // The fit's DEM ensembles are four times the data's (twice for the jitter's and the viscoelastic
+  // spheres'): their noise then adds a quarter (a half) of the data's variance to the comparison
+  // (roughgas fit --set run.realizations=32 --set theory.dem_contact_face=true does the same).
   FitOptions o;
   o.model = "dem";
   o.progress = std::getenv("ROUGHGAS_HIDDEN_PROGRESS") != nullptr;
+  // The theory the fit corrects by DEM ensembles carries the DEM contact's own beta(chi): Walton's
+  // rule with the scenario's beta_0 = 0.08 matches the DEM at mu = 0.5 only, and couples spin
+  // more as mu grows where the DEM's contact (sticking at beta = -0.28) couples it less, so the
+  // corrected theory's proposals swung between mu = 5 and mu = 0.3 (README "Hidden-effect test").
   std::vector<std::string> fit_overrides = c.run_settings;
   fit_overrides.push_back("run.realizations=32");
+  fit_overrides.push_back("theory.dem_contact_face=true");
   const Diagnosis d = diagnose(fit_scenario(data, load_scenario(config, fit_overrides)), data, o);
   std::string table;
   for (std::size_t i = 0; i < d.candidates.size(); ++i)
@@ -108,11 +113,13 @@ INSTANTIATE_TEST_SUITE_P(
         HiddenCase{"air_drag_linear", true, [](double f) { return std::vector<std::pair<std::string, double>>{{"viscosity", 5e-3 * f}}; }, 102},
         HiddenCase{"air_drag_quadratic", true, [](double f) { return std::vector<std::pair<std::string, double>>{{"air_density", 300.0 * f}}; }, 103},
         HiddenCase{"rolling_resistance", true, [](double f) { return std::vector<std::pair<std::string, double>>{{"coefficient", 0.2 * f}}; }, 104},
-        // A record of 12 s (49 points): over the scenario's 6 s the constant-e baseline fits
-        // within the noise (rms 0.042) and T ~ t^{-5/3} is not yet told from t^{-2}. Selected
-        // (twice measured), but the error halves only by hand (0.065 -> 0.031), not here
-        // (0.072 -> 0.053); 555 s.
-        HiddenCase{"velocity_dependent_restitution", false, [](double f) { return std::vector<std::pair<std::string, double>>{{"dissipation_time", 6e-4 * f}}; }, 105, 0,
+        // A record of 12 s (49 points) of 16 realizations: over the scenario's 6 s the constant-e
+        // baseline fits within the noise and T ~ t^{-5/3} is not yet told from t^{-2}. Selected
+        // first in every run measured with the DEM contact face (seeds 105, 155; and 32 data
+        // realizations against fits of 64), but the error does not halve: the constant-e DEM
+        // baseline already fits at 1-2 times the noise (0.042 -> 0.024, 0.051 -> 0.026;
+        // 0.025 -> 0.018 on 32 realizations); 600-800 s.
+        HiddenCase{"velocity_dependent_restitution", false, [](double f) { return std::vector<std::pair<std::string, double>>{{"dissipation_time", 6e-4 * f}}; }, 105, 16,
                    {"run.duration=12", "run.samples=49"}},
         // Walls smoother and more elastic than the spheres: friction mu_w = 0.5 / (1 + 8 f).
         HiddenCase{"wall_dissipation", false, [](double f) { return std::vector<std::pair<std::string, double>>{{"normal_restitution", 0.95}, {"friction_coefficient", 0.5 / (1.0 + 8.0 * f)}}; }, 106},

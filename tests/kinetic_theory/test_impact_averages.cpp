@@ -136,6 +136,30 @@ TEST(ImpactAverages, TabulatedWaltonCurveReproducesWaltonsClosedForms) {
   }
 }
 
+// At constant e the soft curve's averages come from its flux table (a trapezoidal convolution on
+// the table's own grid); a restitution law that returns the same constant takes the adaptive
+// quadrature over the normal speed instead. Both must agree, across sliding, micro-slip and
+// sticking (mu from 0.01 to 10) and spin-poor to spin-rich gases (measured: within 1e-4 of the
+// energy exchanged, the tables' interpolation error).
+TEST(ImpactAverages, SoftCurveFluxTableMatchesTheQuadrature) {
+  std::vector<double> chi, beta;  // the shape of the DEM contact's curve (dem/impact.hpp): -0.28 sticking, +0.27 at 0.55
+  for (double c = 0.01; c < 20.0; c *= 1.25) chi.push_back(c), beta.push_back(c < 0.55 ? -0.28 + 0.55 * c / 0.55 : std::min(0.27, -1.0 + 1.0 / c));
+  const double e = 0.8;
+  const RestitutionLaw constant = [e](double) { return e; };
+  for (double mu : {0.01, 0.1, 0.5, 2.0, 10.0}) {
+    ContactLaw soft = law(e, TangentialModel::coulomb, 0.08, mu);
+    soft.soft_tangential = std::make_shared<const SoftTangentialRestitution>(chi, beta);
+    for (bool wall : {false, true})
+      for (double theta : {0.01, 0.3, 1.0, 30.0}) {
+        const ImpactGeometry g = wall ? wall_geometry(kSphere, 1e-4, theta * 1e-4) : pair_geometry(kSphere, 1e-4, theta * 1e-4);
+        const EnergyChange table = mean_energy_change(g, soft), quadrature = mean_energy_change(g, soft, constant);
+        const double scale = std::abs(quadrature.translational) + std::abs(quadrature.rotational);
+        EXPECT_NEAR(table.translational, quadrature.translational, 3e-4 * scale) << mu << " " << wall << " " << theta;
+        EXPECT_NEAR(table.rotational, quadrature.rotational, 3e-4 * scale) << mu << " " << wall << " " << theta;
+      }
+  }
+}
+
 TEST(ImpactAverages, DemContactFaceWithoutItsCurveIsAnInputError) {
   Scenario s;
   s.source = "x.toml";
