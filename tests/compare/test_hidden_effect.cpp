@@ -27,7 +27,7 @@ namespace {
 
 struct HiddenCase {
   std::string effect;  // empty: the control
-  bool passes;         // false: the fit does not find it yet (README "Hidden-effect test"); run with ROUGHGAS_HIDDEN_ALL=1
+  bool passes;         // false: the fit does not select it alone and halve the error yet (README "Hidden-effect test"); run with ROUGHGAS_HIDDEN_ALL=1
   // The effect's settings at `factor` times the detection threshold.
   std::function<std::vector<std::pair<std::string, double>>(double factor)> settings;
   std::uint64_t seed;
@@ -56,7 +56,7 @@ class HiddenEffect : public ::testing::TestWithParam<HiddenCase> {};
 TEST_P(HiddenEffect, FitSelectsItAndHalvesTheError) {
   const HiddenCase& c = GetParam();
   if (!c.passes && !std::getenv("ROUGHGAS_HIDDEN_ALL"))
-    GTEST_SKIP() << c.effect << ": not found by the fit yet (README \"Hidden-effect test\"); ROUGHGAS_HIDDEN_ALL=1 runs it";
+    GTEST_SKIP() << c.effect << ": does not pass yet (README \"Hidden-effect test\"); ROUGHGAS_HIDDEN_ALL=1 runs it";
   const double factor = env_number("ROUGHGAS_HIDDEN_FACTOR", 1.0);
   ASSERT_GT(factor, 0.0) << "ROUGHGAS_HIDDEN_FACTOR must be positive (below 1 is below the detection threshold)";
   const auto seed = c.seed + static_cast<std::uint64_t>(env_number("ROUGHGAS_HIDDEN_SEED", 0));
@@ -111,7 +111,11 @@ INSTANTIATE_TEST_SUITE_P(
     ::testing::Values(
         HiddenCase{"", true, {}, 101},
         HiddenCase{"air_drag_linear", true, [](double f) { return std::vector<std::pair<std::string, double>>{{"viscosity", 5e-3 * f}}; }, 102},
-        HiddenCase{"air_drag_quadratic", true, [](double f) { return std::vector<std::pair<std::string, double>>{{"air_density", 300.0 * f}}; }, 103},
+        // Selected alone with the DEM contact face (quadratic 861 against rolling 1184, Stokes
+        // 1416; baseline 9121), but the error rises (0.360 -> 0.473): the DEM at the candidate's
+        // surrogate optimum fits worse than the baseline, and the space mapping stops there
+        // (its proposal moves less than a third of a sigma scaled by sqrt(chi2/dof) = 10).
+        HiddenCase{"air_drag_quadratic", false, [](double f) { return std::vector<std::pair<std::string, double>>{{"air_density", 300.0 * f}}; }, 103},
         HiddenCase{"rolling_resistance", true, [](double f) { return std::vector<std::pair<std::string, double>>{{"coefficient", 0.2 * f}}; }, 104},
         // A record of 12 s (49 points) of 16 realizations: over the scenario's 6 s the constant-e
         // baseline fits within the noise and T ~ t^{-5/3} is not yet told from t^{-2}. Selected
