@@ -67,16 +67,25 @@ SoftTangentialRestitution::SoftTangentialRestitution(std::vector<double> chi, st
   // r grid's own spacing, so a u falls on a node of g_k; the integrand vanishes at both ends
   // (below u = 1e-4 and above u = 6), where the rule converges faster than any power of the step.
   const int j_low = static_cast<int>(std::floor(std::log(1e-4) / kLnRStep)), j_high = static_cast<int>(std::ceil(std::log(6.0) / kLnRStep));
+  std::vector<double> kernel;  // the weights at j = j_low, ..., j_high, the same for every node
+  for (int j = j_low; j <= j_high; ++j) {
+    const double u = std::exp(j * kLnRStep);
+    kernel.push_back(2.0 * u * u * std::exp(-u * u) * kLnRStep);
+  }
   flux_g1_.assign(kRNodes, 0.0);
   flux_g2_.assign(kRNodes, 0.0);
   for (int k = 0; k < kRNodes; ++k)
     for (int j = j_low; j <= j_high; ++j) {
-      const double u = std::exp(j * kLnRStep), w = 2.0 * u * u * std::exp(-u * u) * kLnRStep;
+      const double w = kernel[static_cast<std::size_t>(j - j_low)];
       const int node = k + j;
-      const bool inside = node >= 0 && node < kRNodes;
-      const double r = std::exp(kLnRMin + node * kLnRStep);
-      flux_g1_[k] += w * (inside ? g1_[node] : moment(g1_, r, 1));
-      flux_g2_[k] += w * (inside ? g2_[node] : moment(g2_, r, 2));
+      if (node >= 0 && node < kRNodes) {
+        flux_g1_[k] += w * g1_[node];
+        flux_g2_[k] += w * g2_[node];
+      } else {  // beyond the table: moment()'s sliding and sticking limits
+        const double r = std::exp(kLnRMin + node * kLnRStep);
+        flux_g1_[k] += w * moment(g1_, r, 1);
+        flux_g2_[k] += w * moment(g2_, r, 2);
+      }
     }
 }
 
@@ -103,7 +112,6 @@ double SoftTangentialRestitution::moment(const std::vector<double>& table, doubl
   const double w = u - k;
   return (1 - w) * table[k] + w * table[k + 1];
 }
-
 
 double SoftTangentialRestitution::flux_moment(const std::vector<double>& table, double a, int power) const {
   if (!(a > 0)) return 0.0;
