@@ -56,18 +56,29 @@ Eigen::MatrixXd shrunk_correlation(const Eigen::MatrixXd& deviations) {
   return out;
 }
 
-double generalized_chi2(const std::vector<double>& z, const std::vector<double>& sigma, const EnsembleCorrection* c) {
-  const Eigen::Map<const Eigen::VectorXd> zv(z.data(), static_cast<Eigen::Index>(z.size()));
-  if (!c || c->noise_correlation.rows() != zv.size()) return zv.squaredNorm();
+namespace {
+
+// The Cholesky factor of the residuals' noise covariance S (generalized_chi2); none where there
+// is no noise model (the theory alone) or S is not positive definite.
+std::optional<Eigen::LLT<Eigen::MatrixXd>> noise_factor(const std::vector<double>& sigma, const EnsembleCorrection* c) {
+  if (!c || c->noise_correlation.rows() != static_cast<Eigen::Index>(sigma.size())) return std::nullopt;
   Eigen::MatrixXd cov = c->noise_correlation;
   std::vector<double> ratio;  // s_i / (sqrt(R) sigma_i)
-  for (std::size_t i = 0; i < z.size(); ++i)
+  for (std::size_t i = 0; i < sigma.size(); ++i)
     ratio.push_back(c->noise_spread[i] / (std::sqrt(static_cast<double>(std::max(1, c->realizations))) * sigma[i]));
   for (Eigen::Index i = 0; i < cov.rows(); ++i)
     for (Eigen::Index j = 0; j < cov.cols(); ++j) cov(i, j) *= 1.0 + ratio[i] * ratio[j];
-  const Eigen::LLT<Eigen::MatrixXd> llt(cov);
-  if (llt.info() != Eigen::Success) return zv.squaredNorm();
-  return zv.dot(llt.solve(zv));
+  Eigen::LLT<Eigen::MatrixXd> llt(cov);
+  if (llt.info() != Eigen::Success) return std::nullopt;
+  return llt;
+}
+
+}  // namespace
+
+double generalized_chi2(const std::vector<double>& z, const std::vector<double>& sigma, const EnsembleCorrection* c) {
+  const Eigen::Map<const Eigen::VectorXd> zv(z.data(), static_cast<Eigen::Index>(z.size()));
+  const auto llt = noise_factor(sigma, c);
+  return llt ? zv.dot(llt->solve(zv)) : zv.squaredNorm();
 }
 
 namespace {
@@ -319,15 +330,24 @@ Standardized standardized(const Curves& pred, const MeasuredData& d) {
   return out;
 }
 
-double chi2_of(const Scenario& s, const MeasuredData& d, const EnsembleCorrection* correction) {
+// What a fit minimizes: the weighted chi2 z.z, or the generalized one z^T S^{-1} z (Aitken's
+// estimator), the BIC's own measure, where a particle model's noise correlation is known.
+enum class Estimator { weighted, generalized };
+
+double chi2_of(const Scenario& s, const MeasuredData& d, const EnsembleCorrection* correction, Estimator estimator) {
   Curves pred;
   try {
     pred = predict(s, d, correction);
   } catch (const std::exception&) {
     return kInf;
   }
+  const Standardized r = standardized(pred, d);
   double chi2 = 0;
-  for (double z : standardized(pred, d).z) chi2 += z * z;
+  if (estimator == Estimator::generalized) {
+    chi2 = generalized_chi2(r.z, r.sigma, correction);
+  } else {
+    for (double z : r.z) chi2 += z * z;
+  }
   return std::isfinite(chi2) ? chi2 : kInf;
 }
 
@@ -336,7 +356,7 @@ double chi2_of(const Scenario& s, const MeasuredData& d, const EnsembleCorrectio
 // Without it a default far off (1e-6 g for the residual acceleration, whose rates go as a^2)
 // leaves the solver where the gradient vanishes.
 Scenario with_candidate(const Scenario& current, const std::string& name, const MeasuredData& d,
-                        const EnsembleCorrection* correction) {
+                        const EnsembleCorrection* correction, Estimator estimator) {
   Scenario s = current;
   if (s.effect(name)) return s;
   const EffectInfo& info = *find_effect(name);
@@ -355,7 +375,7 @@ Scenario with_candidate(const Scenario& current, const std::string& name, const 
       for (double mu_w : {mu, 0.3 * mu, 0.1 * mu}) {
         s.effects.back().parameters["normal_restitution"] = e_w;
         s.effects.back().parameters["friction_coefficient"] = mu_w;
-        const double c = chi2_of(s, d, correction);
+        const double c = chi2_of(s, d, correction, estimator);
         if (c < best) best = c, best_walls = {e_w, mu_w};
       }
     s.effects.back().parameters["normal_restitution"] = best_walls.first;
@@ -380,14 +400,14 @@ Scenario with_candidate(const Scenario& current, const std::string& name, const 
   // start at its bound has no gradient.
   const std::vector<double> shares = name == "residual_acceleration" ? std::vector<double>{0.0, 0.4, 0.8} : std::vector<double>{};
   const double top = std::isinf(strength->maximum) ? 1e6 * strength->default_value : strength->maximum;
-  double best = chi2_of(s, d, correction), best_value = strength->default_value, best_share = shares.empty() ? 0.0 : shares[0];
+  double best = chi2_of(s, d, correction, estimator), best_value = strength->default_value, best_share = shares.empty() ? 0.0 : shares[0];
   for (std::size_t j = 0; j < std::max<std::size_t>(shares.size(), 1); ++j) {
     if (!shares.empty()) s.effects.back().parameters["stream_dissipation"] = shares[j];
     for (int k = 0; k <= 16; ++k) {
       const double v = top * std::pow(10.0, -0.5 * k);
       if (v <= strength->minimum) break;
       s.effects.back().parameters[strength->name] = v;
-      const double c = chi2_of(s, d, correction);
+      const double c = chi2_of(s, d, correction, estimator);
       if (c < best) {
         best = c;
         best_value = v;
@@ -459,6 +479,9 @@ struct Problem {
   std::vector<Observed> obs;
   std::size_t residual_count = 0;
   const EnsembleCorrection* correction = nullptr;  // particle models: the space-mapping correction
+  // Estimator::generalized: the residuals whitened by S's Cholesky factor, w = L^{-1} z, so that
+  // the solver's w.w is the generalized chi2.
+  std::optional<Eigen::LLT<Eigen::MatrixXd>> whitening;
 };
 
 // The residual problem of a scenario against the data, before any parameter is chosen.
@@ -490,9 +513,12 @@ int residual_function(const gsl_vector* x, void* params, gsl_vector* f) {
   } catch (const std::exception&) {
     return GSL_EDOM;
   }
-  std::size_t k = 0;
+  Eigen::VectorXd z(static_cast<Eigen::Index>(p.residual_count));
+  Eigen::Index k = 0;
   for (const auto& o : p.obs)
-    for (std::size_t i = 0; i < o.value.size(); ++i) gsl_vector_set(f, k++, (pred[o.name][i] - o.value[i]) / o.sigma[i]);
+    for (std::size_t i = 0; i < o.value.size(); ++i) z(k++) = (pred[o.name][i] - o.value[i]) / o.sigma[i];
+  if (p.whitening) z = p.whitening->matrixL().solve(z);
+  for (Eigen::Index i = 0; i < z.size(); ++i) gsl_vector_set(f, static_cast<std::size_t>(i), z(i));
   return GSL_SUCCESS;
 }
 
@@ -578,13 +604,19 @@ namespace {
 
 // One weighted least-squares fit of the theory (times `correction`, when given).
 FitResult fit_surrogate(const Scenario& scenario, const MeasuredData& data, const std::vector<std::string>& effects,
-                        const FitOptions& options, const EnsembleCorrection* correction) {
+                        const FitOptions& options, const EnsembleCorrection* correction,
+                        Estimator estimator = Estimator::weighted) {
   Problem p = make_problem(scenario, data, options, correction);
+  if (estimator == Estimator::generalized) {
+    std::vector<double> sigma;
+    for (const auto& o : p.obs) sigma.insert(sigma.end(), o.sigma.begin(), o.sigma.end());
+    p.whitening = noise_factor(sigma, correction);
+  }
   p.params = baseline_parameters(scenario, options);
   for (const auto& name : effects) {
     const EffectInfo* info = find_effect(name);
     if (!info) throw InputError(fmt::format("unknown effect '{}'", name));
-    if (!p.base.effect(name)) p.base = with_candidate(p.base, name, data, correction);
+    if (!p.base.effect(name)) p.base = with_candidate(p.base, name, data, correction, estimator);
     for (const auto& par : info->parameters) {
       const std::string key = "effects." + name + "." + par.name;
       if (options.fixed.count(key) || !is_free(name, par.name)) continue;
@@ -634,6 +666,27 @@ FitResult fit_surrogate(const Scenario& scenario, const MeasuredData& data, cons
   return evaluate(p, fitted);
 }
 
+// The fit from `s` and from `s` with the declared contact law, the better of the two: a model
+// that bent e and mu to mimic an effect it lacks (e -> 1 against a heating) can hold the fit in a
+// side minimum.
+FitResult fit_from_both(const Scenario& s, const ContactLaw& declared, const MeasuredData& data,
+                        const std::vector<std::string>& effects, const FitOptions& options,
+                        const EnsembleCorrection* correction, Estimator estimator, const std::string& label = {}) {
+  FitResult r = fit_surrogate(s, data, effects, options, correction, estimator);
+  const ContactLaw& now = s.contact;
+  if (now.normal_restitution == declared.normal_restitution && now.friction_coefficient == declared.friction_coefficient &&
+      now.tangential_restitution == declared.tangential_restitution)
+    return r;
+  Scenario from_declared = s;
+  from_declared.contact = declared;
+  FitResult other = fit_surrogate(from_declared, data, effects, options, correction, estimator);
+  if (options.progress && !label.empty())
+    fmt::print(stderr, "  {}: BIC {:.1f} from the current solution, {:.1f} from the declared contact law\n", label, r.bic,
+               other.bic);
+  const bool better = estimator == Estimator::generalized ? other.generalized_chi2 < r.generalized_chi2 : other.chi2 < r.chi2;
+  return better ? other : r;
+}
+
 bool is_particle_model(const FitOptions& o) { return o.model == "edmd" || o.model == "dem"; }
 
 // A selected effect must also be there: switched off at the fitted values of everything else it
@@ -674,11 +727,14 @@ FitResult particle_fit_at(const Scenario& around, const std::vector<FittedParame
 // particle model's chi2 falls monotonically and cannot run away as a zero-order iteration can
 // where the theory's parameter dependence differs from the ensemble's. The ensembles keep the
 // scenario's seeds (common random numbers: the same initial states at every trial; the chaotic
-// dynamics still decorrelate them, so near the optimum trials differ by noise). Ends when a
-// proposal moves no parameter by more than a third of its sigma, or the step has shrunk below 1/16;
+// dynamics still decorrelate them, so near the optimum trials differ by noise). Each proposal is
+// the corrected theory's fit from the current point and from the declared contact law. Ends when a
+// proposal moves no parameter by more than a third of its sigma and promises less than the
+// significance threshold in chi2, or the step has shrunk below 1/16;
 // a fresh ensemble (other seeds) at the result verifies it (FitResult::verification).
-FitResult refine(const FitResult& start, const MeasuredData& data, const std::vector<std::string>& effects,
-                 const FitOptions& options, const std::vector<FittedParameter>* also_from = nullptr) {
+FitResult refine(const FitResult& start, const ContactLaw& declared, const MeasuredData& data,
+                 const std::vector<std::string>& effects, const FitOptions& options,
+                 const std::vector<FittedParameter>* also_from = nullptr) {
   constexpr int kEnsembles = 10;
   FitResult current = particle_fit_at(start.scenario, start.fitted, data, options);
   if (also_from) {
@@ -698,7 +754,7 @@ FitResult refine(const FitResult& start, const MeasuredData& data, const std::ve
       FitOptions held = options;
       for (const auto& q : current.fitted)
         if (surrogate_only(q.key)) held.fixed[q.key] = q.value;
-      proposal = fit_surrogate(current.scenario, data, effects, held, &current.correction);
+      proposal = fit_from_both(current.scenario, declared, data, effects, held, &current.correction, Estimator::weighted);
       std::vector<FittedParameter> aligned = current.fitted;
       for (auto& q : aligned)
         for (const auto& r : proposal->fitted)
@@ -726,7 +782,11 @@ FitResult refine(const FitResult& start, const MeasuredData& data, const std::ve
       const double x0 = to_internal(trial[k], trial[k].value), x1 = to_internal(to, to.value);
       trial[k].value = to_external(trial[k], x0 + length * (x1 - x0));
     }
-    if (moved < 1.0 / 3.0) {
+    // The scaled distance alone would stop a poor fit whose proposal, from the declared contact
+    // law, lies in a basin far better than the current point's: a promised gain above the
+    // significance threshold is always tried.
+    const double promised = current.chi2 - proposal->chi2;
+    if (moved < 1.0 / 3.0 && promised < options.significance_bic) {
       for (std::size_t k = 0; k < current.fitted.size(); ++k) current.fitted[k].sigma = proposal->fitted[k].sigma;
       break;
     }
@@ -796,7 +856,7 @@ FitResult fit(const Scenario& declared, const MeasuredData& data, const std::vec
   const Scenario scenario = for_inner_model(declared, options);
   if (!is_particle_model(options)) return fit_surrogate(scenario, data, effects, options, nullptr);
   FitResult start = fit_surrogate(scenario, data, effects, theory_of(options), nullptr);
-  return refine(start, data, effects, options);
+  return refine(start, scenario.contact, data, effects, options);
 }
 
 Diagnosis diagnose(const Scenario& declared, const MeasuredData& data, const FitOptions& options) {
@@ -821,7 +881,7 @@ Diagnosis diagnose(const Scenario& declared, const MeasuredData& data, const Fit
     if (second.chi2 < start.chi2) start = std::move(second);
   }
   const bool particles = is_particle_model(options);
-  d.baseline = particles ? refine(start, data, chosen, options) : start;
+  d.baseline = particles ? refine(start, scenario.contact, data, chosen, options) : start;
   FitResult current = d.baseline;
   for (int round = 0; round < options.max_effects; ++round) {
     // For a particle model the candidates are fitted on the current correction (each effect by
@@ -831,8 +891,11 @@ Diagnosis diagnose(const Scenario& declared, const MeasuredData& data, const Fit
     // every candidate by an ensemble at its own fitted point instead was tried: the surrogate's
     // optimum is not the particle model's to the precision of a BIC difference of 10, so nested
     // candidates came out worse than the model without them.)
+    // Both are fitted by the generalized chi2 the BIC ranks them by (Aitken): fitted by the weighted
+    // one, walls of their own gained in it and ended above the model without them in the BIC.
+    const Estimator ranking = particles ? Estimator::generalized : Estimator::weighted;
     const FitResult reference =
-        particles ? fit_surrogate(current.scenario, data, chosen, options, &current.correction) : current;
+        particles ? fit_surrogate(current.scenario, data, chosen, options, &current.correction, ranking) : current;
     std::optional<FitResult> best;
     std::string best_name;
     for (const auto& name : candidates) {
@@ -843,19 +906,7 @@ Diagnosis diagnose(const Scenario& declared, const MeasuredData& data, const Fit
       // a baseline that bent e and mu to mimic the effect (e -> 1 against a heating) can hold
       // the candidate in a side minimum.
       const EnsembleCorrection* on = particles ? &current.correction : nullptr;
-      FitResult r = fit_surrogate(current.scenario, data, with, options, on);
-      Scenario declared = current.scenario;
-      declared.contact = scenario.contact;
-      const ContactLaw& now = current.scenario.contact;
-      if (now.normal_restitution != declared.contact.normal_restitution ||
-          now.friction_coefficient != declared.contact.friction_coefficient ||
-          now.tangential_restitution != declared.contact.tangential_restitution) {
-        FitResult other = fit_surrogate(declared, data, with, options, on);
-        if (options.progress)
-          fmt::print(stderr, "  candidate {}: BIC {:.1f} from the baseline's solution, {:.1f} from the declared contact law\n",
-                     name, r.bic, other.bic);
-        if (other.chi2 < r.chi2) r = std::move(other);
-      }
+      FitResult r = fit_from_both(current.scenario, scenario.contact, data, with, options, on, ranking, "candidate " + name);
       if (options.progress) fmt::print(stderr, "  candidate {}: BIC {:.1f} (reference {:.1f})\n", name, r.bic, reference.bic);
       if (round == 0) {
         d.candidates.push_back(r);
@@ -877,7 +928,7 @@ Diagnosis diagnose(const Scenario& declared, const MeasuredData& data, const Fit
       // surrogate's optimum can lie farther from the particle model's than the model without walls.
       std::optional<std::vector<FittedParameter>> nested;
       if (best_name == "wall_dissipation") nested = walls_of_the_spheres(*best, current);
-      best = refine(*best, data, with, options, nested ? &*nested : nullptr);
+      best = refine(*best, scenario.contact, data, with, options, nested ? &*nested : nullptr);
       // Paired: the model without the effect refitted on the winner's own correction, so that
       // the comparison does not see the ensemble noise between two corrections.
       const FitResult paired = fit_surrogate(current.scenario, data, chosen, options, &best->correction);
@@ -909,7 +960,7 @@ Diagnosis diagnose(const Scenario& declared, const MeasuredData& data, const Fit
     if (reduced.bic - current.bic > options.significance_bic) continue;
     chosen = without;
     std::erase(d.selected_effects, name);
-    current = particles ? refine(reduced, data, chosen, options) : reduced;
+    current = particles ? refine(reduced, scenario.contact, data, chosen, options) : reduced;
     k = static_cast<std::size_t>(-1);  // from the first again (the loop's ++k)
   }
   d.final_fit = current;
@@ -1012,7 +1063,11 @@ void write_diagnosis(const Diagnosis& d, const MeasuredData& data, const std::st
 
   std::ostringstream md;
   md << "# roughgas fit: " << data.path << "\n\nSource: " << data.source << "\n\n";
-  md << "Model: " << d.baseline.model << ". Free parameters fitted by weighted least squares (GSL multifit_nlinear).\n\n";
+  md << "Model: " << d.baseline.model << ". Free parameters fitted by weighted least squares (GSL multifit_nlinear)"
+     << (d.baseline.verification.done ? "; the candidates and the reference they are ranked against by generalized least "
+                                        "squares on the current ensemble's correction (the BIC's own chi2)"
+                                      : "")
+     << ".\n\n";
   md << "| fit | parameters | chi2/dof | rms relative error | BIC |\n|---|---|---|---|---|\n";
   auto row = [&](const std::string& name, const FitResult& r) {
     std::string ps;

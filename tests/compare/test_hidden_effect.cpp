@@ -111,11 +111,12 @@ INSTANTIATE_TEST_SUITE_P(
     ::testing::Values(
         HiddenCase{"", true, {}, 101},
         HiddenCase{"air_drag_linear", true, [](double f) { return std::vector<std::pair<std::string, double>>{{"viscosity", 5e-3 * f}}; }, 102},
-        // Selected alone with the DEM contact face (quadratic 861 against rolling 1184, Stokes
-        // 1416; baseline 9121), but the error rises (0.360 -> 0.473): the DEM at the candidate's
-        // surrogate optimum fits worse than the baseline, and the space mapping stops there
-        // (its proposal moves less than a third of a sigma scaled by sqrt(chi2/dof) = 10).
-        HiddenCase{"air_drag_quadratic", false, [](double f) { return std::vector<std::pair<std::string, double>>{{"air_density", 300.0 * f}}; }, 103},
+        // Passes since the space mapping's proposals start also from the declared contact law
+        // (the candidate's DEM fit went from chi2/dof 370 to 1.4 in one step; from the current
+        // point alone it stopped at once, 0.360 -> 0.473). With the ranking by generalized least
+        // squares Stokes drag enters first (518 against rolling 531, Newton 788), Newton drag
+        // second, and Stokes drag is eliminated beside it (README "Hidden-effect test").
+        HiddenCase{"air_drag_quadratic", true, [](double f) { return std::vector<std::pair<std::string, double>>{{"air_density", 300.0 * f}}; }, 103},
         HiddenCase{"rolling_resistance", true, [](double f) { return std::vector<std::pair<std::string, double>>{{"coefficient", 0.2 * f}}; }, 104},
         // A record of 12 s (49 points) of 16 realizations: over the scenario's 6 s the constant-e
         // baseline fits within the noise and T ~ t^{-5/3} is not yet told from t^{-2}. Selected
@@ -125,7 +126,9 @@ INSTANTIATE_TEST_SUITE_P(
         // 0.025 -> 0.018 on 32 realizations); 600-800 s.
         HiddenCase{"velocity_dependent_restitution", false, [](double f) { return std::vector<std::pair<std::string, double>>{{"dissipation_time", 6e-4 * f}}; }, 105, 16,
                    {"run.duration=12", "run.samples=49"}},
-        // Walls smoother and more elastic than the spheres: friction mu_w = 0.5 / (1 + 8 f).
+        // Walls smoother and more elastic than the spheres: friction mu_w = 0.5 / (1 + 8 f). Not
+        // found: fitted by the generalized chi2 they are ranked by, the walls gain 1.3 over the
+        // reference (156.3 against 148.4 with their 2 parameters' 9.2), below detection here.
         HiddenCase{"wall_dissipation", false, [](double f) { return std::vector<std::pair<std::string, double>>{{"normal_restitution", 0.95}, {"friction_coefficient", 0.5 / (1.0 + 8.0 * f)}}; }, 106},
         // g-jitter of a parabolic flight: rms 0.6 f m/s^2 (0.06 f g), correlation time 0.05 s.
         HiddenCase{"residual_acceleration", true, [](double f) { return std::vector<std::pair<std::string, double>>{{"acceleration", 0.6 * f}, {"correlation_time", 0.05}}; }, 107, 16}),
