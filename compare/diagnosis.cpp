@@ -602,6 +602,22 @@ Scenario fit_scenario(const MeasuredData& d, const std::optional<Scenario>& conf
 
 namespace {
 
+// How far inside its range a bounded parameter starts: 1e-3 of the range, or of the effect's
+// default where that is smaller. Of the range alone, a strength allowed over decades started far
+// from where its scan put it: walls of their own (friction up to 1e6) started sticking at 1e3
+// whatever their grid chose, a viscoelastic dissipation time at 1e-3 s or more.
+double start_inset(const FittedParameter& q) {
+  double scale = q.upper - q.lower;
+  if (q.key.rfind("effects.", 0) == 0) {
+    const std::size_t dot = q.key.find('.', 8);
+    if (const EffectInfo* info = find_effect(q.key.substr(8, dot - 8)))
+      for (const auto& par : info->parameters)
+        if (par.name == q.key.substr(dot + 1) && par.default_value > 0 && std::isfinite(par.default_value))
+          scale = std::min(scale, par.default_value);
+  }
+  return 1e-3 * scale;
+}
+
 // One weighted least-squares fit of the theory (times `correction`, when given).
 FitResult fit_surrogate(const Scenario& scenario, const MeasuredData& data, const std::vector<std::string>& effects,
                         const FitOptions& options, const EnsembleCorrection* correction,
@@ -641,10 +657,10 @@ FitResult fit_surrogate(const Scenario& scenario, const MeasuredData& data, cons
   gsl_multifit_nlinear_workspace* w = gsl_multifit_nlinear_alloc(gsl_multifit_nlinear_trust, &params, n, k);
   gsl_vector* x0 = gsl_vector_alloc(k);
   // A start at a bound has no gradient through the logistic map (a baseline at e = 1 would hold a
-  // candidate there): starts lie at least 1e-3 of the range inside.
+  // candidate there): starts lie inside by start_inset.
   for (std::size_t i = 0; i < k; ++i) {
     const FittedParameter& q = p.params[i];
-    const double inset = std::isinf(q.upper) ? 0.0 : 1e-3 * (q.upper - q.lower);
+    const double inset = std::isinf(q.upper) ? 0.0 : start_inset(q);
     gsl_vector_set(x0, i, to_internal(q, std::isinf(q.upper) ? q.value : std::clamp(q.value, q.lower + inset, q.upper - inset)));
   }
   gsl_error_handler_t* old = gsl_set_error_handler_off();
@@ -931,11 +947,16 @@ Diagnosis diagnose(const Scenario& declared, const MeasuredData& data, const Fit
       best = refine(*best, scenario.contact, data, with, options, nested ? &*nested : nullptr);
       // Paired: the model without the effect refitted on the winner's own correction, so that
       // the comparison does not see the ensemble noise between two corrections.
-      const FitResult paired = fit_surrogate(current.scenario, data, chosen, options, &best->correction);
+      // Both refitted there, as in the ranking: the particle model at the refined point against a
+      // refitted model without the effect would charge the effect with the refinement's last
+      // rejected trials (walls of their own, hidden-effect data by the CLI: 84.3 at the refined
+      // point against 81.6 without them; both refitted, 50.2 against 70.5).
+      const FitResult paired = fit_surrogate(current.scenario, data, chosen, options, &best->correction, ranking);
+      const FitResult own = fit_surrogate(best->scenario, data, with, options, &best->correction, ranking);
       if (options.progress)
-        fmt::print(stderr, "  {} refined: BIC {:.1f} against {:.1f} without it on the same correction\n", best_name,
-                   best->bic, paired.bic);
-      if (paired.bic - best->bic <= options.significance_bic || !strength_significant(*best, best_name, data, options)) break;
+        fmt::print(stderr, "  {} refined: BIC {:.1f} ({:.1f} refitted on its correction) against {:.1f} without it on the same correction\n",
+                   best_name, best->bic, own.bic, paired.bic);
+      if (paired.bic - own.bic <= options.significance_bic || !strength_significant(*best, best_name, data, options)) break;
     }
     chosen.push_back(best_name);
     d.selected_effects.push_back(best_name);

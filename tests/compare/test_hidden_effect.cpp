@@ -27,7 +27,6 @@ namespace {
 
 struct HiddenCase {
   std::string effect;  // empty: the control
-  bool passes;         // false: the fit does not select it alone and halve the error yet (README "Hidden-effect test"); run with ROUGHGAS_HIDDEN_ALL=1
   // The effect's settings at `factor` times the detection threshold.
   std::function<std::vector<std::pair<std::string, double>>(double factor)> settings;
   std::uint64_t seed;
@@ -55,8 +54,6 @@ class HiddenEffect : public ::testing::TestWithParam<HiddenCase> {};
 
 TEST_P(HiddenEffect, FitSelectsItAndHalvesTheError) {
   const HiddenCase& c = GetParam();
-  if (!c.passes && !std::getenv("ROUGHGAS_HIDDEN_ALL"))
-    GTEST_SKIP() << c.effect << ": does not pass yet (README \"Hidden-effect test\"); ROUGHGAS_HIDDEN_ALL=1 runs it";
   const double factor = env_number("ROUGHGAS_HIDDEN_FACTOR", 1.0);
   ASSERT_GT(factor, 0.0) << "ROUGHGAS_HIDDEN_FACTOR must be positive (below 1 is below the detection threshold)";
   const auto seed = c.seed + static_cast<std::uint64_t>(env_number("ROUGHGAS_HIDDEN_SEED", 0));
@@ -109,29 +106,28 @@ TEST_P(HiddenEffect, FitSelectsItAndHalvesTheError) {
 INSTANTIATE_TEST_SUITE_P(
     Library, HiddenEffect,
     ::testing::Values(
-        HiddenCase{"", true, {}, 101},
-        HiddenCase{"air_drag_linear", true, [](double f) { return std::vector<std::pair<std::string, double>>{{"viscosity", 5e-3 * f}}; }, 102},
+        HiddenCase{"", {}, 101},
+        HiddenCase{"air_drag_linear", [](double f) { return std::vector<std::pair<std::string, double>>{{"viscosity", 5e-3 * f}}; }, 102},
         // Passes since the space mapping's proposals start also from the declared contact law
         // (the candidate's DEM fit went from chi2/dof 370 to 1.4 in one step; from the current
         // point alone it stopped at once, 0.360 -> 0.473). With the ranking by generalized least
         // squares Stokes drag enters first (518 against rolling 531, Newton 788), Newton drag
         // second, and Stokes drag is eliminated beside it (README "Hidden-effect test").
-        HiddenCase{"air_drag_quadratic", true, [](double f) { return std::vector<std::pair<std::string, double>>{{"air_density", 300.0 * f}}; }, 103},
-        HiddenCase{"rolling_resistance", true, [](double f) { return std::vector<std::pair<std::string, double>>{{"coefficient", 0.2 * f}}; }, 104},
+        HiddenCase{"air_drag_quadratic", [](double f) { return std::vector<std::pair<std::string, double>>{{"air_density", 300.0 * f}}; }, 103},
+        HiddenCase{"rolling_resistance", [](double f) { return std::vector<std::pair<std::string, double>>{{"coefficient", 0.2 * f}}; }, 104},
         // A record of 12 s (49 points) of 16 realizations: over the scenario's 6 s the constant-e
-        // baseline fits within the noise and T ~ t^{-5/3} is not yet told from t^{-2}. Selected
-        // first in every run measured with the DEM contact face (seeds 105, 155; and 32 data
-        // realizations against fits of 64), but the error does not halve: the constant-e DEM
-        // baseline already fits at 1-2 times the noise (0.042 -> 0.024, 0.051 -> 0.026;
-        // 0.025 -> 0.018 on 32 realizations); 600-800 s.
-        HiddenCase{"velocity_dependent_restitution", false, [](double f) { return std::vector<std::pair<std::string, double>>{{"dissipation_time", 6e-4 * f}}; }, 105, 16,
+        // baseline fits within the noise and T ~ t^{-5/3} is not yet told from t^{-2}. Halved since
+        // the candidate starts where its scan puts it (0.044 -> 0.020; until then every start was
+        // pushed to a dissipation time of 1e-3 s or more, and the error stopped at 0.57 of the
+        // baseline's); the margin is small (README "Hidden-effect test"); 600-800 s.
+        HiddenCase{"velocity_dependent_restitution", [](double f) { return std::vector<std::pair<std::string, double>>{{"dissipation_time", 6e-4 * f}}; }, 105, 16,
                    {"run.duration=12", "run.samples=49"}},
-        // Walls smoother and more elastic than the spheres: friction mu_w = 0.5 / (1 + 8 f). Not
-        // found: fitted by the generalized chi2 they are ranked by, the walls gain 1.3 over the
-        // reference (156.3 against 148.4 with their 2 parameters' 9.2), below detection here.
-        HiddenCase{"wall_dissipation", false, [](double f) { return std::vector<std::pair<std::string, double>>{{"normal_restitution", 0.95}, {"friction_coefficient", 0.5 / (1.0 + 8.0 * f)}}; }, 106},
+        // Walls smoother and more elastic than the spheres: friction mu_w = 0.5 / (1 + 8 f). Found
+        // since the walls' candidate starts where its grid puts it (42.9 against the reference's
+        // 148.4); until then every start was pushed to mu_w = 1e3, a thousandth of its range.
+        HiddenCase{"wall_dissipation", [](double f) { return std::vector<std::pair<std::string, double>>{{"normal_restitution", 0.95}, {"friction_coefficient", 0.5 / (1.0 + 8.0 * f)}}; }, 106},
         // g-jitter of a parabolic flight: rms 0.6 f m/s^2 (0.06 f g), correlation time 0.05 s.
-        HiddenCase{"residual_acceleration", true, [](double f) { return std::vector<std::pair<std::string, double>>{{"acceleration", 0.6 * f}, {"correlation_time", 0.05}}; }, 107, 16}),
+        HiddenCase{"residual_acceleration", [](double f) { return std::vector<std::pair<std::string, double>>{{"acceleration", 0.6 * f}, {"correlation_time", 0.05}}; }, 107, 16}),
     case_name);
 
 }  // namespace
