@@ -17,6 +17,7 @@
 #include <limits>
 #include <nlohmann/json.hpp>
 #include <sstream>
+#include <utility>
 
 #include "core/error.hpp"
 #include "dem/engine.hpp"
@@ -86,6 +87,13 @@ namespace {
 constexpr double kInf = std::numeric_limits<double>::infinity();
 constexpr double kWhiteJitterTime = 0.01;  // s: the g-jitter candidate's correlation time (with_candidate)
 
+// "effects.NAME.PARAM" -> {NAME, PARAM}; empty names for any other key.
+std::pair<std::string, std::string> effect_key(const std::string& key) {
+  if (key.rfind("effects.", 0) != 0) return {};
+  const auto dot = key.find('.', 8);
+  return {key.substr(8, dot - 8), dot == std::string::npos ? std::string() : key.substr(dot + 1)};
+}
+
 // Setting a dotted key of the scenario struct.
 void set_key(Scenario& s, const std::string& key, double v) {
   if (key == "contact.normal_restitution") s.contact.normal_restitution = v;
@@ -97,8 +105,7 @@ void set_key(Scenario& s, const std::string& key, double v) {
   else if (key == "initial.translational_energy") s.initial.translational_energy = v;
   else if (key == "initial.rotational_energy") s.initial.rotational_energy = v;
   else if (key.rfind("effects.", 0) == 0) {
-    const auto dot = key.find('.', 8);
-    const std::string name = key.substr(8, dot - 8), param = key.substr(dot + 1);
+    const auto [name, param] = effect_key(key);
     for (auto& e : s.effects)
       if (e.name == name && e.parameters.count(param)) {
         e.parameters[param] = v;
@@ -119,7 +126,7 @@ bool walls_follow_contact(const Scenario& s) { return s.effect("wall_dissipation
 // own (every model reads them through wall_contact_law).
 void apply(Scenario& s, const std::vector<FittedParameter>& p, const FitOptions& o) {
   for (const auto& [k, v] : o.fixed)
-    if (k.rfind("effects.", 0) != 0 || s.effect(k.substr(8, k.find('.', 8) - 8))) set_key(s, k, v);
+    if (k.rfind("effects.", 0) != 0 || s.effect(effect_key(k).first)) set_key(s, k, v);
   for (const auto& x : p) set_key(s, x.key, x.value);
   if (walls_follow_contact(s)) {
     const ContactLaw keep = s.wall;
@@ -608,17 +615,15 @@ namespace {
 // whatever their grid chose, a viscoelastic dissipation time at 1e-3 s or more.
 double start_inset(const FittedParameter& q) {
   double scale = q.upper - q.lower;
-  if (q.key.rfind("effects.", 0) == 0) {
-    const std::size_t dot = q.key.find('.', 8);
-    if (const EffectInfo* info = find_effect(q.key.substr(8, dot - 8)))
-      for (const auto& par : info->parameters)
-        if (par.name == q.key.substr(dot + 1) && par.default_value > 0 && std::isfinite(par.default_value))
-          scale = std::min(scale, par.default_value);
-  }
+  const auto [effect, parameter] = effect_key(q.key);
+  if (const EffectInfo* info = effect.empty() ? nullptr : find_effect(effect))
+    for (const auto& par : info->parameters)
+      if (par.name == parameter && par.default_value > 0 && std::isfinite(par.default_value))
+        scale = std::min(scale, par.default_value);
   return 1e-3 * scale;
 }
 
-// One weighted least-squares fit of the theory (times `correction`, when given).
+// One least-squares fit of the theory (times `correction`, when given), by `estimator`.
 FitResult fit_surrogate(const Scenario& scenario, const MeasuredData& data, const std::vector<std::string>& effects,
                         const FitOptions& options, const EnsembleCorrection* correction,
                         Estimator estimator = Estimator::weighted) {
@@ -918,9 +923,7 @@ Diagnosis diagnose(const Scenario& declared, const MeasuredData& data, const Fit
       if (std::find(chosen.begin(), chosen.end(), name) != chosen.end()) continue;
       std::vector<std::string> with = chosen;
       with.push_back(name);
-      // From the current best fit, where the baseline ended, and from the declared contact law:
-      // a baseline that bent e and mu to mimic the effect (e -> 1 against a heating) can hold
-      // the candidate in a side minimum.
+      // From the current best fit and from the declared contact law (fit_from_both).
       const EnsembleCorrection* on = particles ? &current.correction : nullptr;
       FitResult r = fit_from_both(current.scenario, scenario.contact, data, with, options, on, ranking, "candidate " + name);
       if (options.progress) fmt::print(stderr, "  candidate {}: BIC {:.1f} (reference {:.1f})\n", name, r.bic, reference.bic);
