@@ -166,7 +166,8 @@ Summary summarize(const std::vector<double>& time, const std::vector<double>& tr
   try {
     out.haff = fit_haff(time, translational, translational_sigma, window_start, window_end);
   } catch (const InputError&) {
-    // A gas heated by an effect (g-jitter) has no Haff time; the rest of the summary stands.
+    // A gas off Haff's law (heated by g-jitter; viscoelastic DEM spheres at a dissipation time of
+    // 1.2e-3 s) has no Haff time: null in the summary, left out of the plots; the rest stands.
     constexpr double nan = std::numeric_limits<double>::quiet_NaN();
     out.haff.initial_energy = out.haff.tau = out.haff.initial_energy_sigma = out.haff.tau_sigma = nan;
     out.haff.chi2_per_dof = nan;

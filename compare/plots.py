@@ -42,6 +42,22 @@ def theory_survival(time, n_total, grid):
     return np.array(out)
 
 
+def has_haff(fit):
+    """A heated gas (g-jitter) or one whose restitution rises as it cools has no Haff fit: null."""
+    return bool(fit) and fit.get("E0") is not None and fit.get("tau") is not None
+
+
+def collision_time_scale(summary, model):
+    """The Haff time of the collisions' log axis: the data's; without data each model's own; else
+    one model's for all (a model without a Haff fit would have no axis), 1 s if none has one."""
+    data, fits = summary.get("data"), summary["models"]
+    if has_haff(data):
+        return data["tau"]
+    if data is None and all(has_haff(fit) for fit in fits.values()):
+        return fits[model]["tau"]
+    return next((fit["tau"] for fit in fits.values() if has_haff(fit)), 1.0)
+
+
 def plot_scenario(directory, name, group, summary):
     models = list(group["models"].keys())
     has_data = "data" in group
@@ -60,12 +76,12 @@ def plot_scenario(directory, name, group, summary):
         a_energy.plot(t[ok], et[ok], label=f"{LABELS.get(m, m)}: E_T", **st)
         a_energy.plot(t[ok], er[ok], label=f"{LABELS.get(m, m)}: E_R", alpha=0.6, **st)
         fit = summary["models"][m]
-        a_energy.plot(t[ok], fit["E0"] / (1 + t[ok] / fit["tau"]) ** 2, color=st["color"], linestyle=":", linewidth=0.8)
+        if has_haff(fit):
+            a_energy.plot(t[ok], fit["E0"] / (1 + t[ok] / fit["tau"]) ** 2, color=st["color"], linestyle=":", linewidth=0.8)
         a_ratio.plot(t[ok], er[ok] / et[ok], label=LABELS.get(m, m), **st)
         npp = obs["collisions_particle"]["value"][:]
         nw = obs["collisions_wall"]["value"][:]
-        tau_ref = data_sum["tau"] if data_sum else fit["tau"]
-        x = np.log1p(t / tau_ref)
+        x = np.log1p(t / collision_time_scale(summary, m))
         a_coll.plot(x, npp, label=f"{LABELS.get(m, m)}: particle", **st)
         a_coll.plot(x, nw, label=f"{LABELS.get(m, m)}: wall", alpha=0.6, **{**st, "linewidth": 1.0})
         if "collision_intervals" in group["models"][m]:
@@ -91,8 +107,9 @@ def plot_scenario(directory, name, group, summary):
             se = d["translational_energy_sigma"][:] if "translational_energy_sigma" in d else None
             a_energy.errorbar(t[ok], et[ok], yerr=None if se is None else se[ok], fmt="o", color="k", ms=4, capsize=2,
                               label="data: E_T")
-            a_energy.plot(t[ok], data_sum["E0"] / (1 + t[ok] / data_sum["tau"]) ** 2, "k:", linewidth=0.8,
-                          label=f"Haff fits (data: tau = {data_sum['tau']:.2f} s)")
+            if has_haff(data_sum):
+                a_energy.plot(t[ok], data_sum["E0"] / (1 + t[ok] / data_sum["tau"]) ** 2, "k:", linewidth=0.8,
+                              label=f"Haff fits (data: tau = {data_sum['tau']:.2f} s)")
         if "rotational_energy" in d:
             er = d["rotational_energy"][:]
             sr = d["rotational_energy_sigma"][:] if "rotational_energy_sigma" in d else None
@@ -104,7 +121,7 @@ def plot_scenario(directory, name, group, summary):
                 if se is not None and sr is not None:
                     rel = np.hypot(se / et, sr / er)
                 a_ratio.errorbar(t[ok], r[ok], yerr=(r * rel)[ok], fmt="o", color="k", ms=4, capsize=2, label="data")
-        x = np.log1p(t / data_sum["tau"])
+        x = np.log1p(t / collision_time_scale(summary, models[0]))
         if "collisions_particle" in d:
             a_coll.plot(x, d["collisions_particle"][:], "ko", ms=4, label="data: particle")
         if "collisions_wall" in d:
@@ -121,7 +138,12 @@ def plot_scenario(directory, name, group, summary):
     a_ratio.set_ylabel("E_R / E_T")
     a_ratio.set_title("Share of rotational energy")
     a_ratio.legend(fontsize=8)
-    a_coll.set_xlabel("ln(1 + t/tau)" + (f", tau = {data_sum['tau']:.2f} s (data)" if data_sum else ""))
+    if has_haff(data_sum):
+        a_coll.set_xlabel(f"ln(1 + t/tau), tau = {data_sum['tau']:.2f} s (data)")
+    elif data_sum is None and all(has_haff(fit) for fit in summary["models"].values()):
+        a_coll.set_xlabel("ln(1 + t/tau), each model's own Haff time")
+    else:
+        a_coll.set_xlabel(f"ln(1 + t/tau), tau = {collision_time_scale(summary, models[0]):.3g} s")
     a_coll.set_ylabel("cumulative collisions per particle")
     a_coll.set_title("Collisions with particles and walls")
     a_coll.legend(fontsize=7, ncol=2)

@@ -94,6 +94,21 @@ foreach(f results.h5 summary.json report.md report.html drop57.png drop57.pdf)
     message(FATAL_ERROR "roughgas compare did not write ${f}")
   endif()
 endforeach()
+# A gas that g-jitter heats has no Haff time: the summary says null and the plots leave the Haff
+# curve out (they failed on it until session 11).
+set(heated ${WORK}/compare_heated)
+file(REMOVE_RECURSE ${heated})
+run_ok("roughgas compare of a heated gas" compare ${SOURCE}/data/scenarios/hidden_effect.toml --models theory
+       --set effects.residual_acceleration.acceleration=3 --set effects.residual_acceleration.correlation_time=0.05
+       -o ${heated} -q)
+file(READ ${heated}/summary.json heated_summary)
+string(FIND "${heated_summary}" "\"tau\": null" pos)
+if(pos EQUAL -1)
+  message(FATAL_ERROR "a gas heated by 3 m/s^2 of g-jitter got a Haff time:\n${heated_summary}")
+endif()
+if(NOT EXISTS ${heated}/hidden_effect.png)
+  message(FATAL_ERROR "roughgas compare did not plot the heated gas")
+endif()
 file(WRITE ${WORK}/bad.csv "# roughgas measured-data v1\n# N: 57\n# box: [0.3, 0.3, 0.4]\n# diameter: 0.035\n# mass: 0.0224\n# moment_of_inertia: 2.74e-6\n# observed_translational_dof: 2\n# observed_rotational_dof: 2\n# source: test\ntime,translational_energy\n0,1e-3\n1,x\n")
 expect_failure("bad.csv:12: column 'translational_energy': 'x' is not a number" compare
                ${SOURCE}/data/scenarios/drop57.toml --models theory -o ${WORK}/compare_bad
