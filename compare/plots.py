@@ -47,20 +47,22 @@ def has_haff(fit):
     return bool(fit) and fit.get("E0") is not None and fit.get("tau") is not None
 
 
-def collision_time_scale(summary, model):
-    """The Haff time of the collisions' log axis: the data's; without data each model's own; else
-    one model's for all (a model without a Haff fit would have no axis), 1 s if none has one."""
+def common_collision_time(summary):
+    """The one Haff time of the collisions' log axis for every curve: the data's, else (a model
+    without a Haff fit would have no axis of its own) the first model's that has one, 1 s if none
+    has; None where each model, without data, has its own."""
     data, fits = summary.get("data"), summary["models"]
     if has_haff(data):
         return data["tau"]
     if data is None and all(has_haff(fit) for fit in fits.values()):
-        return fits[model]["tau"]
+        return None
     return next((fit["tau"] for fit in fits.values() if has_haff(fit)), 1.0)
 
 
 def plot_scenario(directory, name, group, summary):
     models = list(group["models"].keys())
     has_data = "data" in group
+    common_tau = common_collision_time(summary)
     suffix = "_observed" if has_data else ""
     fig, ax = plt.subplots(2, 2, figsize=(12, 9))
     (a_energy, a_ratio), (a_coll, a_dt) = ax
@@ -81,7 +83,7 @@ def plot_scenario(directory, name, group, summary):
         a_ratio.plot(t[ok], er[ok] / et[ok], label=LABELS.get(m, m), **st)
         npp = obs["collisions_particle"]["value"][:]
         nw = obs["collisions_wall"]["value"][:]
-        x = np.log1p(t / collision_time_scale(summary, m))
+        x = np.log1p(t / (common_tau or summary["models"][m]["tau"]))
         a_coll.plot(x, npp, label=f"{LABELS.get(m, m)}: particle", **st)
         a_coll.plot(x, nw, label=f"{LABELS.get(m, m)}: wall", alpha=0.6, **{**st, "linewidth": 1.0})
         if "collision_intervals" in group["models"][m]:
@@ -121,7 +123,7 @@ def plot_scenario(directory, name, group, summary):
                 if se is not None and sr is not None:
                     rel = np.hypot(se / et, sr / er)
                 a_ratio.errorbar(t[ok], r[ok], yerr=(r * rel)[ok], fmt="o", color="k", ms=4, capsize=2, label="data")
-        x = np.log1p(t / collision_time_scale(summary, models[0]))
+        x = np.log1p(t / common_tau)
         if "collisions_particle" in d:
             a_coll.plot(x, d["collisions_particle"][:], "ko", ms=4, label="data: particle")
         if "collisions_wall" in d:
@@ -138,12 +140,12 @@ def plot_scenario(directory, name, group, summary):
     a_ratio.set_ylabel("E_R / E_T")
     a_ratio.set_title("Share of rotational energy")
     a_ratio.legend(fontsize=8)
-    if has_haff(data_sum):
-        a_coll.set_xlabel(f"ln(1 + t/tau), tau = {data_sum['tau']:.2f} s (data)")
-    elif data_sum is None and all(has_haff(fit) for fit in summary["models"].values()):
+    if common_tau is None:
         a_coll.set_xlabel("ln(1 + t/tau), each model's own Haff time")
+    elif has_haff(data_sum):
+        a_coll.set_xlabel(f"ln(1 + t/tau), tau = {common_tau:.2f} s (data)")
     else:
-        a_coll.set_xlabel(f"ln(1 + t/tau), tau = {collision_time_scale(summary, models[0]):.3g} s")
+        a_coll.set_xlabel(f"ln(1 + t/tau), tau = {common_tau:.3g} s")
     a_coll.set_ylabel("cumulative collisions per particle")
     a_coll.set_title("Collisions with particles and walls")
     a_coll.legend(fontsize=7, ncol=2)
