@@ -510,6 +510,8 @@ std::vector<FittedParameter> with_values(const Problem& p, const gsl_vector* x) 
   return out;
 }
 
+constexpr double kUnrunnable = 1e8;  // residual, in sigmas, of a point where the model fails
+
 int residual_function(const gsl_vector* x, void* params, gsl_vector* f) {
   const auto& p = *static_cast<const Problem*>(params);
   Scenario s = p.base;
@@ -518,7 +520,13 @@ int residual_function(const gsl_vector* x, void* params, gsl_vector* f) {
   try {
     pred = predict(s, *p.data, p.correction);
   } catch (const std::exception&) {
-    return GSL_EDOM;
+    // A point where the model cannot run (a DEM impact that never ends at e near 0, for the
+    // contact face's beta(chi)) must read as far worse than any the model can run at, so that the
+    // trust region rejects the step and shrinks: GSL_EDOM from a trial point makes GSL's driver
+    // retry that same step until its iteration limit, leaving the fit at its start (Stokes drag
+    // at twice the test's strength: a first step to e = 4e-9 and E_R0 = 4e17 J, 60 times).
+    for (std::size_t i = 0; i < f->size; ++i) gsl_vector_set(f, i, kUnrunnable);
+    return GSL_SUCCESS;
   }
   Eigen::VectorXd z(static_cast<Eigen::Index>(p.residual_count));
   Eigen::Index k = 0;
@@ -740,6 +748,12 @@ FitResult particle_fit_at(const Scenario& around, const std::vector<FittedParame
   return evaluate(make_problem(s, data, options, &c), values);
 }
 
+// Another point the refinement may start from, if the particle model fits better there.
+struct AlternativeStart {
+  std::vector<FittedParameter> values;
+  std::string label;
+};
+
 // Trust-region output space mapping (Bakr, Bandler, Biernacki, Chen & Madsen, IEEE Trans. MTT
 // 46, 2412 (1998)): the corrected theory proposes a step, the particle ensemble at the trial
 // point decides. A trial is accepted only if the particle model itself fits better there, else
@@ -752,18 +766,27 @@ FitResult particle_fit_at(const Scenario& around, const std::vector<FittedParame
 // the corrected theory's fit from the current point and from the declared contact law. Ends when a
 // proposal moves no parameter by more than a third of its sigma and promises less than the
 // significance threshold in chi2, or the step has shrunk below 1/16;
-// a fresh ensemble (other seeds) at the result verifies it (FitResult::verification).
+// a fresh ensemble (other seeds) at the result verifies it (FitResult::verification). It starts
+// from `start` or one of `also_from`, wherever the particle model fits best.
 FitResult refine(const FitResult& start, const ContactLaw& declared, const MeasuredData& data,
                  const std::vector<std::string>& effects, const FitOptions& options,
-                 const std::vector<FittedParameter>* also_from = nullptr) {
+                 const std::vector<AlternativeStart>& also_from = {}) {
   constexpr int kEnsembles = 10;
   FitResult current = particle_fit_at(start.scenario, start.fitted, data, options);
-  if (also_from) {
-    FitResult other = particle_fit_at(start.scenario, *also_from, data, options);
+  for (const AlternativeStart& a : also_from) {
+    std::vector<FittedParameter> values = current.fitted;
+    for (auto& q : values)
+      for (const auto& r : a.values)
+        if (r.key == q.key) q.value = r.value;
+    std::optional<FitResult> other;
+    try {
+      other = particle_fit_at(start.scenario, values, data, options);
+    } catch (const std::runtime_error&) {  // the theory fails there (rejected as a trial would be)
+    }
     if (options.progress)
-      fmt::print(stderr, "  {} space mapping [{}]: chi2/dof {:.2f} at the surrogate's optimum, {:.2f} at the nested start\n",
-                 options.model, fmt::join(effects, ", "), current.chi2_per_dof, other.chi2_per_dof);
-    if (other.chi2 < current.chi2) current = std::move(other);
+      fmt::print(stderr, "  {} space mapping [{}]: chi2/dof {:.2f} at the surrogate's optimum, {:.2f} at the {}\n",
+                 options.model, fmt::join(effects, ", "), current.chi2_per_dof, other ? other->chi2_per_dof : kInf, a.label);
+    if (other && other->chi2 < current.chi2) current = std::move(*other);
   }
   double length = 1.0;  // the trial step as a fraction of the proposal's
   std::optional<FitResult> proposal;
@@ -945,9 +968,17 @@ Diagnosis diagnose(const Scenario& declared, const MeasuredData& data, const Fit
       // values), where the candidate nests the model without it: the theory's Walton walls and
       // the DEM's Hertz-Mindlin walls differ most where the walls differ from the spheres, and the
       // surrogate's optimum can lie farther from the particle model's than the model without walls.
-      std::optional<std::vector<FittedParameter>> nested;
-      if (best_name == "wall_dissipation") nested = walls_of_the_spheres(*best, current);
-      best = refine(*best, scenario.contact, data, with, options, nested ? &*nested : nullptr);
+      std::vector<AlternativeStart> starts;
+      if (best_name == "wall_dissipation") starts.push_back({walls_of_the_spheres(*best, current), "nested start"});
+      // And from the uncorrected theory's own fit with the effect: the correction was measured at
+      // the model without it, which can lie far from the data (Stokes drag at twice the test's
+      // strength: the baseline at rms 0.55, e near 0) where the particle model departs from the
+      // theory in ways that do not carry over to the truth; the theory alone, close to the
+      // particle model there, lands near it (the refinement had stopped at once at chi2/dof 180).
+      starts.push_back({fit_from_both(current.scenario, scenario.contact, data, with, theory_of(options), nullptr,
+                                      Estimator::weighted).fitted,
+                        "theory's own optimum"});
+      best = refine(*best, scenario.contact, data, with, options, starts);
       // Paired: the model without the effect refitted on the winner's own correction, so that
       // the comparison does not see the ensemble noise between two corrections.
       // Both refitted there, as in the ranking: the particle model at the refined point against a
