@@ -766,29 +766,12 @@ struct AlternativeStart {
 // the corrected theory's fit from the current point and from the declared contact law. Ends when a
 // proposal moves no parameter by more than a third of its sigma and promises less than the
 // significance threshold in chi2, or the step has shrunk below 1/16;
-// a fresh ensemble (other seeds) at the result verifies it (FitResult::verification). It starts
-// from `start` or one of `also_from`, wherever the particle model fits best.
-FitResult refine(const FitResult& start, const ContactLaw& declared, const MeasuredData& data,
-                 const std::vector<std::string>& effects, const FitOptions& options,
-                 const std::vector<AlternativeStart>& also_from = {}) {
+// `stuck` says it ended with every trial rejected before it converged.
+FitResult space_map(FitResult current, const ContactLaw& declared, const MeasuredData& data,
+                    const std::vector<std::string>& effects, const FitOptions& options, bool& stuck) {
   constexpr int kEnsembles = 10;
-  FitResult current = particle_fit_at(start.scenario, start.fitted, data, options);
-  for (const AlternativeStart& a : also_from) {
-    std::vector<FittedParameter> values = current.fitted;
-    for (auto& q : values)
-      for (const auto& r : a.values)
-        if (r.key == q.key) q.value = r.value;
-    std::optional<FitResult> other;
-    try {
-      other = particle_fit_at(start.scenario, values, data, options);
-    } catch (const std::runtime_error&) {  // the theory fails there (rejected as a trial would be)
-    }
-    if (options.progress)
-      fmt::print(stderr, "  {} space mapping [{}]: chi2/dof {:.2f} at the surrogate's optimum, {:.2f} at the {}\n",
-                 options.model, fmt::join(effects, ", "), current.chi2_per_dof, other ? other->chi2_per_dof : kInf, a.label);
-    if (other && other->chi2 < current.chi2) current = std::move(*other);
-  }
   double length = 1.0;  // the trial step as a fraction of the proposal's
+  bool moved_once = false, converged = false;
   std::optional<FitResult> proposal;
   for (int ensembles = 1; ensembles < kEnsembles; ++ensembles) {
     if (!proposal) {
@@ -832,6 +815,7 @@ FitResult refine(const FitResult& start, const ContactLaw& declared, const Measu
     const double promised = current.chi2 - proposal->chi2;
     if (moved < 1.0 / 3.0 && promised < options.significance_bic) {
       for (std::size_t k = 0; k < current.fitted.size(); ++k) current.fitted[k].sigma = proposal->fitted[k].sigma;
+      converged = true;
       break;
     }
     // A trial where the theory fails (an impact average that does not converge) is rejected.
@@ -849,6 +833,7 @@ FitResult refine(const FitResult& start, const ContactLaw& declared, const Measu
                  current.fitted[farthest].value, proposal->fitted[farthest].value, current.chi2_per_dof,
                  next ? next->chi2_per_dof : kInf, accepted ? "" : " (rejected)");
     if (accepted) {
+      moved_once = true;
       current = std::move(*next);
       proposal.reset();
       // Up to 1.5: for a quadratic chi2 any step below twice the proposal's still descends.
@@ -858,11 +843,51 @@ FitResult refine(const FitResult& start, const ContactLaw& declared, const Measu
       if (length < 1.0 / 16) break;
     }
   }
-  Scenario fresh = current.scenario;
-  fresh.initial.seed += 7919;  // other realizations than the fit's
-  const FitResult check = particle_fit_at(fresh, current.fitted, data, options);
-  current.verification = Verification{true, check.chi2_per_dof, check.rms_relative_error};
+  stuck = !moved_once && !converged;
   return current;
+}
+
+// The space mapping from the best of `start` and `also_from` as the particle model judges them,
+// and from the next best where it is stuck (rolling resistance at twice the test's strength: from
+// the theory's own optimum, chi2/dof 10.7, every trial on the line to the corrected theory's
+// proposal was rejected, where from the corrected optimum, 20.6, the refinement reached 0.48); the
+// best result is kept, and a fresh ensemble (other seeds) at it verifies it (FitResult::verification).
+FitResult refine(const FitResult& start, const ContactLaw& declared, const MeasuredData& data,
+                 const std::vector<std::string>& effects, const FitOptions& options,
+                 const std::vector<AlternativeStart>& also_from = {}) {
+  std::vector<FitResult> starts = {particle_fit_at(start.scenario, start.fitted, data, options)};
+  for (const AlternativeStart& a : also_from) {
+    std::vector<FittedParameter> values = starts.front().fitted;
+    for (auto& q : values)
+      for (const auto& r : a.values)
+        if (r.key == q.key) q.value = r.value;
+    std::optional<FitResult> other;
+    try {
+      other = particle_fit_at(start.scenario, values, data, options);
+    } catch (const std::runtime_error&) {  // the theory fails there (rejected as a trial would be)
+    }
+    if (options.progress)
+      fmt::print(stderr, "  {} space mapping [{}]: chi2/dof {:.2f} at the surrogate's optimum, {:.2f} at the {}\n",
+                 options.model, fmt::join(effects, ", "), starts.front().chi2_per_dof, other ? other->chi2_per_dof : kInf,
+                 a.label);
+    if (other) starts.push_back(std::move(*other));
+  }
+  std::stable_sort(starts.begin(), starts.end(), [](const FitResult& a, const FitResult& b) { return a.chi2 < b.chi2; });
+  std::optional<FitResult> current;
+  for (std::size_t k = 0; k < starts.size(); ++k) {
+    if (k > 0 && options.progress)
+      fmt::print(stderr, "  {} space mapping [{}]: stuck; from the next start, chi2/dof {:.2f}\n", options.model,
+                 fmt::join(effects, ", "), starts[k].chi2_per_dof);
+    bool stuck = false;
+    FitResult r = space_map(std::move(starts[k]), declared, data, effects, options, stuck);
+    if (!current || r.chi2 < current->chi2) current = std::move(r);
+    if (!stuck) break;
+  }
+  Scenario fresh = current->scenario;
+  fresh.initial.seed += 7919;  // other realizations than the fit's
+  const FitResult check = particle_fit_at(fresh, current->fitted, data, options);
+  current->verification = Verification{true, check.chi2_per_dof, check.rms_relative_error};
+  return *current;
 }
 
 // A wall_dissipation candidate's parameters moved to the nested point: the current fit's values,
