@@ -999,7 +999,8 @@ Diagnosis diagnose(const Scenario& declared, const MeasuredData& data, const Fit
       // the model without it, which can lie far from the data (Stokes drag at twice the test's
       // strength: the baseline at rms 0.55, e near 0) where the particle model departs from the
       // theory in ways that do not carry over to the truth; the theory alone, close to the
-      // particle model there, lands near it (the refinement had stopped at once at chi2/dof 180).
+      // particle model there, lands near it (DEM chi2/dof 1.20 there against 677 at the corrected
+      // optimum; 1.08 against 49.3 at the test's strength).
       starts.push_back({fit_from_both(current.scenario, scenario.contact, data, with, theory_of(options), nullptr,
                                       Estimator::weighted).fitted,
                         "theory's own optimum"});
