@@ -1013,23 +1013,10 @@ Diagnosis diagnose(const Scenario& declared, const MeasuredData& data, const Fit
       // point against 81.6 without them; both refitted, 50.2 against 70.5).
       const FitResult paired = fit_surrogate(current.scenario, data, chosen, options, &best->correction, ranking);
       const FitResult own = fit_surrogate(best->scenario, data, with, options, &best->correction, ranking);
-      // Or each on the correction measured at its own point: where the particle face of the
-      // effect departs from its theory face the winner's correction carries the effect, and the
-      // model without it, refitted far from where that correction holds, borrows it (viscoelastic
-      // spheres at twice the test's strength: 162.2 without against 187.8 with, on the
-      // viscoelastic correction, the constant-e fit at e = 0.31 on a correction measured at 0.8;
-      // each on its own, 238.3 against 187.8, and the particle model itself 308.1 against
-      // 218.6). Then the particle model at the two refined points must agree, so that a
-      // correction's noise alone cannot select.
-      const double threshold = options.significance_bic;
-      const bool gains_paired = paired.bic - own.bic > threshold;
-      const bool gains_on_own = reference.bic - own.bic > threshold && current.bic - best->bic > threshold;
       if (options.progress)
-        fmt::print(stderr,
-                   "  {} refined: BIC {:.1f} ({:.1f} refitted on its correction) against {:.1f} without it on the same "
-                   "correction; each on its own correction {:.1f} against {:.1f}, the particle model {:.1f} against {:.1f}\n",
-                   best_name, best->bic, own.bic, paired.bic, own.bic, reference.bic, best->bic, current.bic);
-      if (!(gains_paired || gains_on_own) || !strength_significant(*best, best_name, data, options)) break;
+        fmt::print(stderr, "  {} refined: BIC {:.1f} ({:.1f} refitted on its correction) against {:.1f} without it on the same correction\n",
+                   best_name, best->bic, own.bic, paired.bic);
+      if (paired.bic - own.bic <= options.significance_bic || !strength_significant(*best, best_name, data, options)) break;
     }
     chosen.push_back(best_name);
     d.selected_effects.push_back(best_name);
