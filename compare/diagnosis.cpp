@@ -818,6 +818,12 @@ FitResult space_map(FitResult current, const ContactLaw& declared, const Measure
       converged = true;
       break;
     }
+    // Before its ensemble, so that a trial whose ensemble does not end shows where it is.
+    if (options.progress) {
+      std::string at;
+      for (const auto& q : trial) at += fmt::format(" {}={:.4g}", q.key, q.value);
+      fmt::print(stderr, "  {} space mapping [{}] ensemble {} at{}\n", options.model, fmt::join(effects, ", "), ensembles + 1, at);
+    }
     // A trial where the theory fails (an impact average that does not converge) is rejected.
     std::optional<FitResult> next;
     try {
