@@ -118,7 +118,9 @@ INSTANTIATE_TEST_SUITE_P(
         // baseline fits within the noise and T ~ t^{-5/3} is not yet told from t^{-2}. Halved since
         // the candidate starts where its scan puts it (0.044 -> 0.020; until then every start was
         // pushed to a dissipation time of 1e-3 s or more, and the error stopped at 0.57 of the
-        // baseline's); the margin is small (README "Hidden-effect test"); 600-800 s.
+        // baseline's); the margin is small, and this strength is not a detection threshold: at
+        // 2 x both seeds fail, the truth itself near the halving bound (README "Viscoelastic
+        // spheres have no threshold"); 600-800 s.
         HiddenCase{"velocity_dependent_restitution", [](double f) { return std::vector<std::pair<std::string, double>>{{"dissipation_time", 6e-4 * f}}; }, 105, 16,
                    {"run.duration=12", "run.samples=49"}},
         // Walls smoother and more elastic than the spheres: friction mu_w = 0.5 / (1 + 16 f). Found
