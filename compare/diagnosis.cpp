@@ -588,7 +588,23 @@ std::vector<FittedParameter> baseline_parameters(const Scenario& s, const FitOpt
   return p;
 }
 
+// The data's first energies, brought to 3D by the observed degrees of freedom (NaN where the
+// data do not measure one).
+std::pair<double, double> first_energies_3d(const MeasuredData& d) {
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  return {d.has("translational_energy") ? d["translational_energy"].front() * 3.0 / d.observed_translational_dof : nan,
+          d.has("rotational_energy") ? d["rotational_energy"].front() * 3.0 / d.observed_rotational_dof : nan};
+}
+
 }  // namespace
+
+bool plausible_initial_energies(const Scenario& s, const MeasuredData& data) {
+  const auto [translational, rotational] = first_energies_3d(data);
+  const auto near = [](double energy, double measured) {
+    return !(std::isfinite(measured) && measured > 0) || (energy >= 1e-3 * measured && energy <= 1e3 * measured);
+  };
+  return near(s.initial.translational_energy, translational) && near(s.initial.rotational_energy, rotational);
+}
 
 Scenario fit_scenario(const MeasuredData& d, const std::optional<Scenario>& config) {
   Scenario s;
@@ -607,10 +623,9 @@ Scenario fit_scenario(const MeasuredData& d, const std::optional<Scenario>& conf
     s.run.realizations = 4;
   }
   s.data.file.clear();
-  // The data's first energies, brought to 3D by the observed degrees of freedom.
-  const double t_dof = d.observed_translational_dof, r_dof = d.observed_rotational_dof;
-  if (d.has("translational_energy")) s.initial.translational_energy = d["translational_energy"].front() * 3.0 / t_dof;
-  if (d.has("rotational_energy")) s.initial.rotational_energy = d["rotational_energy"].front() * 3.0 / r_dof;
+  const auto [translational, rotational] = first_energies_3d(d);
+  if (std::isfinite(translational)) s.initial.translational_energy = translational;
+  if (std::isfinite(rotational)) s.initial.rotational_energy = rotational;
   s.run.duration = d.time().back();
   return s;
 }
@@ -824,12 +839,17 @@ FitResult space_map(FitResult current, const ContactLaw& declared, const Measure
       for (const auto& q : trial) at += fmt::format(" {}={:.4g}", q.key, q.value);
       fmt::print(stderr, "  {} space mapping [{}] ensemble {} at{}\n", options.model, fmt::join(effects, ", "), ensembles + 1, at);
     }
-    // A trial where the theory fails (an impact average that does not converge) is rejected.
+    // A trial where the theory fails (an impact average that does not converge) is rejected, and
+    // so, without its ensemble, is one whose initial energies lie decades from the data's: Stokes
+    // drag at four times the test's strength proposed e = 1.2e-10 and E_R(0) = 1e27 J, a DEM
+    // ensemble that had not ended after 20 min.
     std::optional<FitResult> next;
-    try {
-      next = particle_fit_at(current.scenario, trial, data, options);
-    } catch (const std::runtime_error&) {
-    }
+    Scenario at = current.scenario;
+    apply(at, trial, options);
+    if (plausible_initial_energies(at, data)) try {
+        next = particle_fit_at(current.scenario, trial, data, options);
+      } catch (const std::runtime_error&) {
+      }
     // On the weighted chi2, the surrogate's objective (the generalized chi2's noise model comes
     // from each ensemble and would differ between trials).
     const bool accepted = next && next->chi2 < current.chi2;

@@ -102,6 +102,11 @@ Eigen::MatrixXd shrunk_correlation(const Eigen::MatrixXd& deviations);
 // is the generalized least-squares chi2 (Aitken, Proc. R. Soc. Edinb. 55, 42 (1935)).
 double generalized_chi2(const std::vector<double>& z, const std::vector<double>& sigma, const EnsembleCorrection* c);
 
+// Whether the scenario's initial energies lie within 1e-3 .. 1e3 of the data's first ones (brought
+// to 3D by the observed degrees of freedom; an energy the data do not measure, or measure as zero,
+// is not checked): the refinement runs no ensemble where they do not.
+bool plausible_initial_energies(const Scenario& s, const MeasuredData& data);
+
 // The scenario a data file describes: from the config when given (its [data] ignored), else from
 // the data header with the paper's rubber defaults; the walls made of the spheres' material.
 Scenario fit_scenario(const MeasuredData& data, const std::optional<Scenario>& config);

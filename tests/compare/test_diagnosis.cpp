@@ -97,6 +97,32 @@ TEST(Diagnosis, TheoryFitCarriesTheDemContactFace) {
 // The particle-model fit (trust-region space mapping) on data made by the same particle model at
 // known parameters: it must give them back within their uncertainties. EDMD ensembles of the
 // hidden-effect box, the data's seeds other than the fit's.
+// The refinement's guard against trials decades from the data (Stokes drag at four times the
+// hidden-effect test's strength proposed an initial spin energy of 1e27 J): the data's first
+// energies, brought to 3D by the observed degrees of freedom, bound the trial's within 1e3.
+TEST(Diagnosis, TrialEnergiesFarFromTheDataAreImplausible) {
+  MeasuredData data = synthetic(box_scenario(), 4);
+  data.observed_translational_dof = 2;  // a camera's plane: 2 of the 3 translational dof
+  const double translational = data["translational_energy"].front() * 1.5, rotational = data["rotational_energy"].front() * 3.0 / data.observed_rotational_dof;
+  Scenario s = fit_scenario(data, std::nullopt);
+  ASSERT_DOUBLE_EQ(s.initial.translational_energy, translational);
+  EXPECT_TRUE(plausible_initial_energies(s, data));
+  s.initial.translational_energy = 999 * translational;
+  EXPECT_TRUE(plausible_initial_energies(s, data));
+  s.initial.translational_energy = 1001 * translational;
+  EXPECT_FALSE(plausible_initial_energies(s, data));
+  s.initial.translational_energy = 0.99e-3 * translational;
+  EXPECT_FALSE(plausible_initial_energies(s, data));
+  s.initial.translational_energy = translational;
+  s.initial.rotational_energy = 1e27;
+  EXPECT_FALSE(plausible_initial_energies(s, data));
+  s.initial.rotational_energy = 1.01e-3 * rotational;
+  EXPECT_TRUE(plausible_initial_energies(s, data));
+  data.columns.erase("rotational_energy");  // a spin the data do not measure is not bounded
+  s.initial.rotational_energy = 1e27;
+  EXPECT_TRUE(plausible_initial_energies(s, data));
+}
+
 TEST(Diagnosis, ParticleModelFitRecoversTheGeneratingParameters) {
   const std::string config = std::string(ROUGHGAS_SOURCE_DIR) + "/data/scenarios/hidden_effect.toml";
   const Scenario truth = load_scenario(config, {"initial.seed=31", "run.realizations=16"});
