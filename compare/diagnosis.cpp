@@ -94,31 +94,31 @@ std::pair<std::string, std::string> effect_key(const std::string& key) {
   return {key.substr(8, dot - 8), dot == std::string::npos ? std::string() : key.substr(dot + 1)};
 }
 
-// Setting a dotted key of the scenario struct.
-void set_key(Scenario& s, const std::string& key, double v) {
-  if (key == "contact.normal_restitution") s.contact.normal_restitution = v;
-  else if (key == "contact.tangential_restitution") s.contact.tangential_restitution = v;
-  else if (key == "contact.friction_coefficient") s.contact.friction_coefficient = v;
-  else if (key == "wall.normal_restitution") s.wall.normal_restitution = v;
-  else if (key == "wall.tangential_restitution") s.wall.tangential_restitution = v;
-  else if (key == "wall.friction_coefficient") s.wall.friction_coefficient = v;
-  else if (key == "initial.translational_energy") s.initial.translational_energy = v;
-  else if (key == "initial.rotational_energy") s.initial.rotational_energy = v;
-  else if (key.rfind("effects.", 0) == 0) {
+// The scenario's value under a dotted key (S: Scenario or const Scenario).
+template <class S>
+auto& key_value(S& s, const std::string& key) {
+  if (key == "contact.normal_restitution") return s.contact.normal_restitution;
+  if (key == "contact.tangential_restitution") return s.contact.tangential_restitution;
+  if (key == "contact.friction_coefficient") return s.contact.friction_coefficient;
+  if (key == "wall.normal_restitution") return s.wall.normal_restitution;
+  if (key == "wall.tangential_restitution") return s.wall.tangential_restitution;
+  if (key == "wall.friction_coefficient") return s.wall.friction_coefficient;
+  if (key == "initial.translational_energy") return s.initial.translational_energy;
+  if (key == "initial.rotational_energy") return s.initial.rotational_energy;
+  if (key.rfind("effects.", 0) == 0) {
     const auto [name, param] = effect_key(key);
     for (auto& e : s.effects)
-      if (e.name == name && e.parameters.count(param)) {
-        e.parameters[param] = v;
-        return;
-      }
+      if (e.name == name)
+        if (auto it = e.parameters.find(param); it != e.parameters.end()) return it->second;
     throw InputError(fmt::format("--fix {}: no such parameter of an active effect", key));
-  } else {
-    throw InputError(fmt::format("--fix {}: not a fit parameter; allowed contact.normal_restitution, "
-                                 "contact.tangential_restitution, contact.friction_coefficient, wall.*, "
-                                 "initial.translational_energy, initial.rotational_energy, effects.NAME.PARAM",
-                                 key));
   }
+  throw InputError(fmt::format("--fix {}: not a fit parameter; allowed contact.normal_restitution, "
+                               "contact.tangential_restitution, contact.friction_coefficient, wall.*, "
+                               "initial.translational_energy, initial.rotational_energy, effects.NAME.PARAM",
+                               key));
 }
+
+void set_key(Scenario& s, const std::string& key, double v) { key_value(s, key) = v; }
 
 bool walls_follow_contact(const Scenario& s) { return s.effect("wall_dissipation") == nullptr; }
 
@@ -290,12 +290,31 @@ EnsembleCorrection correction(const Scenario& s, const MeasuredData& d, const st
   return out;
 }
 
+}  // namespace
+
+double secant_position(const EnsembleCorrection::Secant& secant, const Scenario& s) {
+  double along = 0, length = 0;
+  for (std::size_t k = 0; k < secant.from.size(); ++k) {
+    const FittedParameter& q = secant.from[k];
+    const double x0 = to_internal(q, q.value), d = to_internal(q, secant.to[k].value) - x0;
+    along += (to_internal(q, key_value(s, q.key)) - x0) * d;
+    length += d * d;
+  }
+  return length > 0 ? std::clamp(along / length, -1.0, 2.0) : 0.0;
+}
+
+namespace {
+
 // The model's prediction: the theory, times the particle model's correction when one is given.
 Curves predict(const Scenario& s, const MeasuredData& d, const EnsembleCorrection* correction) {
   Curves out = theory_curves(s, d);
-  if (correction)
-    for (auto& [name, y] : out)
-      for (std::size_t i = 0; i < y.size(); ++i) y[i] *= correction->factor.at(name)[i];
+  if (!correction) return out;
+  const double u = correction->secant ? secant_position(*correction->secant, s) : 0.0;
+  for (auto& [name, y] : out)
+    for (std::size_t i = 0; i < y.size(); ++i) {
+      y[i] *= correction->factor.at(name)[i];
+      if (correction->secant) y[i] *= std::exp(u * correction->secant->log_ratio.at(name)[i]);
+    }
   return out;
 }
 
@@ -769,6 +788,16 @@ struct AlternativeStart {
   std::string label;
 };
 
+// ln(a/b), point by point, of two corrections' factors.
+std::map<std::string, std::vector<double>> log_ratio(const EnsembleCorrection& a, const EnsembleCorrection& b) {
+  std::map<std::string, std::vector<double>> out;
+  for (const auto& [name, f] : a.factor) {
+    const std::vector<double>& g = b.factor.at(name);
+    for (std::size_t i = 0; i < f.size(); ++i) out[name].push_back(std::log(f[i] / g[i]));
+  }
+  return out;
+}
+
 // Trust-region output space mapping (Bakr, Bandler, Biernacki, Chen & Madsen, IEEE Trans. MTT
 // 46, 2412 (1998)): the corrected theory proposes a step, the particle ensemble at the trial
 // point decides. A trial is accepted only if the particle model itself fits better there, else
@@ -860,16 +889,35 @@ FitResult space_map(FitResult current, const ContactLaw& declared, const Measure
                  next ? next->chi2_per_dof : kInf, accepted ? "" : " (rejected)");
     if (accepted) {
       moved_once = true;
+      // Where a secant was in force its information is kept: one through the new point and the last.
+      std::optional<EnsembleCorrection::Secant> back;
+      if (current.correction.secant)
+        back = EnsembleCorrection::Secant{next->fitted, current.fitted, log_ratio(current.correction, next->correction)};
       current = std::move(*next);
+      current.correction.secant = std::move(back);
       proposal.reset();
       // Up to 1.5: for a quadratic chi2 any step below twice the proposal's still descends.
       length = std::min(2 * length, 1.5);
+    } else if (next && next->chi2 > 2 * current.chi2 + options.significance_bic) {
+      // An ensemble far worse than the current point's where the surrogate promised better: the
+      // particle model's dependence along the step is not the theory's (walls of their own at four
+      // times the test's strength: a proposal 45 sigma away in e_w, trials at chi2/dof 52.8, 54.5
+      // and 30.3 against 4.20). The correction takes a secant through the two ensembles, a rank-one
+      // update of its parameter dependence as in Broyden's method (Bakr et al. 1998, above), and
+      // the proposal is made again on it.
+      current.correction.secant = EnsembleCorrection::Secant{current.fitted, trial, log_ratio(next->correction, current.correction)};
+      if (options.progress)
+        fmt::print(stderr, "  {} space mapping [{}]: the correction takes the secant through this trial\n", options.model, fmt::join(effects, ", "));
+      proposal.reset();
+      length = std::min(length, 1.0) / 2;
+      if (length < 1.0 / 16) break;
     } else {
       length = std::min(length, 1.0) / 4;
       if (length < 1.0 / 16) break;
     }
   }
   stuck = !moved_once && !converged;
+  current.correction.secant.reset();  // the refinement's alone: what follows compares on the correction measured here
   return current;
 }
 

@@ -42,6 +42,14 @@ struct EnsembleCorrection {
   Eigen::MatrixXd noise_correlation;
   std::vector<double> noise_spread;
   int realizations = 0;
+  // A first-order term along one direction of parameter space (the space mapping's secant, set
+  // where a trial's ensemble contradicted the surrogate): ln c(p) = ln c + u ln(c_to/c), u the
+  // projection of p - from onto to - from in the solver's internal coordinates, kept in [-1, 2].
+  struct Secant {
+    std::vector<FittedParameter> from, to;
+    std::map<std::string, std::vector<double>> log_ratio;
+  };
+  std::optional<Secant> secant;
 };
 
 // A particle-model fit checked by a fresh ensemble at its final parameters (the ensemble's own
@@ -101,6 +109,10 @@ Eigen::MatrixXd shrunk_correlation(const Eigen::MatrixXd& deviations);
 // Counting every point as independent would take a slow drift of the noise for evidence: this
 // is the generalized least-squares chi2 (Aitken, Proc. R. Soc. Edinb. 55, 42 (1935)).
 double generalized_chi2(const std::vector<double>& z, const std::vector<double>& sigma, const EnsembleCorrection* c);
+
+// Where `s` lies along the secant's direction: 0 at its `from`, 1 at its `to`, kept in [-1, 2]
+// (beyond its two ensembles a linear ln c is a guess).
+double secant_position(const EnsembleCorrection::Secant& secant, const Scenario& s);
 
 // Whether the scenario's initial energies lie within 1e-3 .. 1e3 of the data's first ones (brought
 // to 3D by the observed degrees of freedom; an energy the data do not measure, or measure as zero,

@@ -123,6 +123,32 @@ TEST(Diagnosis, TrialEnergiesFarFromTheDataAreImplausible) {
   EXPECT_TRUE(plausible_initial_energies(s, data));
 }
 
+// The space mapping's secant is linear in the solver's internal coordinates (a logit for a
+// bounded parameter, a log for an energy): 0 at the point the correction was measured at, 1 at
+// the trial, in between for a point between them, clamped beyond.
+TEST(Diagnosis, SecantPositionIsTheProjectionOnTheStepInInternalCoordinates) {
+  const FittedParameter e{"contact.normal_restitution", 0.8, 0.0, 0.0, 1.0};
+  const FittedParameter energy{"initial.translational_energy", 1e-3, 0.0, 0.0, std::numeric_limits<double>::infinity()};
+  EnsembleCorrection::Secant secant{{e, energy}, {e, energy}, {}};
+  secant.to[0].value = 0.5;   // logit 1.386 -> 0
+  secant.to[1].value = 4e-3;  // log: + ln 4
+  Scenario s = box_scenario();
+  s.contact.normal_restitution = 0.8;
+  s.initial.translational_energy = 1e-3;
+  EXPECT_NEAR(secant_position(secant, s), 0.0, 1e-12);
+  s.contact.normal_restitution = 0.5;
+  s.initial.translational_energy = 4e-3;
+  EXPECT_NEAR(secant_position(secant, s), 1.0, 1e-12);
+  s.contact.normal_restitution = 1 / (1 + std::exp(-0.5 * std::log(4.0)));  // halfway in logit
+  s.initial.translational_energy = 2e-3;                                     // halfway in log
+  EXPECT_NEAR(secant_position(secant, s), 0.5, 1e-12);
+  s.initial.translational_energy = 1e-3;  // half of the step along one of its two equal components
+  EXPECT_NEAR(secant_position(secant, s), 0.25, 1e-12);
+  s.contact.normal_restitution = 0.01;
+  s.initial.translational_energy = 1.0;
+  EXPECT_DOUBLE_EQ(secant_position(secant, s), 2.0);
+}
+
 TEST(Diagnosis, ParticleModelFitRecoversTheGeneratingParameters) {
   const std::string config = std::string(ROUGHGAS_SOURCE_DIR) + "/data/scenarios/hidden_effect.toml";
   const Scenario truth = load_scenario(config, {"initial.seed=31", "run.realizations=16"});
