@@ -120,7 +120,8 @@ INSTANTIATE_TEST_SUITE_P(
         // pushed to a dissipation time of 1e-3 s or more, and the error stopped at 0.57 of the
         // baseline's); the margin is small, and this strength is not a detection threshold: at
         // 2 x both seeds fail, the truth itself near the halving bound (README "Viscoelastic
-        // spheres have no threshold"); 600-800 s.
+        // spheres have no threshold"; with 64 data realizations the constant-e baseline itself is
+        // at 0.022 and the viscoelastic fit at 0.019: the effect's misfit is about this noise); 600-800 s.
         HiddenCase{"velocity_dependent_restitution", [](double f) { return std::vector<std::pair<std::string, double>>{{"dissipation_time", 6e-4 * f}}; }, 105, 16,
                    {"run.duration=12", "run.samples=49"}},
         // Walls smoother and more elastic than the spheres: friction mu_w = 0.5 / (1 + 16 f). Found
