@@ -910,11 +910,10 @@ FitResult space_map(FitResult current, const ContactLaw& declared, const Measure
         fmt::print(stderr, "  {} space mapping [{}]: the correction takes the secant through this trial\n", options.model, fmt::join(effects, ", "));
       proposal.reset();
       length = std::min(length, 1.0) / 2;
-      if (length < 1.0 / 16) break;
     } else {
       length = std::min(length, 1.0) / 4;
-      if (length < 1.0 / 16) break;
     }
+    if (length < 1.0 / 16) break;
   }
   stuck = !moved_once && !converged;
   current.correction.secant.reset();  // the refinement's alone: what follows compares on the correction measured here

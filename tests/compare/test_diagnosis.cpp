@@ -94,9 +94,6 @@ TEST(Diagnosis, TheoryFitCarriesTheDemContactFace) {
   EXPECT_NEAR(r.chi2_per_dof, 1.0, 0.6) << table;  // 2 % noise, 2 % sigmas
 }
 
-// The particle-model fit (trust-region space mapping) on data made by the same particle model at
-// known parameters: it must give them back within their uncertainties. EDMD ensembles of the
-// hidden-effect box, the data's seeds other than the fit's.
 // The refinement's guard against trials decades from the data (Stokes drag at four times the
 // hidden-effect test's strength proposed an initial spin energy of 1e27 J): the data's first
 // energies, brought to 3D by the observed degrees of freedom, bound the trial's within 1e3.
@@ -149,6 +146,9 @@ TEST(Diagnosis, SecantPositionIsTheProjectionOnTheStepInInternalCoordinates) {
   EXPECT_DOUBLE_EQ(secant_position(secant, s), 2.0);
 }
 
+// The particle-model fit (trust-region space mapping) on data made by the same particle model at
+// known parameters: it must give them back within their uncertainties. EDMD ensembles of the
+// hidden-effect box, the data's seeds other than the fit's.
 TEST(Diagnosis, ParticleModelFitRecoversTheGeneratingParameters) {
   const std::string config = std::string(ROUGHGAS_SOURCE_DIR) + "/data/scenarios/hidden_effect.toml";
   const Scenario truth = load_scenario(config, {"initial.seed=31", "run.realizations=16"});
