@@ -36,6 +36,11 @@ struct HiddenCase {
   int data_realizations = 0;
   // The record, where the scenario's 6 s is too short for the effect's signature (data and fit).
   std::vector<std::string> run_settings = {};
+  // The particle model of the data and of the fit's ensembles, and the ensembles' size (by
+  // default four times the data's, twice for 16 realizations: their noise then adds a quarter (a
+  // half) of the data's variance to the comparison).
+  std::string model = "dem";
+  int fit_realizations = 32;
 };
 
 double env_number(const char* name, double fallback) {
@@ -65,26 +70,26 @@ TEST_P(HiddenEffect, FitSelectsItAndHalvesTheError) {
     for (const auto& [key, value] : c.settings(factor)) overrides.push_back(fmt::format("effects.{}.{}={:.10g}", c.effect, key, value));
   const Scenario truth = load_scenario(config, overrides);
   SyntheticOptions so;
-  so.model = "dem";
+  so.model = c.model;
   so.realizations = c.data_realizations > 0 ? c.data_realizations : truth.run.realizations;
   const MeasuredData data = synthesize(truth, so);
   for (const auto& [name, column] : data.columns) ASSERT_EQ(column.size(), data.time().size()) << name;
   EXPECT_EQ(data.source.find(c.effect.empty() ? "effects" : c.effect), std::string::npos)
       << "the file must not declare the effect";
 
-  // The fit's DEM ensembles are four times the data's (twice for the jitter's and the viscoelastic
-  // spheres'): their noise then adds a quarter (a half) of the data's variance to the comparison
-  // (roughgas fit --set run.realizations=32 --set theory.dem_contact_face=true does the same).
+  // roughgas fit --model dem --set run.realizations=32 --set theory.dem_contact_face=true does the
+  // same by hand (--model edmd --set run.realizations=1024 for the viscoelastic spheres).
   FitOptions o;
-  o.model = "dem";
+  o.model = c.model;
   o.progress = std::getenv("ROUGHGAS_HIDDEN_PROGRESS") != nullptr;
+  std::vector<std::string> fit_overrides = c.run_settings;
+  fit_overrides.push_back(fmt::format("run.realizations={}", c.fit_realizations));
   // The theory the fit corrects by DEM ensembles carries the DEM contact's own beta(chi): Walton's
   // rule with the scenario's beta_0 = 0.08 matches the DEM at mu = 0.5 only, and couples spin
   // more as mu grows where the DEM's contact (sticking at beta = -0.28) couples it less, so the
   // corrected theory's proposals swung between mu = 5 and mu = 0.3 (README "Hidden-effect test").
-  std::vector<std::string> fit_overrides = c.run_settings;
-  fit_overrides.push_back("run.realizations=32");
-  fit_overrides.push_back("theory.dem_contact_face=true");
+  // The EDMD's collision rule is that Walton rule itself.
+  if (c.model == "dem") fit_overrides.push_back("theory.dem_contact_face=true");
   const Diagnosis d = diagnose(fit_scenario(data, load_scenario(config, fit_overrides)), data, o);
   std::string table;
   for (std::size_t i = 0; i < d.candidates.size(); ++i)
@@ -114,16 +119,18 @@ INSTANTIATE_TEST_SUITE_P(
         // "Hidden-effect test").
         HiddenCase{"air_drag_quadratic", [](double f) { return std::vector<std::pair<std::string, double>>{{"air_density", 600.0 * f}}; }, 103},
         HiddenCase{"rolling_resistance", [](double f) { return std::vector<std::pair<std::string, double>>{{"coefficient", 0.2 * f}}; }, 104},
-        // A record of 12 s (49 points) of 16 realizations: over the scenario's 6 s the constant-e
-        // baseline fits within the noise and T ~ t^{-5/3} is not yet told from t^{-2}. Halved since
-        // the candidate starts where its scan puts it (0.044 -> 0.020; until then every start was
-        // pushed to a dissipation time of 1e-3 s or more, and the error stopped at 0.57 of the
-        // baseline's); the margin is small, and this strength is not a detection threshold: at
-        // 2 x both seeds fail, the truth itself near the halving bound (README "Viscoelastic
-        // spheres have no threshold"; with 64 data realizations the constant-e baseline itself is
-        // at 0.022 and the viscoelastic fit at 0.019: the effect's misfit is about this noise); 600-800 s.
-        HiddenCase{"velocity_dependent_restitution", [](double f) { return std::vector<std::pair<std::string, double>>{{"dissipation_time", 6e-4 * f}}; }, 105, 16,
-                   {"run.duration=12", "run.samples=49"}},
+        // Viscoelastic spheres, by the EDMD (eps(g_n) per impact, Brilliantov et al. 1996): its
+        // ensembles run in seconds, so the data average 256 realizations and the fit's ensembles
+        // 1024. The effect's signature is small beside the noise of one realization of 57 spheres:
+        // a constant-e fit misses the data by 0.013-0.03 (the DEM's 16 realizations left the
+        // truth itself near the halving bound). A window, not a threshold: below 1.5e-4 s the
+        // spheres are nearly elastic over the record (at 1e-4 s seed 205 fails, 0.015 -> 0.008; at
+        // 5e-5 s seed 105, 0.009 -> 0.005), from 1.5e-4 s to 9e-4 s (factor 6) seeds 105, 155 and
+        // 205 pass, at 1.2e-3 s the impacts overdamp and e(g) flattens (the loss 1 - e^2 varies by
+        // 1.31 over the record's speeds at 6e-4 s, by 1.12 at 1.2e-3 s) and seed 155 fails (README
+        // "Viscoelastic spheres: a window"). 12 s, 49 points; 1-3 min.
+        HiddenCase{"velocity_dependent_restitution", [](double f) { return std::vector<std::pair<std::string, double>>{{"dissipation_time", 1.5e-4 * f}}; }, 105, 256,
+                   {"run.duration=12", "run.samples=49"}, "edmd", 1024},
         // Walls smoother and more elastic than the spheres: friction mu_w = 0.5 / (1 + 16 f). Found
         // since the walls' candidate starts where its grid puts it; until then every start was
         // pushed to mu_w = 1e3, a thousandth of its range. At mu_w = 0.5 / (1 + 8) (session 10's
