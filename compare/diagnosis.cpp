@@ -310,11 +310,14 @@ Curves predict(const Scenario& s, const MeasuredData& d, const EnsembleCorrectio
   Curves out = theory_curves(s, d);
   if (!correction) return out;
   const double u = correction->secant ? secant_position(*correction->secant, s) : 0.0;
-  for (auto& [name, y] : out)
+  for (auto& [name, y] : out) {
+    const std::vector<double>& factor = correction->factor.at(name);
+    const std::vector<double>* slope = correction->secant ? &correction->secant->log_ratio.at(name) : nullptr;
     for (std::size_t i = 0; i < y.size(); ++i) {
-      y[i] *= correction->factor.at(name)[i];
-      if (correction->secant) y[i] *= std::exp(u * correction->secant->log_ratio.at(name)[i]);
+      y[i] *= factor[i];
+      if (slope) y[i] *= std::exp(u * (*slope)[i]);
     }
+  }
   return out;
 }
 

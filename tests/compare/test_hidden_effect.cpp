@@ -122,7 +122,7 @@ INSTANTIATE_TEST_SUITE_P(
         // Viscoelastic spheres, by the EDMD (eps(g_n) per impact, Brilliantov et al. 1996): its
         // ensembles run in seconds, so the data average 256 realizations and the fit's ensembles
         // 1024. The effect's signature is small beside the noise of one realization of 57 spheres:
-        // a constant-e fit misses the data by 0.013-0.03 (the DEM's 16 realizations left the
+        // a constant-e fit misses the data by 0.012-0.033 (the DEM's 16 realizations left the
         // truth itself near the halving bound). A window, not a threshold: below 1.5e-4 s the
         // spheres are nearly elastic over the record (at 1e-4 s seed 205 fails, 0.015 -> 0.008; at
         // 5e-5 s seed 105, 0.009 -> 0.005), from 1.5e-4 s to 9e-4 s (factor 6) seeds 105, 155 and
