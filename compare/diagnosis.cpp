@@ -923,11 +923,118 @@ FitResult space_map(FitResult current, const ContactLaw& declared, const Measure
   return current;
 }
 
+// (model - data)/sigma at every data point, observable by observable.
+Eigen::VectorXd standardized_residual(const FitResult& r) {
+  std::vector<double> z;
+  for (const auto& [name, res] : r.residual) z.insert(z.end(), res.begin(), res.end());
+  return Eigen::Map<const Eigen::VectorXd>(z.data(), static_cast<Eigen::Index>(z.size()));
+}
+
+// For a start where every space-mapping trial was rejected: a derivative-free Gauss-Newton fit
+// of the particle model itself (Cartis & Roberts, Math. Program. Comput. 11, 631 (2019)), the
+// theory left out. Its Jacobian in the solver's internal coordinates comes from central
+// differences, one ensemble a step of 1/16 up and one down each parameter (in logit e about
+// 0.01 near e = 0.8, which moves a 12-s record's late energies by several of their sigmas), and
+// is kept up to date by a Broyden update (Math. Comp. 19, 577 (1965)) from every step's
+// ensemble. The Gauss-Newton step is cut to a trust region, twice the difference step at first,
+// doubled after a step that fits better and halved after one that does not (the same seeds at
+// every step: the common random numbers of space_map). Where the particle model's dependence on
+// the parameters is not the theory's, the corrected theory's proposals fail where this descends
+// (viscoelastic data at 1.5e-4 s, the constant-e baseline: every trial moved E_R(0) or e by 15-35
+// sigma and fit three times worse, chi2/dof 51.0; from there this reaches 35.2). Ends when the
+// region is below 1/4 of the difference step or after six ensembles per parameter.
+FitResult particle_gauss_newton(FitResult current, const MeasuredData& data, const std::vector<std::string>& effects,
+                                const FitOptions& options) {
+  constexpr double kStep = 1.0 / 16;
+  std::vector<std::size_t> free;  // the theory's own closures are not the particle model's
+  for (std::size_t k = 0; k < current.fitted.size(); ++k)
+    if (!surrogate_only(current.fitted[k].key)) free.push_back(k);
+  const int budget = 6 * static_cast<int>(free.size());
+  int used = 0;
+  const auto moved = [&](const std::vector<FittedParameter>& from, const Eigen::VectorXd& step) {
+    std::vector<FittedParameter> out = from;
+    for (std::size_t j = 0; j < free.size(); ++j) {
+      FittedParameter& q = out[free[j]];
+      q.value = to_external(q, to_internal(q, q.value) + step[static_cast<Eigen::Index>(j)]);
+    }
+    return out;
+  };
+  const auto ensemble = [&](const std::vector<FittedParameter>& values, const std::string& what) {
+    Scenario at = current.scenario;
+    apply(at, values, options);
+    std::optional<FitResult> r;
+    if (plausible_initial_energies(at, data)) try {
+        r = particle_fit_at(current.scenario, values, data, options);
+      } catch (const std::runtime_error&) {
+      }
+    ++used;
+    if (options.progress)
+      fmt::print(stderr, "  {} Gauss-Newton [{}] ensemble {}: {}, chi2/dof {:.2f} -> {:.2f}{}\n", options.model,
+                 fmt::join(effects, ", "), used, what, current.chi2_per_dof, r ? r->chi2_per_dof : kInf,
+                 r && r->chi2 < current.chi2 ? "" : " (worse)");
+    return r;
+  };
+  Eigen::VectorXd z = standardized_residual(current);
+  Eigen::MatrixXd jacobian = Eigen::MatrixXd::Zero(z.size(), static_cast<Eigen::Index>(free.size()));
+  std::optional<FitResult> best_difference;
+  for (std::size_t j = 0; j < free.size(); ++j) {
+    const FittedParameter& q = current.fitted[free[j]];
+    std::optional<Eigen::VectorXd> side[2];
+    for (int s = 0; s < 2; ++s) {
+      Eigen::VectorXd step = Eigen::VectorXd::Zero(static_cast<Eigen::Index>(free.size()));
+      step[static_cast<Eigen::Index>(j)] = s == 0 ? kStep : -kStep;
+      const std::vector<FittedParameter> values = moved(current.fitted, step);
+      std::optional<FitResult> r =
+          ensemble(values, fmt::format("difference {} {:.4g} -> {:.4g}", q.key, q.value, values[free[j]].value));
+      if (!r) continue;
+      side[s] = standardized_residual(*r);
+      if (r->chi2 < current.chi2 && (!best_difference || r->chi2 < best_difference->chi2)) best_difference = std::move(r);
+    }
+    if (side[0] && side[1])
+      jacobian.col(static_cast<Eigen::Index>(j)) = (*side[0] - *side[1]) / (2 * kStep);
+    else if (side[0] || side[1])
+      jacobian.col(static_cast<Eigen::Index>(j)) = side[0] ? (*side[0] - z) / kStep : (z - *side[1]) / kStep;
+  }
+  double radius = 2 * kStep;
+  while (used < budget && radius >= kStep / 4) {
+    // The least-squares step of the linearized residual z + J d (rank-revealing: a parameter the
+    // data do not see gets no step), cut to the region in its largest component.
+    Eigen::VectorXd step = jacobian.colPivHouseholderQr().solve(-z);
+    const double longest = step.cwiseAbs().maxCoeff();
+    if (!(longest > 0) || !std::isfinite(longest)) break;
+    if (longest > radius) step *= radius / longest;
+    const std::vector<FittedParameter> values = moved(current.fitted, step);
+    std::string at;
+    for (const auto& q : values) at += fmt::format(" {}={:.4g}", q.key, q.value);
+    std::optional<FitResult> r = ensemble(values, fmt::format("step of {:.3g} in its largest component (linearized chi2/dof {:.2f}) to{}",
+                                                             std::min(longest, radius),
+                                                             (z + jacobian * step).squaredNorm() / std::max<double>(1, z.size() - step.size()), at));
+    if (!r) {
+      radius /= 2;
+      continue;
+    }
+    const Eigen::VectorXd z_new = standardized_residual(*r);
+    jacobian += (z_new - z - jacobian * step) * step.transpose() / step.squaredNorm();
+    if (r->chi2 < current.chi2) {
+      current = std::move(*r);
+      z = z_new;
+      radius = std::min(2 * radius, 1.0);
+    } else {
+      radius /= 2;
+    }
+  }
+  // A difference ensemble can fit better than every step (the steps start from the centre).
+  if (best_difference && best_difference->chi2 < current.chi2) current = std::move(*best_difference);
+  return current;
+}
+
 // The space mapping from the best of `start` and `also_from` as the particle model judges them,
 // and from the next best where it is stuck (rolling resistance at twice the test's strength: from
 // the theory's own optimum, chi2/dof 10.7, every trial on the line to the corrected theory's
 // proposal was rejected, where from the corrected optimum, 20.6, the refinement reached 0.48); the
-// best result is kept, and a fresh ensemble (other seeds) at it verifies it (FitResult::verification).
+// best result is kept; where every start is stuck, a Gauss-Newton fit of the particle model
+// goes on (particle_gauss_newton). A fresh ensemble (other seeds) at the result verifies it
+// (FitResult::verification).
 FitResult refine(const FitResult& start, const ContactLaw& declared, const MeasuredData& data,
                  const std::vector<std::string>& effects, const FitOptions& options,
                  const std::vector<AlternativeStart>& also_from = {}) {
@@ -950,14 +1057,20 @@ FitResult refine(const FitResult& start, const ContactLaw& declared, const Measu
   }
   std::stable_sort(starts.begin(), starts.end(), [](const FitResult& a, const FitResult& b) { return a.chi2 < b.chi2; });
   std::optional<FitResult> current;
+  bool stuck = false;
   for (std::size_t k = 0; k < starts.size(); ++k) {
     if (k > 0 && options.progress)
       fmt::print(stderr, "  {} space mapping [{}]: stuck; from the next start, chi2/dof {:.2f}\n", options.model,
                  fmt::join(effects, ", "), starts[k].chi2_per_dof);
-    bool stuck = false;
     FitResult r = space_map(std::move(starts[k]), declared, data, effects, options, stuck);
     if (!current || r.chi2 < current->chi2) current = std::move(r);
     if (!stuck) break;
+  }
+  if (stuck) {
+    if (options.progress)
+      fmt::print(stderr, "  {} space mapping [{}]: stuck from every start; Gauss-Newton on the particle model from chi2/dof {:.2f}\n",
+                 options.model, fmt::join(effects, ", "), current->chi2_per_dof);
+    current = particle_gauss_newton(std::move(*current), data, effects, options);
   }
   Scenario fresh = current->scenario;
   fresh.initial.seed += 7919;  // other realizations than the fit's
