@@ -292,6 +292,60 @@ EnsembleCorrection correction(const Scenario& s, const MeasuredData& d, const st
 
 }  // namespace
 
+DifferenceGaussNewton difference_gauss_newton(
+    const Eigen::VectorXd& x0, const Eigen::VectorXd& r0,
+    const std::function<std::optional<Eigen::VectorXd>(const Eigen::VectorXd&, const std::string&)>& residual,
+    double step, int budget) {
+  const Eigen::Index k = x0.size();
+  DifferenceGaussNewton best{x0, r0.squaredNorm(), 0};
+  Eigen::VectorXd x = x0, z = r0;
+  const auto evaluate_at = [&](const Eigen::VectorXd& at, const std::string& what) {
+    std::optional<Eigen::VectorXd> r = residual(at, what);
+    ++best.evaluations;
+    if (r && r->squaredNorm() < best.objective) {
+      best.x = at;
+      best.objective = r->squaredNorm();
+    }
+    return r;
+  };
+  Eigen::MatrixXd jacobian = Eigen::MatrixXd::Zero(z.size(), k);
+  for (Eigen::Index j = 0; j < k; ++j) {
+    std::optional<Eigen::VectorXd> side[2];
+    for (int s = 0; s < 2; ++s) {
+      Eigen::VectorXd at = x0;
+      at[j] += s == 0 ? step : -step;
+      side[s] = evaluate_at(at, fmt::format("difference {} in parameter {}", s == 0 ? "up" : "down", j));
+    }
+    if (side[0] && side[1])
+      jacobian.col(j) = (*side[0] - *side[1]) / (2 * step);
+    else if (side[0] || side[1])
+      jacobian.col(j) = side[0] ? Eigen::VectorXd((*side[0] - z) / step) : Eigen::VectorXd((z - *side[1]) / step);
+  }
+  double radius = 2 * step;
+  while (best.evaluations < budget && radius >= step / 4) {
+    // Rank-revealing: a parameter the residual does not see gets no step.
+    Eigen::VectorXd d = jacobian.colPivHouseholderQr().solve(-z);
+    const double longest = d.cwiseAbs().maxCoeff();
+    if (!(longest > 0) || !std::isfinite(longest)) break;
+    if (longest > radius) d *= radius / longest;
+    std::optional<Eigen::VectorXd> r = evaluate_at(
+        x + d, fmt::format("step of {:.3g} (linearized |r|^2 {:.4g})", std::min(longest, radius), (z + jacobian * d).squaredNorm()));
+    if (!r) {
+      radius /= 2;
+      continue;
+    }
+    jacobian += (*r - z - jacobian * d) * d.transpose() / d.squaredNorm();
+    if (r->squaredNorm() < z.squaredNorm()) {
+      x += d;
+      z = *r;
+      radius = std::min(2 * radius, 1.0);
+    } else {
+      radius /= 2;
+    }
+  }
+  return best;
+}
+
 double secant_position(const EnsembleCorrection::Secant& secant, const Scenario& s) {
   double along = 0, length = 0;
   for (std::size_t k = 0; k < secant.from.size(); ++k) {
@@ -930,101 +984,51 @@ Eigen::VectorXd standardized_residual(const FitResult& r) {
   return Eigen::Map<const Eigen::VectorXd>(z.data(), static_cast<Eigen::Index>(z.size()));
 }
 
-// For a start where every space-mapping trial was rejected: a derivative-free Gauss-Newton fit
-// of the particle model itself (Cartis & Roberts, Math. Program. Comput. 11, 631 (2019)), the
-// theory left out. Its Jacobian in the solver's internal coordinates comes from central
-// differences, one ensemble a step of 1/16 up and one down each parameter (in logit e about
-// 0.01 near e = 0.8, which moves a 12-s record's late energies by several of their sigmas), and
-// is kept up to date by a Broyden update (Math. Comp. 19, 577 (1965)) from every step's
-// ensemble. The Gauss-Newton step is cut to a trust region, twice the difference step at first,
-// doubled after a step that fits better and halved after one that does not (the same seeds at
-// every step: the common random numbers of space_map). Where the particle model's dependence on
-// the parameters is not the theory's, the corrected theory's proposals fail where this descends
+// For a start where every space-mapping trial was rejected: difference_gauss_newton on the
+// particle model itself, the theory left out, in the solver's internal coordinates with a
+// difference step of 1/16 (in logit e about 0.01 near e = 0.8, which moves a 12-s record's late
+// energies by several of their sigmas) and six ensembles per parameter; the same seeds at every
+// point (the common random numbers of space_map). Where the particle model's dependence on the
+// parameters is not the theory's, the corrected theory's proposals fail where this descends
 // (viscoelastic data at 1.5e-4 s, the constant-e baseline: every trial moved E_R(0) or e by 15-35
-// sigma and fit three times worse, chi2/dof 51.0; from there this reaches 35.2). Ends when the
-// region is below 1/4 of the difference step or after six ensembles per parameter.
+// sigma and fit three times worse, chi2/dof 51.0; from there this reaches 35.2).
 FitResult particle_gauss_newton(FitResult current, const MeasuredData& data, const std::vector<std::string>& effects,
                                 const FitOptions& options) {
-  constexpr double kStep = 1.0 / 16;
   std::vector<std::size_t> free;  // the theory's own closures are not the particle model's
   for (std::size_t k = 0; k < current.fitted.size(); ++k)
     if (!surrogate_only(current.fitted[k].key)) free.push_back(k);
-  const int budget = 6 * static_cast<int>(free.size());
-  int used = 0;
-  const auto moved = [&](const std::vector<FittedParameter>& from, const Eigen::VectorXd& step) {
-    std::vector<FittedParameter> out = from;
-    for (std::size_t j = 0; j < free.size(); ++j) {
-      FittedParameter& q = out[free[j]];
-      q.value = to_external(q, to_internal(q, q.value) + step[static_cast<Eigen::Index>(j)]);
-    }
+  const auto values_at = [&](const Eigen::VectorXd& x) {
+    std::vector<FittedParameter> out = current.fitted;
+    for (std::size_t j = 0; j < free.size(); ++j) out[free[j]].value = to_external(out[free[j]], x[static_cast<Eigen::Index>(j)]);
     return out;
   };
-  const auto ensemble = [&](const std::vector<FittedParameter>& values, const std::string& what) {
-    Scenario at = current.scenario;
+  Eigen::VectorXd x0(static_cast<Eigen::Index>(free.size()));
+  for (std::size_t j = 0; j < free.size(); ++j)
+    x0[static_cast<Eigen::Index>(j)] = to_internal(current.fitted[free[j]], current.fitted[free[j]].value);
+  const FitResult start = current;
+  int used = 0;
+  const auto ensemble = [&](const Eigen::VectorXd& x, const std::string& what) -> std::optional<Eigen::VectorXd> {
+    const std::vector<FittedParameter> values = values_at(x);
+    Scenario at = start.scenario;
     apply(at, values, options);
     std::optional<FitResult> r;
     if (plausible_initial_energies(at, data)) try {
-        r = particle_fit_at(current.scenario, values, data, options);
+        r = particle_fit_at(start.scenario, values, data, options);
       } catch (const std::runtime_error&) {
       }
-    ++used;
-    if (options.progress)
-      fmt::print(stderr, "  {} Gauss-Newton [{}] ensemble {}: {}, chi2/dof {:.2f} -> {:.2f}{}\n", options.model,
-                 fmt::join(effects, ", "), used, what, current.chi2_per_dof, r ? r->chi2_per_dof : kInf,
+    if (options.progress) {
+      std::string where;
+      for (const auto& q : values) where += fmt::format(" {}={:.4g}", q.key, q.value);
+      fmt::print(stderr, "  {} Gauss-Newton [{}] ensemble {}: {} at{}, chi2/dof {:.2f} -> {:.2f}{}\n", options.model,
+                 fmt::join(effects, ", "), ++used, what, where, current.chi2_per_dof, r ? r->chi2_per_dof : kInf,
                  r && r->chi2 < current.chi2 ? "" : " (worse)");
-    return r;
+    }
+    if (!r) return std::nullopt;
+    Eigen::VectorXd z = standardized_residual(*r);
+    if (r->chi2 < current.chi2) current = std::move(*r);
+    return z;
   };
-  Eigen::VectorXd z = standardized_residual(current);
-  Eigen::MatrixXd jacobian = Eigen::MatrixXd::Zero(z.size(), static_cast<Eigen::Index>(free.size()));
-  std::optional<FitResult> best_difference;
-  for (std::size_t j = 0; j < free.size(); ++j) {
-    const FittedParameter& q = current.fitted[free[j]];
-    std::optional<Eigen::VectorXd> side[2];
-    for (int s = 0; s < 2; ++s) {
-      Eigen::VectorXd step = Eigen::VectorXd::Zero(static_cast<Eigen::Index>(free.size()));
-      step[static_cast<Eigen::Index>(j)] = s == 0 ? kStep : -kStep;
-      const std::vector<FittedParameter> values = moved(current.fitted, step);
-      std::optional<FitResult> r =
-          ensemble(values, fmt::format("difference {} {:.4g} -> {:.4g}", q.key, q.value, values[free[j]].value));
-      if (!r) continue;
-      side[s] = standardized_residual(*r);
-      if (r->chi2 < current.chi2 && (!best_difference || r->chi2 < best_difference->chi2)) best_difference = std::move(r);
-    }
-    if (side[0] && side[1])
-      jacobian.col(static_cast<Eigen::Index>(j)) = (*side[0] - *side[1]) / (2 * kStep);
-    else if (side[0] || side[1])
-      jacobian.col(static_cast<Eigen::Index>(j)) = side[0] ? (*side[0] - z) / kStep : (z - *side[1]) / kStep;
-  }
-  double radius = 2 * kStep;
-  while (used < budget && radius >= kStep / 4) {
-    // The least-squares step of the linearized residual z + J d (rank-revealing: a parameter the
-    // data do not see gets no step), cut to the region in its largest component.
-    Eigen::VectorXd step = jacobian.colPivHouseholderQr().solve(-z);
-    const double longest = step.cwiseAbs().maxCoeff();
-    if (!(longest > 0) || !std::isfinite(longest)) break;
-    if (longest > radius) step *= radius / longest;
-    const std::vector<FittedParameter> values = moved(current.fitted, step);
-    std::string at;
-    for (const auto& q : values) at += fmt::format(" {}={:.4g}", q.key, q.value);
-    std::optional<FitResult> r = ensemble(values, fmt::format("step of {:.3g} in its largest component (linearized chi2/dof {:.2f}) to{}",
-                                                             std::min(longest, radius),
-                                                             (z + jacobian * step).squaredNorm() / std::max<double>(1, z.size() - step.size()), at));
-    if (!r) {
-      radius /= 2;
-      continue;
-    }
-    const Eigen::VectorXd z_new = standardized_residual(*r);
-    jacobian += (z_new - z - jacobian * step) * step.transpose() / step.squaredNorm();
-    if (r->chi2 < current.chi2) {
-      current = std::move(*r);
-      z = z_new;
-      radius = std::min(2 * radius, 1.0);
-    } else {
-      radius /= 2;
-    }
-  }
-  // A difference ensemble can fit better than every step (the steps start from the centre).
-  if (best_difference && best_difference->chi2 < current.chi2) current = std::move(*best_difference);
+  difference_gauss_newton(x0, standardized_residual(start), ensemble, 1.0 / 16, 6 * static_cast<int>(free.size()));
   return current;
 }
 

@@ -4,6 +4,7 @@
 // rank them by BIC, add the significant one, refit, and report the error before and after.
 #include <Eigen/Core>
 #include <map>
+#include <functional>
 #include <optional>
 #include <string>
 #include <vector>
@@ -113,6 +114,24 @@ double generalized_chi2(const std::vector<double>& z, const std::vector<double>&
 // Where `s` lies along the secant's direction: 0 at its `from`, 1 at its `to`, kept in [-1, 2]
 // (beyond its two ensembles a linear ln c is a guess).
 double secant_position(const EnsembleCorrection::Secant& secant, const Scenario& s);
+
+// A derivative-free Gauss-Newton least-squares fit (Cartis & Roberts, Math. Program. Comput. 11,
+// 631 (2019)) of a residual that each evaluation measures, as a particle ensemble does: the
+// Jacobian from central differences of `step` about x0, then kept up to date by Broyden's update
+// (Math. Comp. 19, 577 (1965)) from each step; each least-squares step of the linearized residual
+// is cut to a trust region in its largest component (2 step at first, doubled after a step that
+// lowers |r|^2, halved after one that does not). Ends after `budget` evaluations or when the
+// region is below step/4. `residual` returns nothing where it cannot be evaluated; its second
+// argument says what the point is, for progress lines. Returns the best point evaluated.
+struct DifferenceGaussNewton {
+  Eigen::VectorXd x;
+  double objective = 0.0;  // |r(x)|^2
+  int evaluations = 0;
+};
+DifferenceGaussNewton difference_gauss_newton(
+    const Eigen::VectorXd& x0, const Eigen::VectorXd& r0,
+    const std::function<std::optional<Eigen::VectorXd>(const Eigen::VectorXd&, const std::string&)>& residual,
+    double step, int budget);
 
 // Whether the scenario's initial energies lie within 1e-3 .. 1e3 of the data's first ones (brought
 // to 3D by the observed degrees of freedom; an energy the data do not measure, or measure as zero,

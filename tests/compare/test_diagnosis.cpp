@@ -146,6 +146,42 @@ TEST(Diagnosis, SecantPositionIsTheProjectionOnTheStepInInternalCoordinates) {
   EXPECT_DOUBLE_EQ(secant_position(secant, s), 2.0);
 }
 
+// The fallback's Gauss-Newton on a residual with a known minimum: Haff's law T(t) = T0/(1 +
+// t/tau)^2 (Haff, J. Fluid Mech. 134, 401 (1983)) against points made from it at T0 = 1e-3 J and
+// tau = 0.8 s, in x = (ln T0, ln tau), from 0.3 away in each. A third coordinate the residual
+// does not see must not move, and where the residual cannot be evaluated (just above the start
+// in T0, so the first difference there is one-sided) it still converges.
+TEST(Diagnosis, DifferenceGaussNewtonFindsHaffsLawFromItsOwnPoints) {
+  const double t0 = 1e-3, tau = 0.8;
+  std::vector<double> times;
+  for (int k = 0; k <= 24; ++k) times.push_back(0.25 * k);
+  const auto haff = [&](double energy, double time_scale, double t) { return energy / std::pow(1 + t / time_scale, 2); };
+  int calls = 0, failed = 0;
+  const auto residual = [&](const Eigen::VectorXd& x, const std::string&) -> std::optional<Eigen::VectorXd> {
+    ++calls;
+    if (x[0] > std::log(t0) + 0.31) {  // "the theory fails there"
+      ++failed;
+      return std::nullopt;
+    }
+    Eigen::VectorXd r(static_cast<Eigen::Index>(times.size()));
+    for (std::size_t i = 0; i < times.size(); ++i) {
+      const double truth = haff(t0, tau, times[i]);
+      r[static_cast<Eigen::Index>(i)] = (haff(std::exp(x[0]), std::exp(x[1]), times[i]) - truth) / (0.01 * truth);
+    }
+    return r;
+  };
+  Eigen::VectorXd x0(3);
+  x0 << std::log(t0) + 0.3, std::log(tau) - 0.3, 0.7;
+  const DifferenceGaussNewton fit = difference_gauss_newton(x0, *residual(x0, "start"), residual, 1.0 / 16, 40);
+  EXPECT_NEAR(fit.x[0], std::log(t0), 1e-4);
+  EXPECT_NEAR(fit.x[1], std::log(tau), 1e-4);
+  EXPECT_DOUBLE_EQ(fit.x[2], 0.7);
+  EXPECT_LT(fit.objective, 1e-6);
+  EXPECT_LE(fit.evaluations, 40);
+  EXPECT_EQ(fit.evaluations + 1, calls);
+  EXPECT_GE(failed, 1);
+}
+
 // The particle-model fit (trust-region space mapping) on data made by the same particle model at
 // known parameters: it must give them back within their uncertainties. EDMD ensembles of the
 // hidden-effect box, the data's seeds other than the fit's.
