@@ -839,6 +839,22 @@ FitResult particle_fit_at(const Scenario& around, const std::vector<FittedParame
   return evaluate(make_problem(s, data, options, &c), values);
 }
 
+// A refinement's trial: the particle model at `values`, or nothing where the theory fails there
+// (an impact average that does not converge) or, without running its ensemble, where the initial
+// energies lie decades from the data's (Stokes drag at four times the test's strength proposed
+// e = 1.2e-10 and E_R(0) = 1e27 J, a DEM ensemble that had not ended after 20 min).
+std::optional<FitResult> particle_trial(const Scenario& around, const std::vector<FittedParameter>& values,
+                                        const MeasuredData& data, const FitOptions& options) {
+  Scenario at = around;
+  apply(at, values, options);
+  if (!plausible_initial_energies(at, data)) return std::nullopt;
+  try {
+    return particle_fit_at(around, values, data, options);
+  } catch (const std::runtime_error&) {
+    return std::nullopt;
+  }
+}
+
 // Another point the refinement may start from, if the particle model fits better there.
 struct AlternativeStart {
   std::vector<FittedParameter> values;
@@ -925,17 +941,7 @@ FitResult space_map(FitResult current, const ContactLaw& declared, const Measure
       for (const auto& q : trial) at += fmt::format(" {}={:.4g}", q.key, q.value);
       fmt::print(stderr, "  {} space mapping [{}] ensemble {} at{}\n", options.model, fmt::join(effects, ", "), ensembles + 1, at);
     }
-    // A trial where the theory fails (an impact average that does not converge) is rejected, and
-    // so, without its ensemble, is one whose initial energies lie decades from the data's: Stokes
-    // drag at four times the test's strength proposed e = 1.2e-10 and E_R(0) = 1e27 J, a DEM
-    // ensemble that had not ended after 20 min.
-    std::optional<FitResult> next;
-    Scenario at = current.scenario;
-    apply(at, trial, options);
-    if (plausible_initial_energies(at, data)) try {
-        next = particle_fit_at(current.scenario, trial, data, options);
-      } catch (const std::runtime_error&) {
-      }
+    std::optional<FitResult> next = particle_trial(current.scenario, trial, data, options);  // rejected where none
     // On the weighted chi2, the surrogate's objective (the generalized chi2's noise model comes
     // from each ensemble and would differ between trials).
     const bool accepted = next && next->chi2 < current.chi2;
@@ -997,25 +1003,19 @@ FitResult particle_gauss_newton(FitResult current, const MeasuredData& data, con
   std::vector<std::size_t> free;  // the theory's own closures are not the particle model's
   for (std::size_t k = 0; k < current.fitted.size(); ++k)
     if (!surrogate_only(current.fitted[k].key)) free.push_back(k);
+  const FitResult start = current;
   const auto values_at = [&](const Eigen::VectorXd& x) {
-    std::vector<FittedParameter> out = current.fitted;
+    std::vector<FittedParameter> out = start.fitted;
     for (std::size_t j = 0; j < free.size(); ++j) out[free[j]].value = to_external(out[free[j]], x[static_cast<Eigen::Index>(j)]);
     return out;
   };
   Eigen::VectorXd x0(static_cast<Eigen::Index>(free.size()));
   for (std::size_t j = 0; j < free.size(); ++j)
-    x0[static_cast<Eigen::Index>(j)] = to_internal(current.fitted[free[j]], current.fitted[free[j]].value);
-  const FitResult start = current;
+    x0[static_cast<Eigen::Index>(j)] = to_internal(start.fitted[free[j]], start.fitted[free[j]].value);
   int used = 0;
   const auto ensemble = [&](const Eigen::VectorXd& x, const std::string& what) -> std::optional<Eigen::VectorXd> {
     const std::vector<FittedParameter> values = values_at(x);
-    Scenario at = start.scenario;
-    apply(at, values, options);
-    std::optional<FitResult> r;
-    if (plausible_initial_energies(at, data)) try {
-        r = particle_fit_at(start.scenario, values, data, options);
-      } catch (const std::runtime_error&) {
-      }
+    std::optional<FitResult> r = particle_trial(start.scenario, values, data, options);
     if (options.progress) {
       std::string where;
       for (const auto& q : values) where += fmt::format(" {}={:.4g}", q.key, q.value);

@@ -3,8 +3,8 @@
 // data file, test the residual for structure, fit each candidate effect of the library on top,
 // rank them by BIC, add the significant one, refit, and report the error before and after.
 #include <Eigen/Core>
-#include <map>
 #include <functional>
+#include <map>
 #include <optional>
 #include <string>
 #include <vector>
