@@ -1121,6 +1121,15 @@ FitResult fit(const Scenario& declared, const MeasuredData& data, const std::vec
   return refine(start, scenario.contact, data, effects, options);
 }
 
+Scenario second_contact_start(const Scenario& s) {
+  Scenario other = s;
+  other.contact.normal_restitution = s.contact.normal_restitution > 0.85 ? 0.7 : 0.95;
+  other.contact.friction_coefficient = s.contact.friction_coefficient > 0.3 ? 0.15 : 0.8;
+  if (s.contact.tangential == TangentialModel::constant)
+    other.contact.tangential_restitution = s.contact.tangential_restitution > 0.0 ? -0.3 : 0.5;
+  return other;
+}
+
 Diagnosis diagnose(const Scenario& declared, const MeasuredData& data, const FitOptions& options) {
   const Scenario scenario = for_inner_model(declared, options);
   Diagnosis d;
@@ -1132,12 +1141,7 @@ Diagnosis diagnose(const Scenario& declared, const MeasuredData& data, const Fit
   std::vector<std::string> chosen;
   const FitOptions theory = theory_of(options);
   FitResult start = fit_surrogate(scenario, data, chosen, theory, nullptr);
-  // A second start for the contact law, on the other side of the usual values: the cooling
-  // curves of e and mu trade off, and one start can end in a side minimum.
-  Scenario other = scenario;
-  other.contact.normal_restitution = scenario.contact.normal_restitution > 0.85 ? 0.7 : 0.95;
-  other.contact.friction_coefficient = scenario.contact.friction_coefficient > 0.3 ? 0.15 : 0.8;
-  other.contact.tangential_restitution = scenario.contact.tangential_restitution > 0.0 ? -0.3 : 0.5;
+  const Scenario other = second_contact_start(scenario);
   if (!options.fixed.count("contact.normal_restitution") || !options.fixed.count("contact.friction_coefficient")) {
     FitResult second = fit_surrogate(other, data, chosen, theory, nullptr);
     if (second.chi2 < start.chi2) start = std::move(second);

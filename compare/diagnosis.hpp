@@ -133,6 +133,15 @@ DifferenceGaussNewton difference_gauss_newton(
     const std::function<std::optional<Eigen::VectorXd>(const Eigen::VectorXd&, const std::string&)>& residual,
     double step, int budget);
 
+// The baseline's second start for the contact law, on the other side of the usual values (the
+// cooling curves of e and mu trade off, and one start can end in a side minimum): e, mu and,
+// where it is fitted (the constant tangential model), the tangential restitution. Under Coulomb
+// friction the tangential restitution is Walton's sticking beta_0, a property of the declared
+// material, and stays: moved to -0.3 until session 17, it changed the model itself (viscoelastic
+// hidden-effect data at 3e-4 s: the second start won and held the whole baseline at the wrong
+// beta_0, rms 0.062, where with the declared 0.08 it reaches 0.022).
+Scenario second_contact_start(const Scenario& s);
+
 // Whether the scenario's initial energies lie within 1e-3 .. 1e3 of the data's first ones (brought
 // to 3D by the observed degrees of freedom; an energy the data do not measure, or measure as zero,
 // is not checked): the refinement runs no ensemble where they do not.

@@ -94,6 +94,20 @@ TEST(Diagnosis, TheoryFitCarriesTheDemContactFace) {
   EXPECT_NEAR(r.chi2_per_dof, 1.0, 0.6) << table;  // 2 % noise, 2 % sigmas
 }
 
+// The baseline's second start moves e and mu, and the tangential restitution only where it is a
+// fitted parameter: under Coulomb friction it is Walton's sticking beta_0 of the declared material.
+TEST(Diagnosis, SecondContactStartKeepsTheDeclaredStickingRestitution) {
+  Scenario coulomb = load_scenario(std::string(ROUGHGAS_SOURCE_DIR) + "/data/scenarios/hidden_effect.toml");
+  ASSERT_EQ(coulomb.contact.tangential, TangentialModel::coulomb);
+  const Scenario other = second_contact_start(coulomb);
+  EXPECT_EQ(other.contact.normal_restitution, 0.95);  // from the declared 0.8
+  EXPECT_EQ(other.contact.friction_coefficient, 0.15);  // from 0.5
+  EXPECT_EQ(other.contact.tangential_restitution, 0.08);  // the declared beta_0
+  Scenario constant = coulomb;
+  constant.contact.tangential = TangentialModel::constant;
+  EXPECT_EQ(second_contact_start(constant).contact.tangential_restitution, -0.3);  // fitted: the other side
+}
+
 // The refinement's guard against trials decades from the data (Stokes drag at four times the
 // hidden-effect test's strength proposed an initial spin energy of 1e27 J): the data's first
 // energies, brought to 3D by the observed degrees of freedom, bound the trial's within 1e3.
