@@ -124,15 +124,13 @@ INSTANTIATE_TEST_SUITE_P(
         // 1024. The effect's signature is small beside the noise of one realization of 57 spheres:
         // a constant-e fit misses the data by 0.012-0.033 (the DEM's 16 realizations left the
         // truth itself near the halving bound). A window, not a threshold: below 1.5e-4 s the
-        // spheres are nearly elastic over the record (at 1e-4 s seed 205 fails, 0.015 -> 0.008; at
-        // 5e-5 s seed 105, 0.009 -> 0.005); from 1.5e-4 s to 9e-4 s seeds 105, 155 and 205 pass,
-        // but at 1.5e-4 s only against the fit's own baseline, which stops in the theory's basin
-        // (the best constant-e EDMD point known, e = 0.85, is at rms 0.016-0.019 and two seeds of
-        // three do not halve that); at 3e-4 s, the strength here, they halve the best constant-e
-        // point known as well (0.009, 0.007, 0.008 against 0.020, 0.021, 0.019); at 1.2e-3 s
-        // (factor 4) the impacts overdamp and e(g) flattens (the loss 1 - e^2 varies by 1.31 over
-        // the record's speeds at 6e-4 s, by 1.12 at 1.2e-3 s) and seed 155 fails (README
-        // "Viscoelastic spheres: a window"). 12 s, 49 points; 1-3 min.
+        // spheres are nearly elastic over the record (at 1e-4 s seeds 105, 155 and 205 pass at
+        // the bound, 0.012 -> 0.006, 0.014 -> 0.007, 0.015 -> 0.007; at 5e-5 s none, 0.009 -> 0.006
+        // on 105); from 1.5e-4 s to 9e-4 s all three pass (at 3e-4 s, the strength here, 0.021 ->
+        // 0.008, 0.007, 0.006); at 1.2e-3 s (factor 4) the impacts overdamp and e(g) flattens (the
+        // loss 1 - e^2 varies by 1.31 over the record's speeds at 6e-4 s, by 1.12 at 1.2e-3 s):
+        // seed 105 passes at the bound, 155 failed in session 15 (README "Viscoelastic spheres: a
+        // window"). 12 s, 49 points; 1-3 min.
         HiddenCase{"velocity_dependent_restitution", [](double f) { return std::vector<std::pair<std::string, double>>{{"dissipation_time", 3e-4 * f}}; }, 105, 256,
                    {"run.duration=12", "run.samples=49"}, "edmd", 1024},
         // Walls smoother and more elastic than the spheres: friction mu_w = 0.5 / (1 + 16 f). Found
