@@ -882,10 +882,11 @@ std::map<std::string, std::vector<double>> log_ratio(const EnsembleCorrection& a
 // dynamics still decorrelate them, so near the optimum trials differ by noise). Each proposal is
 // the corrected theory's fit from the current point and from the declared contact law. Ends when a
 // proposal moves no parameter by more than a third of its sigma and promises less than the
-// significance threshold in chi2, or the step has shrunk below 1/16;
-// `stuck` says it ended with every trial rejected before it converged.
+// significance threshold in chi2 (`end` converged), or the step has shrunk below 1/16 or the
+// ensembles are spent (`end` stuck where every trial was rejected, short where some were not).
+enum class MappingEnd { converged, stuck, short_of_it };
 FitResult space_map(FitResult current, const ContactLaw& declared, const MeasuredData& data,
-                    const std::vector<std::string>& effects, const FitOptions& options, bool& stuck) {
+                    const std::vector<std::string>& effects, const FitOptions& options, MappingEnd& end) {
   constexpr int kEnsembles = 10;
   double length = 1.0;  // the trial step as a fraction of the proposal's
   bool moved_once = false, converged = false;
@@ -978,7 +979,7 @@ FitResult space_map(FitResult current, const ContactLaw& declared, const Measure
     }
     if (length < 1.0 / 16) break;
   }
-  stuck = !moved_once && !converged;
+  end = converged ? MappingEnd::converged : moved_once ? MappingEnd::short_of_it : MappingEnd::stuck;
   current.correction.secant.reset();  // the refinement's alone: what follows compares on the correction measured here
   return current;
 }
@@ -990,14 +991,15 @@ Eigen::VectorXd standardized_residual(const FitResult& r) {
   return Eigen::Map<const Eigen::VectorXd>(z.data(), static_cast<Eigen::Index>(z.size()));
 }
 
-// For a start where every space-mapping trial was rejected: difference_gauss_newton on the
+// For a refinement whose space mapping did not converge (refine): difference_gauss_newton on the
 // particle model itself, the theory left out, in the solver's internal coordinates with a
 // difference step of 1/16 (in logit e about 0.01 near e = 0.8, which moves a 12-s record's late
 // energies by several of their sigmas) and six ensembles per parameter; the same seeds at every
 // point (the common random numbers of space_map). Where the particle model's dependence on the
 // parameters is not the theory's, the corrected theory's proposals fail where this descends
-// (viscoelastic data at 1.5e-4 s, the constant-e baseline: every trial moved E_R(0) or e by 15-35
-// sigma and fit three times worse, chi2/dof 51.0; from there this reaches 35.2).
+// (DEM hidden-effect data with rolling resistance, seed 204: the baseline's every trial rejected
+// from both starts at chi2/dof 42.5; with this the case ends at rms 0.228 -> 0.036 against 0.233 ->
+// 0.041; Stokes drag at twice the test's strength, seed 102: stuck at 309.6, 0.505 -> 0.024).
 FitResult particle_gauss_newton(FitResult current, const MeasuredData& data, const std::vector<std::string>& effects,
                                 const FitOptions& options) {
   std::vector<std::size_t> free;  // the theory's own closures are not the particle model's
@@ -1036,9 +1038,15 @@ FitResult particle_gauss_newton(FitResult current, const MeasuredData& data, con
 // and from the next best where it is stuck (rolling resistance at twice the test's strength: from
 // the theory's own optimum, chi2/dof 10.7, every trial on the line to the corrected theory's
 // proposal was rejected, where from the corrected optimum, 20.6, the refinement reached 0.48); the
-// best result is kept; where every start is stuck, a Gauss-Newton fit of the particle model
-// goes on (particle_gauss_newton). A fresh ensemble (other seeds) at the result verifies it
-// (FitResult::verification).
+// best result is kept; where its space mapping did not converge, a Gauss-Newton fit of the
+// particle model goes on (particle_gauss_newton): stuck from every start, or stopped short at a
+// fit the noise cannot explain (chi2/dof above 2), where the corrected theory's proposals kept
+// promising what their trials did not deliver (g-jitter at four times the test's strength:
+// chi2/dof 53.97 -> 19.36 -> 19.06, then every trial along a proposal 29 sigma away in mu fit
+// worse, down to a sixteenth of it, and the next round took walls of their own for the rest; with
+// this, 19.06 -> 1.39 and nothing more is selected). Below that a short stop is within the noise
+// (Newton drag at the test's strength stopped short at 0.21, and Gauss-Newton found nothing
+// better). A fresh ensemble (other seeds) at the result verifies it (FitResult::verification).
 FitResult refine(const FitResult& start, const ContactLaw& declared, const MeasuredData& data,
                  const std::vector<std::string>& effects, const FitOptions& options,
                  const std::vector<AlternativeStart>& also_from = {}) {
@@ -1061,19 +1069,27 @@ FitResult refine(const FitResult& start, const ContactLaw& declared, const Measu
   }
   std::stable_sort(starts.begin(), starts.end(), [](const FitResult& a, const FitResult& b) { return a.chi2 < b.chi2; });
   std::optional<FitResult> current;
-  bool stuck = false;
+  MappingEnd kept = MappingEnd::stuck;  // how the kept result's space mapping ended
   for (std::size_t k = 0; k < starts.size(); ++k) {
     if (k > 0 && options.progress)
       fmt::print(stderr, "  {} space mapping [{}]: stuck; from the next start, chi2/dof {:.2f}\n", options.model,
                  fmt::join(effects, ", "), starts[k].chi2_per_dof);
-    FitResult r = space_map(std::move(starts[k]), declared, data, effects, options, stuck);
-    if (!current || r.chi2 < current->chi2) current = std::move(r);
-    if (!stuck) break;
+    MappingEnd end = MappingEnd::stuck;
+    FitResult r = space_map(std::move(starts[k]), declared, data, effects, options, end);
+    if (!current || r.chi2 < current->chi2) {
+      current = std::move(r);
+      kept = end;
+    }
+    if (end != MappingEnd::stuck) break;
   }
-  if (stuck) {
+  // For data of R realizations fitted with ensembles of 4R, chi2/dof of noise alone is about 1.25
+  // and, over the 40-200 degrees of freedom of these records, below 2 at three standard deviations.
+  constexpr double kPoorFit = 2.0;
+  if (kept == MappingEnd::stuck || (kept == MappingEnd::short_of_it && current->chi2_per_dof > kPoorFit)) {
     if (options.progress)
-      fmt::print(stderr, "  {} space mapping [{}]: stuck from every start; Gauss-Newton on the particle model from chi2/dof {:.2f}\n",
-                 options.model, fmt::join(effects, ", "), current->chi2_per_dof);
+      fmt::print(stderr, "  {} space mapping [{}]: {}; Gauss-Newton on the particle model from chi2/dof {:.2f}\n", options.model,
+                 fmt::join(effects, ", "), kept == MappingEnd::stuck ? "stuck from every start" : "stopped short of convergence",
+                 current->chi2_per_dof);
     current = particle_gauss_newton(std::move(*current), data, effects, options);
   }
   Scenario fresh = current->scenario;
