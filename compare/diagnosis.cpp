@@ -1157,9 +1157,8 @@ Diagnosis diagnose(const Scenario& declared, const MeasuredData& data, const Fit
   std::vector<std::string> chosen;
   const FitOptions theory = theory_of(options);
   FitResult start = fit_surrogate(scenario, data, chosen, theory, nullptr);
-  const Scenario other = second_contact_start(scenario);
   if (!options.fixed.count("contact.normal_restitution") || !options.fixed.count("contact.friction_coefficient")) {
-    FitResult second = fit_surrogate(other, data, chosen, theory, nullptr);
+    FitResult second = fit_surrogate(second_contact_start(scenario), data, chosen, theory, nullptr);
     if (second.chi2 < start.chi2) start = std::move(second);
   }
   const bool particles = is_particle_model(options);
