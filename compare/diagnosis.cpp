@@ -657,8 +657,8 @@ std::vector<FittedParameter> baseline_parameters(const Scenario& s, const FitOpt
   add("contact.normal_restitution", s.contact.normal_restitution, 0.0, 1.0);
   if (s.contact.tangential == TangentialModel::coulomb)
     add("contact.friction_coefficient", s.contact.friction_coefficient, 0.0, 5.0);
-  else
-    add("contact.tangential_restitution", s.contact.tangential_restitution, -1.0, 1.0);
+  // Under Coulomb friction Walton's sticking beta_0, held unless freed (holding_sticking_restitution).
+  add("contact.tangential_restitution", s.contact.tangential_restitution, -1.0, 1.0);
   add("initial.translational_energy", s.initial.translational_energy, 0.0, kInf);
   add("initial.rotational_energy", std::max(s.initial.rotational_energy, 1e-3 * s.initial.translational_energy), 0.0, kInf);
   return p;
@@ -1130,24 +1130,46 @@ FitOptions theory_of(const FitOptions& o) {
 }  // namespace
 
 FitResult fit(const Scenario& declared, const MeasuredData& data, const std::vector<std::string>& effects,
-              const FitOptions& options) {
-  const Scenario scenario = for_inner_model(declared, options);
+              const FitOptions& given) {
+  const Scenario scenario = for_inner_model(declared, given);
+  const FitOptions options = holding_sticking_restitution(scenario, given);
   if (!is_particle_model(options)) return fit_surrogate(scenario, data, effects, options, nullptr);
   FitResult start = fit_surrogate(scenario, data, effects, theory_of(options), nullptr);
   return refine(start, scenario.contact, data, effects, options);
 }
 
-Scenario second_contact_start(const Scenario& s) {
+FitOptions holding_sticking_restitution(const Scenario& s, const FitOptions& given) {
+  FitOptions o = given;
+  const std::string sticking = "contact.tangential_restitution";
+  for (const auto& key : o.freed)
+    if (key != sticking)
+      throw InputError(fmt::format("--free {}: not a parameter held by default; allowed {} (Walton's sticking beta_0)", key, sticking));
+  if (s.contact.tangential != TangentialModel::coulomb) return o;  // the constant model's beta: fitted anyway
+  if (!o.freed.count(sticking)) {
+    if (!o.fixed.count(sticking)) o.fixed[sticking] = s.contact.tangential_restitution;
+    return o;
+  }
+  if (o.fixed.count(sticking)) throw InputError(fmt::format("--free {0} and --fix {0}: choose one", sticking));
+  if (o.model == "dem" || (o.model == "theory" && s.theory.dem_contact_face))
+    throw InputError(fmt::format("--free {}: the {} does not read Walton's beta_0 (the DEM's tangential spring has none, and "
+                                 "[theory] dem_contact_face puts its beta(chi) in place of Walton's rule); allowed with "
+                                 "--model edmd, or theory without dem_contact_face",
+                                 sticking, o.model == "dem" ? "DEM" : "theory with dem_contact_face"));
+  return o;
+}
+
+Scenario second_contact_start(const Scenario& s, const FitOptions& options) {
   Scenario other = s;
   other.contact.normal_restitution = s.contact.normal_restitution > 0.85 ? 0.7 : 0.95;
   other.contact.friction_coefficient = s.contact.friction_coefficient > 0.3 ? 0.15 : 0.8;
-  if (s.contact.tangential == TangentialModel::constant)
+  if (!holding_sticking_restitution(s, options).fixed.count("contact.tangential_restitution"))
     other.contact.tangential_restitution = s.contact.tangential_restitution > 0.0 ? -0.3 : 0.5;
   return other;
 }
 
-Diagnosis diagnose(const Scenario& declared, const MeasuredData& data, const FitOptions& options) {
-  const Scenario scenario = for_inner_model(declared, options);
+Diagnosis diagnose(const Scenario& declared, const MeasuredData& data, const FitOptions& given) {
+  const Scenario scenario = for_inner_model(declared, given);
+  const FitOptions options = holding_sticking_restitution(scenario, given);
   Diagnosis d;
   d.declared_wall_restitution = scenario.wall.normal_restitution;
   std::vector<std::string> candidates = options.candidates;
@@ -1158,7 +1180,7 @@ Diagnosis diagnose(const Scenario& declared, const MeasuredData& data, const Fit
   const FitOptions theory = theory_of(options);
   FitResult start = fit_surrogate(scenario, data, chosen, theory, nullptr);
   if (!options.fixed.count("contact.normal_restitution") || !options.fixed.count("contact.friction_coefficient")) {
-    FitResult second = fit_surrogate(second_contact_start(scenario), data, chosen, theory, nullptr);
+    FitResult second = fit_surrogate(second_contact_start(scenario, options), data, chosen, theory, nullptr);
     if (second.chi2 < start.chi2) start = std::move(second);
   }
   const bool particles = is_particle_model(options);
@@ -1291,7 +1313,17 @@ std::string plausibility(const Diagnosis& d) {
       const double v = p.value;
       std::string note;
       const double tolerance = 1e-6 * (std::isinf(p.upper) ? std::abs(v) : p.upper - p.lower);
-      if (std::abs(v - p.upper) <= tolerance || std::abs(v - p.lower) <= tolerance)
+      const bool sticking_free = std::any_of(r->fitted.begin(), r->fitted.end(),
+                                             [](const FittedParameter& q) { return q.key == "contact.tangential_restitution"; });
+      const ContactLaw& c = r->scenario.contact;
+      // Walton's rule slides only where |g_t| > K |g_n| (theory notes section 3).
+      const double walton_k = c.friction_coefficient * (1 + c.normal_restitution) * (1 + 1 / r->scenario.particles.reduced_inertia()) /
+                              (1 + c.tangential_restitution);
+      if (p.key == "contact.friction_coefficient" && sticking_free && walton_k > 10)
+        note = fmt::format("with beta_0 free, K = mu(1+e)(1+1/q)/(1+beta_0) = {:.3g}: nearly every contact sticks, the tangential "
+                           "law is a constant beta = beta_0 = {:.3g}, and the energies hardly tell mu from beta_0",
+                           walton_k, c.tangential_restitution);
+      else if (std::abs(v - p.upper) <= tolerance || std::abs(v - p.lower) <= tolerance)
         note = "at its bound: the data ask for more than the range allows";
       else if (p.key == "contact.normal_restitution" && walls_follow_contact(r->scenario) && d.declared_wall_restitution > 0 &&
                std::abs(v - d.declared_wall_restitution) > 3 * std::max(p.sigma, 0.01))

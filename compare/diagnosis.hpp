@@ -6,6 +6,7 @@
 #include <functional>
 #include <map>
 #include <optional>
+#include <set>
 #include <string>
 #include <vector>
 
@@ -81,6 +82,7 @@ struct FitResult {
 struct FitOptions {
   std::string model = "theory";
   std::map<std::string, double> fixed;  // --fix KEY=VALUE
+  std::set<std::string> freed;          // --free KEY: a parameter held by default, fitted
   double significance_bic = 10.0;       // an effect is selected when it lowers BIC by more ("very strong", Kass & Raftery 1995)
   int max_effects = 2;
   std::vector<std::string> candidates;  // empty: every effect with a theory face or collision-model face
@@ -133,14 +135,21 @@ DifferenceGaussNewton difference_gauss_newton(
     const std::function<std::optional<Eigen::VectorXd>(const Eigen::VectorXd&, const std::string&)>& residual,
     double step, int budget);
 
+// The options with Walton's sticking beta_0 (contact.tangential_restitution under Coulomb
+// friction) held at the scenario's value unless --free names it. The free-cooling energies fix e
+// and one measure of the tangential law, hardly two: EDMD data of e = 0.8, mu = 0.5, beta_0 = 0.08
+// (16 realizations) fitted with beta_0 free ended at mu = 5 (its bound: always sticking) and
+// beta_0 = -0.017, at chi2/dof 0.75. Freeing it is an error where the inner model does not read
+// it: the DEM (its tangential spring has no beta_0) and the theory with [theory] dem_contact_face.
+FitOptions holding_sticking_restitution(const Scenario& s, const FitOptions& given);
+
 // The baseline's second start for the contact law, on the other side of the usual values (the
 // cooling curves of e and mu trade off, and one start can end in a side minimum): e, mu and,
-// where it is fitted (the constant tangential model), the tangential restitution. Under Coulomb
-// friction the tangential restitution is Walton's sticking beta_0, a property of the declared
-// material, and stays: moved to -0.3 until session 17, it changed the model itself (viscoelastic
-// hidden-effect data at 3e-4 s: the second start won and held the whole baseline at the wrong
-// beta_0, rms 0.062, where with the declared 0.08 it reaches 0.022).
-Scenario second_contact_start(const Scenario& s);
+// where it is fitted, the tangential restitution. Where holding_sticking_restitution holds
+// Walton's beta_0 it stays: moved to -0.3 regardless until session 17, it changed the model itself
+// (viscoelastic hidden-effect data at 3e-4 s: the second start won and held the whole baseline at
+// the wrong beta_0, rms 0.062, where with the declared 0.08 it reaches 0.022).
+Scenario second_contact_start(const Scenario& s, const FitOptions& options);
 
 // Whether the scenario's initial energies lie within 1e-3 .. 1e3 of the data's first ones (brought
 // to 3D by the observed degrees of freedom; an energy the data do not measure, or measure as zero,

@@ -169,6 +169,7 @@ struct FitCommandOptions {
   std::string config;
   std::string model = "theory";
   std::vector<std::string> fixes;
+  std::vector<std::string> frees;
   std::vector<std::string> overrides;
   std::vector<std::string> candidates;
   int max_effects = 2;
@@ -206,6 +207,7 @@ int fit_command(const FitCommandOptions& o) {
     }
     options.fixed[f.substr(0, eq)] = v;
   }
+  options.freed.insert(o.frees.begin(), o.frees.end());
   const auto start = std::chrono::steady_clock::now();
   const roughgas::compare::Diagnosis d = roughgas::compare::diagnose(s, data, options);
   roughgas::compare::write_diagnosis(d, data, o.output, ROUGHGAS_PYTHON);
@@ -309,6 +311,9 @@ int main(int argc, char** argv) {
       ->check(CLI::IsMember({"theory", "edmd", "dem"}))
       ->capture_default_str();
   fit_cmd->add_option("--fix", fitopt.fixes, "Hold a parameter: --fix contact.normal_restitution=0.8 (repeatable)");
+  fit_cmd->add_option("--free", fitopt.frees,
+                      "Fit a parameter held by default: --free contact.tangential_restitution (Walton's sticking beta_0; "
+                      "edmd, or theory without dem_contact_face)");
   fit_cmd->add_option("--set", fitopt.overrides, "Override a key of the --config scenario (repeatable)");
   std::vector<std::string> effect_names;
   for (const auto& e : roughgas::effect_library()) effect_names.push_back(e.name);

@@ -140,6 +140,7 @@ endif()
 run_ok("roughgas fit --max-effects 0" fit --data ${syn} --config ${SOURCE}/data/scenarios/hidden_effect.toml
        --max-effects 0 -o ${WORK}/fit_none -q)
 file(READ ${WORK}/fit_none/diagnosis.json json)
+set(json_none "${json}")
 string(JSON count LENGTH "${json}" candidates)
 string(JSON selected LENGTH "${json}" selected_effects)
 if(NOT count EQUAL 0 OR NOT selected EQUAL 0)
@@ -147,5 +148,19 @@ if(NOT count EQUAL 0 OR NOT selected EQUAL 0)
 endif()
 expect_failure("--candidates: rolling not in {air_drag_linear,air_drag_quadratic,rolling_resistance" fit --data ${syn} --candidates rolling
                -o ${WORK}/fit_bad)
+# --free: only Walton's beta_0, and only for an inner model that reads it; with it the baseline has
+# Walton's beta_0 among the baseline's fitted parameters, where without it it is held.
+expect_failure("--free contact.tangential_restitution: the DEM does not read Walton's beta_0" fit --data ${syn}
+               --config ${SOURCE}/data/scenarios/hidden_effect.toml --model dem --free contact.tangential_restitution -o ${WORK}/fit_bad)
+expect_failure("--free contact.normal_restitution: not a parameter held by default" fit --data ${syn}
+               --free contact.normal_restitution -o ${WORK}/fit_bad)
+run_ok("roughgas fit --free" fit --data ${syn} --config ${SOURCE}/data/scenarios/hidden_effect.toml --max-effects 0
+       --free contact.tangential_restitution -o ${WORK}/fit_free -q)
+file(READ ${WORK}/fit_free/diagnosis.json json)
+string(JSON freed ERROR_VARIABLE freed_error GET "${json}" baseline fitted contact.tangential_restitution value)
+string(JSON held ERROR_VARIABLE held_error GET "${json_none}" baseline fitted contact.tangential_restitution value)
+if(freed_error OR NOT held_error)
+  message(FATAL_ERROR "fit --free contact.tangential_restitution: fitted '${freed}' (${freed_error}); without --free '${held}'")
+endif()
 expect_failure("realizations: Value 1 not in range" synthesize ${SOURCE}/data/scenarios/hidden_effect.toml
                --realizations 1 -o ${WORK}/one.csv)

@@ -8,6 +8,7 @@
 
 #include "compare/diagnosis.hpp"
 #include "compare/synthetic.hpp"
+#include "core/error.hpp"
 #include "dem/impact.hpp"
 #include "kinetic_theory/box_model.hpp"
 
@@ -25,8 +26,8 @@ Scenario box_scenario() {
   return s;
 }
 
-MeasuredData synthetic(const Scenario& truth, std::uint64_t seed) {
-  MeasuredData d = measured_data_header(truth, "kinetic theory with 2 % Gaussian noise");
+MeasuredData synthetic(const Scenario& truth, std::uint64_t seed, double noise = 0.02) {
+  MeasuredData d = measured_data_header(truth, fmt::format("kinetic theory with {} % Gaussian noise", 100 * noise));
   std::vector<double> t;
   for (int k = 0; k <= 18; ++k) t.push_back(0.25 * k);
   const Series s = kinetic_theory::run(dem::with_dem_contact_face(truth), t);
@@ -35,8 +36,8 @@ MeasuredData synthetic(const Scenario& truth, std::uint64_t seed) {
   d.columns["time"] = t;
   for (auto [name, values] : {std::pair{"translational_energy", &s.translational_energy}, {"rotational_energy", &s.rotational_energy}}) {
     for (double v : *values) {
-      d.columns[name].push_back(v * (1 + 0.02 * g(rng)));
-      d.columns[std::string(name) + "_sigma"].push_back(0.02 * v);
+      d.columns[name].push_back(v * (1 + noise * g(rng)));
+      d.columns[std::string(name) + "_sigma"].push_back(noise * v);
     }
   }
   return d;
@@ -95,17 +96,68 @@ TEST(Diagnosis, TheoryFitCarriesTheDemContactFace) {
 }
 
 // The baseline's second start moves e and mu, and the tangential restitution only where it is a
-// fitted parameter: under Coulomb friction it is Walton's sticking beta_0 of the declared material.
-TEST(Diagnosis, SecondContactStartKeepsTheDeclaredStickingRestitution) {
+// fitted parameter: Walton's sticking beta_0 stays unless --free names it, and naming it is an
+// error where the inner model does not read it.
+TEST(Diagnosis, SecondContactStartMovesTheStickingRestitutionOnlyWhereItIsFitted) {
   Scenario coulomb = load_scenario(std::string(ROUGHGAS_SOURCE_DIR) + "/data/scenarios/hidden_effect.toml");
   ASSERT_EQ(coulomb.contact.tangential, TangentialModel::coulomb);
-  const Scenario other = second_contact_start(coulomb);
+  FitOptions edmd;
+  edmd.model = "edmd";
+  const Scenario other = second_contact_start(coulomb, edmd);
   EXPECT_EQ(other.contact.normal_restitution, 0.95);  // from the declared 0.8
   EXPECT_EQ(other.contact.friction_coefficient, 0.15);  // from 0.5
   EXPECT_EQ(other.contact.tangential_restitution, 0.08);  // the declared beta_0
+  EXPECT_EQ(holding_sticking_restitution(coulomb, edmd).fixed.at("contact.tangential_restitution"), 0.08);
+  FitOptions freed = edmd;
+  freed.freed.insert("contact.tangential_restitution");
+  EXPECT_EQ(second_contact_start(coulomb, freed).contact.tangential_restitution, -0.3);
+  EXPECT_FALSE(holding_sticking_restitution(coulomb, freed).fixed.count("contact.tangential_restitution"));
+  FitOptions dem = freed;
+  dem.model = "dem";
+  EXPECT_THROW(holding_sticking_restitution(coulomb, dem), InputError);
+  Scenario faced = coulomb;
+  faced.theory.dem_contact_face = true;
+  FitOptions theory;
+  theory.freed = freed.freed;
+  EXPECT_THROW(holding_sticking_restitution(faced, theory), InputError);
+  EXPECT_EQ(second_contact_start(coulomb, theory).contact.tangential_restitution, -0.3);
+  FitOptions both = freed;
+  both.fixed["contact.tangential_restitution"] = 0.1;
+  EXPECT_THROW(holding_sticking_restitution(coulomb, both), InputError);
+  FitOptions other_key;
+  other_key.freed.insert("contact.normal_restitution");
+  EXPECT_THROW(holding_sticking_restitution(coulomb, other_key), InputError);
   Scenario constant = coulomb;
   constant.contact.tangential = TangentialModel::constant;
-  EXPECT_EQ(second_contact_start(constant).contact.tangential_restitution, -0.3);  // fitted: the other side
+  EXPECT_EQ(second_contact_start(constant, FitOptions{}).contact.tangential_restitution, -0.3);  // fitted: the other side
+}
+
+// --free contact.tangential_restitution fits Walton's sticking beta_0 with e and mu: theory data
+// at beta_0 = -0.2 give it back from the scenario's 0.4, and e and mu with it (the three enter the Walton averages apart: theory notes
+// section 3, eta_0 and K). At 2 % noise on 19 points mu and beta_0 trade off (+-0.34 and +-0.5):
+// 0.2 % noise, as of the 256-realization ensembles the EDMD data are made of, separates them.
+TEST(Diagnosis, TheoryFitRecoversWaltonsStickingRestitution) {
+  Scenario truth = load_scenario(std::string(ROUGHGAS_SOURCE_DIR) + "/data/scenarios/drop57.toml");
+  truth.data.file.clear();
+  truth.contact.tangential_restitution = -0.2;
+  truth.contact.friction_coefficient = 0.3;
+  truth.wall = truth.contact;
+  const MeasuredData data = synthetic(truth, 4, 0.002);
+  const Scenario start = fit_scenario(data, load_scenario(std::string(ROUGHGAS_SOURCE_DIR) + "/data/scenarios/drop57.toml"));
+  ASSERT_EQ(start.contact.tangential_restitution, 0.4);
+  FitOptions o;
+  o.freed.insert("contact.tangential_restitution");
+  const FitResult r = fit(start, data, {}, o);
+  std::string table = fmt::format("chi2/dof {:.2f}:", r.chi2_per_dof);
+  for (const auto& p : r.fitted) table += fmt::format(" {}={:.4g}+-{:.2g}", p.key, p.value, p.sigma);
+  std::printf("%s\n", table.c_str());
+  ASSERT_EQ(r.fitted.size(), 5u) << table;
+  ASSERT_EQ(r.fitted[2].key, "contact.tangential_restitution") << table;
+  EXPECT_NEAR(r.fitted[0].value, 0.8, 3 * r.fitted[0].sigma + 0.002) << table;
+  EXPECT_NEAR(r.fitted[1].value, 0.3, 3 * r.fitted[1].sigma + 0.01) << table;
+  EXPECT_NEAR(r.fitted[2].value, -0.2, 3 * r.fitted[2].sigma + 0.01) << table;
+  EXPECT_LT(r.fitted[2].sigma, 0.15) << table;  // identified, not merely within a wide error
+  EXPECT_NEAR(r.chi2_per_dof, 1.0, 0.6) << table;
 }
 
 // The refinement's guard against trials decades from the data (Stokes drag at four times the
