@@ -252,8 +252,9 @@ Scenario with_faces_of(const Scenario& s, const std::string& model) {
 // Output space mapping (Bandler et al., IEEE Trans. MTT 52, 337 (2004)): the particle model
 // at parameters p is the theory at p times a correction c(t) = particle/theory measured at a
 // nearby p0. The theory carries the parameter dependence smoothly, the ensemble its bias
-// (Maxwellian closure, walls, finite N); ln c is smoothed by a least-squares cubic in
-// ln(1 + t/t1), t1 the data's first time step, so the ensemble's noise does not enter the fit.
+// (Maxwellian closure, walls, finite N); ln c is smoothed by a least-squares polynomial in
+// ln(1 + t/t1), t1 the data's first time step, so the ensemble's noise does not enter the fit: a
+// cubic, or of higher degree where the cubic's bias exceeds the ensemble's noise (smoothing_degree).
 EnsembleCorrection correction(const Scenario& s, const MeasuredData& d, const std::string& model) {
   const Scenario faced = with_faces_of(s, model);
   const Ensemble ensemble = ensemble_curves(faced, d, model);
@@ -265,22 +266,26 @@ EnsembleCorrection correction(const Scenario& s, const MeasuredData& d, const st
   out.noise_correlation = ensemble.noise_correlation;
   out.noise_spread = ensemble.noise_spread;
   out.realizations = std::max(1, s.run.realizations);
+  std::map<std::string, std::size_t> first_point;  // where each observable's points begin in noise_spread
+  std::size_t offset = 0;
+  for (const auto& o : observables(d)) {
+    first_point[o.name] = offset;
+    offset += o.value.size();
+  }
   for (const auto& [name, th] : theory) {
     const std::vector<double>& pa = particle.at(name);
-    std::vector<double> x, y;
+    std::vector<double> x, y, noise;
     for (std::size_t i = 0; i < th.size(); ++i)
       if (th[i] > 0 && pa[i] > 0) {
         x.push_back(std::log1p(time[i] / t1));
         y.push_back(std::log(pa[i] / th[i]));
+        // The standard error of ln(ensemble mean): one realization's spread over sqrt(R).
+        const auto at = first_point.find(name);
+        noise.push_back(at == first_point.end() || ensemble.noise_spread.empty()
+                            ? 0.0
+                            : ensemble.noise_spread[at->second + i] / (std::sqrt(static_cast<double>(out.realizations)) * pa[i]));
       }
-    const int degree = std::min<int>(3, static_cast<int>(x.size()) - 1);
-    Eigen::VectorXd coef = Eigen::VectorXd::Zero(std::max(degree + 1, 1));
-    if (degree >= 0) {
-      Eigen::MatrixXd a(x.size(), degree + 1);
-      for (std::size_t i = 0; i < x.size(); ++i)
-        for (int k = 0; k <= degree; ++k) a(i, k) = std::pow(x[i], k);
-      coef = a.colPivHouseholderQr().solve(Eigen::Map<const Eigen::VectorXd>(y.data(), y.size()));
-    }
+    const auto [degree, coef] = smoothing_polynomial(x, y, noise);
     for (double t : time) {
       double ln_c = 0;
       for (int k = 0; k <= degree; ++k) ln_c += coef[k] * std::pow(std::log1p(t / t1), k);
@@ -291,6 +296,32 @@ EnsembleCorrection correction(const Scenario& s, const MeasuredData& d, const st
 }
 
 }  // namespace
+
+std::pair<int, Eigen::VectorXd> smoothing_polynomial(const std::vector<double>& x, const std::vector<double>& y,
+                                                     const std::vector<double>& noise) {
+  constexpr int kLowest = 3, kHighest = 8;
+  constexpr double kBias = 4.0;
+  const Eigen::Map<const Eigen::VectorXd> yv(y.data(), static_cast<Eigen::Index>(y.size()));
+  const int n = static_cast<int>(x.size());
+  int counted = 0;
+  for (std::size_t i = 0; i < x.size(); ++i)
+    if (noise[i] > 0) ++counted;
+  int degree = std::min(kLowest, n - 1);
+  Eigen::VectorXd coef = Eigen::VectorXd::Zero(std::max(degree + 1, 1));
+  for (; degree >= 0; ++degree) {
+    Eigen::MatrixXd a(n, degree + 1);
+    for (int i = 0; i < n; ++i)
+      for (int k = 0; k <= degree; ++k) a(i, k) = std::pow(x[static_cast<std::size_t>(i)], k);
+    coef = a.colPivHouseholderQr().solve(yv);
+    if (degree >= kHighest || degree + 2 >= counted) break;
+    const Eigen::VectorXd r = yv - a * coef;
+    double chi2 = 0;
+    for (int i = 0; i < n; ++i)
+      if (noise[static_cast<std::size_t>(i)] > 0) chi2 += std::pow(r[i] / noise[static_cast<std::size_t>(i)], 2);
+    if (chi2 / (counted - degree - 1) < kBias) break;
+  }
+  return {std::max(degree, 0), coef};
+}
 
 DifferenceGaussNewton difference_gauss_newton(
     const Eigen::VectorXd& x0, const Eigen::VectorXd& r0,

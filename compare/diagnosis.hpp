@@ -8,6 +8,7 @@
 #include <optional>
 #include <set>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "compare/measured_data.hpp"
@@ -116,6 +117,17 @@ double generalized_chi2(const std::vector<double>& z, const std::vector<double>&
 // Where `s` lies along the secant's direction: 0 at its `from`, 1 at its `to`, kept in [-1, 2]
 // (beyond its two ensembles a linear ln c is a guess).
 double secant_position(const EnsembleCorrection::Secant& secant, const Scenario& s);
+
+// The least-squares polynomial in x through y of the lowest degree from 3 (up to 8) whose
+// residual is within the noise: chi2 per degree of freedom against `noise` below 4, a bias at most
+// twice the standard error (points without noise, t = 0, are fitted but not counted). A cubic
+// served every case until the viscoelastic spheres at 1.2e-3 s: there the EDMD's curve departs
+// from the theory's in shape, the cubic left chi2 per dof 94 in E_T against the EDMD ensemble's
+// own noise (1024 realizations), and the truth's own smoothed ensemble then missed its data by
+// chi2/dof 5.3 (its raw ensemble by 1.5 in E_T); degree 7 leaves 1.4. Without any noise (one
+// realization) the cubic. Returns the degree and its coefficients.
+std::pair<int, Eigen::VectorXd> smoothing_polynomial(const std::vector<double>& x, const std::vector<double>& y,
+                                                     const std::vector<double>& noise);
 
 // A derivative-free Gauss-Newton least-squares fit (Cartis & Roberts, Math. Program. Comput. 11,
 // 631 (2019)) of a residual that each evaluation measures, as a particle ensemble does: the

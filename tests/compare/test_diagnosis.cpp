@@ -248,6 +248,41 @@ TEST(Diagnosis, DifferenceGaussNewtonFindsHaffsLawFromItsOwnPoints) {
   EXPECT_GE(failed, 1);
 }
 
+// The correction's smoothing (compare/diagnosis.cpp, correction): a cubic where a cubic is within
+// the noise, and the lowest degree that is where it is not. Noise drawn from a seeded normal
+// distribution; the curves are analytic, so the bias left is known.
+TEST(Diagnosis, CorrectionSmoothingRaisesItsDegreeOnlyWhereTheCubicIsBiased) {
+  std::mt19937_64 rng(7);
+  std::normal_distribution<double> normal(0.0, 1.0);
+  std::vector<double> x, cubic, wavy, noise;
+  for (int i = 0; i < 49; ++i) {
+    const double xi = std::log1p(static_cast<double>(i));  // ln(1 + t/t1) on the data's 49 times
+    const double sigma = i == 0 ? 0.0 : 0.005;
+    x.push_back(xi);
+    noise.push_back(sigma);
+    cubic.push_back(0.1 - 0.05 * xi + 0.02 * xi * xi - 0.003 * xi * xi * xi + sigma * normal(rng));
+    // A transient a cubic in ln t cannot follow (the EDMD's viscoelastic gas against the theory's).
+    wavy.push_back(0.15 * std::exp(-xi * xi) * std::sin(3 * xi) + sigma * normal(rng));
+  }
+  const auto [d_cubic, c_cubic] = smoothing_polynomial(x, cubic, noise);
+  EXPECT_EQ(d_cubic, 3);
+  EXPECT_NEAR(c_cubic[3], -0.003, 0.002);
+  const auto [d_wavy, c_wavy] = smoothing_polynomial(x, wavy, noise);
+  EXPECT_GT(d_wavy, 3);
+  EXPECT_LT(d_wavy, 8);
+  double chi2 = 0;
+  for (std::size_t i = 1; i < x.size(); ++i) {
+    double fitted = 0;
+    for (int k = 0; k <= d_wavy; ++k) fitted += c_wavy[k] * std::pow(x[i], k);
+    chi2 += std::pow((wavy[i] - fitted) / noise[i], 2);
+  }
+  EXPECT_LT(chi2 / (48 - d_wavy - 1), 4.0) << "degree " << d_wavy;
+  std::printf("wavy: degree %d, chi2/dof %.2f\n", d_wavy, chi2 / (48 - d_wavy - 1));
+  // Without noise (one realization) there is nothing to judge the bias by: the cubic.
+  const auto [d_silent, c_silent] = smoothing_polynomial(x, wavy, std::vector<double>(x.size(), 0.0));
+  EXPECT_EQ(d_silent, 3);
+}
+
 // The particle-model fit (trust-region space mapping) on data made by the same particle model at
 // known parameters: it must give them back within their uncertainties. EDMD ensembles of the
 // hidden-effect box, the data's seeds other than the fit's.
