@@ -126,11 +126,10 @@ INSTANTIATE_TEST_SUITE_P(
         // truth itself near the halving bound). A window, not a threshold: below 1.5e-4 s the
         // spheres are nearly elastic over the record (at 1e-4 s seeds 105, 155 and 205 pass at
         // the bound, 0.012 -> 0.006, 0.014 -> 0.007, 0.015 -> 0.007; at 5e-5 s none, 0.009 -> 0.006
-        // on 105); from 1.5e-4 s to 9e-4 s all three pass (at 3e-4 s, the strength here, 0.021 ->
-        // 0.008, 0.007, 0.006); at 1.2e-3 s (factor 4) the impacts overdamp and e(g) flattens (the
-        // loss 1 - e^2 varies by 1.31 over the record's speeds at 6e-4 s, by 1.12 at 1.2e-3 s):
-        // seed 105 passes at the bound, 155 failed in session 15 (README "Viscoelastic spheres: a
-        // window"). 12 s, 49 points; 1-3 min.
+        // on 105); from 1.5e-4 s to 1.2e-3 s (factor 4) all three pass (at 3e-4 s, the strength
+        // here, 0.021 -> 0.008, 0.007, 0.006; at 1.2e-3 s since session 19's smoothing of the
+        // correction, 0.042 -> 0.008, 0.035 -> 0.008, 0.036 -> 0.006), though the impacts overdamp
+        // there and e(g) flattens (README "Viscoelastic spheres: a window"). 12 s, 49 points; 2-4 min.
         HiddenCase{"velocity_dependent_restitution", [](double f) { return std::vector<std::pair<std::string, double>>{{"dissipation_time", 3e-4 * f}}; }, 105, 256,
                    {"run.duration=12", "run.samples=49"}, "edmd", 1024},
         // Walls smoother and more elastic than the spheres: friction mu_w = 0.5 / (1 + 16 f). Found
