@@ -254,7 +254,7 @@ Scenario with_faces_of(const Scenario& s, const std::string& model) {
 // nearby p0. The theory carries the parameter dependence smoothly, the ensemble its bias
 // (Maxwellian closure, walls, finite N); ln c is smoothed by a least-squares polynomial in
 // ln(1 + t/t1), t1 the data's first time step, so the ensemble's noise does not enter the fit: a
-// cubic, or of higher degree where the cubic's bias exceeds the ensemble's noise (smoothing_degree).
+// cubic, or of higher degree where the cubic's bias exceeds the ensemble's noise (smoothing_polynomial).
 EnsembleCorrection correction(const Scenario& s, const MeasuredData& d, const std::string& model) {
   const Scenario faced = with_faces_of(s, model);
   const Ensemble ensemble = ensemble_curves(faced, d, model);
@@ -274,16 +274,17 @@ EnsembleCorrection correction(const Scenario& s, const MeasuredData& d, const st
   }
   for (const auto& [name, th] : theory) {
     const std::vector<double>& pa = particle.at(name);
+    const auto first = first_point.find(name);
+    const bool has_noise = first != first_point.end() && !ensemble.noise_spread.empty();
     std::vector<double> x, y, noise;
     for (std::size_t i = 0; i < th.size(); ++i)
       if (th[i] > 0 && pa[i] > 0) {
         x.push_back(std::log1p(time[i] / t1));
         y.push_back(std::log(pa[i] / th[i]));
         // The standard error of ln(ensemble mean): one realization's spread over sqrt(R).
-        const auto at = first_point.find(name);
-        noise.push_back(at == first_point.end() || ensemble.noise_spread.empty()
-                            ? 0.0
-                            : ensemble.noise_spread[at->second + i] / (std::sqrt(static_cast<double>(out.realizations)) * pa[i]));
+        noise.push_back(has_noise ? ensemble.noise_spread[first->second + i] /
+                                        (std::sqrt(static_cast<double>(out.realizations)) * pa[i])
+                                  : 0.0);
       }
     const auto [degree, coef] = smoothing_polynomial(x, y, noise);
     for (double t : time) {
