@@ -172,11 +172,35 @@ std::vector<Observed> observables(const MeasuredData& d) {
   }
   for (const char* name : {"collisions_particle", "collisions_wall"}) {
     if (!d.has(name)) continue;
-    // Counts per particle over N particles: Poisson, sigma = sqrt((count + 1)/N).
     Observed o{name, d[name], {}};
-    for (double v : o.value) o.sigma.push_back(std::sqrt((v + 1.0) / d.particles));
+    const std::string s = std::string(name) + "_sigma";
+    if (d.has(s)) {
+      o.sigma = d[s];
+    } else {  // counts per particle over N particles: Poisson, sigma = sqrt((count + 1)/N)
+      for (double v : o.value) o.sigma.push_back(std::sqrt((v + 1.0) / d.particles));
+    }
     out.push_back(std::move(o));
   }
+  return out;
+}
+
+// The sigmas of the weighted chi2 against a particle model's prediction: a collision count's
+// variance gains the ensemble's own, s^2/R (one realization's spread s over R realizations). The
+// correction's smoothing removes an energy's point-to-point noise, not a cumulative count's
+// drift, one random rate per realization that every later point carries; at ensembles the size
+// of the data's (EDMD recovery test, 16 and 16), count sigmas from the data alone fitted mu =
+// 0.37 +- 0.02 against the true 0.5, a fresh ensemble there at chi2/dof 2.0. The generalized chi2
+// has this noise in its covariance (noise_factor) and takes the data's sigmas.
+std::vector<Observed> weighted_observables(const MeasuredData& d, const EnsembleCorrection* c) {
+  std::vector<Observed> out = observables(d);
+  if (!c || c->noise_spread.empty()) return out;
+  const double realizations = std::max(1, c->realizations);
+  std::size_t k = 0;
+  for (auto& o : out)
+    for (double& sigma : o.sigma) {
+      const double s = c->noise_spread.at(k++);
+      if (o.name.rfind("collisions_", 0) == 0) sigma = std::sqrt(sigma * sigma + s * s / realizations);
+    }
   return out;
 }
 
@@ -431,17 +455,21 @@ bool surrogate_only(const std::string& key) { return key == "effects.residual_ac
 
 // Weighted chi2 of a scenario against the data (the theory, corrected when given).
 // (model - data)/sigma at every data point in observables() order, beside the sigmas.
+// z and sigma by the data's sigmas (the generalized chi2's), weighted_z by weighted_observables'.
 struct Standardized {
-  std::vector<double> z, sigma;
+  std::vector<double> z, sigma, weighted_z;
 };
 
-Standardized standardized(const Curves& pred, const MeasuredData& d) {
+Standardized standardized(const Curves& pred, const MeasuredData& d, const EnsembleCorrection* c) {
   Standardized out;
+  const std::vector<Observed> weighted = weighted_observables(d, c);
   for (const auto& o : observables(d))
     for (std::size_t i = 0; i < o.value.size(); ++i) {
       out.z.push_back((pred.at(o.name)[i] - o.value[i]) / o.sigma[i]);
       out.sigma.push_back(o.sigma[i]);
     }
+  for (const auto& o : weighted)
+    for (std::size_t i = 0; i < o.value.size(); ++i) out.weighted_z.push_back((pred.at(o.name)[i] - o.value[i]) / o.sigma[i]);
   return out;
 }
 
@@ -456,12 +484,12 @@ double chi2_of(const Scenario& s, const MeasuredData& d, const EnsembleCorrectio
   } catch (const std::exception&) {
     return kInf;
   }
-  const Standardized r = standardized(pred, d);
+  const Standardized r = standardized(pred, d, correction);
   double chi2 = 0;
   if (estimator == Estimator::generalized) {
     chi2 = generalized_chi2(r.z, r.sigma, correction);
   } else {
-    for (double z : r.z) chi2 += z * z;
+    for (double z : r.weighted_z) chi2 += z * z;
   }
   return std::isfinite(chi2) ? chi2 : kInf;
 }
@@ -591,7 +619,8 @@ struct Problem {
   const MeasuredData* data;
   FitOptions options;
   std::vector<FittedParameter> params;
-  std::vector<Observed> obs;
+  std::vector<Observed> obs;      // sigmas of the weighted chi2 (weighted_observables)
+  std::vector<double> data_sigma;  // the data's own, every point in observables() order (generalized chi2)
   std::size_t residual_count = 0;
   const EnsembleCorrection* correction = nullptr;  // particle models: the space-mapping correction
   // Estimator::generalized: the residuals whitened by S's Cholesky factor, w = L^{-1} z, so that
@@ -606,7 +635,8 @@ Problem make_problem(const Scenario& scenario, const MeasuredData& data, const F
   p.base = scenario;
   p.data = &data;
   p.options = options;
-  p.obs = observables(data);
+  p.obs = weighted_observables(data, correction);
+  for (const auto& o : observables(data)) p.data_sigma.insert(p.data_sigma.end(), o.sigma.begin(), o.sigma.end());
   for (const auto& o : p.obs) p.residual_count += o.value.size();
   p.correction = correction;
   return p;
@@ -639,7 +669,8 @@ int residual_function(const gsl_vector* x, void* params, gsl_vector* f) {
   Eigen::VectorXd z(static_cast<Eigen::Index>(p.residual_count));
   Eigen::Index k = 0;
   for (const auto& o : p.obs)
-    for (std::size_t i = 0; i < o.value.size(); ++i) z(k++) = (pred[o.name][i] - o.value[i]) / o.sigma[i];
+    for (std::size_t i = 0; i < o.value.size(); ++i, ++k)
+      z(k) = (pred[o.name][i] - o.value[i]) / (p.whitening ? p.data_sigma[static_cast<std::size_t>(k)] : o.sigma[i]);
   if (p.whitening) z = p.whitening->matrixL().solve(z);
   for (Eigen::Index i = 0; i < z.size(); ++i) gsl_vector_set(f, static_cast<std::size_t>(i), z(i));
   return GSL_SUCCESS;
@@ -655,13 +686,13 @@ FitResult evaluate(const Problem& p, const std::vector<FittedParameter>& fitted)
   if (p.correction) r.correction = *p.correction;
   double sum_rel = 0;
   int n_rel = 0;
-  std::vector<double> z, sigma;
+  std::vector<double> z, sigma;  // by the data's sigmas, for the generalized chi2
   for (const auto& o : p.obs) {
     auto& res = r.residual[o.name];
     for (std::size_t i = 0; i < o.value.size(); ++i) {
       res.push_back((r.prediction[o.name][i] - o.value[i]) / o.sigma[i]);
-      z.push_back(res.back());
-      sigma.push_back(o.sigma[i]);
+      sigma.push_back(p.data_sigma[z.size()]);
+      z.push_back((r.prediction[o.name][i] - o.value[i]) / sigma.back());
       r.chi2 += res.back() * res.back();  // summed in this order (bit-for-bit reproducible fits)
       if (o.value[i] > 0) {
         sum_rel += std::pow(r.prediction[o.name][i] / o.value[i] - 1.0, 2);
@@ -760,9 +791,7 @@ FitResult fit_surrogate(const Scenario& scenario, const MeasuredData& data, cons
                         Estimator estimator = Estimator::weighted) {
   Problem p = make_problem(scenario, data, options, correction);
   if (estimator == Estimator::generalized) {
-    std::vector<double> sigma;
-    for (const auto& o : p.obs) sigma.insert(sigma.end(), o.sigma.begin(), o.sigma.end());
-    p.whitening = noise_factor(sigma, correction);
+    p.whitening = noise_factor(p.data_sigma, correction);
   }
   p.params = baseline_parameters(scenario, options);
   for (const auto& name : effects) {
@@ -857,7 +886,7 @@ bool strength_significant(const FitResult& r, const std::string& effect, const M
   } catch (const std::exception&) {
     return true;  // the model cannot run without it
   }
-  const Standardized off_residuals = standardized(pred, data);
+  const Standardized off_residuals = standardized(pred, data, c);
   return generalized_chi2(off_residuals.z, off_residuals.sigma, c) - r.generalized_chi2 > options.significance_bic;
 }
 
@@ -1144,6 +1173,35 @@ std::vector<FittedParameter> walls_of_the_spheres(const FitResult& candidate, co
   return out;
 }
 
+// A wall_dissipation candidate's start that keeps the spheres of the declared contact law and
+// fits the walls and the initial energies alone (the corrected theory on `current`'s correction):
+// the hypothesis the effect stands for, spheres as declared and walls of their own. Every
+// parameter is freed again from there. The candidate's fit from the baseline's correction can
+// end where inelastic smooth spheres and elastic rough walls share the dissipation the other way
+// round (DEM hidden-effect data, seed 206: e = 0.64, mu = 0.02, e_w = 1, mu_w = 1.5, DEM chi2/dof
+// 3.4, where the truth's 0.8, 0.5, 0.95, 0.029 fit at 0.9). None where the contact is held.
+std::optional<AlternativeStart> walls_apart_from_declared_spheres(const FitResult& current, const ContactLaw& declared,
+                                                                  const MeasuredData& data,
+                                                                  const std::vector<std::string>& effects,
+                                                                  const FitOptions& options) {
+  const std::vector<std::pair<std::string, double>> spheres = {
+      {"contact.normal_restitution", declared.normal_restitution},
+      {"contact.friction_coefficient", declared.friction_coefficient}};
+  FitOptions held = options;
+  std::vector<FittedParameter> values;
+  for (const auto& [key, value] : spheres) {
+    if (options.fixed.count(key)) return std::nullopt;
+    held.fixed[key] = value;
+    values.push_back({key, value, 0.0, 0.0, 0.0});
+  }
+  Scenario s = current.scenario;
+  s.contact.normal_restitution = declared.normal_restitution;
+  s.contact.friction_coefficient = declared.friction_coefficient;
+  const FitResult walls = fit_surrogate(s, data, effects, held, &current.correction, Estimator::weighted);
+  values.insert(values.end(), walls.fitted.begin(), walls.fitted.end());
+  return AlternativeStart{std::move(values), "declared spheres"};
+}
+
 // The scenario as the fit's surrogate sees it: [theory] dem_contact_face puts the DEM contact's
 // beta(chi) in place of Walton's rule; the EDMD's collisions are Walton's rule itself, so its
 // surrogate keeps that whatever the flag says.
@@ -1260,7 +1318,11 @@ Diagnosis diagnose(const Scenario& declared, const MeasuredData& data, const Fit
       // the DEM's Hertz-Mindlin walls differ most where the walls differ from the spheres, and the
       // surrogate's optimum can lie farther from the particle model's than the model without walls.
       std::vector<AlternativeStart> starts;
-      if (best_name == "wall_dissipation") starts.push_back({walls_of_the_spheres(*best, current), "nested start"});
+      if (best_name == "wall_dissipation") {
+        starts.push_back({walls_of_the_spheres(*best, current), "nested start"});
+        if (std::optional<AlternativeStart> a = walls_apart_from_declared_spheres(current, scenario.contact, data, with, options))
+          starts.push_back(std::move(*a));
+      }
       // And from the uncorrected theory's own fit with the effect: the correction was measured at
       // the model without it, which can lie far from the data (Stokes drag at twice the test's
       // strength: the baseline at rms 0.55, e near 0) where the particle model departs from the

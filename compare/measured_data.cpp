@@ -18,7 +18,7 @@ namespace roughgas::compare {
 
 const std::vector<std::string> kMeasuredColumns = {
     "time", "translational_energy", "translational_energy_sigma", "rotational_energy", "rotational_energy_sigma",
-    "collisions_particle", "collisions_wall"};
+    "collisions_particle", "collisions_particle_sigma", "collisions_wall", "collisions_wall_sigma"};
 
 namespace {
 
@@ -112,7 +112,7 @@ void check_values(const MeasuredData& d, const std::string& path, LineOf line_of
                                      values[i] < 0 ? "negative" : "zero", sigma ? "a positive uncertainty" : "a value >= 0"));
     }
   }
-  for (const char* base : {"translational_energy", "rotational_energy"})
+  for (const char* base : {"translational_energy", "rotational_energy", "collisions_particle", "collisions_wall"})
     if (d.has(std::string(base) + "_sigma") && !d.has(base))
       throw InputError(fmt::format("{}: column '{}_sigma' without the column '{}'", path, base, base));
 }

@@ -48,8 +48,16 @@ MeasuredData synthesize(const Scenario& scenario, const SyntheticOptions& o) {
     for (std::size_t i = 0; i < mean.size(); ++i) sigma.push_back(std::max(se[i], o.relative_error_floor * mean[i]));
     d.columns[name] = mean;
   }
-  d.columns["collisions_particle"] = r.mean.at("collisions_particle");
-  d.columns["collisions_wall"] = r.mean.at("collisions_wall");
+  for (const char* name : {"collisions_particle", "collisions_wall"}) {
+    const auto& mean = r.mean.at(name);
+    const auto& se = r.standard_error.at(name);
+    // Floored also by one collision of the ensemble (1/(N R) per particle): at t = 0 there is none.
+    const double one_collision = 1.0 / (static_cast<double>(s.particles.count) * o.realizations);
+    auto& sigma = d.columns[std::string(name) + "_sigma"];
+    for (std::size_t i = 0; i < mean.size(); ++i)
+      sigma.push_back(std::max({se[i], o.relative_error_floor * mean[i], one_collision}));
+    d.columns[name] = mean;
+  }
   return d;
 }
 

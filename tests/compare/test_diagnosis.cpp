@@ -4,6 +4,7 @@
 #include <fmt/format.h>
 
 #include <cmath>
+#include <functional>
 #include <random>
 
 #include "compare/diagnosis.hpp"
@@ -93,6 +94,26 @@ TEST(Diagnosis, TheoryFitCarriesTheDemContactFace) {
   EXPECT_NEAR(r.fitted[0].value, 0.8, 3 * r.fitted[0].sigma) << table;
   EXPECT_NEAR(r.fitted[1].value, 0.5, 3 * r.fitted[1].sigma) << table;
   EXPECT_NEAR(r.chi2_per_dof, 1.0, 0.6) << table;  // 2 % noise, 2 % sigmas
+}
+
+// A count's sigma is its column where the file has one (roughgas synthesize writes the ensemble's
+// standard error), else Poisson over the N spheres: the residual in sigmas times that sigma is
+// model - data.
+TEST(Diagnosis, CollisionCountsAreWeightedByTheirSigmaColumnOrPoissonOverN) {
+  const Scenario truth = box_scenario();
+  MeasuredData data = synthetic(truth, 5);
+  const Series s = kinetic_theory::run(dem::with_dem_contact_face(truth), data.time());
+  for (double n : s.collisions_wall) data.columns["collisions_wall"].push_back(1.1 * n);
+  const auto check = [&](const std::function<double(double)>& sigma_of) {
+    const FitResult r = fit(fit_scenario(data, truth), data, {}, FitOptions{});
+    const std::vector<double>& counts = data["collisions_wall"];
+    for (std::size_t i = 0; i < counts.size(); ++i)
+      EXPECT_NEAR(r.residual.at("collisions_wall")[i] * sigma_of(counts[i]), r.prediction.at("collisions_wall")[i] - counts[i],
+                  1e-9 * (1 + counts[i]));
+  };
+  check([&](double n) { return std::sqrt((n + 1) / data.particles); });
+  data.columns["collisions_wall_sigma"] = std::vector<double>(data.time().size(), 0.05);
+  check([](double) { return 0.05; });
 }
 
 // The baseline's second start moves e and mu, and the tangential restitution only where it is a

@@ -2,6 +2,7 @@
 // with the line and what was expected.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <fstream>
@@ -50,7 +51,8 @@ TEST(MeasuredData, ShippedReconstructionsParse) {
     EXPECT_EQ(d.observed_translational_dof, 2);
     EXPECT_EQ(d.translational_axes(), (std::vector<int>{0, 2}));
     EXPECT_NE(d.source.find("RECONSTRUCTED"), std::string::npos);
-    for (const auto& c : kMeasuredColumns) EXPECT_TRUE(d.has(c)) << c;
+    for (const auto& c : kMeasuredColumns)  // the reconstruction gives no sigma for its counts
+      EXPECT_EQ(d.has(c), c.find("collisions_") != 0 || c.find("_sigma") == std::string::npos) << c;
     // The reconstruction is the paper's fit: N_pp/N_wall = 3.65/2.15.
     EXPECT_NEAR(d["collisions_particle"].back() / d["collisions_wall"].back(), 3.65 / 2.15, 1e-3);
   }
@@ -108,6 +110,9 @@ TEST(MeasuredData, MalformedFilesAreRefusedWithTheLine) {
   EXPECT_NE(error_of("j.csv", kHeader + "time,translational_energy,translational_energy_sigma\n0,1e-3,0\n")
                 .find("translational_energy_sigma = 0 is zero"),
             std::string::npos);
+  EXPECT_NE(error_of("k.csv", kHeader + "time,collisions_wall_sigma\n0,0.1\n")
+                .find("column 'collisions_wall_sigma' without the column 'collisions_wall'"),
+            std::string::npos);
 }
 
 // Synthetic data from a particle ensemble: the file reads back, the ensemble mean is what the
@@ -133,6 +138,10 @@ TEST(MeasuredData, SynthesizedEnsembleReadsBackAndIsTheEnsembleMean) {
     const double se = std::abs(a.translational_energy[i] - b.translational_energy[i]) / 2.0;  // sd/sqrt(2) of two
     EXPECT_NEAR(back["translational_energy_sigma"][i], std::max(se, 0.01 * mean), 1e-9 * mean + 1e-9 * se);
     EXPECT_NEAR(back["collisions_particle"][i], 0.5 * (a.collisions_particle[i] + b.collisions_particle[i]), 1e-9);
+    // The counts' sigma likewise, floored also by one collision of the ensemble (t = 0 has none).
+    const double count_mean = 0.5 * (a.collisions_wall[i] + b.collisions_wall[i]);
+    const double count_se = std::abs(a.collisions_wall[i] - b.collisions_wall[i]) / 2.0;
+    EXPECT_NEAR(back["collisions_wall_sigma"][i], std::max({count_se, 0.01 * count_mean, 1.0 / (57 * 2)}), 1e-9);
   }
   o.realizations = 1;
   EXPECT_THROW(synthesize(s, o), InputError);
