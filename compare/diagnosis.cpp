@@ -15,6 +15,7 @@
 #include <fstream>
 #include <functional>
 #include <limits>
+#include <numeric>
 #include <nlohmann/json.hpp>
 #include <sstream>
 #include <utility>
@@ -189,18 +190,25 @@ std::vector<Observed> observables(const MeasuredData& d) {
 // correction's smoothing removes an energy's point-to-point noise, not a cumulative count's
 // drift, one random rate per realization that every later point carries; at ensembles the size
 // of the data's (EDMD recovery test, 16 and 16), count sigmas from the data alone fitted mu =
-// 0.37 +- 0.02 against the true 0.5, a fresh ensemble there at chi2/dof 2.0. The generalized chi2
+// 0.37 +- 0.02 against the true 0.5, a fresh ensemble there at chi2/dof 2.0. Only where the file
+// gives the count's sigma (an ensemble's standard error, as synthesize writes): the Poisson sigma
+// of a file without one is a single run's scatter over N spheres, sqrt(R) times the ensemble's
+// noise already, and the fits of such files are those the README reports (with the term, the
+// seed case's drop57 (a) EDMD fit chose Newton drag alone at 60 kg/m3 where it chose rolling
+// resistance: about 1/R more count variance, R = 16, moves a choice that close). The generalized chi2
 // has this noise in its covariance (noise_factor) and takes the data's sigmas.
 std::vector<Observed> weighted_observables(const MeasuredData& d, const EnsembleCorrection* c) {
   std::vector<Observed> out = observables(d);
   if (!c || c->noise_spread.empty()) return out;
   const double realizations = std::max(1, c->realizations);
   std::size_t k = 0;
-  for (auto& o : out)
+  for (auto& o : out) {
+    const bool own_sigma = o.name.rfind("collisions_", 0) == 0 && d.has(o.name + "_sigma");
     for (double& sigma : o.sigma) {
       const double s = c->noise_spread.at(k++);
-      if (o.name.rfind("collisions_", 0) == 0) sigma = std::sqrt(sigma * sigma + s * s / realizations);
+      if (own_sigma) sigma = std::sqrt(sigma * sigma + s * s / realizations);
     }
+  }
   return out;
 }
 
@@ -916,10 +924,13 @@ std::optional<FitResult> particle_trial(const Scenario& around, const std::vecto
   }
 }
 
-// Another point the refinement may start from, if the particle model fits better there.
+// Another point the refinement may start from, if the particle model fits better there; the
+// keys its first space mapping holds at these values (the hypothesis the start stands for),
+// freed for a second.
 struct AlternativeStart {
   std::vector<FittedParameter> values;
   std::string label;
+  std::vector<std::string> held_first = {};
 };
 
 // ln(a/b), point by point, of two corrections' factors.
@@ -1112,6 +1123,7 @@ FitResult refine(const FitResult& start, const ContactLaw& declared, const Measu
                  const std::vector<std::string>& effects, const FitOptions& options,
                  const std::vector<AlternativeStart>& also_from = {}) {
   std::vector<FitResult> starts = {particle_fit_at(start.scenario, start.fitted, data, options)};
+  std::vector<std::vector<std::string>> held = {{}};  // held_first, by start
   for (const AlternativeStart& a : also_from) {
     std::vector<FittedParameter> values = starts.front().fitted;
     for (auto& q : values)
@@ -1126,17 +1138,38 @@ FitResult refine(const FitResult& start, const ContactLaw& declared, const Measu
       fmt::print(stderr, "  {} space mapping [{}]: chi2/dof {:.2f} at the surrogate's optimum, {:.2f} at the {}\n",
                  options.model, fmt::join(effects, ", "), starts.front().chi2_per_dof, other ? other->chi2_per_dof : kInf,
                  a.label);
-    if (other) starts.push_back(std::move(*other));
+    if (other) {
+      starts.push_back(std::move(*other));
+      held.push_back(a.held_first);
+    }
   }
-  std::stable_sort(starts.begin(), starts.end(), [](const FitResult& a, const FitResult& b) { return a.chi2 < b.chi2; });
+  std::vector<std::size_t> order(starts.size());
+  std::iota(order.begin(), order.end(), 0);
+  std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return starts[a].chi2 < starts[b].chi2; });
   std::optional<FitResult> current;
   MappingEnd kept = MappingEnd::stuck;  // how the kept result's space mapping ended
-  for (std::size_t k = 0; k < starts.size(); ++k) {
+  for (std::size_t k = 0; k < order.size(); ++k) {
     if (k > 0 && options.progress)
       fmt::print(stderr, "  {} space mapping [{}]: stuck; from the next start, chi2/dof {:.2f}\n", options.model,
-                 fmt::join(effects, ", "), starts[k].chi2_per_dof);
+                 fmt::join(effects, ", "), starts[order[k]].chi2_per_dof);
+    FitResult r = std::move(starts[order[k]]);
+    // With the start's hypothesis held first: from the declared spheres with every parameter
+    // free, the corrected theory proposed the swapped basin again (DEM hidden-effect data, seed
+    // 206: e = 1, mu = 1.16 at every trial, all rejected), and the fit ended with walls short of
+    // the truth's (e_w 0.90 against 0.95, rms 0.052 against the halving bound 0.046).
+    MappingEnd first = MappingEnd::stuck;
+    if (!held[order[k]].empty()) {
+      FitOptions holding = options;
+      for (const auto& q : r.fitted)
+        if (std::find(held[order[k]].begin(), held[order[k]].end(), q.key) != held[order[k]].end()) holding.fixed[q.key] = q.value;
+      r = space_map(std::move(r), declared, data, effects, holding, first);
+      if (options.progress)
+        fmt::print(stderr, "  {} space mapping [{}]: with {} held, chi2/dof {:.2f}; every parameter freed\n", options.model,
+                   fmt::join(effects, ", "), fmt::join(held[order[k]], ", "), r.chi2_per_dof);
+    }
     MappingEnd end = MappingEnd::stuck;
-    FitResult r = space_map(std::move(starts[k]), declared, data, effects, options, end);
+    r = space_map(std::move(r), declared, data, effects, options, end);
+    if (end == MappingEnd::stuck && first != MappingEnd::stuck) end = MappingEnd::short_of_it;
     if (!current || r.chi2 < current->chi2) {
       current = std::move(r);
       kept = end;
@@ -1175,8 +1208,8 @@ std::vector<FittedParameter> walls_of_the_spheres(const FitResult& candidate, co
 
 // A wall_dissipation candidate's start that keeps the spheres of the declared contact law and
 // fits the walls and the initial energies alone (the corrected theory on `current`'s correction):
-// the hypothesis the effect stands for, spheres as declared and walls of their own. Every
-// parameter is freed again from there. The candidate's fit from the baseline's correction can
+// the hypothesis the effect stands for, spheres as declared and walls of their own. The
+// refinement's first space mapping keeps the spheres held, its second frees every parameter. The candidate's fit from the baseline's correction can
 // end where inelastic smooth spheres and elastic rough walls share the dissipation the other way
 // round (DEM hidden-effect data, seed 206: e = 0.64, mu = 0.02, e_w = 1, mu_w = 1.5, DEM chi2/dof
 // 3.4, where the truth's 0.8, 0.5, 0.95, 0.029 fit at 0.9). None where the contact is held.
@@ -1199,7 +1232,7 @@ std::optional<AlternativeStart> walls_apart_from_declared_spheres(const FitResul
   s.contact.friction_coefficient = declared.friction_coefficient;
   const FitResult walls = fit_surrogate(s, data, effects, held, &current.correction, Estimator::weighted);
   values.insert(values.end(), walls.fitted.begin(), walls.fitted.end());
-  return AlternativeStart{std::move(values), "declared spheres"};
+  return AlternativeStart{std::move(values), "declared spheres", {spheres[0].first, spheres[1].first}};
 }
 
 // The scenario as the fit's surrogate sees it: [theory] dem_contact_face puts the DEM contact's
