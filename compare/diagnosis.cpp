@@ -195,8 +195,8 @@ std::vector<Observed> observables(const MeasuredData& d) {
 // of a file without one is a single run's scatter over N spheres, sqrt(R) times the ensemble's
 // noise already, and the fits of such files are those the README reports (with the term, the
 // seed case's drop57 (a) EDMD fit chose Newton drag alone at 60 kg/m3 where it chose rolling
-// resistance: about 1/R more count variance, R = 16, moves a choice that close). The generalized chi2
-// has this noise in its covariance (noise_factor) and takes the data's sigmas.
+// resistance: about 1/R more count variance, R = 16, moves a choice that close). The generalized
+// chi2 has this noise in its covariance (noise_factor) and takes the data's sigmas.
 std::vector<Observed> weighted_observables(const MeasuredData& d, const EnsembleCorrection* c) {
   std::vector<Observed> out = observables(d);
   if (!c || c->noise_spread.empty()) return out;
@@ -1209,10 +1209,11 @@ std::vector<FittedParameter> walls_of_the_spheres(const FitResult& candidate, co
 // A wall_dissipation candidate's start that keeps the spheres of the declared contact law and
 // fits the walls and the initial energies alone (the corrected theory on `current`'s correction):
 // the hypothesis the effect stands for, spheres as declared and walls of their own. The
-// refinement's first space mapping keeps the spheres held, its second frees every parameter. The candidate's fit from the baseline's correction can
-// end where inelastic smooth spheres and elastic rough walls share the dissipation the other way
-// round (DEM hidden-effect data, seed 206: e = 0.64, mu = 0.02, e_w = 1, mu_w = 1.5, DEM chi2/dof
-// 3.4, where the truth's 0.8, 0.5, 0.95, 0.029 fit at 0.9). None where the contact is held.
+// refinement's first space mapping keeps the spheres held, its second frees every parameter. The
+// candidate's fit from the baseline's correction can end where inelastic smooth spheres and
+// elastic rough walls share the dissipation the other way round (DEM hidden-effect data, seed 206:
+// e = 0.64, mu = 0.02, e_w = 1, mu_w = 1.5, DEM chi2/dof 3.4, where the truth's 0.8, 0.5, 0.95,
+// 0.029 fit at 0.9). None where the contact is held.
 std::optional<AlternativeStart> walls_apart_from_declared_spheres(const FitResult& current, const ContactLaw& declared,
                                                                   const MeasuredData& data,
                                                                   const std::vector<std::string>& effects,
