@@ -15,7 +15,6 @@
 #include <fstream>
 #include <functional>
 #include <limits>
-#include <numeric>
 #include <nlohmann/json.hpp>
 #include <sstream>
 #include <utility>
@@ -461,23 +460,19 @@ bool is_free(const std::string& effect, const std::string& parameter) {
 // particle models do not read (dem::ignored_keys).
 bool surrogate_only(const std::string& key) { return key == "effects.residual_acceleration.stream_dissipation"; }
 
-// Weighted chi2 of a scenario against the data (the theory, corrected when given).
-// (model - data)/sigma at every data point in observables() order, beside the sigmas.
-// z and sigma by the data's sigmas (the generalized chi2's), weighted_z by weighted_observables'.
+// (model - data)/sigma at every data point in observables() order, beside the sigmas: the data's
+// own (observables, the generalized chi2's) or the weighted chi2's (weighted_observables).
 struct Standardized {
-  std::vector<double> z, sigma, weighted_z;
+  std::vector<double> z, sigma;
 };
 
-Standardized standardized(const Curves& pred, const MeasuredData& d, const EnsembleCorrection* c) {
+Standardized standardized(const Curves& pred, const std::vector<Observed>& observed) {
   Standardized out;
-  const std::vector<Observed> weighted = weighted_observables(d, c);
-  for (const auto& o : observables(d))
+  for (const auto& o : observed)
     for (std::size_t i = 0; i < o.value.size(); ++i) {
       out.z.push_back((pred.at(o.name)[i] - o.value[i]) / o.sigma[i]);
       out.sigma.push_back(o.sigma[i]);
     }
-  for (const auto& o : weighted)
-    for (std::size_t i = 0; i < o.value.size(); ++i) out.weighted_z.push_back((pred.at(o.name)[i] - o.value[i]) / o.sigma[i]);
   return out;
 }
 
@@ -492,12 +487,12 @@ double chi2_of(const Scenario& s, const MeasuredData& d, const EnsembleCorrectio
   } catch (const std::exception&) {
     return kInf;
   }
-  const Standardized r = standardized(pred, d, correction);
   double chi2 = 0;
   if (estimator == Estimator::generalized) {
+    const Standardized r = standardized(pred, observables(d));
     chi2 = generalized_chi2(r.z, r.sigma, correction);
   } else {
-    for (double z : r.weighted_z) chi2 += z * z;
+    for (double z : standardized(pred, weighted_observables(d, correction)).z) chi2 += z * z;
   }
   return std::isfinite(chi2) ? chi2 : kInf;
 }
@@ -894,7 +889,7 @@ bool strength_significant(const FitResult& r, const std::string& effect, const M
   } catch (const std::exception&) {
     return true;  // the model cannot run without it
   }
-  const Standardized off_residuals = standardized(pred, data, c);
+  const Standardized off_residuals = standardized(pred, observables(data));
   return generalized_chi2(off_residuals.z, off_residuals.sigma, c) - r.generalized_chi2 > options.significance_bic;
 }
 
@@ -1122,10 +1117,13 @@ FitResult particle_gauss_newton(FitResult current, const MeasuredData& data, con
 FitResult refine(const FitResult& start, const ContactLaw& declared, const MeasuredData& data,
                  const std::vector<std::string>& effects, const FitOptions& options,
                  const std::vector<AlternativeStart>& also_from = {}) {
-  std::vector<FitResult> starts = {particle_fit_at(start.scenario, start.fitted, data, options)};
-  std::vector<std::vector<std::string>> held = {{}};  // held_first, by start
+  struct Start {
+    FitResult at;
+    std::vector<std::string> held_first;  // AlternativeStart's
+  };
+  std::vector<Start> starts = {{particle_fit_at(start.scenario, start.fitted, data, options), {}}};
   for (const AlternativeStart& a : also_from) {
-    std::vector<FittedParameter> values = starts.front().fitted;
+    std::vector<FittedParameter> values = starts.front().at.fitted;
     for (auto& q : values)
       for (const auto& r : a.values)
         if (r.key == q.key) q.value = r.value;
@@ -1136,36 +1134,32 @@ FitResult refine(const FitResult& start, const ContactLaw& declared, const Measu
     }
     if (options.progress)
       fmt::print(stderr, "  {} space mapping [{}]: chi2/dof {:.2f} at the surrogate's optimum, {:.2f} at the {}\n",
-                 options.model, fmt::join(effects, ", "), starts.front().chi2_per_dof, other ? other->chi2_per_dof : kInf,
+                 options.model, fmt::join(effects, ", "), starts.front().at.chi2_per_dof, other ? other->chi2_per_dof : kInf,
                  a.label);
-    if (other) {
-      starts.push_back(std::move(*other));
-      held.push_back(a.held_first);
-    }
+    if (other) starts.push_back({std::move(*other), a.held_first});
   }
-  std::vector<std::size_t> order(starts.size());
-  std::iota(order.begin(), order.end(), 0);
-  std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return starts[a].chi2 < starts[b].chi2; });
+  std::stable_sort(starts.begin(), starts.end(), [](const Start& a, const Start& b) { return a.at.chi2 < b.at.chi2; });
   std::optional<FitResult> current;
   MappingEnd kept = MappingEnd::stuck;  // how the kept result's space mapping ended
-  for (std::size_t k = 0; k < order.size(); ++k) {
+  for (std::size_t k = 0; k < starts.size(); ++k) {
     if (k > 0 && options.progress)
       fmt::print(stderr, "  {} space mapping [{}]: stuck; from the next start, chi2/dof {:.2f}\n", options.model,
-                 fmt::join(effects, ", "), starts[order[k]].chi2_per_dof);
-    FitResult r = std::move(starts[order[k]]);
+                 fmt::join(effects, ", "), starts[k].at.chi2_per_dof);
+    FitResult r = std::move(starts[k].at);
+    const std::vector<std::string>& held = starts[k].held_first;
     // With the start's hypothesis held first: from the declared spheres with every parameter
     // free, the corrected theory proposed the swapped basin again (DEM hidden-effect data, seed
     // 206: e = 1, mu = 1.16 at every trial, all rejected), and the fit ended with walls short of
     // the truth's (e_w 0.90 against 0.95, rms 0.052 against the halving bound 0.046).
     MappingEnd first = MappingEnd::stuck;
-    if (!held[order[k]].empty()) {
+    if (!held.empty()) {
       FitOptions holding = options;
       for (const auto& q : r.fitted)
-        if (std::find(held[order[k]].begin(), held[order[k]].end(), q.key) != held[order[k]].end()) holding.fixed[q.key] = q.value;
+        if (std::find(held.begin(), held.end(), q.key) != held.end()) holding.fixed[q.key] = q.value;
       r = space_map(std::move(r), declared, data, effects, holding, first);
       if (options.progress)
         fmt::print(stderr, "  {} space mapping [{}]: with {} held, chi2/dof {:.2f}; every parameter freed\n", options.model,
-                   fmt::join(effects, ", "), fmt::join(held[order[k]], ", "), r.chi2_per_dof);
+                   fmt::join(effects, ", "), fmt::join(held, ", "), r.chi2_per_dof);
     }
     MappingEnd end = MappingEnd::stuck;
     r = space_map(std::move(r), declared, data, effects, options, end);
