@@ -15,6 +15,7 @@
 #include <fstream>
 #include <functional>
 #include <limits>
+#include <numbers>
 #include <nlohmann/json.hpp>
 #include <sstream>
 #include <utility>
@@ -24,6 +25,7 @@
 #include "dem/impact.hpp"
 #include "edmd/engine.hpp"
 #include "kinetic_theory/box_model.hpp"
+#include "kinetic_theory/homogeneous_cooling.hpp"
 
 namespace roughgas::compare {
 
@@ -1249,15 +1251,16 @@ FitOptions theory_of(const FitOptions& o) {
 
 FitResult fit(const Scenario& declared, const MeasuredData& data, const std::vector<std::string>& effects,
               const FitOptions& given) {
-  const Scenario scenario = for_inner_model(declared, given);
-  const FitOptions options = holding_sticking_restitution(scenario, given);
+  const FitOptions resolved = with_inner_model(declared, given);
+  const Scenario scenario = for_inner_model(declared, resolved);
+  const FitOptions options = holding_sticking_restitution(scenario, resolved);
   if (!is_particle_model(options)) return fit_surrogate(scenario, data, effects, options, nullptr);
   FitResult start = fit_surrogate(scenario, data, effects, theory_of(options), nullptr);
   return refine(start, scenario.contact, data, effects, options);
 }
 
 FitOptions holding_sticking_restitution(const Scenario& s, const FitOptions& given) {
-  FitOptions o = given;
+  FitOptions o = with_inner_model(s, given);
   const std::string sticking = "contact.tangential_restitution";
   for (const auto& key : o.freed)
     if (key != sticking)
@@ -1285,10 +1288,127 @@ Scenario second_contact_start(const Scenario& s, const FitOptions& options) {
   return other;
 }
 
+std::pair<std::string, std::string> default_inner_model(const Scenario& s) {
+  if (s.theory.dem_contact_face)
+    return {"theory", "the declared law is the DEM contact's beta(chi) ([theory] dem_contact_face), which the EDMD does "
+                      "not run; --model dem fits the DEM itself"};
+  if (s.particles.count > kAutoEdmdParticles)
+    return {"theory", fmt::format("{} spheres, more than the {} an EDMD ensemble fit runs by default; --model edmd fits "
+                                  "them anyway",
+                                  s.particles.count, kAutoEdmdParticles)};
+  return {"edmd", fmt::format("the exact hard-sphere model of the declared {} law at N = {}",
+                              s.contact.tangential == TangentialModel::coulomb ? "Coulomb (Walton)" : "constant tangential restitution",
+                              s.particles.count)};
+}
+
+FitOptions with_inner_model(const Scenario& s, const FitOptions& given) {
+  FitOptions o = given;
+  if (o.model == "auto") o.model = default_inner_model(s).first;
+  return o;
+}
+
+namespace {
+
+// The measure the user reads of a fit, and of the fit it is compared with (fits_better).
+struct Judged {
+  double chi2_per_dof, rms;
+};
+std::pair<Judged, Judged> judged(const FitResult& a, const FitResult& b) {
+  const bool fresh = a.verification.done && b.verification.done;
+  const auto of = [&](const FitResult& r) {
+    return fresh ? Judged{r.verification.chi2_per_dof, r.verification.rms_relative_error}
+                 : Judged{r.chi2_per_dof, r.rms_relative_error};
+  };
+  return {of(a), of(b)};
+}
+
+RejectedEffect rejection(const std::string& effect, const FitResult& with, const FitResult& without) {
+  const auto [w, wo] = judged(with, without);
+  return {effect, wo.chi2_per_dof, w.chi2_per_dof, wo.rms, w.rms};
+}
+
+}  // namespace
+
+bool fits_better(const FitResult& with, const FitResult& without) {
+  const auto [w, wo] = judged(with, without);
+  return w.chi2_per_dof < wo.chi2_per_dof && w.rms <= wo.rms;
+}
+
+std::optional<UnexplainedResidual> unexplained_residual(const FitResult& r, const MeasuredData& data) {
+  if (!(r.chi2_per_dof > kUnexplainedChi2)) return std::nullopt;
+  UnexplainedResidual u{r.chi2_per_dof, {}};
+  const std::vector<double>& time = data.time();
+  for (const ResidualStructure& s : r.structure) {
+    if (!s.systematic) continue;
+    const std::vector<double>& z = r.residual.at(s.observable);
+    ObservableExcess e{s.observable};
+    for (double x : z) e.chi2_per_point += x * x / static_cast<double>(z.size());
+    // The run of same-signed residuals with the largest chi2: where the model misses.
+    double best = 0;
+    for (std::size_t i = 0; i < z.size();) {
+      std::size_t j = i;
+      double chi2 = 0, sum = 0;
+      while (j < z.size() && z[j] != 0 && (z[j] > 0) == (z[i] > 0)) chi2 += z[j] * z[j], sum += z[j], ++j;
+      if (j > i && chi2 > best) {
+        best = chi2;
+        e.window_start = time[i];
+        e.window_end = time[j - 1];
+        e.window_points = static_cast<int>(j - i);
+        e.window_mean_z = sum / static_cast<double>(j - i);
+      }
+      i = std::max(j, i + 1);
+    }
+    u.observables.push_back(e);
+  }
+  if (u.observables.empty()) return std::nullopt;
+  std::stable_sort(u.observables.begin(), u.observables.end(),
+                   [](const ObservableExcess& a, const ObservableExcess& b) { return a.chi2_per_point > b.chi2_per_point; });
+  return u;
+}
+
+namespace {
+
+// The mean free path of hard spheres, 1/(sqrt 2 pi n sigma^2 chi) (Chapman & Cowling, with the
+// Enskog factor chi of Carnahan-Starling), over the smallest box edge.
+double knudsen_number(const Scenario& s) {
+  const double n = s.particles.count / accessible_volume(s);
+  const double chi = kinetic_theory::contact_value(packing_fraction(s));
+  const double free_path = 1.0 / (std::sqrt(2.0) * std::numbers::pi * n * s.particles.diameter * s.particles.diameter * chi);
+  return free_path / s.box.size.minCoeff();
+}
+
+// The theory against an EDMD ensemble at the theory's baseline (the effects the EDMD has faces
+// for, as the particle fit's correction): how far the closure itself is from the exact model here.
+ClosureBias closure_bias(const FitResult& baseline, const MeasuredData& data) {
+  constexpr int kRealizations = 16;
+  ClosureBias b;
+  b.knudsen_number = knudsen_number(baseline.scenario);
+  if (default_inner_model(baseline.scenario).first != "edmd") return b;
+  Scenario s = with_faces_of(baseline.scenario, "edmd");
+  s.run.realizations = std::max(kRealizations, s.run.realizations);
+  const Curves exact = ensemble_curves(s, data, "edmd").mean;
+  const Curves theory = theory_curves(s, data);
+  b.realizations = s.run.realizations;
+  for (const auto& [name, th] : theory) {
+    const std::vector<double>& ex = exact.at(name);
+    double largest = 0;
+    for (std::size_t i = 0; i < th.size(); ++i)
+      if (th[i] > 0 && ex[i] > 0) largest = std::max(largest, std::abs(ex[i] / th[i] - 1));
+    b.largest_deviation[name] = largest;
+    if (th.back() > 0) b.edmd_over_theory_at_end[name] = ex.back() / th.back();
+  }
+  return b;
+}
+
+}  // namespace
+
 Diagnosis diagnose(const Scenario& declared, const MeasuredData& data, const FitOptions& given) {
-  const Scenario scenario = for_inner_model(declared, given);
-  const FitOptions options = holding_sticking_restitution(scenario, given);
+  const FitOptions resolved = with_inner_model(declared, given);
+  const Scenario scenario = for_inner_model(declared, resolved);
+  const FitOptions options = holding_sticking_restitution(scenario, resolved);
   Diagnosis d;
+  d.model_choice = given.model == "auto" ? "the default: " + default_inner_model(declared).second
+                                         : "--model " + options.model;
   d.declared_wall_restitution = scenario.wall.normal_restitution;
   std::vector<std::string> candidates = options.candidates;
   if (candidates.empty())
@@ -1319,6 +1439,7 @@ Diagnosis diagnose(const Scenario& declared, const MeasuredData& data, const Fit
         particles ? fit_surrogate(current.scenario, data, chosen, options, &current.correction, ranking) : current;
     std::optional<FitResult> best;
     std::string best_name;
+    std::vector<std::pair<std::string, FitResult>> ranked;  // this round's candidates
     for (const auto& name : candidates) {
       if (std::find(chosen.begin(), chosen.end(), name) != chosen.end()) continue;
       std::vector<std::string> with = chosen;
@@ -1335,7 +1456,16 @@ Diagnosis diagnose(const Scenario& declared, const MeasuredData& data, const Fit
         best = r;
         best_name = name;
       }
+      ranked.emplace_back(name, std::move(r));
     }
+    // The candidates as good as the best within the threshold, each significant on its own.
+    Tie tie{{best_name}, {best ? best->bic : 0.0}, {best ? best->rms_relative_error : 0.0}, reference.bic, "ranking"};
+    for (const auto& [name, r] : ranked)
+      if (name != best_name && r.bic - best->bic <= options.significance_bic && reference.bic - r.bic > options.significance_bic) {
+        tie.effects.push_back(name);
+        tie.bic.push_back(r.bic);
+        tie.rms_relative_error.push_back(r.rms_relative_error);
+      }
     // Selected only if significant: BIC lower by more than the threshold, strength non-zero.
     if (!best || reference.bic - best->bic <= options.significance_bic || !strength_significant(*best, best_name, data, options)) break;
     if (particles) {
@@ -1374,6 +1504,18 @@ Diagnosis diagnose(const Scenario& declared, const MeasuredData& data, const Fit
                    best_name, best->bic, own.bic, paired.bic);
       if (paired.bic - own.bic <= options.significance_bic || !strength_significant(*best, best_name, data, options)) break;
     }
+    // Never what leaves the fit worse than the model without it: the BIC of a particle model is
+    // judged on a shared correction, and what the user reads is a fresh ensemble (viscoelastic
+    // spheres selected beside a hidden rolling resistance took chi2/dof 0.49 -> 0.88).
+    if (!fits_better(*best, current)) {
+      d.rejected.push_back(rejection(best_name, *best, current));
+      if (options.progress)
+        fmt::print(stderr, "  {} not selected: the fit with it is not better (chi2/dof {:.2f} -> {:.2f}, rms {:.3f} -> {:.3f})\n",
+                   best_name, d.rejected.back().chi2_per_dof_without, d.rejected.back().chi2_per_dof_with,
+                   d.rejected.back().rms_without, d.rejected.back().rms_with);
+      break;
+    }
+    if (tie.effects.size() > 1) d.ties.push_back(std::move(tie));
     chosen.push_back(best_name);
     d.selected_effects.push_back(best_name);
     current = *best;
@@ -1395,12 +1537,25 @@ Diagnosis diagnose(const Scenario& declared, const MeasuredData& data, const Fit
     if (options.progress)
       fmt::print(stderr, "  without {}: BIC {:.1f} against {:.1f} with it\n", name, reduced.bic, current.bic);
     if (reduced.bic - current.bic > options.significance_bic) continue;
+    // Degenerate on these data: the effects kept explain what this one did.
+    std::vector<std::string> tied = without;
+    tied.push_back(name);
+    d.ties.push_back({std::move(tied), {reduced.bic, current.bic}, {reduced.rms_relative_error, current.rms_relative_error},
+                      current.bic, "elimination"});
     chosen = without;
     std::erase(d.selected_effects, name);
     current = particles ? refine(reduced, scenario.contact, data, chosen, options) : reduced;
     k = static_cast<std::size_t>(-1);  // from the first again (the loop's ++k)
   }
+  if (!d.selected_effects.empty() && !fits_better(current, d.baseline)) {
+    for (const auto& name : d.selected_effects) d.rejected.push_back(rejection(name, current, d.baseline));
+    d.selected_effects.clear();
+    d.ties.clear();
+    current = d.baseline;
+  }
   d.final_fit = current;
+  d.unexplained = unexplained_residual(d.final_fit, data);
+  if (!particles) d.closure_bias = closure_bias(d.baseline, data);
   return d;
 }
 
@@ -1469,7 +1624,91 @@ std::string plausibility(const Diagnosis& d) {
   return text.empty() ? "Nothing to remark.\n" : text;
 }
 
+nlohmann::json ties_json(const Diagnosis& d) {
+  nlohmann::json j = nlohmann::json::array();
+  for (const Tie& t : d.ties)
+    j.push_back({{"effects", t.effects}, {"bic", t.bic}, {"rms_relative_error", t.rms_relative_error},
+                 {"reference_bic", t.reference_bic}, {"where", t.where}});
+  return j;
+}
+
+nlohmann::json rejected_json(const Diagnosis& d) {
+  nlohmann::json j = nlohmann::json::array();
+  for (const RejectedEffect& r : d.rejected)
+    j.push_back({{"effect", r.effect},
+                 {"chi2_per_dof", {{"without", r.chi2_per_dof_without}, {"with", r.chi2_per_dof_with}}},
+                 {"rms_relative_error", {{"without", r.rms_without}, {"with", r.rms_with}}}});
+  return j;
+}
+
+nlohmann::json unexplained_json(const UnexplainedResidual& u) {
+  nlohmann::json j = {{"chi2_per_dof", u.chi2_per_dof}, {"threshold_chi2_per_dof", kUnexplainedChi2}};
+  j["observables"] = nlohmann::json::array();
+  for (const ObservableExcess& e : u.observables)
+    j["observables"].push_back({{"observable", e.observable},
+                                {"chi2_per_point", e.chi2_per_point},
+                                {"window", {e.window_start, e.window_end}},
+                                {"window_points", e.window_points},
+                                {"window_mean_z", e.window_mean_z}});
+  return j;
+}
+
+nlohmann::json closure_bias_json(const ClosureBias& b) {
+  return {{"knudsen_number", b.knudsen_number},
+          {"edmd_realizations", b.realizations},
+          {"edmd_over_theory_at_end", b.edmd_over_theory_at_end},
+          {"largest_relative_deviation", b.largest_deviation}};
+}
+
 }  // namespace
+
+std::string warnings_text(const Diagnosis& d) {
+  std::ostringstream out;
+  if (d.unexplained) {
+    out << fmt::format("UNEXPLAINED RESIDUAL: nothing in the library explains these data; the final fit (with {}) misses "
+                       "them at chi2/dof {:.2f}, above {:.0f}, with a systematic residual in:\n",
+                       d.selected_effects.empty() ? std::string("no effect") : fmt::format("{}", fmt::join(d.selected_effects, ", ")),
+                       d.unexplained->chi2_per_dof, kUnexplainedChi2);
+    for (const ObservableExcess& e : d.unexplained->observables)
+      out << fmt::format("  {}: {:.1f} times the noise's chi2 per point; from {:.3g} s to {:.3g} s ({} points) the model "
+                         "lies {:.1f} sigma {} the data on average\n",
+                         e.observable, e.chi2_per_point, e.window_start, e.window_end, e.window_points,
+                         std::abs(e.window_mean_z), e.window_mean_z > 0 ? "above" : "below");
+  }
+  for (const Tie& t : d.ties) {
+    std::vector<std::string> each;
+    for (std::size_t i = 0; i < t.effects.size(); ++i)
+      each.push_back(t.where == "ranking" ? fmt::format("{} (BIC {:.1f}, rms {:.3f})", t.effects[i], t.bic[i], t.rms_relative_error[i])
+                                          : t.effects[i]);
+    if (t.where == "ranking")
+      out << fmt::format("TIE: the data cannot tell apart {} (the model without them: BIC {:.1f}); {} is kept\n",
+                         fmt::join(each, ", "), t.reference_bic, t.effects.front());
+    else
+      out << fmt::format("TIE: {} was selected, but beside {} it does not earn its place (BIC {:.1f} without it, {:.1f} "
+                         "with it); the data cannot tell them apart\n",
+                         t.effects.back(), fmt::join(std::vector<std::string>(t.effects.begin(), t.effects.end() - 1), ", "),
+                         t.bic[0], t.bic[1]);
+  }
+  for (const RejectedEffect& r : d.rejected)
+    out << fmt::format("NOT SELECTED: {} lowered the BIC but leaves the fit worse (chi2/dof {:.2f} -> {:.2f}, rms {:.3f} -> {:.3f})\n",
+                       r.effect, r.chi2_per_dof_without, r.chi2_per_dof_with, r.rms_without, r.rms_with);
+  if (d.closure_bias) {
+    const ClosureBias& b = *d.closure_bias;
+    out << fmt::format("THEORY BIAS: the kinetic theory's Maxwellian closure is biased for the rotation in a near-Knudsen box "
+                       "(theory notes section 7); here Kn = mean free path / smallest edge = {:.3g}",
+                       b.knudsen_number);
+    if (b.realizations > 0) {
+      std::vector<std::string> each;
+      for (const auto& [name, ratio] : b.edmd_over_theory_at_end)
+        each.push_back(fmt::format("{} {:+.1f} % at the end (largest {:.1f} %)", name, 100 * (ratio - 1), 100 * b.largest_deviation.at(name)));
+      out << fmt::format(", and the exact EDMD ({} realizations) at the theory's baseline departs from it by: {}. An effect "
+                         "this fit selects may stand in for that bias; the default inner model (--model edmd) has none",
+                         b.realizations, fmt::join(each, "; "));
+    }
+    out << "\n";
+  }
+  return out.str();
+}
 
 void write_diagnosis(const Diagnosis& d, const MeasuredData& data, const std::string& directory,
                      const std::string& python) {
@@ -1492,6 +1731,12 @@ void write_diagnosis(const Diagnosis& d, const MeasuredData& data, const std::st
   j["error_after"] = {{"rms_relative_error", d.final_fit.rms_relative_error}};
   j["residual_structure_before"] = structure_json(d.baseline);
   j["residual_structure_after"] = structure_json(d.final_fit);
+  j["model_choice"] = d.model_choice;
+  j["ties"] = ties_json(d);
+  j["rejected_effects"] = rejected_json(d);
+  j["unexplained_residual"] = d.unexplained.has_value();
+  if (d.unexplained) j["unexplained_residual_details"] = unexplained_json(*d.unexplained);
+  if (d.closure_bias) j["closure_bias"] = closure_bias_json(*d.closure_bias);
   write_text_file((fs::path(directory) / "diagnosis.json").string(), j.dump(2) + "\n");
 
   // Curves for the plots: data, baseline and final model, residuals.
@@ -1509,8 +1754,10 @@ void write_diagnosis(const Diagnosis& d, const MeasuredData& data, const std::st
   if (std::system(command.c_str()) != 0) throw InputError(fmt::format("plotting failed: {}", command));
 
   std::ostringstream md;
-  md << "# roughgas fit: " << data.path << "\n\nSource: " << data.source << "\n\n";
-  md << "Model: " << d.baseline.model << ". Free parameters fitted by weighted least squares (GSL multifit_nlinear)"
+  md << "# roughgas fit: " << data.path << "\n\n";
+  if (const std::string w = warnings_text(d); !w.empty()) md << "```\n" << w << "```\n\n";
+  md << "Source: " << data.source << "\n\n";
+  md << "Model: " << d.baseline.model << " (" << d.model_choice << "). Free parameters fitted by weighted least squares (GSL multifit_nlinear)"
      << (d.baseline.verification.done ? "; the candidates and the reference they are ranked against by generalized least "
                                         "squares on the current ensemble's correction (the BIC's own chi2)"
                                       : "")

@@ -81,7 +81,7 @@ struct FitResult {
 };
 
 struct FitOptions {
-  std::string model = "theory";
+  std::string model = "auto";  // "theory", "edmd", "dem", or "auto" (default_inner_model)
   std::map<std::string, double> fixed;  // --fix KEY=VALUE
   std::set<std::string> freed;          // --free KEY: a parameter held by default, fitted
   double significance_bic = 10.0;       // an effect is selected when it lowers BIC by more ("very strong", Kass & Raftery 1995)
@@ -90,14 +90,86 @@ struct FitOptions {
   bool progress = false;                // one line per stage on stderr
 };
 
+// Effects the data cannot tell apart (a spin drag and rolling resistance drain translation and
+// spin alike), with the evidence for each. Found in a round's "ranking": every candidate that
+// lowers the BIC against the reference (the model without them) by more than the selection
+// threshold and lies within it of the best; bic[i] and rms_relative_error[i] are those of the fit
+// with effects[i] added, the first the one selected. Or in backward "elimination": the last of
+// `effects` was selected but the others explain what it did; bic = {without it, with it}, and
+// reference_bic the model with it.
+struct Tie {
+  std::vector<std::string> effects;
+  std::vector<double> bic, rms_relative_error;
+  double reference_bic = 0.0;
+  std::string where;
+};
+
+// An effect the BIC would have selected but that leaves the fit worse by the measure the user
+// reads (FitResult::verification for particle models, the fit itself for the theory).
+struct RejectedEffect {
+  std::string effect;
+  double chi2_per_dof_without = 0.0, chi2_per_dof_with = 0.0;
+  double rms_without = 0.0, rms_with = 0.0;
+};
+
+// Where the final model still misses the data beyond their noise in a structured way: one entry
+// per observable whose residual is systematic, with the stretch of same-signed residuals that
+// carries most of its chi2.
+struct ObservableExcess {
+  std::string observable;
+  double chi2_per_point = 0.0;       // mean z^2 over the observable's points (1: the noise)
+  double window_start = 0.0, window_end = 0.0;  // s
+  double window_mean_z = 0.0;        // mean (model - data)/sigma over the window: > 0 the model is above
+  int window_points = 0;
+};
+struct UnexplainedResidual {
+  double chi2_per_dof = 0.0;  // of the final fit
+  std::vector<ObservableExcess> observables;
+};
+
+// The kinetic theory's known bias in this box (--model theory): the Knudsen number, and an EDMD
+// ensemble at the theory's fitted baseline against the theory there, observable by observable.
+struct ClosureBias {
+  double knudsen_number = 0.0;  // mean free path over the smallest box edge
+  int realizations = 0;         // of the EDMD check; 0 where the EDMD cannot run the scenario
+  std::map<std::string, double> edmd_over_theory_at_end;  // the ratio at the data's last time
+  std::map<std::string, double> largest_deviation;        // max |edmd/theory - 1| over the data's times
+};
+
 struct Diagnosis {
+  std::string model_choice;  // why the inner model is the one it is
   FitResult baseline;
   std::vector<FitResult> candidates;            // one per effect, in library order
   std::vector<std::string> candidate_effects;   // the effect of each candidate
   std::vector<std::string> selected_effects;
   FitResult final_fit;
   double declared_wall_restitution = 0.0;  // the scenario's [wall] value, for the plausibility notes
+  std::vector<Tie> ties;
+  std::vector<RejectedEffect> rejected;
+  std::optional<UnexplainedResidual> unexplained;  // set where the final fit leaves a systematic residual at chi2/dof > 3
+  std::optional<ClosureBias> closure_bias;         // the theory as inner model
 };
+
+// The inner model of `roughgas fit` unless --model names one: the EDMD (the exact hard-sphere
+// model) where it runs the declared law at the data's N, the kinetic theory where it cannot (the
+// DEM contact's beta(chi) under [theory] dem_contact_face, or more than kAutoEdmdParticles
+// spheres). The Maxwellian theory is biased for the rotation in a near-Knudsen box (theory notes
+// section 7): as the default it found drag on effect-free EDMD data. Returns the model and why.
+constexpr int kAutoEdmdParticles = 5000;
+std::pair<std::string, std::string> default_inner_model(const Scenario& s);
+
+// The options with "auto" replaced by default_inner_model's choice.
+FitOptions with_inner_model(const Scenario& s, const FitOptions& given);
+
+// Whether `with` fits better than `without` by what the user reads: a fresh ensemble's chi2/dof
+// and rms error for particle models (FitResult::verification), the fit's own for the theory.
+// Better means a lower chi2/dof and an rms error no higher.
+bool fits_better(const FitResult& with, const FitResult& without);
+
+// The final fit's systematic residual, where it has one (a residual test fails) at chi2/dof above
+// kUnexplainedChi2: nothing in the library explains the data.
+constexpr double kUnexplainedChi2 = 3.0;
+std::optional<UnexplainedResidual> unexplained_residual(const FitResult& r, const MeasuredData& data);
 
 // The correlation of finite-N noise between data points from the realizations' deviations
 // from their mean (rows: realizations, columns: points), shrunk toward the identity by the
@@ -180,9 +252,15 @@ FitResult fit(const Scenario& scenario, const MeasuredData& data, const std::vec
 Diagnosis diagnose(const Scenario& scenario, const MeasuredData& data, const FitOptions& options);
 
 // DIR/diagnosis.json (keys: baseline, candidates, selected_effects, error_before, error_after,
-// residual_structure_before, residual_structure_after), DIR/report.md and the plots.
+// residual_structure_before, residual_structure_after, model_choice, ties, rejected_effects,
+// unexplained_residual (true or false) with unexplained_residual_details where true, closure_bias
+// for the theory), DIR/report.md (warnings_text first) and the plots.
 void write_diagnosis(const Diagnosis& d, const MeasuredData& data, const std::string& directory,
                      const std::string& python);
+
+// What the user must not miss, one paragraph each: an unexplained residual, ties, effects not
+// selected because they leave the fit worse, the theory's closure bias (empty where none).
+std::string warnings_text(const Diagnosis& d);
 
 // `fit --list-effects`: the library with each effect's parameters and source.
 std::string effect_library_text();

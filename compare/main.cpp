@@ -167,7 +167,7 @@ int compare_command(const CompareOptions& o) {
 struct FitCommandOptions {
   std::string data;
   std::string config;
-  std::string model = "theory";
+  std::string model = "auto";
   std::vector<std::string> fixes;
   std::vector<std::string> frees;
   std::vector<std::string> overrides;
@@ -212,6 +212,7 @@ int fit_command(const FitCommandOptions& o) {
   const roughgas::compare::Diagnosis d = roughgas::compare::diagnose(s, data, options);
   roughgas::compare::write_diagnosis(d, data, o.output, ROUGHGAS_PYTHON);
   if (!o.quiet) {
+    fmt::print("inner model: {} ({})\n", d.baseline.model, d.model_choice);
     fmt::print("baseline ({}): chi2/dof = {:.2f}, rms relative error = {:.3f}\n", d.baseline.model,
                d.baseline.chi2_per_dof, d.baseline.rms_relative_error);
     for (const auto& p : d.baseline.fitted) fmt::print("  {} = {:.4g} +- {:.2g}\n", p.key, p.value, p.sigma);
@@ -231,6 +232,8 @@ int fit_command(const FitCommandOptions& o) {
                d.baseline.rms_relative_error, d.final_fit.rms_relative_error, o.output,
                std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
   }
+  // Printed even with --quiet: "selected: none" must not read as "the model fits".
+  fmt::print("{}", roughgas::compare::warnings_text(d));
   return 0;
 }
 
@@ -307,8 +310,10 @@ int main(int argc, char** argv) {
       ->check(CLI::ExistingFile);
   fit_cmd->add_option("--config", fitopt.config, "Scenario giving the box, spheres and contact law (default: the data header)")
       ->check(CLI::ExistingFile);
-  fit_cmd->add_option("--model", fitopt.model, "Inner model of the fit")
-      ->check(CLI::IsMember({"theory", "edmd", "dem"}))
+  fit_cmd->add_option("--model", fitopt.model,
+                      "Inner model of the fit; auto: the EDMD where it runs the declared law (up to 5000 spheres), "
+                      "else the theory")
+      ->check(CLI::IsMember({"auto", "theory", "edmd", "dem"}))
       ->capture_default_str();
   fit_cmd->add_option("--fix", fitopt.fixes, "Hold a parameter: --fix contact.normal_restitution=0.8 (repeatable)");
   fit_cmd->add_option("--free", fitopt.frees,
@@ -341,6 +346,10 @@ int main(int argc, char** argv) {
   syn_cmd->add_option("--relative-error-floor", syn.synthetic.relative_error_floor,
                       "Smallest sigma as a fraction of the value")
       ->check(CLI::Range(0.0, 0.999))
+      ->capture_default_str();
+  syn_cmd->add_option("--observed-axes", syn.synthetic.observed_axes,
+                      "Components the energies are summed over, as a camera sees them (xz: two of each)")
+      ->check(CLI::IsMember({"x", "y", "z", "xy", "xz", "yz", "xyz"}))
       ->capture_default_str();
   syn_cmd->add_option("--set", syn.overrides,
                       "Override a scenario key: --set effects.rolling_resistance.coefficient=0.05 --set initial.seed=3 (repeatable)");

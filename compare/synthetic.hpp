@@ -15,6 +15,9 @@ struct SyntheticOptions {
   std::string model = "dem";  // "dem" or "edmd"
   int realizations = 8;       // averaged, as the drops of a campaign; at least 2 (the sigmas)
   double relative_error_floor = 0.01;  // sigma >= this fraction of the value (a measurement's resolution)
+  // The components a camera sees (the measured-data header's observed_axes): "xz" for the two
+  // of a single view, as the drop-tower data; the energies are summed over these.
+  std::string observed_axes = "xyz";
 };
 
 // A data file's header for the scenario's box and spheres, all three axes observed; no columns.
@@ -22,7 +25,7 @@ MeasuredData measured_data_header(const Scenario& scenario, const std::string& s
 
 // Sample times from the scenario's [run] schedule; the seed is initial.seed (realization k uses
 // the seed derived from it and k, as everywhere). Columns: time, translational_energy(_sigma),
-// rotational_energy(_sigma) over all three axes, collisions_particle, collisions_wall; sigma
+// rotational_energy(_sigma) over the observed axes, collisions_particle, collisions_wall; sigma
 // the standard error of the ensemble mean, floored.
 MeasuredData synthesize(const Scenario& scenario, const SyntheticOptions& options);
 

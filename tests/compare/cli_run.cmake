@@ -128,6 +128,14 @@ run_ok("roughgas fit on synthesized data" fit --data ${syn} --config ${SOURCE}/d
 if(NOT EXISTS ${WORK}/fit_synthetic/diagnosis.json)
   message(FATAL_ERROR "roughgas fit did not write diagnosis.json")
 endif()
+# The default inner model is the EDMD for a hard-sphere law, and the verdict on the residual is there.
+file(READ ${WORK}/fit_synthetic/diagnosis.json json_default)
+string(JSON default_model GET "${json_default}" baseline model)
+string(JSON choice GET "${json_default}" model_choice)
+string(JSON unexplained TYPE "${json_default}" unexplained_residual)
+if(NOT default_model STREQUAL "edmd" OR NOT choice MATCHES "^the default" OR NOT unexplained STREQUAL "BOOLEAN")
+  message(FATAL_ERROR "roughgas fit default: model '${default_model}' (${choice}), unexplained_residual of type '${unexplained}'")
+endif()
 # --candidates restricts the library, --max-effects 0 fits the baseline alone.
 run_ok("roughgas fit --candidates" fit --data ${syn} --config ${SOURCE}/data/scenarios/hidden_effect.toml
        --candidates rolling_resistance -o ${WORK}/fit_one -q)

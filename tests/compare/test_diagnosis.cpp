@@ -18,6 +18,13 @@ using namespace roughgas::compare;
 
 namespace {
 
+// These tests check the fit's statistics on data of the theory itself.
+FitOptions theory_fit() {
+  FitOptions o;
+  o.model = "theory";
+  return o;
+}
+
 Scenario box_scenario() {
   Scenario s = load_scenario(std::string(ROUGHGAS_SOURCE_DIR) + "/data/scenarios/drop57.toml");
   s.contact.tangential = s.wall.tangential = TangentialModel::constant;  // fast closed-form rates
@@ -47,7 +54,7 @@ MeasuredData synthetic(const Scenario& truth, std::uint64_t seed, double noise =
 }  // namespace
 
 TEST(Diagnosis, FindsAHiddenRollingResistanceAndNothingInTheControl) {
-  FitOptions o;
+  FitOptions o = theory_fit();
   o.candidates = {"rolling_resistance", "air_drag_linear", "wall_dissipation"};
   o.max_effects = 1;
   Scenario truth = box_scenario();
@@ -86,7 +93,7 @@ TEST(Diagnosis, TheoryFitCarriesTheDemContactFace) {
   Scenario start = fit_scenario(data, truth);
   start.contact.normal_restitution = 0.9;
   start.contact.friction_coefficient = 0.2;
-  const FitResult r = fit(start, data, {}, FitOptions{});
+  const FitResult r = fit(start, data, {}, theory_fit());
   std::string table = fmt::format("chi2/dof {:.2f}:", r.chi2_per_dof);
   for (const auto& p : r.fitted) table += fmt::format(" {}={:.4g}+-{:.2g}", p.key, p.value, p.sigma);
   ASSERT_EQ(r.fitted[0].key, "contact.normal_restitution");
@@ -105,7 +112,7 @@ TEST(Diagnosis, CollisionCountsAreWeightedByTheirSigmaColumnOrPoissonOverN) {
   const Series s = kinetic_theory::run(dem::with_dem_contact_face(truth), data.time());
   for (double n : s.collisions_wall) data.columns["collisions_wall"].push_back(1.1 * n);
   const auto check = [&](const std::function<double(double)>& sigma_of) {
-    const FitResult r = fit(fit_scenario(data, truth), data, {}, FitOptions{});
+    const FitResult r = fit(fit_scenario(data, truth), data, {}, theory_fit());
     const std::vector<double>& counts = data["collisions_wall"];
     for (std::size_t i = 0; i < counts.size(); ++i)
       EXPECT_NEAR(r.residual.at("collisions_wall")[i] * sigma_of(counts[i]), r.prediction.at("collisions_wall")[i] - counts[i],
@@ -138,7 +145,7 @@ TEST(Diagnosis, SecondContactStartMovesTheStickingRestitutionOnlyWhereItIsFitted
   EXPECT_THROW(holding_sticking_restitution(coulomb, dem), InputError);
   Scenario faced = coulomb;
   faced.theory.dem_contact_face = true;
-  FitOptions theory;
+  FitOptions theory = theory_fit();
   theory.freed = freed.freed;
   EXPECT_THROW(holding_sticking_restitution(faced, theory), InputError);
   EXPECT_EQ(second_contact_start(coulomb, theory).contact.tangential_restitution, -0.3);
@@ -166,7 +173,7 @@ TEST(Diagnosis, TheoryFitRecoversWaltonsStickingRestitution) {
   const MeasuredData data = synthetic(truth, 4, 0.002);
   const Scenario start = fit_scenario(data, load_scenario(std::string(ROUGHGAS_SOURCE_DIR) + "/data/scenarios/drop57.toml"));
   ASSERT_EQ(start.contact.tangential_restitution, 0.4);
-  FitOptions o;
+  FitOptions o = theory_fit();
   o.freed.insert("contact.tangential_restitution");
   const FitResult r = fit(start, data, {}, o);
   std::string table = fmt::format("chi2/dof {:.2f}:", r.chi2_per_dof);
