@@ -1241,6 +1241,20 @@ Scenario for_inner_model(const Scenario& s, const FitOptions& o) {
   return out;
 }
 
+// The scenario and options a fit runs with: the inner model chosen, the surrogate's law set for
+// it, Walton's beta_0 held unless freed. The default EDMD's ensembles have at least
+// kDefaultEdmdRealizations runs: fewer (the paper's DEM averaged 4) carry the data's own noise
+// again into the comparison, and EDMD ensembles of a few hundred spheres take milliseconds.
+constexpr int kDefaultEdmdRealizations = 16;
+std::pair<Scenario, FitOptions> prepared(const Scenario& declared, const FitOptions& given) {
+  const FitOptions resolved = with_inner_model(declared, given);
+  Scenario scenario = for_inner_model(declared, resolved);
+  if (given.model == "auto" && resolved.model == "edmd")
+    scenario.run.realizations = std::max(scenario.run.realizations, kDefaultEdmdRealizations);
+  FitOptions options = holding_sticking_restitution(scenario, resolved);
+  return {std::move(scenario), std::move(options)};
+}
+
 FitOptions theory_of(const FitOptions& o) {
   FitOptions t = o;
   t.model = "theory";
@@ -1251,9 +1265,7 @@ FitOptions theory_of(const FitOptions& o) {
 
 FitResult fit(const Scenario& declared, const MeasuredData& data, const std::vector<std::string>& effects,
               const FitOptions& given) {
-  const FitOptions resolved = with_inner_model(declared, given);
-  const Scenario scenario = for_inner_model(declared, resolved);
-  const FitOptions options = holding_sticking_restitution(scenario, resolved);
+  const auto [scenario, options] = prepared(declared, given);
   if (!is_particle_model(options)) return fit_surrogate(scenario, data, effects, options, nullptr);
   FitResult start = fit_surrogate(scenario, data, effects, theory_of(options), nullptr);
   return refine(start, scenario.contact, data, effects, options);
@@ -1403,12 +1415,11 @@ ClosureBias closure_bias(const FitResult& baseline, const MeasuredData& data) {
 }  // namespace
 
 Diagnosis diagnose(const Scenario& declared, const MeasuredData& data, const FitOptions& given) {
-  const FitOptions resolved = with_inner_model(declared, given);
-  const Scenario scenario = for_inner_model(declared, resolved);
-  const FitOptions options = holding_sticking_restitution(scenario, resolved);
+  const auto [scenario, options] = prepared(declared, given);
   Diagnosis d;
   d.model_choice = given.model == "auto" ? "the default: " + default_inner_model(declared).second
                                          : "--model " + options.model;
+  if (is_particle_model(options)) d.model_choice += fmt::format("; ensembles of {} realizations", scenario.run.realizations);
   d.declared_wall_restitution = scenario.wall.normal_restitution;
   std::vector<std::string> candidates = options.candidates;
   if (candidates.empty())
@@ -1553,8 +1564,15 @@ Diagnosis diagnose(const Scenario& declared, const MeasuredData& data, const Fit
     d.ties.clear();
     current = d.baseline;
   }
+  d.unexplained = unexplained_residual(current, data);
+  if (d.unexplained && !d.selected_effects.empty()) {
+    // What does not explain the data is not a finding: reported as partial, the baseline kept.
+    d.partial_effects = std::exchange(d.selected_effects, {});
+    d.partial_fit = std::move(current);
+    d.ties.clear();
+    current = d.baseline;
+  }
   d.final_fit = current;
-  d.unexplained = unexplained_residual(d.final_fit, data);
   if (!particles) d.closure_bias = closure_bias(d.baseline, data);
   return d;
 }
@@ -1665,9 +1683,12 @@ nlohmann::json closure_bias_json(const ClosureBias& b) {
 std::string warnings_text(const Diagnosis& d) {
   std::ostringstream out;
   if (d.unexplained) {
-    out << fmt::format("UNEXPLAINED RESIDUAL: nothing in the library explains these data; the final fit (with {}) misses "
+    out << fmt::format("UNEXPLAINED RESIDUAL: nothing the fit was offered explains these data; the best fit ({}) misses "
                        "them at chi2/dof {:.2f}, above {:.0f}, with a systematic residual in:\n",
-                       d.selected_effects.empty() ? std::string("no effect") : fmt::format("{}", fmt::join(d.selected_effects, ", ")),
+                       d.partial_effects.empty()
+                           ? std::string("the baseline")
+                           : fmt::format("with {}, which lowered the BIC but does not explain them: not selected",
+                                         fmt::join(d.partial_effects, ", ")),
                        d.unexplained->chi2_per_dof, kUnexplainedChi2);
     for (const ObservableExcess& e : d.unexplained->observables)
       out << fmt::format("  {}: {:.1f} times the noise's chi2 per point; from {:.3g} s to {:.3g} s ({} points) the model "
@@ -1702,7 +1723,7 @@ std::string warnings_text(const Diagnosis& d) {
       for (const auto& [name, ratio] : b.edmd_over_theory_at_end)
         each.push_back(fmt::format("{} {:+.1f} % at the end (largest {:.1f} %)", name, 100 * (ratio - 1), 100 * b.largest_deviation.at(name)));
       out << fmt::format(", and the exact EDMD ({} realizations) at the theory's baseline departs from it by: {}. An effect "
-                         "this fit selects may stand in for that bias; the default inner model (--model edmd) has none",
+                         "this fit selects may stand in for that bias; the default inner model, the EDMD, has no closure to be biased",
                          b.realizations, fmt::join(each, "; "));
     }
     out << "\n";
@@ -1736,6 +1757,11 @@ void write_diagnosis(const Diagnosis& d, const MeasuredData& data, const std::st
   j["rejected_effects"] = rejected_json(d);
   j["unexplained_residual"] = d.unexplained.has_value();
   if (d.unexplained) j["unexplained_residual_details"] = unexplained_json(*d.unexplained);
+  j["partial_effects"] = d.partial_effects;
+  if (d.partial_fit)
+    j["partial_fit"] = {{"fitted", fitted_json(*d.partial_fit)},
+                        {"chi2_per_dof", d.partial_fit->chi2_per_dof},
+                        {"rms_relative_error", d.partial_fit->rms_relative_error}};
   if (d.closure_bias) j["closure_bias"] = closure_bias_json(*d.closure_bias);
   write_text_file((fs::path(directory) / "diagnosis.json").string(), j.dump(2) + "\n");
 

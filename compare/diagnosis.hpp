@@ -146,7 +146,12 @@ struct Diagnosis {
   double declared_wall_restitution = 0.0;  // the scenario's [wall] value, for the plausibility notes
   std::vector<Tie> ties;
   std::vector<RejectedEffect> rejected;
-  std::optional<UnexplainedResidual> unexplained;  // set where the final fit leaves a systematic residual at chi2/dof > 3
+  // Set where the final fit leaves a systematic residual at chi2/dof > 3. Effects that lowered
+  // the BIC but left it so are not selected: they are `partial_effects`, fitted in `partial_fit`
+  // (where the unexplained residual is measured), and the final fit is the baseline.
+  std::optional<UnexplainedResidual> unexplained;
+  std::vector<std::string> partial_effects;
+  std::optional<FitResult> partial_fit;
   std::optional<ClosureBias> closure_bias;         // the theory as inner model
 };
 
@@ -253,7 +258,8 @@ Diagnosis diagnose(const Scenario& scenario, const MeasuredData& data, const Fit
 
 // DIR/diagnosis.json (keys: baseline, candidates, selected_effects, error_before, error_after,
 // residual_structure_before, residual_structure_after, model_choice, ties, rejected_effects,
-// unexplained_residual (true or false) with unexplained_residual_details where true, closure_bias
+// unexplained_residual (true or false) with unexplained_residual_details where true,
+// partial_effects and partial_fit, closure_bias
 // for the theory), DIR/report.md (warnings_text first) and the plots.
 void write_diagnosis(const Diagnosis& d, const MeasuredData& data, const std::string& directory,
                      const std::string& python);

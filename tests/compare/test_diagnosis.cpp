@@ -391,3 +391,68 @@ TEST(NoiseModel, ShrinkageRemovesSpuriousCorrelationAndKeepsARealOne) {
   EXPECT_DOUBLE_EQ(c(0, 1), 0.0);
   EXPECT_DOUBLE_EQ(c(0, 0), 1.0);
 }
+
+// Data with an effect the fit is not offered: theory data with Newton drag of a dense gas
+// (600 kg/m3, the hidden-effect test's strength), fitted with candidates that cannot stand in for
+// it. Nothing may be selected, and diagnosis.json's unexplained_residual must say where the
+// model misses and by how much; with the drag offered, it is found and nothing is unexplained.
+TEST(Diagnosis, AnEffectTheFitIsNotOfferedIsAnUnexplainedResidual) {
+  Scenario truth = box_scenario();
+  truth.effects.push_back({"air_drag_quadratic", {{"air_density", 600.0}, {"drag_coefficient", 0.5}, {"moment_coefficient", 0.35}}});
+  const MeasuredData data = synthetic(truth, 6);
+  FitOptions o = theory_fit();
+  o.candidates = {"velocity_dependent_restitution", "wall_dissipation"};
+  const Diagnosis d = diagnose(fit_scenario(data, box_scenario()), data, o);
+  std::string table = fmt::format("baseline chi2/dof {:.2f}, final {:.2f}, selected [{}]\n", d.baseline.chi2_per_dof,
+                                  d.final_fit.chi2_per_dof, fmt::join(d.selected_effects, ", "));
+  for (std::size_t i = 0; i < d.candidates.size(); ++i)
+    table += fmt::format("  {} BIC {:.1f} chi2/dof {:.2f}\n", d.candidate_effects[i], d.candidates[i].bic, d.candidates[i].chi2_per_dof);
+  EXPECT_TRUE(d.selected_effects.empty()) << table;
+  ASSERT_TRUE(d.unexplained.has_value()) << table;
+  EXPECT_GT(d.unexplained->chi2_per_dof, kUnexplainedChi2);
+  ASSERT_FALSE(d.unexplained->observables.empty());
+  for (const ObservableExcess& e : d.unexplained->observables) {
+    EXPECT_GT(e.chi2_per_point, 1.0) << e.observable;
+    EXPECT_LE(e.window_start, e.window_end) << e.observable;
+    EXPECT_GE(e.window_points, 1) << e.observable;
+  }
+  const std::string text = warnings_text(d);
+  std::printf("%s%s", table.c_str(), text.c_str());
+  EXPECT_EQ(text.rfind("UNEXPLAINED RESIDUAL", 0), 0u) << text;
+
+  o.candidates.push_back("air_drag_quadratic");
+  const Diagnosis found = diagnose(fit_scenario(data, box_scenario()), data, o);
+  EXPECT_EQ(found.selected_effects, std::vector<std::string>{"air_drag_quadratic"});
+  EXPECT_FALSE(found.unexplained.has_value());
+}
+
+// What the user reads decides: a fit is better only at a lower chi2/dof and an rms error no
+// higher, by a fresh ensemble where both have one (particle models), else by the fit itself.
+TEST(Diagnosis, AFitIsBetterOnlyWhereChi2AndErrorAreNotWorse) {
+  FitResult without, with;
+  without.chi2_per_dof = 2.0, without.rms_relative_error = 0.05;
+  with.chi2_per_dof = 1.0, with.rms_relative_error = 0.04;
+  EXPECT_TRUE(fits_better(with, without));
+  with.rms_relative_error = 0.06;
+  EXPECT_FALSE(fits_better(with, without));
+  with.rms_relative_error = 0.04;
+  with.verification = {true, 3.0, 0.04};  // the fresh ensemble says worse
+  without.verification = {true, 2.5, 0.05};
+  EXPECT_FALSE(fits_better(with, without));
+  with.verification.chi2_per_dof = 2.4;
+  EXPECT_TRUE(fits_better(with, without));
+}
+
+// The default inner model: the EDMD for a hard-sphere law up to kAutoEdmdParticles spheres, the
+// theory where the law is the DEM contact's or the gas too large.
+TEST(Diagnosis, TheDefaultInnerModelIsTheEdmdWhereItRunsTheLaw) {
+  Scenario s = box_scenario();
+  EXPECT_EQ(default_inner_model(s).first, "edmd");
+  EXPECT_EQ(with_inner_model(s, FitOptions{}).model, "edmd");
+  EXPECT_EQ(with_inner_model(s, theory_fit()).model, "theory");
+  s.particles.count = kAutoEdmdParticles + 1;
+  EXPECT_EQ(default_inner_model(s).first, "theory");
+  s = box_scenario();
+  s.theory.dem_contact_face = true;
+  EXPECT_EQ(default_inner_model(s).first, "theory");
+}
