@@ -1,6 +1,8 @@
 // The fit-diagnose machinery on data whose generating model is known. (The acceptance test of the
 // loop issue uses particle simulations; this one checks the statistics on the theory itself.)
 #include <gtest/gtest.h>
+
+#include <algorithm>
 #include <fmt/format.h>
 
 #include <cmath>
@@ -455,4 +457,31 @@ TEST(Diagnosis, TheDefaultInnerModelIsTheEdmdWhereItRunsTheLaw) {
   s = box_scenario();
   s.theory.dem_contact_face = true;
   EXPECT_EQ(default_inner_model(s).first, "theory");
+}
+
+// Two sinks the energies cannot tell apart: theory data with rolling resistance (0.05) fit as well
+// with Newton drag (BIC 50.0 against 50.5, 2 % noise). The fit must not drop one silently: the
+// selected effect comes with a tie that names the true one and gives each one's evidence.
+TEST(Diagnosis, DegenerateEffectsAreReportedAsATie) {
+  FitOptions o = theory_fit();
+  o.candidates = {"rolling_resistance", "air_drag_quadratic"};
+  o.max_effects = 1;
+  Scenario truth = box_scenario();
+  truth.effects.push_back({"rolling_resistance", {{"coefficient", 0.05}}});
+  const MeasuredData data = synthetic(truth, 1);
+  const Diagnosis d = diagnose(fit_scenario(data, box_scenario()), data, o);
+  const std::string text = warnings_text(d);
+  std::printf("%s", text.c_str());
+  ASSERT_EQ(d.selected_effects.size(), 1u) << text;
+  ASSERT_EQ(d.ties.size(), 1u) << text;
+  const Tie& t = d.ties.front();
+  EXPECT_EQ(t.where, "ranking");
+  EXPECT_EQ(t.effects.front(), d.selected_effects.front());
+  EXPECT_NE(std::find(t.effects.begin(), t.effects.end(), "rolling_resistance"), t.effects.end()) << text;
+  ASSERT_EQ(t.bic.size(), t.effects.size());
+  for (double b : t.bic) {
+    EXPECT_LT(b, t.reference_bic - o.significance_bic);  // each significant alone
+    EXPECT_LE(b - t.bic.front(), o.significance_bic);    // and within the threshold of the kept one
+  }
+  EXPECT_NE(text.find("TIE"), std::string::npos);
 }
