@@ -1355,6 +1355,7 @@ std::optional<UnexplainedResidual> unexplained_residual(const FitResult& r, cons
     const std::vector<double>& z = r.residual.at(s.observable);
     ObservableExcess e{s.observable};
     for (double x : z) e.chi2_per_point += x * x / static_cast<double>(z.size());
+    if (e.chi2_per_point <= 1) continue;  // structured, but within the noise
     // The run of same-signed residuals with the largest chi2: where the model misses.
     double best = 0;
     for (std::size_t i = 0; i < z.size();) {

@@ -113,8 +113,8 @@ struct RejectedEffect {
 };
 
 // Where the final model still misses the data beyond their noise in a structured way: one entry
-// per observable whose residual is systematic, with the stretch of same-signed residuals that
-// carries most of its chi2.
+// per observable whose residual is systematic and above the noise (chi2 per point above 1), with
+// the stretch of same-signed residuals that carries most of its chi2.
 struct ObservableExcess {
   std::string observable;
   double chi2_per_point = 0.0;       // mean z^2 over the observable's points (1: the noise)

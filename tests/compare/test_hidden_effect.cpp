@@ -165,6 +165,7 @@ TEST(UnofferedEffect, IsAnUnexplainedResidualNotAWrongEffect) {
   FitOptions o;
   o.model = "dem";
   o.candidates = {"velocity_dependent_restitution", "wall_dissipation", "residual_acceleration"};
+  o.max_effects = 1;  // the first that lowers the BIC must already be found partial
   o.progress = std::getenv("ROUGHGAS_HIDDEN_PROGRESS") != nullptr;
   std::vector<std::string> fit_settings = record;
   fit_settings.push_back("run.realizations=16");
