@@ -235,9 +235,9 @@ FitOptions holding_sticking_restitution(const Scenario& s, const FitOptions& giv
 // The baseline's second start for the contact law, on the other side of the usual values (the
 // cooling curves of e and mu trade off, and one start can end in a side minimum): e, mu and,
 // where it is fitted, the tangential restitution. Where holding_sticking_restitution holds
-// Walton's beta_0 it stays: moved to -0.3 regardless until session 17, it changed the model itself
-// (viscoelastic hidden-effect data at 3e-4 s: the second start won and held the whole baseline at
-// the wrong beta_0, rms 0.062, where with the declared 0.08 it reaches 0.022).
+// Walton's beta_0 it stays: moving it changes the model itself (viscoelastic hidden-effect data at
+// 3e-4 s: a second start at beta_0 = -0.3 won and held the whole baseline at the wrong beta_0, rms
+// 0.062, where with the declared 0.08 it reaches 0.022).
 Scenario second_contact_start(const Scenario& s, const FitOptions& options);
 
 // Whether the scenario's initial energies lie within 1e-3 .. 1e3 of the data's first ones (brought

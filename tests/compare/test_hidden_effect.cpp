@@ -1,4 +1,4 @@
-// The acceptance test of `roughgas fit` (README "Hidden-effect test"): measured-like data from
+// The acceptance test of `roughgas fit` (docs/user/fit.md "Hidden-effect test"): measured-like data from
 // DEM ensembles (compare/synthetic.hpp) with one effect of the library switched on but not
 // declared, and a control with none. The fit, with the DEM as its inner model, must select the
 // hidden effect (and nothing for the control), and the error after must be at most half the
@@ -89,7 +89,7 @@ TEST_P(HiddenEffect, FitSelectsItAndHalvesTheError) {
   // The theory the fit corrects by DEM ensembles carries the DEM contact's own beta(chi): Walton's
   // rule with the scenario's beta_0 = 0.08 matches the DEM at mu = 0.5 only, and couples spin
   // more as mu grows where the DEM's contact (sticking at beta = -0.28) couples it less, so the
-  // corrected theory's proposals swung between mu = 5 and mu = 0.3 (README "Hidden-effect test").
+  // corrected theory's proposals swung between mu = 5 and mu = 0.3 (docs/user/fit.md "Hidden-effect test").
   // The EDMD's collision rule is that Walton rule itself.
   if (c.model == "dem") fit_overrides.push_back("theory.dem_contact_face=true");
   const Diagnosis d = diagnose(fit_scenario(data, load_scenario(config, fit_overrides)), data, o);
@@ -116,7 +116,7 @@ INSTANTIATE_TEST_SUITE_P(
         HiddenCase{"", {}, 101},
         HiddenCase{"air_drag_linear", [](double f) { return std::vector<std::pair<std::string, double>>{{"viscosity", 5e-3 * f}}; }, 102},
         // 600 kg/m3 at C_D = 0.5: Newton drag ranks first by far on seeds 103 and 153. At 300 kg/m3
-        // (session 10's strength) it passed on seed 103 only by Stokes drag entering first and
+        // it passed on seed 103 only by Stokes drag entering first and
         // being eliminated beside it, and on seed 153 rolling resistance ranked first (README
         // "Hidden-effect test").
         HiddenCase{"air_drag_quadratic", [](double f) { return std::vector<std::pair<std::string, double>>{{"air_density", 600.0 * f}}; }, 103},
@@ -129,15 +129,14 @@ INSTANTIATE_TEST_SUITE_P(
         // spheres are nearly elastic over the record (at 1e-4 s seeds 105, 155 and 205 pass at
         // the bound, 0.012 -> 0.006, 0.014 -> 0.007, 0.015 -> 0.007; at 5e-5 s none, 0.009 -> 0.006
         // on 105); from 1.5e-4 s to 1.2e-3 s (factor 4) all three pass (at 3e-4 s, the strength
-        // here, 0.021 -> 0.008, 0.007, 0.006; at 1.2e-3 s since session 19's smoothing of the
-        // correction, 0.042 -> 0.008, 0.035 -> 0.008, 0.036 -> 0.006), though the impacts overdamp
-        // there and e(g) flattens (README "Viscoelastic spheres: a window"). 12 s, 49 points; 2-4 min.
+        // here, 0.021 -> 0.008, 0.007, 0.006; at 1.2e-3 s, with the correction's smoothing of
+        // raised degree, 0.042 -> 0.008, 0.035 -> 0.008, 0.036 -> 0.006), though the impacts overdamp
+        // there and e(g) flattens (docs/user/fit.md "Viscoelastic spheres: a window"). 12 s, 49 points; 2-4 min.
         HiddenCase{"velocity_dependent_restitution", [](double f) { return std::vector<std::pair<std::string, double>>{{"dissipation_time", 3e-4 * f}}; }, 105, 256,
                    {"run.duration=12", "run.samples=49"}, "edmd", 1024},
         // Walls smoother and more elastic than the spheres: friction mu_w = 0.5 / (1 + 16 f). Found
-        // since the walls' candidate starts where its grid puts it; until then every start was
-        // pushed to mu_w = 1e3, a thousandth of its range. At mu_w = 0.5 / (1 + 8) (session 10's
-        // strength) seed 156 ranks the walls first but does not halve the error: the baseline
+        // because the walls' candidate starts where its grid puts it (a start inset from the
+        // range alone sits at mu_w = 1e3, a thousandth of it). At mu_w = 0.5 / (1 + 8) seed 156 ranks the walls first but does not halve the error: the baseline
         // misses by about the noise (0.063); at this strength seeds 106 and 156 pass.
         HiddenCase{"wall_dissipation", [](double f) { return std::vector<std::pair<std::string, double>>{{"normal_restitution", 0.95}, {"friction_coefficient", 0.5 / (1.0 + 16.0 * f)}}; }, 106},
         // g-jitter of a parabolic flight: rms 0.6 f m/s^2 (0.06 f g), correlation time 0.05 s.
