@@ -6,15 +6,66 @@
 
 #include <cmath>
 #include <limits>
+#include <map>
+#include <mutex>
+#include <tuple>
+#include <unordered_map>
 #include <numbers>
 #include <stdexcept>
 
 #include "core/error.hpp"
 #include "core/hertz.hpp"
+#include "core/soft_tangential.hpp"
 #include "kinetic_theory/homogeneous_cooling.hpp"
 #include "core/viscoelastic.hpp"
 
 namespace roughgas::kinetic_theory {
+
+struct ImpactTable {
+  bool walls = false;  // wall geometry, else pair
+  std::mutex mutex;    // models on several threads may share the table
+  std::unordered_map<std::int64_t, EnergyChange> nodes;  // key: temperature node (high 32 bits), theta node (low)
+};
+
+namespace {
+
+// The restitution at normal impact speed g: eps(delta_scale g^{1/5}), or the law's constant e.
+double restitution_at(const ContactLaw& law, double delta_scale, double g) {
+  return delta_scale > 0.0 ? viscoelastic_restitution_at_scale(g, delta_scale) : law.normal_restitution;
+}
+
+EnergyChange direct_average(const ParticleSpec& p, bool walls, const ContactLaw& law, double delta_scale, double t_t,
+                            double t_r) {
+  RestitutionLaw eps;
+  if (delta_scale > 0.0) eps = [delta_scale](double g) { return viscoelastic_restitution_at_scale(g, delta_scale); };
+  return mean_energy_change(walls ? wall_geometry(p, t_t, t_r) : pair_geometry(p, t_t, t_r), law, eps);
+}
+
+// The process's tables, one per (geometry, particles, contact law, speed dependence). The entry
+// holds the law's measured beta(chi) too, so that its address, part of the key, is not reused.
+std::shared_ptr<ImpactTable> shared_table(const ParticleSpec& p, bool walls, const ContactLaw& law, bool speed_dependent) {
+  using Key = std::tuple<bool, bool, double, double, double, double, int, double, double, const void*>;
+  struct Entry {
+    std::shared_ptr<ImpactTable> table;
+    std::shared_ptr<const SoftTangentialRestitution> soft_tangential;
+  };
+  static std::mutex mutex;
+  static std::map<Key, Entry> tables;
+  constexpr std::size_t kMaxTables = 256;  // a long fit moves through many laws; older tables are rebuilt on demand
+  const Key key{walls, speed_dependent, p.mass, p.moment_of_inertia, p.diameter,
+                speed_dependent ? 0.0 : law.normal_restitution, static_cast<int>(law.tangential),
+                law.tangential_restitution, law.friction_coefficient, law.soft_tangential.get()};
+  const std::lock_guard<std::mutex> lock(mutex);
+  auto found = tables.find(key);
+  if (found != tables.end()) return found->second.table;
+  if (tables.size() >= kMaxTables) tables.clear();
+  auto table = std::make_shared<ImpactTable>();
+  table->walls = walls;
+  tables.emplace(key, Entry{table, law.soft_tangential});
+  return table;
+}
+
+}  // namespace
 
 BoxModel::BoxModel(const Scenario& s) : scenario_(s), pair_law_(s.contact), wall_law_(wall_contact_law(s)) {
   for (const ContactLaw* law : {&pair_law_, &wall_law_})
@@ -53,10 +104,11 @@ BoxModel::BoxModel(const Scenario& s) : scenario_(s), pair_law_(s.contact), wall
         effective_modulus(s.contact.youngs_modulus, s.contact.poisson_ratio, s.wall.youngs_modulus,
                           s.wall.poisson_ratio),
         p.radius(), p.mass);
-    const double pair_scale = viscoelastic_delta_scale(a, pair_kappa), wall_scale = viscoelastic_delta_scale(a, wall_kappa);
-    pair_restitution_ = [pair_scale](double g) { return viscoelastic_restitution_at_scale(g, pair_scale); };
-    wall_restitution_ = [wall_scale](double g) { return viscoelastic_restitution_at_scale(g, wall_scale); };
+    pair_delta_scale_ = viscoelastic_delta_scale(a, pair_kappa);
+    wall_delta_scale_ = viscoelastic_delta_scale(a, wall_kappa);
   }
+  pair_table_ = shared_table(p, false, pair_law_, pair_delta_scale_ > 0.0);
+  wall_table_ = shared_table(p, true, wall_law_, wall_delta_scale_ > 0.0);
   for (const auto& e : s.effects)
     if (find_effect(e.name)->theory_rates) additive_.push_back(&e);
 }
@@ -82,8 +134,8 @@ Derivatives BoxModel::derivatives(double t_t, double t_r, const std::array<doubl
     // the laws that carry e as a prefactor, and the homogeneous gas's collision frequencies.
     const double thermal = std::sqrt(std::numbers::pi * t_t / p.mass);
     const TheoryState state{t_t, t_r, omega, nu,
-                            pair_restitution_ ? pair_restitution_(thermal) : pair_law_.normal_restitution,
-                            wall_restitution_ ? wall_restitution_(thermal / std::sqrt(2.0)) : wall_law_.normal_restitution,
+                            restitution_at(pair_law_, pair_delta_scale_, thermal),
+                            restitution_at(wall_law_, wall_delta_scale_, thermal / std::sqrt(2.0)),
                             &scenario_, bulk};
     double enhancement = 0.0;
     for (const EffectSpec* e : additive_) {
@@ -99,31 +151,31 @@ Derivatives BoxModel::derivatives(double t_t, double t_r, const std::array<doubl
   }
   // Per particle dE/dt = (omega/2) <dE>_pair (two partners share a collision) and
   // nu_w <dE>_wall; dT = (2/3) dE.
-  const EnergyChange pair = impact_average(pair_table_, pair_law_, pair_restitution_, t_t, t_r);
+  const EnergyChange pair = impact_average(*pair_table_, pair_law_, pair_delta_scale_, t_t, t_r);
   d.translational_temperature += omega / 3.0 * pair.translational;
   d.rotational_temperature += omega / 3.0 * pair.rotational;
   if (nu > 0.0) {
-    const EnergyChange wall = impact_average(wall_table_, wall_law_, wall_restitution_, t_t, t_r);
+    const EnergyChange wall = impact_average(*wall_table_, wall_law_, wall_delta_scale_, t_t, t_r);
     d.translational_temperature += 2.0 / 3.0 * nu * wall.translational;
     d.rotational_temperature += 2.0 / 3.0 * nu * wall.rotational;
   }
   return d;
 }
 
-EnergyChange BoxModel::impact_average(ScaledTable& table, const ContactLaw& law, const RestitutionLaw& restitution,
-                                      double t_t, double t_r) const {
+EnergyChange BoxModel::impact_average(ImpactTable& table, const ContactLaw& law, double delta_scale, double t_t,
+                                      double t_r) const {
   const ParticleSpec& p = scenario_.particles;
-  auto direct = [&](double tt, double tr) {
-    return mean_energy_change(table.walls ? wall_geometry(p, tt, tr) : pair_geometry(p, tt, tr), law, restitution);
-  };
-  // Grid spacings in ln(theta) and ln(T_t / 1 J). With a speed-dependent restitution each node
-  // costs three adaptive quadratures of eps(g), so that grid is coarser (relative error below
-  // 1e-6, tests/kinetic_theory/test_box_model.cpp; eps depends on T_t^{1/10} only).
-  const double step = restitution ? 1.0 / 8.0 : 1.0 / 64.0;
+  const bool speed_dependent = delta_scale > 0.0;
+  // Grid spacings in ln(theta) and ln(reduced temperature). With a speed-dependent restitution
+  // each node costs three adaptive quadratures of eps(g), so that grid is coarser (relative
+  // error below 1e-6, tests/kinetic_theory/test_box_model.cpp; eps depends on T_t^{1/10} only).
+  const double step = speed_dependent ? 1.0 / 8.0 : 1.0 / 64.0;
   constexpr double kTemperatureStep = 1.0 / 2.0;
   const double theta = t_r / t_t;
-  const bool quadrature = law.tangential == TangentialModel::coulomb || restitution;
-  if (!quadrature || !(theta > 1e-8 && theta < 1e8) || !(t_t > 1e-300 && t_t < 1e300)) return direct(t_t, t_r);
+  const double ln_reduced = std::log(t_t) + 10.0 * std::log(speed_dependent ? delta_scale : 1.0);
+  const bool tabulated = law.tangential == TangentialModel::coulomb || speed_dependent;
+  if (!tabulated || !(theta > 1e-8 && theta < 1e8) || !(std::abs(ln_reduced) < 690.0))
+    return direct_average(p, table.walls, law, delta_scale, t_t, t_r);
   // Cubic Lagrange weights on the nodes k-1, k, k+1, k+2 around the fractional grid position u.
   auto lagrange = [](double u, long& k, double w[4]) {
     k = static_cast<long>(std::floor(u));
@@ -136,19 +188,22 @@ EnergyChange BoxModel::impact_average(ScaledTable& table, const ContactLaw& law,
   long k_theta = 0, k_t = 0;
   double w_theta[4], w_t[4] = {1.0, 0.0, 0.0, 0.0};
   lagrange(std::log(theta) / step, k_theta, w_theta);
-  // A speed-dependent restitution breaks the scaling with T_t: the table gains a T_t axis.
-  if (restitution) lagrange(std::log(t_t) / kTemperatureStep, k_t, w_t);
-  const int temperature_nodes = restitution ? 4 : 1;
+  if (speed_dependent) lagrange(ln_reduced / kTemperatureStep, k_t, w_t);
+  const int temperature_nodes = speed_dependent ? 4 : 1;
   EnergyChange out{0.0, 0.0};
+  const std::lock_guard<std::mutex> lock(table.mutex);
   for (int i = 0; i < temperature_nodes; ++i) {
-    const long it_index = restitution ? k_t - 1 + i : 0;
-    const double tt = restitution ? std::exp(static_cast<double>(it_index) * kTemperatureStep) : 1.0;
+    const long it_index = speed_dependent ? k_t - 1 + i : 0;
+    // A node is computed at delta_scale 1 and the reduced temperature as T_t: the same E/T_t as
+    // at any delta_scale, since eps depends on (delta_scale^10 T_t)^{1/10} alone.
+    const double tt = speed_dependent ? std::exp(static_cast<double>(it_index) * kTemperatureStep) : 1.0;
     for (int j = 0; j < 4; ++j) {
       const long ith = k_theta - 1 + j;
       const std::int64_t key = (static_cast<std::int64_t>(it_index) << 32) ^ static_cast<std::int64_t>(static_cast<std::uint32_t>(ith));
       auto node = table.nodes.find(key);
       if (node == table.nodes.end()) {
-        EnergyChange e = direct(tt, tt * std::exp(static_cast<double>(ith) * step));
+        const EnergyChange e = direct_average(p, table.walls, law, speed_dependent ? 1.0 : 0.0, tt,
+                                              tt * std::exp(static_cast<double>(ith) * step));
         node = table.nodes.emplace(key, EnergyChange{e.translational / tt, e.rotational / tt}).first;
       }
       out.translational += w_t[i] * w_theta[j] * node->second.translational;

@@ -8,8 +8,7 @@
 // Enskog pair collision frequency and nu_w the effusion rate onto the walls (theory notes §1,
 // §5a, §7), each with the finite-box corrections of TheorySpec.
 #include <array>
-#include <cstdint>
-#include <unordered_map>
+#include <memory>
 #include <vector>
 
 #include "core/observables.hpp"
@@ -42,6 +41,8 @@ struct HomogeneousCooling {
   double wall_collision_coefficient;
 };
 
+struct ImpactTable;  // a tabulated impact average (box_model.cpp)
+
 class BoxModel {
  public:
   explicit BoxModel(const Scenario& scenario);
@@ -61,25 +62,22 @@ class BoxModel {
  private:
   Scenario scenario_;
   ContactLaw pair_law_, wall_law_;
-  RestitutionLaw pair_restitution_, wall_restitution_;
+  double pair_delta_scale_ = 0.0, wall_delta_scale_ = 0.0;  // viscoelastic A kappa^{2/5}; 0: constant e
   double pair_rate_ = 0.0;  // omega / sqrt(T_t/m)
   double wall_rate_ = 0.0;  // nu_w / sqrt(T_t/m)
   std::vector<const EffectSpec*> additive_;
 
   // With a speed-independent restitution every impact average is T_t times a function of
   // theta = T_r/T_t alone (the rules are homogeneous of degree one in the velocities). For the
-  // Walton law, whose averages need quadrature, that function is tabulated lazily on a uniform
-  // grid in ln(theta) and read by cubic Lagrange interpolation (relative error below 1e-9,
-  // tests/kinetic_theory/test_box_model.cpp): a fit integrates the equations thousands of times.
-  // A speed-dependent restitution (viscoelastic spheres) adds a second axis, ln T_t, and the
-  // interpolation becomes bicubic.
-  struct ScaledTable {
-    bool walls = false;  // wall geometry, else pair
-    std::unordered_map<std::int64_t, EnergyChange> nodes;  // key: T_t node (high 32 bits), theta node (low)
-  };
-  EnergyChange impact_average(ScaledTable& table, const ContactLaw& law, const RestitutionLaw& restitution,
+  // Walton law that function is tabulated lazily on a uniform grid in ln(theta) and read by
+  // cubic Lagrange interpolation (relative error below 1e-9, tests/kinetic_theory/
+  // test_box_model.cpp). A viscoelastic restitution eps(delta_scale g^{1/5}) adds a second
+  // axis, the reduced temperature delta_scale^10 T_t/(1 J), on which the interpolation becomes
+  // bicubic and which makes the table independent of the dissipation time. Tables are shared
+  // by every BoxModel of the same particles and contact law: a fit builds thousands of models.
+  EnergyChange impact_average(ImpactTable& table, const ContactLaw& law, double delta_scale,
                               double translational_temperature, double rotational_temperature) const;
-  mutable ScaledTable pair_table_{false, {}}, wall_table_{true, {}};
+  std::shared_ptr<ImpactTable> pair_table_, wall_table_;
 };
 
 // Scenario keys the kinetic theory does not use (particle-level settings, other models' tables).

@@ -60,6 +60,26 @@ void tangential_at(double x, double e, const ImpactGeometry& g, const ContactLaw
   t2 = b0 * b0 * stick_u2 + c * c * x * x * tail;
 }
 
+// Walton's rule at a constant e, averaged over both speeds in closed form: with X = x/s_v and
+// U = u/s_g independent Rayleigh variates and k = c s_v/(b0 s_g) (c as in tangential_at),
+// T1 = b0 s_g^2 <min(U^2, k X U)> = b0 s_g^2 [k arccot k + k^2/(1+k^2)] and
+// T2 = b0^2 s_g^2 <min(U^2, k^2 X^2)> = b0^2 s_g^2 2k^2/(1+k^2) (polar coordinates in (X, U);
+// derived here, the X and Y of theory notes §3 rewritten).
+void walton_flux_moments(const ImpactGeometry& g, const ContactLaw& law, double& t1, double& t2) {
+  const double b0 = 1.0 + law.tangential_restitution;
+  const double sg2 = g.velocity_variance + g.spin_variance;
+  if (b0 == 0.0 || sg2 == 0.0) {  // no tangential impulse ever, or no tangential velocity
+    t1 = t2 = 0.0;
+    return;
+  }
+  const double c = law.friction_coefficient * (1.0 + law.normal_restitution) * g.inverse_mass_tangential /
+                   g.inverse_mass_normal;
+  const double k = c * std::sqrt(g.velocity_variance / sg2) / b0;
+  const double k2 = k * k;
+  t1 = b0 * sg2 * (k * std::atan2(1.0, k) + k2 / (1.0 + k2));
+  t2 = b0 * b0 * sg2 * 2.0 * k2 / (1.0 + k2);
+}
+
 struct Integrand {
   const ImpactGeometry* g;
   const ContactLaw* law;
@@ -118,6 +138,8 @@ Moments moments(const ImpactGeometry& g, const ContactLaw& law, const Restitutio
     m.t2 = sg2 * law.soft_tangential->flux_g2(a);
   } else if (sv2 == 0.0) {
     m.t1 = m.t2 = 0.0;
+  } else if (!law.soft_tangential && closed_normal) {
+    walton_flux_moments(g, law, m.t1, m.t2);
   } else {
     m.t1 = integrate({&g, &law, &restitution, 1});
     m.t2 = integrate({&g, &law, &restitution, 2});

@@ -11,8 +11,8 @@
 //   <dE_r> = -(1-lambda) T1/K_t + (K_t - K_n) T2/(2K_t^2)
 // with T1 = <(1+beta) u^2>, T2 = <(1+beta)^2 u^2>. For constant e and beta these reduce to the
 // Huthmann-Zippelius coefficients (theory notes §1) and the wall terms of §5a; for Walton's
-// beta = min{beta0, -1 + mu (1+e)(K_t/K_n) x/u} the inner u-integrals are closed forms and the
-// x-integral is done by GSL quadrature; a soft contact's measured beta(chi) (ContactLaw::
+// beta = min{beta0, -1 + mu (1+e)(K_t/K_n) x/u} the inner u-integrals are closed forms, and so
+// is the x-integral at a constant e (GSL quadrature for a speed-dependent e); a soft contact's measured beta(chi) (ContactLaw::
 // soft_tangential) enters through its tabulated u-moments the same way.
 #include <functional>
 

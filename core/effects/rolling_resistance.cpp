@@ -14,20 +14,14 @@ namespace {
 // flux-weighted normal speed and the Gaussian tangential spin of a Maxwellian gas the mean is
 // c G(r): c = <I* |Omega_t|^2/2> the loss when every collision stops the rolling, u the
 // uncapped mean loss, r = u/c, and
-//   G(r) = (1/2) int_0^inf X e^{-X^2/2} [2 - e^{-s^2/2}(s^2 + 2) + s (s e^{-s^2/2} + sqrt(pi/2) erfc(s/sqrt2))] dX,
-// s = 4 r X / pi (the inner average over |Omega_t| in closed form; derived here). G -> r for
-// small r (the uncapped law) and -> 1 for large r.
+//   G(r) = (1/2) int_0^inf X e^{-X^2/2} [2 - 2 e^{-s^2/2} + s sqrt(pi/2) erfc(s/sqrt2)] dX,
+// s = k X, k = 4 r / pi (the inner average over |Omega_t| in closed form), and in closed form
+// G = (k/2) [k/(1+k^2) + arccot k] (derived here). G -> r for small r (the uncapped law) and
+// -> 1 for large r.
 double capped_fraction(double r) {
   if (!(r > 0)) return 0.0;
-  const int n = 400;  // Simpson on [0, 10]: the weight is below 1e-21 beyond
-  const double h = 10.0 / n;
-  double sum = 0;
-  for (int i = 0; i <= n; ++i) {
-    const double x = i * h, s = 4.0 * r * x / std::numbers::pi, e = std::exp(-0.5 * s * s);
-    const double inner = 2.0 - e * (s * s + 2.0) + s * (s * e + std::sqrt(std::numbers::pi / 2) * std::erfc(s / std::sqrt(2.0)));
-    sum += (i == 0 || i == n ? 1 : (i % 2 ? 4 : 2)) * x * std::exp(-0.5 * x * x) * inner;
-  }
-  return 0.5 * sum * h / 3.0;
+  const double k = 4.0 * r / std::numbers::pi;
+  return 0.5 * k * (k / (1.0 + k * k) + std::atan2(1.0, k));
 }
 
 // Torque mu_r R* F_n against the relative rolling rate (Ai et al. 2011, model A). Uncapped, the

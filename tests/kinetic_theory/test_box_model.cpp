@@ -418,34 +418,36 @@ TEST(BoxModel, TabulatedWaltonAveragesMatchTheQuadrature) {
 // direct quadrature of eps(g) (core/viscoelastic.hpp), pairs and walls, over the ratios and
 // temperatures a cooling gas of the hidden-effect box passes through and far beyond.
 TEST(BoxModel, TabulatedViscoelasticAveragesMatchTheQuadrature) {
-  const double dissipation_time = 6e-4;
-  const Scenario s = load_scenario(std::string(ROUGHGAS_SOURCE_DIR) + "/data/scenarios/hidden_effect.toml",
-                                   {fmt::format("effects.velocity_dependent_restitution.dissipation_time={}", dissipation_time)});
-  const BoxModel model(s);
-  const ParticleSpec& p = s.particles;
-  const double pair_kappa = viscoelastic_kappa(
-      effective_modulus(s.contact.youngs_modulus, s.contact.poisson_ratio, s.contact.youngs_modulus, s.contact.poisson_ratio),
-      0.5 * p.radius(), 0.5 * p.mass);
-  const double wall_kappa = viscoelastic_kappa(
-      effective_modulus(s.contact.youngs_modulus, s.contact.poisson_ratio, s.wall.youngs_modulus, s.wall.poisson_ratio),
-      p.radius(), p.mass);
-  const RestitutionLaw pair_eps = [&](double g) { return viscoelastic_restitution(g, dissipation_time, pair_kappa); };
-  const RestitutionLaw wall_eps = [&](double g) { return viscoelastic_restitution(g, dissipation_time, wall_kappa); };
-  std::mt19937_64 rng(11);
-  std::uniform_real_distribution<double> log_theta(std::log(1e-2), std::log(1e2)), log_t(std::log(1e-9), std::log(1e-2));
-  double worst = 0.0;
-  for (int k = 0; k < 60; ++k) {
-    const double t_t = std::exp(log_t(rng)), t_r = t_t * std::exp(log_theta(rng));
-    const Derivatives d = model.derivatives(t_t, t_r);
-    const EnergyChange pair = mean_energy_change(pair_geometry(p, t_t, t_r), s.contact, pair_eps);
-    const EnergyChange wall = mean_energy_change(wall_geometry(p, t_t, t_r), s.wall, wall_eps);
-    const double omega = model.pair_collision_frequency(t_t), nu = model.wall_collision_frequency(t_t);
-    const double dt = omega / 3.0 * pair.translational + 2.0 / 3.0 * nu * wall.translational;
-    const double dr = omega / 3.0 * pair.rotational + 2.0 / 3.0 * nu * wall.rotational;
-    const double scale = omega * (t_t + t_r);
-    worst = std::max({worst, std::abs(d.translational_temperature - dt) / scale, std::abs(d.rotational_temperature - dr) / scale});
-    EXPECT_NEAR(d.translational_temperature, dt, 1e-6 * scale) << t_t << " " << t_r;
-    EXPECT_NEAR(d.rotational_temperature, dr, 1e-6 * scale) << t_t << " " << t_r;
+  // The second dissipation time reads the table the first built (one table per contact law).
+  for (const double dissipation_time : {6e-4, 2.5e-4}) {
+    const Scenario s = load_scenario(std::string(ROUGHGAS_SOURCE_DIR) + "/data/scenarios/hidden_effect.toml",
+                                     {fmt::format("effects.velocity_dependent_restitution.dissipation_time={}", dissipation_time)});
+    const BoxModel model(s);
+    const ParticleSpec& p = s.particles;
+    const double pair_kappa = viscoelastic_kappa(
+        effective_modulus(s.contact.youngs_modulus, s.contact.poisson_ratio, s.contact.youngs_modulus, s.contact.poisson_ratio),
+        0.5 * p.radius(), 0.5 * p.mass);
+    const double wall_kappa = viscoelastic_kappa(
+        effective_modulus(s.contact.youngs_modulus, s.contact.poisson_ratio, s.wall.youngs_modulus, s.wall.poisson_ratio),
+        p.radius(), p.mass);
+    const RestitutionLaw pair_eps = [&](double g) { return viscoelastic_restitution(g, dissipation_time, pair_kappa); };
+    const RestitutionLaw wall_eps = [&](double g) { return viscoelastic_restitution(g, dissipation_time, wall_kappa); };
+    std::mt19937_64 rng(11);
+    std::uniform_real_distribution<double> log_theta(std::log(1e-2), std::log(1e2)), log_t(std::log(1e-9), std::log(1e-2));
+    double worst = 0.0;
+    for (int k = 0; k < 60; ++k) {
+      const double t_t = std::exp(log_t(rng)), t_r = t_t * std::exp(log_theta(rng));
+      const Derivatives d = model.derivatives(t_t, t_r);
+      const EnergyChange pair = mean_energy_change(pair_geometry(p, t_t, t_r), s.contact, pair_eps);
+      const EnergyChange wall = mean_energy_change(wall_geometry(p, t_t, t_r), s.wall, wall_eps);
+      const double omega = model.pair_collision_frequency(t_t), nu = model.wall_collision_frequency(t_t);
+      const double dt = omega / 3.0 * pair.translational + 2.0 / 3.0 * nu * wall.translational;
+      const double dr = omega / 3.0 * pair.rotational + 2.0 / 3.0 * nu * wall.rotational;
+      const double scale = omega * (t_t + t_r);
+      worst = std::max({worst, std::abs(d.translational_temperature - dt) / scale, std::abs(d.rotational_temperature - dr) / scale});
+      EXPECT_NEAR(d.translational_temperature, dt, 1e-6 * scale) << dissipation_time << " " << t_t << " " << t_r;
+      EXPECT_NEAR(d.rotational_temperature, dr, 1e-6 * scale) << dissipation_time << " " << t_t << " " << t_r;
+    }
+    std::printf("A = %.1e s: worst relative deviation %.2e\n", dissipation_time, worst);
   }
-  std::printf("worst relative deviation %.2e\n", worst);
 }

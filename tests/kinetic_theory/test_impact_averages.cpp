@@ -141,6 +141,24 @@ TEST(ImpactAverages, TabulatedWaltonCurveReproducesWaltonsClosedForms) {
 // quadrature over the normal speed instead. Both must agree, across sliding, micro-slip and
 // sticking (mu from 0.01 to 10) and spin-poor to spin-rich gases (measured: within 1e-4 of the
 // energy exchanged, the tables' interpolation error).
+TEST(ImpactAverages, WaltonClosedFormMatchesTheQuadratureOverTheNormalSpeed) {
+  // A restitution given as a function forces the quadrature over x; at a constant e the
+  // x-integral is the closed form of impact_averages.cpp.
+  const double e = 0.8;
+  const RestitutionLaw constant = [e](double) { return e; };
+  for (double mu : {0.01, 0.2, 0.5, 3.0})
+    for (double beta0 : {-0.5, 0.4, 1.0})
+      for (bool wall : {false, true})
+        for (double theta : {0.01, 1.0, 30.0}) {
+          const ContactLaw walton = law(e, TangentialModel::coulomb, beta0, mu);
+          const ImpactGeometry g = wall ? wall_geometry(kSphere, 1e-4, theta * 1e-4) : pair_geometry(kSphere, 1e-4, theta * 1e-4);
+          const EnergyChange closed = mean_energy_change(g, walton), quadrature = mean_energy_change(g, walton, constant);
+          const double scale = std::abs(quadrature.translational) + std::abs(quadrature.rotational);
+          EXPECT_NEAR(closed.translational, quadrature.translational, 1e-9 * scale) << mu << " " << beta0 << " " << theta;
+          EXPECT_NEAR(closed.rotational, quadrature.rotational, 1e-9 * scale) << mu << " " << beta0 << " " << theta;
+        }
+}
+
 TEST(ImpactAverages, SoftCurveFluxTableMatchesTheQuadrature) {
   std::vector<double> chi, beta;  // the shape of the DEM contact's curve (dem/impact.hpp): -0.28 sticking, +0.27 at 0.55
   for (double c = 0.01; c < 20.0; c *= 1.25) chi.push_back(c), beta.push_back(c < 0.55 ? -0.28 + 0.55 * c / 0.55 : std::min(0.27, -1.0 + 1.0 / c));
