@@ -19,7 +19,8 @@ void BM_DemPeriodic(benchmark::State& state) {
   const double phi = state.range(1) / 100.0;
   s.particles.count = n;
   s.box.boundary = Boundary::periodic;
-  s.box.size = Eigen::Vector3d::Constant(std::cbrt(n * std::numbers::pi / 6.0 * std::pow(s.particles.diameter, 3) / phi));
+  s.box.size =
+      Eigen::Vector3d::Constant(std::cbrt(n * std::numbers::pi / 6.0 * std::pow(s.particles.diameter, 3) / phi));
   s.initial.positions = InitialPositions::lattice;
   dem::Simulation sim(s, initial_state(s, 1), 1);
   sim.run(200 * sim.time_step());  // leave the lattice
@@ -29,8 +30,7 @@ void BM_DemPeriodic(benchmark::State& state) {
   const double done = static_cast<double>(sim.statistics().steps - steps0) * n;
   state.counters["particle_steps_per_s"] = benchmark::Counter(done, benchmark::Counter::kIsRate);
   state.counters["bytes_per_particle"] = static_cast<double>(sim.bytes_per_particle());
-  state.counters["contacts_per_particle"] =
-      2.0 * static_cast<double>(sim.statistics().pair_contacts) / n;
+  state.counters["contacts_per_particle"] = 2.0 * static_cast<double>(sim.statistics().pair_contacts) / n;
 }
 
 void BM_DemDrop57(benchmark::State& state) {

@@ -81,6 +81,10 @@ void sizes(benchmark::internal::Benchmark* b) {
 
 }  // namespace
 
-BENCHMARK(BM_Periodic)->Apply(sizes)->ArgNames({"N", "phi_percent", "rough"})->Unit(benchmark::kMillisecond)->Iterations(1);
+BENCHMARK(BM_Periodic)
+    ->Apply(sizes)
+    ->ArgNames({"N", "phi_percent", "rough"})
+    ->Unit(benchmark::kMillisecond)
+    ->Iterations(1);
 BENCHMARK(BM_Drop57)->Unit(benchmark::kMillisecond)->Iterations(3);
 BENCHMARK_MAIN();

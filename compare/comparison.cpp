@@ -176,11 +176,13 @@ Summary summarize(const std::vector<double>& time, const std::vector<double>& tr
   }
   out.ratio_times = ratio_times;
   if (!rotational.empty())
-    for (double t : ratio_times) out.ratio_rot_trans.push_back(interpolate(time, rotational, t) / interpolate(time, translational, t));
+    for (double t : ratio_times)
+      out.ratio_rot_trans.push_back(interpolate(time, rotational, t) / interpolate(time, translational, t));
   if (!collisions_particle.empty() && !collisions_wall.empty()) {
     const double wall = interpolate(time, collisions_wall, window_end);
     out.collision_ratio = wall > 0 ? interpolate(time, collisions_particle, window_end) / wall : 0.0;
-    out.collisions_particle_coefficient = fit_log_law(time, collisions_particle, out.haff.tau, window_start, window_end);
+    out.collisions_particle_coefficient =
+        fit_log_law(time, collisions_particle, out.haff.tau, window_start, window_end);
     out.collisions_wall_coefficient = fit_log_law(time, collisions_wall, out.haff.tau, window_start, window_end);
   }
   return out;
@@ -203,8 +205,8 @@ Summary summarize_model(const ModelResult& r, const Scenario& s, const MeasuredD
   const std::vector<double>& se = r.standard_error.at("translational_energy" + suffix);
   const bool weighted = r.realizations > 1 && *std::min_element(se.begin() + 1, se.end()) > 0;
   return summarize(r.time, r.mean.at("translational_energy" + suffix), weighted ? se : std::vector<double>{},
-                   r.mean.at("rotational_energy" + suffix), r.mean.at("collisions_particle"), r.mean.at("collisions_wall"),
-                   s.compare.ratio_times, a, b);
+                   r.mean.at("rotational_energy" + suffix), r.mean.at("collisions_particle"),
+                   r.mean.at("collisions_wall"), s.compare.ratio_times, a, b);
 }
 
 Summary summarize_data(const MeasuredData& d, const Scenario& s) {

@@ -21,26 +21,26 @@ struct ModelResult {
   std::vector<double> time;
   std::map<std::string, std::vector<double>> mean, standard_error;
   std::vector<std::map<std::string, std::vector<double>>> runs;  // each realization's observables
-  std::vector<double> collision_intervals;  // s, between consecutive collisions of one particle
+  std::vector<double> collision_intervals;                       // s, between consecutive collisions of one particle
   double wall_seconds = 0.0;
 };
 
 // Runs `realizations` independent initial states (seeds derived from initial.seed), on all
 // cores, results in realization order so the ensemble is the same whatever the scheduling.
-ModelResult run_model(const Scenario& scenario, const std::string& model, int realizations,
-                      const MeasuredData* data, bool show_progress);
+ModelResult run_model(const Scenario& scenario, const std::string& model, int realizations, const MeasuredData* data,
+                      bool show_progress);
 
 // The named observables of ModelResult for one run (the observed parts when data are given).
 std::map<std::string, std::vector<double>> named_observables(const Series& series, const MeasuredData* data);
 
 // The numbers of the report's table for one model or for the data.
 struct Summary {
-  HaffFit haff;                          // of the (observed) translational energy
-  std::vector<double> ratio_times;       // s
-  std::vector<double> ratio_rot_trans;   // E_R/E_T at ratio_times
-  double collision_ratio = 0.0;          // N_pp/N_wall at the end of the window
+  HaffFit haff;                         // of the (observed) translational energy
+  std::vector<double> ratio_times;      // s
+  std::vector<double> ratio_rot_trans;  // E_R/E_T at ratio_times
+  double collision_ratio = 0.0;         // N_pp/N_wall at the end of the window
   double collisions_particle_coefficient = 0.0, collisions_wall_coefficient = 0.0;  // C of C ln(1 + t/tau)
-  double window_start = 0.0, window_end = 0.0;  // s
+  double window_start = 0.0, window_end = 0.0;                                      // s
   // Against the data (absent for the data itself or without data): relative deviations.
   std::optional<double> tau_deviation, collision_ratio_deviation, rms_relative_error;
   std::vector<double> ratio_deviation;
@@ -70,8 +70,8 @@ struct ScenarioComparison {
   std::optional<Summary> data_summary;
 };
 
-ScenarioComparison compare_scenario(const Scenario& scenario, const std::vector<std::string>& models,
-                                    int realizations, bool show_progress);
+ScenarioComparison compare_scenario(const Scenario& scenario, const std::vector<std::string>& models, int realizations,
+                                    bool show_progress);
 
 // Writes DIR/results.h5, DIR/summary.json, DIR/report.md, DIR/report.html and, through
 // /usr/bin/python3 with matplotlib, DIR/<scenario>.png and .pdf. Each file is written under a

@@ -39,7 +39,10 @@ Eigen::MatrixXd shrunk_correlation(const Eigen::MatrixXd& deviations) {
   for (Eigen::Index j = 0; j < n; ++j) {
     const double sd = std::sqrt(x.col(j).squaredNorm() / (mm - 1));
     varies[j] = sd > 0;  // t = 0: every realization starts alike
-    if (varies[j]) x.col(j) /= sd; else x.col(j).setZero();
+    if (varies[j])
+      x.col(j) /= sd;
+    else
+      x.col(j).setZero();
   }
   const Eigen::MatrixXd corr = x.transpose() * x / (mm - 1);
   // lambda = sum Var(r_ij) / sum r_ij^2 over i != j, Var(r_ij) = m/(m-1)^3 sum_k (w_kij - mean w_ij)^2,
@@ -114,10 +117,11 @@ auto& key_value(S& s, const std::string& key) {
         if (auto it = e.parameters.find(param); it != e.parameters.end()) return it->second;
     throw InputError(fmt::format("--fix {}: no such parameter of an active effect", key));
   }
-  throw InputError(fmt::format("--fix {}: not a fit parameter; allowed contact.normal_restitution, "
-                               "contact.tangential_restitution, contact.friction_coefficient, wall.*, "
-                               "initial.translational_energy, initial.rotational_energy, effects.NAME.PARAM",
-                               key));
+  throw InputError(
+      fmt::format("--fix {}: not a fit parameter; allowed contact.normal_restitution, "
+                  "contact.tangential_restitution, contact.friction_coefficient, wall.*, "
+                  "initial.translational_energy, initial.rotational_energy, effects.NAME.PARAM",
+                  key));
 }
 
 void set_key(Scenario& s, const std::string& key, double v) { key_value(s, key) = v; }
@@ -134,7 +138,8 @@ void apply(Scenario& s, const std::vector<FittedParameter>& p, const FitOptions&
     const ContactLaw keep = s.wall;
     s.wall = s.contact;
     for (const char* k : {"normal_restitution", "tangential_restitution", "friction_coefficient"})
-      if (o.fixed.count(std::string("wall.") + k)) set_key(s, std::string("wall.") + k, o.fixed.at(std::string("wall.") + k));
+      if (o.fixed.count(std::string("wall.") + k))
+        set_key(s, std::string("wall.") + k, o.fixed.at(std::string("wall.") + k));
     s.wall.youngs_modulus = keep.youngs_modulus;
     s.wall.poisson_ratio = keep.poisson_ratio;
   }
@@ -393,8 +398,9 @@ DifferenceGaussNewton difference_gauss_newton(
     const double longest = d.cwiseAbs().maxCoeff();
     if (!(longest > 0) || !std::isfinite(longest)) break;
     if (longest > radius) d *= radius / longest;
-    std::optional<Eigen::VectorXd> r = evaluate_at(
-        x + d, fmt::format("step of {:.3g} (linearized |r|^2 {:.4g})", std::min(longest, radius), (z + jacobian * d).squaredNorm()));
+    std::optional<Eigen::VectorXd> r =
+        evaluate_at(x + d, fmt::format("step of {:.3g} (linearized |r|^2 {:.4g})", std::min(longest, radius),
+                                       (z + jacobian * d).squaredNorm()));
     if (!r) {
       radius /= 2;
       continue;
@@ -516,7 +522,8 @@ Scenario with_candidate(const Scenario& current, const std::string& name, const 
     // a compromise of e and mu shared by both contacts can sit where the walls' gradient is flat.
     spec.parameters["tangential_restitution"] = s.contact.tangential_restitution;
     s.effects.push_back(spec);
-    const double e = std::clamp(s.contact.normal_restitution, 0.01, 0.99), mu = std::max(s.contact.friction_coefficient, 1e-3);
+    const double e = std::clamp(s.contact.normal_restitution, 0.01, 0.99),
+                 mu = std::max(s.contact.friction_coefficient, 1e-3);
     double best = kInf;
     std::pair<double, double> best_walls{e, mu};
     for (double e_w : {e, 0.5 * (e + 1.0), 0.25 * (e + 3.0)})
@@ -546,9 +553,11 @@ Scenario with_candidate(const Scenario& current, const std::string& name, const 
   // The jitter's second free parameter, the share of its heat the counter-streams dissipate, is a
   // dimensionless share the data may put anywhere in [0, 1]: scanned beside the strength, since a
   // start at its bound has no gradient.
-  const std::vector<double> shares = name == "residual_acceleration" ? std::vector<double>{0.0, 0.4, 0.8} : std::vector<double>{};
+  const std::vector<double> shares =
+      name == "residual_acceleration" ? std::vector<double>{0.0, 0.4, 0.8} : std::vector<double>{};
   const double top = std::isinf(strength->maximum) ? 1e6 * strength->default_value : strength->maximum;
-  double best = chi2_of(s, d, correction, estimator), best_value = strength->default_value, best_share = shares.empty() ? 0.0 : shares[0];
+  double best = chi2_of(s, d, correction, estimator), best_value = strength->default_value,
+         best_share = shares.empty() ? 0.0 : shares[0];
   for (std::size_t j = 0; j < std::max<std::size_t>(shares.size(), 1); ++j) {
     if (!shares.empty()) s.effects.back().parameters["stream_dissipation"] = shares[j];
     for (int k = 0; k <= 16; ++k) {
@@ -568,9 +577,8 @@ Scenario with_candidate(const Scenario& current, const std::string& name, const 
   return s;
 }
 
-ResidualStructure structure_of(const std::string& name, const std::vector<double>& r,
-                               const std::vector<double>& model, const std::vector<double>& data,
-                               const std::vector<double>& time) {
+ResidualStructure structure_of(const std::string& name, const std::vector<double>& r, const std::vector<double>& model,
+                               const std::vector<double>& data, const std::vector<double>& time) {
   ResidualStructure s;
   s.observable = name;
   s.points = static_cast<int>(r.size());
@@ -624,7 +632,7 @@ struct Problem {
   const MeasuredData* data;
   FitOptions options;
   std::vector<FittedParameter> params;
-  std::vector<Observed> obs;      // sigmas of the weighted chi2 (weighted_observables)
+  std::vector<Observed> obs;       // sigmas of the weighted chi2 (weighted_observables)
   std::vector<double> data_sigma;  // the data's own, every point in observables() order (generalized chi2)
   std::size_t residual_count = 0;
   const EnsembleCorrection* correction = nullptr;  // particle models: the space-mapping correction
@@ -728,7 +736,8 @@ std::vector<FittedParameter> baseline_parameters(const Scenario& s, const FitOpt
   // Under Coulomb friction Walton's sticking beta_0, held unless freed (holding_sticking_restitution).
   add("contact.tangential_restitution", s.contact.tangential_restitution, -1.0, 1.0);
   add("initial.translational_energy", s.initial.translational_energy, 0.0, kInf);
-  add("initial.rotational_energy", std::max(s.initial.rotational_energy, 1e-3 * s.initial.translational_energy), 0.0, kInf);
+  add("initial.rotational_energy", std::max(s.initial.rotational_energy, 1e-3 * s.initial.translational_energy), 0.0,
+      kInf);
   return p;
 }
 
@@ -831,7 +840,8 @@ FitResult fit_surrogate(const Scenario& scenario, const MeasuredData& data, cons
   for (std::size_t i = 0; i < k; ++i) {
     const FittedParameter& q = p.params[i];
     const double inset = std::isinf(q.upper) ? 0.0 : start_inset(q);
-    gsl_vector_set(x0, i, to_internal(q, std::isinf(q.upper) ? q.value : std::clamp(q.value, q.lower + inset, q.upper - inset)));
+    gsl_vector_set(
+        x0, i, to_internal(q, std::isinf(q.upper) ? q.value : std::clamp(q.value, q.lower + inset, q.upper - inset)));
   }
   gsl_error_handler_t* old = gsl_set_error_handler_off();
   gsl_multifit_nlinear_init(x0, &fdf, w);
@@ -860,16 +870,18 @@ FitResult fit_from_both(const Scenario& s, const ContactLaw& declared, const Mea
                         const EnsembleCorrection* correction, Estimator estimator, const std::string& label = {}) {
   FitResult r = fit_surrogate(s, data, effects, options, correction, estimator);
   const ContactLaw& now = s.contact;
-  if (now.normal_restitution == declared.normal_restitution && now.friction_coefficient == declared.friction_coefficient &&
+  if (now.normal_restitution == declared.normal_restitution &&
+      now.friction_coefficient == declared.friction_coefficient &&
       now.tangential_restitution == declared.tangential_restitution)
     return r;
   Scenario from_declared = s;
   from_declared.contact = declared;
   FitResult other = fit_surrogate(from_declared, data, effects, options, correction, estimator);
   if (options.progress && !label.empty())
-    fmt::print(stderr, "  {}: BIC {:.1f} from the current solution, {:.1f} from the declared contact law\n", label, r.bic,
-               other.bic);
-  const bool better = estimator == Estimator::generalized ? other.generalized_chi2 < r.generalized_chi2 : other.chi2 < r.chi2;
+    fmt::print(stderr, "  {}: BIC {:.1f} from the current solution, {:.1f} from the declared contact law\n", label,
+               r.bic, other.bic);
+  const bool better =
+      estimator == Estimator::generalized ? other.generalized_chi2 < r.generalized_chi2 : other.chi2 < r.chi2;
   return better ? other : r;
 }
 
@@ -968,7 +980,8 @@ FitResult space_map(FitResult current, const ContactLaw& declared, const Measure
       FitOptions held = options;
       for (const auto& q : current.fitted)
         if (surrogate_only(q.key)) held.fixed[q.key] = q.value;
-      proposal = fit_from_both(current.scenario, declared, data, effects, held, &current.correction, Estimator::weighted);
+      proposal =
+          fit_from_both(current.scenario, declared, data, effects, held, &current.correction, Estimator::weighted);
       std::vector<FittedParameter> aligned = current.fitted;
       for (auto& q : aligned)
         for (const auto& r : proposal->fitted)
@@ -986,8 +999,8 @@ FitResult space_map(FitResult current, const ContactLaw& declared, const Measure
       // move of 1e-4 of the value counts as one.
       const double scale = std::max(1.0, std::sqrt(proposal->chi2_per_dof));
       const double span = std::isinf(to.upper) ? std::abs(to.value) : to.upper - to.lower;
-      const double distance =
-          std::abs(to.value - trial[k].value) / std::max({scale * to.sigma, 1e-4 * (std::abs(to.value) + span), 1e-300});
+      const double distance = std::abs(to.value - trial[k].value) /
+                              std::max({scale * to.sigma, 1e-4 * (std::abs(to.value) + span), 1e-300});
       if (distance > moved) {
         moved = distance;
         farthest = k;
@@ -1009,14 +1022,17 @@ FitResult space_map(FitResult current, const ContactLaw& declared, const Measure
     if (options.progress) {
       std::string at;
       for (const auto& q : trial) at += fmt::format(" {}={:.4g}", q.key, q.value);
-      fmt::print(stderr, "  {} space mapping [{}] ensemble {} at{}\n", options.model, fmt::join(effects, ", "), ensembles + 1, at);
+      fmt::print(stderr, "  {} space mapping [{}] ensemble {} at{}\n", options.model, fmt::join(effects, ", "),
+                 ensembles + 1, at);
     }
     std::optional<FitResult> next = particle_trial(current.scenario, trial, data, options);  // rejected where none
     // On the weighted chi2, the surrogate's objective (the generalized chi2's noise model comes
     // from each ensemble and would differ between trials).
     const bool accepted = next && next->chi2 < current.chi2;
     if (options.progress)
-      fmt::print(stderr, "  {} space mapping [{}] ensemble {}: step {:.3g} of a proposal {:.2f} sigma away ({} {:.4g} -> {:.4g}), chi2/dof {:.2f} -> {:.2f}{}\n",
+      fmt::print(stderr,
+                 "  {} space mapping [{}] ensemble {}: step {:.3g} of a proposal {:.2f} sigma away ({} {:.4g} -> "
+                 "{:.4g}), chi2/dof {:.2f} -> {:.2f}{}\n",
                  options.model, fmt::join(effects, ", "), ensembles + 1, length, moved, current.fitted[farthest].key,
                  current.fitted[farthest].value, proposal->fitted[farthest].value, current.chi2_per_dof,
                  next ? next->chi2_per_dof : kInf, accepted ? "" : " (rejected)");
@@ -1025,7 +1041,8 @@ FitResult space_map(FitResult current, const ContactLaw& declared, const Measure
       // Where a secant was in force its information is kept: one through the new point and the last.
       std::optional<EnsembleCorrection::Secant> back;
       if (current.correction.secant)
-        back = EnsembleCorrection::Secant{next->fitted, current.fitted, log_ratio(current.correction, next->correction)};
+        back =
+            EnsembleCorrection::Secant{next->fitted, current.fitted, log_ratio(current.correction, next->correction)};
       current = std::move(*next);
       current.correction.secant = std::move(back);
       proposal.reset();
@@ -1038,9 +1055,11 @@ FitResult space_map(FitResult current, const ContactLaw& declared, const Measure
       // and 30.3 against 4.20). The correction takes a secant through the two ensembles, a rank-one
       // update of its parameter dependence as in Broyden's method (Bakr et al. 1998, above), and
       // the proposal is made again on it.
-      current.correction.secant = EnsembleCorrection::Secant{current.fitted, trial, log_ratio(next->correction, current.correction)};
+      current.correction.secant =
+          EnsembleCorrection::Secant{current.fitted, trial, log_ratio(next->correction, current.correction)};
       if (options.progress)
-        fmt::print(stderr, "  {} space mapping [{}]: the correction takes the secant through this trial\n", options.model, fmt::join(effects, ", "));
+        fmt::print(stderr, "  {} space mapping [{}]: the correction takes the secant through this trial\n",
+                   options.model, fmt::join(effects, ", "));
       proposal.reset();
       length = std::min(length, 1.0) / 2;
     } else {
@@ -1077,7 +1096,8 @@ FitResult particle_gauss_newton(FitResult current, const MeasuredData& data, con
   const FitResult start = current;
   const auto values_at = [&](const Eigen::VectorXd& x) {
     std::vector<FittedParameter> out = start.fitted;
-    for (std::size_t j = 0; j < free.size(); ++j) out[free[j]].value = to_external(out[free[j]], x[static_cast<Eigen::Index>(j)]);
+    for (std::size_t j = 0; j < free.size(); ++j)
+      out[free[j]].value = to_external(out[free[j]], x[static_cast<Eigen::Index>(j)]);
     return out;
   };
   Eigen::VectorXd x0(static_cast<Eigen::Index>(free.size()));
@@ -1136,8 +1156,8 @@ FitResult refine(const FitResult& start, const ContactLaw& declared, const Measu
     }
     if (options.progress)
       fmt::print(stderr, "  {} space mapping [{}]: chi2/dof {:.2f} at the surrogate's optimum, {:.2f} at the {}\n",
-                 options.model, fmt::join(effects, ", "), starts.front().at.chi2_per_dof, other ? other->chi2_per_dof : kInf,
-                 a.label);
+                 options.model, fmt::join(effects, ", "), starts.front().at.chi2_per_dof,
+                 other ? other->chi2_per_dof : kInf, a.label);
     if (other) starts.push_back({std::move(*other), a.held_first});
   }
   std::stable_sort(starts.begin(), starts.end(), [](const Start& a, const Start& b) { return a.at.chi2 < b.at.chi2; });
@@ -1160,8 +1180,8 @@ FitResult refine(const FitResult& start, const ContactLaw& declared, const Measu
         if (std::find(held.begin(), held.end(), q.key) != held.end()) holding.fixed[q.key] = q.value;
       r = space_map(std::move(r), declared, data, effects, holding, first);
       if (options.progress)
-        fmt::print(stderr, "  {} space mapping [{}]: with {} held, chi2/dof {:.2f}; every parameter freed\n", options.model,
-                   fmt::join(effects, ", "), fmt::join(held, ", "), r.chi2_per_dof);
+        fmt::print(stderr, "  {} space mapping [{}]: with {} held, chi2/dof {:.2f}; every parameter freed\n",
+                   options.model, fmt::join(effects, ", "), fmt::join(held, ", "), r.chi2_per_dof);
     }
     MappingEnd end = MappingEnd::stuck;
     r = space_map(std::move(r), declared, data, effects, options, end);
@@ -1177,8 +1197,9 @@ FitResult refine(const FitResult& start, const ContactLaw& declared, const Measu
   constexpr double kPoorFit = 2.0;
   if (kept == MappingEnd::stuck || (kept == MappingEnd::short_of_it && current->chi2_per_dof > kPoorFit)) {
     if (options.progress)
-      fmt::print(stderr, "  {} space mapping [{}]: {}; Gauss-Newton on the particle model from chi2/dof {:.2f}\n", options.model,
-                 fmt::join(effects, ", "), kept == MappingEnd::stuck ? "stuck from every start" : "stopped short of convergence",
+      fmt::print(stderr, "  {} space mapping [{}]: {}; Gauss-Newton on the particle model from chi2/dof {:.2f}\n",
+                 options.model, fmt::join(effects, ", "),
+                 kept == MappingEnd::stuck ? "stuck from every start" : "stopped short of convergence",
                  current->chi2_per_dof);
     current = particle_gauss_newton(std::move(*current), data, effects, options);
   }
@@ -1197,7 +1218,8 @@ std::vector<FittedParameter> walls_of_the_spheres(const FitResult& candidate, co
     for (const auto& q : current.fitted)
       if (q.key == p.key) p.value = q.value;
     if (p.key == "effects.wall_dissipation.normal_restitution") p.value = current.scenario.contact.normal_restitution;
-    if (p.key == "effects.wall_dissipation.friction_coefficient") p.value = current.scenario.contact.friction_coefficient;
+    if (p.key == "effects.wall_dissipation.friction_coefficient")
+      p.value = current.scenario.contact.friction_coefficient;
   }
   return out;
 }
@@ -1276,7 +1298,8 @@ FitOptions holding_sticking_restitution(const Scenario& s, const FitOptions& giv
   const std::string sticking = "contact.tangential_restitution";
   for (const auto& key : o.freed)
     if (key != sticking)
-      throw InputError(fmt::format("--free {}: not a parameter held by default; allowed {} (Walton's sticking beta_0)", key, sticking));
+      throw InputError(fmt::format("--free {}: not a parameter held by default; allowed {} (Walton's sticking beta_0)",
+                                   key, sticking));
   if (s.contact.tangential != TangentialModel::coulomb) return o;  // the constant model's beta: fitted anyway
   if (!o.freed.count(sticking)) {
     if (!o.fixed.count(sticking)) o.fixed[sticking] = s.contact.tangential_restitution;
@@ -1284,10 +1307,11 @@ FitOptions holding_sticking_restitution(const Scenario& s, const FitOptions& giv
   }
   if (o.fixed.count(sticking)) throw InputError(fmt::format("--free {0} and --fix {0}: choose one", sticking));
   if (o.model == "dem" || (o.model == "theory" && s.theory.dem_contact_face))
-    throw InputError(fmt::format("--free {}: the {} does not read Walton's beta_0 (the DEM's tangential spring has none, and "
-                                 "[theory] dem_contact_face puts its beta(chi) in place of Walton's rule); allowed with "
-                                 "--model edmd, or theory without dem_contact_face",
-                                 sticking, o.model == "dem" ? "DEM" : "theory with dem_contact_face"));
+    throw InputError(
+        fmt::format("--free {}: the {} does not read Walton's beta_0 (the DEM's tangential spring has none, and "
+                    "[theory] dem_contact_face puts its beta(chi) in place of Walton's rule); allowed with "
+                    "--model edmd, or theory without dem_contact_face",
+                    sticking, o.model == "dem" ? "DEM" : "theory with dem_contact_face"));
   return o;
 }
 
@@ -1302,14 +1326,17 @@ Scenario second_contact_start(const Scenario& s, const FitOptions& options) {
 
 std::pair<std::string, std::string> default_inner_model(const Scenario& s) {
   if (s.theory.dem_contact_face)
-    return {"theory", "the declared law is the DEM contact's beta(chi) ([theory] dem_contact_face), which the EDMD does "
-                      "not run; --model dem fits the DEM itself"};
+    return {"theory",
+            "the declared law is the DEM contact's beta(chi) ([theory] dem_contact_face), which the EDMD does "
+            "not run; --model dem fits the DEM itself"};
   if (s.particles.count > kAutoEdmdParticles)
-    return {"theory", fmt::format("{} spheres, more than the {} an EDMD ensemble fit runs by default; --model edmd fits "
-                                  "them anyway",
-                                  s.particles.count, kAutoEdmdParticles)};
+    return {"theory",
+            fmt::format("{} spheres, more than the {} an EDMD ensemble fit runs by default; --model edmd fits "
+                        "them anyway",
+                        s.particles.count, kAutoEdmdParticles)};
   return {"edmd", fmt::format("the exact hard-sphere model of the declared {} law at N = {}",
-                              s.contact.tangential == TangentialModel::coulomb ? "Coulomb (Walton)" : "constant tangential restitution",
+                              s.contact.tangential == TangentialModel::coulomb ? "Coulomb (Walton)"
+                                                                               : "constant tangential restitution",
                               s.particles.count)};
 }
 
@@ -1374,8 +1401,9 @@ std::optional<UnexplainedResidual> unexplained_residual(const FitResult& r, cons
     u.observables.push_back(e);
   }
   if (u.observables.empty()) return std::nullopt;
-  std::stable_sort(u.observables.begin(), u.observables.end(),
-                   [](const ObservableExcess& a, const ObservableExcess& b) { return a.chi2_per_point > b.chi2_per_point; });
+  std::stable_sort(
+      u.observables.begin(), u.observables.end(),
+      [](const ObservableExcess& a, const ObservableExcess& b) { return a.chi2_per_point > b.chi2_per_point; });
   return u;
 }
 
@@ -1386,7 +1414,8 @@ namespace {
 double knudsen_number(const Scenario& s) {
   const double n = s.particles.count / accessible_volume(s);
   const double chi = kinetic_theory::contact_value(packing_fraction(s));
-  const double free_path = 1.0 / (std::sqrt(2.0) * std::numbers::pi * n * s.particles.diameter * s.particles.diameter * chi);
+  const double free_path =
+      1.0 / (std::sqrt(2.0) * std::numbers::pi * n * s.particles.diameter * s.particles.diameter * chi);
   return free_path / s.box.size.minCoeff();
 }
 
@@ -1418,9 +1447,10 @@ ClosureBias closure_bias(const FitResult& baseline, const MeasuredData& data) {
 Diagnosis diagnose(const Scenario& declared, const MeasuredData& data, const FitOptions& given) {
   const auto [scenario, options] = prepared(declared, given);
   Diagnosis d;
-  d.model_choice = given.model == "auto" ? "the default: " + default_inner_model(declared).second
-                                         : "--model " + options.model;
-  if (is_particle_model(options)) d.model_choice += fmt::format("; ensembles of {} realizations", scenario.run.realizations);
+  d.model_choice =
+      given.model == "auto" ? "the default: " + default_inner_model(declared).second : "--model " + options.model;
+  if (is_particle_model(options))
+    d.model_choice += fmt::format("; ensembles of {} realizations", scenario.run.realizations);
   d.declared_wall_restitution = scenario.wall.normal_restitution;
   std::vector<std::string> candidates = options.candidates;
   if (candidates.empty())
@@ -1458,8 +1488,10 @@ Diagnosis diagnose(const Scenario& declared, const MeasuredData& data, const Fit
       with.push_back(name);
       // From the current best fit and from the declared contact law (fit_from_both).
       const EnsembleCorrection* on = particles ? &current.correction : nullptr;
-      FitResult r = fit_from_both(current.scenario, scenario.contact, data, with, options, on, ranking, "candidate " + name);
-      if (options.progress) fmt::print(stderr, "  candidate {}: BIC {:.1f} (reference {:.1f})\n", name, r.bic, reference.bic);
+      FitResult r =
+          fit_from_both(current.scenario, scenario.contact, data, with, options, on, ranking, "candidate " + name);
+      if (options.progress)
+        fmt::print(stderr, "  candidate {}: BIC {:.1f} (reference {:.1f})\n", name, r.bic, reference.bic);
       if (round == 0) {
         d.candidates.push_back(r);
         d.candidate_effects.push_back(name);
@@ -1473,13 +1505,16 @@ Diagnosis diagnose(const Scenario& declared, const MeasuredData& data, const Fit
     // The candidates as good as the best within the threshold, each significant on its own.
     Tie tie{{best_name}, {best ? best->bic : 0.0}, {best ? best->rms_relative_error : 0.0}, reference.bic, "ranking"};
     for (const auto& [name, r] : ranked)
-      if (name != best_name && r.bic - best->bic <= options.significance_bic && reference.bic - r.bic > options.significance_bic) {
+      if (name != best_name && r.bic - best->bic <= options.significance_bic &&
+          reference.bic - r.bic > options.significance_bic) {
         tie.effects.push_back(name);
         tie.bic.push_back(r.bic);
         tie.rms_relative_error.push_back(r.rms_relative_error);
       }
     // Selected only if significant: BIC lower by more than the threshold, strength non-zero.
-    if (!best || reference.bic - best->bic <= options.significance_bic || !strength_significant(*best, best_name, data, options)) break;
+    if (!best || reference.bic - best->bic <= options.significance_bic ||
+        !strength_significant(*best, best_name, data, options))
+      break;
     if (particles) {
       std::vector<std::string> with = chosen;
       with.push_back(best_name);
@@ -1490,7 +1525,8 @@ Diagnosis diagnose(const Scenario& declared, const MeasuredData& data, const Fit
       std::vector<AlternativeStart> starts;
       if (best_name == "wall_dissipation") {
         starts.push_back({walls_of_the_spheres(*best, current), "nested start"});
-        if (std::optional<AlternativeStart> a = walls_apart_from_declared_spheres(current, scenario.contact, data, with, options))
+        if (std::optional<AlternativeStart> a =
+                walls_apart_from_declared_spheres(current, scenario.contact, data, with, options))
           starts.push_back(std::move(*a));
       }
       // And from the uncorrected theory's own fit with the effect: the correction was measured at
@@ -1500,7 +1536,8 @@ Diagnosis diagnose(const Scenario& declared, const MeasuredData& data, const Fit
       // particle model there, lands near it (DEM chi2/dof 1.20 there against 677 at the corrected
       // optimum; 1.08 against 49.3 at the test's strength).
       starts.push_back({fit_from_both(current.scenario, scenario.contact, data, with, theory_of(options), nullptr,
-                                      Estimator::weighted).fitted,
+                                      Estimator::weighted)
+                            .fitted,
                         "theory's own optimum"});
       best = refine(*best, scenario.contact, data, with, options, starts);
       // Paired: the model without the effect refitted on the winner's own correction, so that
@@ -1512,9 +1549,12 @@ Diagnosis diagnose(const Scenario& declared, const MeasuredData& data, const Fit
       const FitResult paired = fit_surrogate(current.scenario, data, chosen, options, &best->correction, ranking);
       const FitResult own = fit_surrogate(best->scenario, data, with, options, &best->correction, ranking);
       if (options.progress)
-        fmt::print(stderr, "  {} refined: BIC {:.1f} ({:.1f} refitted on its correction) against {:.1f} without it on the same correction\n",
+        fmt::print(stderr,
+                   "  {} refined: BIC {:.1f} ({:.1f} refitted on its correction) against {:.1f} without it on the same "
+                   "correction\n",
                    best_name, best->bic, own.bic, paired.bic);
-      if (paired.bic - own.bic <= options.significance_bic || !strength_significant(*best, best_name, data, options)) break;
+      if (paired.bic - own.bic <= options.significance_bic || !strength_significant(*best, best_name, data, options))
+        break;
     }
     // Never what leaves the fit worse than the model without it: the BIC of a particle model is
     // judged on a shared correction, and what the user reads is a fresh ensemble (viscoelastic
@@ -1522,9 +1562,11 @@ Diagnosis diagnose(const Scenario& declared, const MeasuredData& data, const Fit
     if (!fits_better(*best, current)) {
       d.rejected.push_back(rejection(best_name, *best, current));
       if (options.progress)
-        fmt::print(stderr, "  {} not selected: the fit with it is not better (chi2/dof {:.2f} -> {:.2f}, rms {:.3f} -> {:.3f})\n",
-                   best_name, d.rejected.back().chi2_per_dof_without, d.rejected.back().chi2_per_dof_with,
-                   d.rejected.back().rms_without, d.rejected.back().rms_with);
+        fmt::print(
+            stderr,
+            "  {} not selected: the fit with it is not better (chi2/dof {:.2f} -> {:.2f}, rms {:.3f} -> {:.3f})\n",
+            best_name, d.rejected.back().chi2_per_dof_without, d.rejected.back().chi2_per_dof_with,
+            d.rejected.back().rms_without, d.rejected.back().rms_with);
       break;
     }
     if (tie.effects.size() > 1) d.ties.push_back(std::move(tie));
@@ -1532,7 +1574,8 @@ Diagnosis diagnose(const Scenario& declared, const MeasuredData& data, const Fit
     d.selected_effects.push_back(best_name);
     current = *best;
     // Stop when the residual has no structure left.
-    if (std::none_of(current.structure.begin(), current.structure.end(), [](const auto& s) { return s.systematic; })) break;
+    if (std::none_of(current.structure.begin(), current.structure.end(), [](const auto& s) { return s.systematic; }))
+      break;
   }
   // Backward elimination (stepwise selection, Efroymson 1960): with a later effect in, an earlier
   // one must still earn its place, refitted without it on the same correction. Two sinks that
@@ -1552,8 +1595,11 @@ Diagnosis diagnose(const Scenario& declared, const MeasuredData& data, const Fit
     // Degenerate on these data: the effects kept explain what this one did.
     std::vector<std::string> tied = without;
     tied.push_back(name);
-    d.ties.push_back({std::move(tied), {reduced.bic, current.bic}, {reduced.rms_relative_error, current.rms_relative_error},
-                      current.bic, "elimination"});
+    d.ties.push_back({std::move(tied),
+                      {reduced.bic, current.bic},
+                      {reduced.rms_relative_error, current.rms_relative_error},
+                      current.bic,
+                      "elimination"});
     chosen = without;
     std::erase(d.selected_effects, name);
     current = particles ? refine(reduced, scenario.contact, data, chosen, options) : reduced;
@@ -1598,7 +1644,6 @@ nlohmann::json structure_json(const FitResult& r) {
   return j;
 }
 
-
 // The fitted values against what is known of them, one line each.
 std::string plausibility(const Diagnosis& d) {
   std::ostringstream out;
@@ -1609,31 +1654,39 @@ std::string plausibility(const Diagnosis& d) {
       const double v = p.value;
       std::string note;
       const double tolerance = 1e-6 * (std::isinf(p.upper) ? std::abs(v) : p.upper - p.lower);
-      const bool sticking_free = std::any_of(r->fitted.begin(), r->fitted.end(),
-                                             [](const FittedParameter& q) { return q.key == "contact.tangential_restitution"; });
+      const bool sticking_free = std::any_of(r->fitted.begin(), r->fitted.end(), [](const FittedParameter& q) {
+        return q.key == "contact.tangential_restitution";
+      });
       const ContactLaw& c = r->scenario.contact;
       // Walton's rule slides only where |g_t| > K |g_n| (theory notes section 3).
-      const double walton_k = c.friction_coefficient * (1 + c.normal_restitution) * (1 + 1 / r->scenario.particles.reduced_inertia()) /
-                              (1 + c.tangential_restitution);
+      const double walton_k = c.friction_coefficient * (1 + c.normal_restitution) *
+                              (1 + 1 / r->scenario.particles.reduced_inertia()) / (1 + c.tangential_restitution);
       if (p.key == "contact.friction_coefficient" && sticking_free && walton_k > 10)
-        note = fmt::format("with beta_0 free, K = mu(1+e)(1+1/q)/(1+beta_0) = {:.3g}: nearly every contact sticks, the tangential "
-                           "law is a constant beta = beta_0 = {:.3g}, and the energies hardly tell mu from beta_0",
-                           walton_k, c.tangential_restitution);
+        note = fmt::format(
+            "with beta_0 free, K = mu(1+e)(1+1/q)/(1+beta_0) = {:.3g}: nearly every contact sticks, the tangential "
+            "law is a constant beta = beta_0 = {:.3g}, and the energies hardly tell mu from beta_0",
+            walton_k, c.tangential_restitution);
       else if (std::abs(v - p.upper) <= tolerance || std::abs(v - p.lower) <= tolerance)
         note = "at its bound: the data ask for more than the range allows";
-      else if (p.key == "contact.normal_restitution" && walls_follow_contact(r->scenario) && d.declared_wall_restitution > 0 &&
+      else if (p.key == "contact.normal_restitution" && walls_follow_contact(r->scenario) &&
+               d.declared_wall_restitution > 0 &&
                std::abs(v - d.declared_wall_restitution) > 3 * std::max(p.sigma, 0.01))
-        note = fmt::format("the walls share it, but the scenario's sphere-wall restitution is {:.3g}: the walls then dissipate {}",
-                           d.declared_wall_restitution, v < d.declared_wall_restitution ? "more than that says" : "less than that says");
+        note = fmt::format(
+            "the walls share it, but the scenario's sphere-wall restitution is {:.3g}: the walls then dissipate {}",
+            d.declared_wall_restitution,
+            v < d.declared_wall_restitution ? "more than that says" : "less than that says");
       else if (p.key == "effects.air_drag_linear.viscosity")
         note = fmt::format("{:.3g} times the viscosity of air at 20 C (1.81e-5 Pa s)", v / 1.81e-5);
       else if (p.key == "effects.air_drag_quadratic.air_density")
-        note = fmt::format("{:.3g} times the density of air at 1 atm (1.2 kg/m3); a drop capsule is evacuated", v / 1.2);
+        note =
+            fmt::format("{:.3g} times the density of air at 1 atm (1.2 kg/m3); a drop capsule is evacuated", v / 1.2);
       else if (p.key == "effects.residual_acceleration.acceleration")
-        note = fmt::format("{:.3g} g (drop towers about 1e-6 g, parabolic flights up to 1e-2 g) at a correlation time of {:.3g} s: "
-                           "a jitter power m a^2 t_j of {:.3g} W per sphere",
-                           v / 9.81, r->scenario.effect("residual_acceleration")->parameters.at("correlation_time"),
-                           r->scenario.particles.mass * v * v * r->scenario.effect("residual_acceleration")->parameters.at("correlation_time"));
+        note = fmt::format(
+            "{:.3g} g (drop towers about 1e-6 g, parabolic flights up to 1e-2 g) at a correlation time of {:.3g} s: "
+            "a jitter power m a^2 t_j of {:.3g} W per sphere",
+            v / 9.81, r->scenario.effect("residual_acceleration")->parameters.at("correlation_time"),
+            r->scenario.particles.mass * v * v *
+                r->scenario.effect("residual_acceleration")->parameters.at("correlation_time"));
       else if (p.key == "effects.rolling_resistance.coefficient")
         note = "rolling friction of rubber: of order 0.01-0.1 (theory notes: about 0.05)";
       if (!note.empty()) out << fmt::format("- {} {} = {:.4g}: {}\n", which, p.key, v, note);
@@ -1646,8 +1699,11 @@ std::string plausibility(const Diagnosis& d) {
 nlohmann::json ties_json(const Diagnosis& d) {
   nlohmann::json j = nlohmann::json::array();
   for (const Tie& t : d.ties)
-    j.push_back({{"effects", t.effects}, {"bic", t.bic}, {"rms_relative_error", t.rms_relative_error},
-                 {"reference_bic", t.reference_bic}, {"where", t.where}});
+    j.push_back({{"effects", t.effects},
+                 {"bic", t.bic},
+                 {"rms_relative_error", t.rms_relative_error},
+                 {"reference_bic", t.reference_bic},
+                 {"where", t.where}});
   return j;
 }
 
@@ -1684,48 +1740,56 @@ nlohmann::json closure_bias_json(const ClosureBias& b) {
 std::string warnings_text(const Diagnosis& d) {
   std::ostringstream out;
   if (d.unexplained) {
-    out << fmt::format("UNEXPLAINED RESIDUAL: nothing the fit was offered explains these data; the best fit ({}) misses "
-                       "them at chi2/dof {:.2f}, above {:.0f}, with a systematic residual in:\n",
-                       d.partial_effects.empty()
-                           ? std::string("the baseline")
-                           : fmt::format("with {}, which lowered the BIC but does not explain them: not selected",
-                                         fmt::join(d.partial_effects, ", ")),
-                       d.unexplained->chi2_per_dof, kUnexplainedChi2);
+    out << fmt::format(
+        "UNEXPLAINED RESIDUAL: nothing the fit was offered explains these data; the best fit ({}) misses "
+        "them at chi2/dof {:.2f}, above {:.0f}, with a systematic residual in:\n",
+        d.partial_effects.empty()
+            ? std::string("the baseline")
+            : fmt::format("with {}, which lowered the BIC but does not explain them: not selected",
+                          fmt::join(d.partial_effects, ", ")),
+        d.unexplained->chi2_per_dof, kUnexplainedChi2);
     for (const ObservableExcess& e : d.unexplained->observables)
-      out << fmt::format("  {}: {:.1f} times the noise's chi2 per point; from {:.3g} s to {:.3g} s ({} points) the model "
-                         "lies {:.1f} sigma {} the data on average\n",
-                         e.observable, e.chi2_per_point, e.window_start, e.window_end, e.window_points,
-                         std::abs(e.window_mean_z), e.window_mean_z > 0 ? "above" : "below");
+      out << fmt::format(
+          "  {}: {:.1f} times the noise's chi2 per point; from {:.3g} s to {:.3g} s ({} points) the model "
+          "lies {:.1f} sigma {} the data on average\n",
+          e.observable, e.chi2_per_point, e.window_start, e.window_end, e.window_points, std::abs(e.window_mean_z),
+          e.window_mean_z > 0 ? "above" : "below");
   }
   for (const Tie& t : d.ties) {
     std::vector<std::string> each;
     for (std::size_t i = 0; i < t.effects.size(); ++i)
-      each.push_back(t.where == "ranking" ? fmt::format("{} (BIC {:.1f}, rms {:.3f})", t.effects[i], t.bic[i], t.rms_relative_error[i])
-                                          : t.effects[i]);
+      each.push_back(t.where == "ranking"
+                         ? fmt::format("{} (BIC {:.1f}, rms {:.3f})", t.effects[i], t.bic[i], t.rms_relative_error[i])
+                         : t.effects[i]);
     if (t.where == "ranking")
       out << fmt::format("TIE: the data cannot tell apart {} (the model without them: BIC {:.1f}); {} is kept\n",
                          fmt::join(each, ", "), t.reference_bic, t.effects.front());
     else
-      out << fmt::format("TIE: {} was selected, but beside {} it does not earn its place (BIC {:.1f} without it, {:.1f} "
-                         "with it); the data cannot tell them apart\n",
-                         t.effects.back(), fmt::join(std::vector<std::string>(t.effects.begin(), t.effects.end() - 1), ", "),
-                         t.bic[0], t.bic[1]);
+      out << fmt::format(
+          "TIE: {} was selected, but beside {} it does not earn its place (BIC {:.1f} without it, {:.1f} "
+          "with it); the data cannot tell them apart\n",
+          t.effects.back(), fmt::join(std::vector<std::string>(t.effects.begin(), t.effects.end() - 1), ", "), t.bic[0],
+          t.bic[1]);
   }
   for (const RejectedEffect& r : d.rejected)
-    out << fmt::format("NOT SELECTED: {} lowered the BIC but leaves the fit worse (chi2/dof {:.2f} -> {:.2f}, rms {:.3f} -> {:.3f})\n",
-                       r.effect, r.chi2_per_dof_without, r.chi2_per_dof_with, r.rms_without, r.rms_with);
+    out << fmt::format(
+        "NOT SELECTED: {} lowered the BIC but leaves the fit worse (chi2/dof {:.2f} -> {:.2f}, rms {:.3f} -> {:.3f})\n",
+        r.effect, r.chi2_per_dof_without, r.chi2_per_dof_with, r.rms_without, r.rms_with);
   if (d.closure_bias) {
     const ClosureBias& b = *d.closure_bias;
-    out << fmt::format("THEORY BIAS: the kinetic theory's Maxwellian closure is biased for the rotation in a near-Knudsen box "
-                       "(theory notes section 7); here Kn = mean free path / smallest edge = {:.3g}",
-                       b.knudsen_number);
+    out << fmt::format(
+        "THEORY BIAS: the kinetic theory's Maxwellian closure is biased for the rotation in a near-Knudsen box "
+        "(theory notes section 7); here Kn = mean free path / smallest edge = {:.3g}",
+        b.knudsen_number);
     if (b.realizations > 0) {
       std::vector<std::string> each;
       for (const auto& [name, ratio] : b.edmd_over_theory_at_end)
-        each.push_back(fmt::format("{} {:+.1f} % at the end (largest {:.1f} %)", name, 100 * (ratio - 1), 100 * b.largest_deviation.at(name)));
-      out << fmt::format(", and the exact EDMD ({} realizations) at the theory's baseline departs from it by: {}. An effect "
-                         "this fit selects may stand in for that bias; the default inner model, the EDMD, has no closure to be biased",
-                         b.realizations, fmt::join(each, "; "));
+        each.push_back(fmt::format("{} {:+.1f} % at the end (largest {:.1f} %)", name, 100 * (ratio - 1),
+                                   100 * b.largest_deviation.at(name)));
+      out << fmt::format(
+          ", and the exact EDMD ({} realizations) at the theory's baseline departs from it by: {}. An effect "
+          "this fit selects may stand in for that bias; the default inner model, the EDMD, has no closure to be biased",
+          b.realizations, fmt::join(each, "; "));
     }
     out << "\n";
   }
@@ -1784,38 +1848,47 @@ void write_diagnosis(const Diagnosis& d, const MeasuredData& data, const std::st
   md << "# roughgas fit: " << data.path << "\n\n";
   if (const std::string w = warnings_text(d); !w.empty()) md << "```\n" << w << "```\n\n";
   md << "Source: " << data.source << "\n\n";
-  md << "Model: " << d.baseline.model << " (" << d.model_choice << "). Free parameters fitted by weighted least squares (GSL multifit_nlinear)"
-     << (d.baseline.verification.done ? "; the candidates and the reference they are ranked against by generalized least "
-                                        "squares on the current ensemble's correction (the BIC's own chi2)"
-                                      : "")
+  md << "Model: " << d.baseline.model << " (" << d.model_choice
+     << "). Free parameters fitted by weighted least squares (GSL multifit_nlinear)"
+     << (d.baseline.verification.done
+             ? "; the candidates and the reference they are ranked against by generalized least "
+               "squares on the current ensemble's correction (the BIC's own chi2)"
+             : "")
      << ".\n\n";
   md << "| fit | parameters | chi2/dof | rms relative error | BIC |\n|---|---|---|---|---|\n";
   auto row = [&](const std::string& name, const FitResult& r) {
     std::string ps;
     for (const auto& p : r.fitted) ps += fmt::format("{} = {:.4g} +- {:.2g}; ", p.key, p.value, p.sigma);
-    md << fmt::format("| {} | {} | {:.2f} | {:.3f} | {:.1f} |\n", name, ps, r.chi2_per_dof, r.rms_relative_error, r.bic);
+    md << fmt::format("| {} | {} | {:.2f} | {:.3f} | {:.1f} |\n", name, ps, r.chi2_per_dof, r.rms_relative_error,
+                      r.bic);
   };
   row("baseline", d.baseline);
   for (std::size_t i = 0; i < d.candidates.size(); ++i) row("+ " + d.candidate_effects[i], d.candidates[i]);
-  md << "\nSelected effects: " << (d.selected_effects.empty() ? std::string("none") : fmt::format("{}", fmt::join(d.selected_effects, ", ")))
-     << fmt::format(". Error before: {:.3f}, after: {:.3f}.\n\n", d.baseline.rms_relative_error, d.final_fit.rms_relative_error);
-  md << "| observable | runs z (before -> after) | lag-1 autocorrelation | trend d ln(model/data)/d ln t (t stat) | systematic |\n|---|---|---|---|---|\n";
+  md << "\nSelected effects: "
+     << (d.selected_effects.empty() ? std::string("none") : fmt::format("{}", fmt::join(d.selected_effects, ", ")))
+     << fmt::format(". Error before: {:.3f}, after: {:.3f}.\n\n", d.baseline.rms_relative_error,
+                    d.final_fit.rms_relative_error);
+  md << "| observable | runs z (before -> after) | lag-1 autocorrelation | trend d ln(model/data)/d ln t (t stat) | "
+        "systematic |\n|---|---|---|---|---|\n";
   for (std::size_t i = 0; i < d.baseline.structure.size(); ++i) {
     const auto& b = d.baseline.structure[i];
     const auto& a = d.final_fit.structure[i];
     md << fmt::format("| {} | {:.2f} -> {:.2f} | {:.2f} -> {:.2f} | {:.3f} ({:.1f}) -> {:.3f} ({:.1f}) | {} -> {} |\n",
-                      b.observable, b.runs_z, a.runs_z, b.lag1_autocorrelation, a.lag1_autocorrelation, b.log_trend_slope,
-                      b.log_trend_t, a.log_trend_slope, a.log_trend_t, b.systematic ? "yes" : "no", a.systematic ? "yes" : "no");
+                      b.observable, b.runs_z, a.runs_z, b.lag1_autocorrelation, a.lag1_autocorrelation,
+                      b.log_trend_slope, b.log_trend_t, a.log_trend_slope, a.log_trend_t, b.systematic ? "yes" : "no",
+                      a.systematic ? "yes" : "no");
   }
   if (d.baseline.verification.done)
-    md << fmt::format("\nThe {} fits are the kinetic theory times the ensemble's correction measured at (within a third of a "
-                      "sigma of) the fitted values, {} realizations (output space mapping). A fresh ensemble at the fitted "
-                      "values gives: baseline chi2/dof {:.2f}, rms {:.3f}; final chi2/dof {:.2f}, rms {:.3f} (its own finite-N "
-                      "noise added). The BIC counts the ensemble's time-correlated noise between the {} points (generalized chi2, baseline {:.1f} "
-                      "against its weighted chi2 {:.1f}).\n",
-                      d.baseline.model, d.baseline.correction.realizations, d.baseline.verification.chi2_per_dof,
-                      d.baseline.verification.rms_relative_error, d.final_fit.verification.chi2_per_dof,
-                      d.final_fit.verification.rms_relative_error, d.baseline.points, d.baseline.generalized_chi2, d.baseline.chi2);
+    md << fmt::format(
+        "\nThe {} fits are the kinetic theory times the ensemble's correction measured at (within a third of a "
+        "sigma of) the fitted values, {} realizations (output space mapping). A fresh ensemble at the fitted "
+        "values gives: baseline chi2/dof {:.2f}, rms {:.3f}; final chi2/dof {:.2f}, rms {:.3f} (its own finite-N "
+        "noise added). The BIC counts the ensemble's time-correlated noise between the {} points (generalized chi2, "
+        "baseline {:.1f} "
+        "against its weighted chi2 {:.1f}).\n",
+        d.baseline.model, d.baseline.correction.realizations, d.baseline.verification.chi2_per_dof,
+        d.baseline.verification.rms_relative_error, d.final_fit.verification.chi2_per_dof,
+        d.final_fit.verification.rms_relative_error, d.baseline.points, d.baseline.generalized_chi2, d.baseline.chi2);
   md << "\n## Plausibility of the fitted values\n\n" << plausibility(d) << "\n![fit](fit.png)\n";
   write_text_file((fs::path(directory) / "report.md").string(), md.str());
 }
@@ -1824,8 +1897,8 @@ std::string effect_library_text() {
   std::ostringstream out;
   for (const auto& e : effect_library()) {
     out << e.name << ": " << e.summary << "\n  source: " << e.citation << "\n  theory: " << e.theory_face
-        << "\n  dem: " << (e.dem_face.empty() ? "none" : e.dem_face) << "\n  edmd: " << (e.edmd_face.empty() ? "none" : e.edmd_face)
-        << "\n";
+        << "\n  dem: " << (e.dem_face.empty() ? "none" : e.dem_face)
+        << "\n  edmd: " << (e.edmd_face.empty() ? "none" : e.edmd_face) << "\n";
     for (const auto& p : e.parameters)
       out << fmt::format("    {} [{}] default {} in [{}, {}]: {}\n", p.name, p.unit, p.default_value, p.minimum,
                          p.maximum, p.meaning);

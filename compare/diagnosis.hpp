@@ -29,7 +29,7 @@ struct FittedParameter {
 struct ResidualStructure {
   std::string observable;
   int points = 0;
-  double runs_z = 0.0;           // Wald-Wolfowitz runs test on the signs (Wald & Wolfowitz 1940)
+  double runs_z = 0.0;  // Wald-Wolfowitz runs test on the signs (Wald & Wolfowitz 1940)
   double lag1_autocorrelation = 0.0;
   double log_trend_slope = 0.0;  // d ln(model/data) / d ln t
   double log_trend_t = 0.0;      // its t statistic
@@ -71,20 +71,21 @@ struct FitResult {
   double chi2_per_dof = 0.0;
   double rms_relative_error = 0.0;  // sqrt(mean (model/data - 1)^2) over every data point
   double bic = 0.0;                 // generalized chi2 + k ln n (Schwarz 1978)
-  double generalized_chi2 = 0.0;    // with the particle ensemble's noise correlation between points; chi2 for the theory
+  double generalized_chi2 = 0.0;  // with the particle ensemble's noise correlation between points; chi2 for the theory
   std::vector<ResidualStructure> structure;
   std::map<std::string, std::vector<double>> prediction;  // observable -> model at the data's times
   std::map<std::string, std::vector<double>> residual;    // observable -> (model - data)/sigma
-  Scenario scenario;                                       // with the fitted values
-  EnsembleCorrection correction;  // empty for the theory
-  Verification verification;      // particle models
+  Scenario scenario;                                      // with the fitted values
+  EnsembleCorrection correction;                          // empty for the theory
+  Verification verification;                              // particle models
 };
 
 struct FitOptions {
-  std::string model = "auto";  // "theory", "edmd", "dem", or "auto" (default_inner_model)
+  std::string model = "auto";           // "theory", "edmd", "dem", or "auto" (default_inner_model)
   std::map<std::string, double> fixed;  // --fix KEY=VALUE
   std::set<std::string> freed;          // --free KEY: a parameter held by default, fitted
-  double significance_bic = 10.0;       // an effect is selected when it lowers BIC by more ("very strong", Kass & Raftery 1995)
+  double significance_bic =
+      10.0;  // an effect is selected when it lowers BIC by more ("very strong", Kass & Raftery 1995)
   int max_effects = 2;
   std::vector<std::string> candidates;  // empty: every effect with a theory face or collision-model face
   bool progress = false;                // one line per stage on stderr
@@ -117,9 +118,9 @@ struct RejectedEffect {
 // the stretch of same-signed residuals that carries most of its chi2.
 struct ObservableExcess {
   std::string observable;
-  double chi2_per_point = 0.0;       // mean z^2 over the observable's points (1: the noise)
+  double chi2_per_point = 0.0;                  // mean z^2 over the observable's points (1: the noise)
   double window_start = 0.0, window_end = 0.0;  // s
-  double window_mean_z = 0.0;        // mean (model - data)/sigma over the window: > 0 the model is above
+  double window_mean_z = 0.0;                   // mean (model - data)/sigma over the window: > 0 the model is above
   int window_points = 0;
 };
 struct UnexplainedResidual {
@@ -130,8 +131,8 @@ struct UnexplainedResidual {
 // The kinetic theory's known bias in this box (--model theory): the Knudsen number, and an EDMD
 // ensemble at the theory's fitted baseline against the theory there, observable by observable.
 struct ClosureBias {
-  double knudsen_number = 0.0;  // mean free path over the smallest box edge
-  int realizations = 0;         // of the EDMD check; 0 where the EDMD cannot run the scenario
+  double knudsen_number = 0.0;                            // mean free path over the smallest box edge
+  int realizations = 0;                                   // of the EDMD check; 0 where the EDMD cannot run the scenario
   std::map<std::string, double> edmd_over_theory_at_end;  // the ratio at the data's last time
   std::map<std::string, double> largest_deviation;        // max |edmd/theory - 1| over the data's times
 };
@@ -139,8 +140,8 @@ struct ClosureBias {
 struct Diagnosis {
   std::string model_choice;  // why the inner model is the one it is
   FitResult baseline;
-  std::vector<FitResult> candidates;            // one per effect, in library order
-  std::vector<std::string> candidate_effects;   // the effect of each candidate
+  std::vector<FitResult> candidates;           // one per effect, in library order
+  std::vector<std::string> candidate_effects;  // the effect of each candidate
   std::vector<std::string> selected_effects;
   FitResult final_fit;
   double declared_wall_restitution = 0.0;  // the scenario's [wall] value, for the plausibility notes
@@ -152,7 +153,7 @@ struct Diagnosis {
   std::optional<UnexplainedResidual> unexplained;
   std::vector<std::string> partial_effects;
   std::optional<FitResult> partial_fit;
-  std::optional<ClosureBias> closure_bias;         // the theory as inner model
+  std::optional<ClosureBias> closure_bias;  // the theory as inner model
 };
 
 // The inner model of `roughgas fit` unless --model names one: the EDMD (the exact hard-sphere

@@ -101,7 +101,8 @@ HaffFit fit_haff(const std::vector<double>& time, const std::vector<double>& ene
   gsl_multifit_nlinear_free(w);
   // A heated gas can drive the fit to tau <= 0 or to a tau it does not fix: no cooling law.
   if (!(out.tau > 0.0) || !(out.tau_sigma < out.tau))
-    throw InputError(fmt::format("Haff fit: tau = {:.3g} +- {:.3g} s does not describe a cooling", out.tau, out.tau_sigma));
+    throw InputError(
+        fmt::format("Haff fit: tau = {:.3g} +- {:.3g} s does not describe a cooling", out.tau, out.tau_sigma));
   return out;
 }
 

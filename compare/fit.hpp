@@ -19,8 +19,8 @@ struct HaffFit {
 // sigma empty: relative residuals (weights 1/E), and the uncertainties are scaled by the
 // residual scatter (sqrt(chi2/dof)). Points outside [t_min, t_max] are ignored. Throws InputError when fewer than
 // three points remain or the fit does not converge.
-HaffFit fit_haff(const std::vector<double>& time, const std::vector<double>& energy,
-                 const std::vector<double>& sigma, double t_min, double t_max);
+HaffFit fit_haff(const std::vector<double>& time, const std::vector<double>& energy, const std::vector<double>& sigma,
+                 double t_min, double t_max);
 
 // Least-squares C of N = C ln(1 + t/tau) over [t_min, t_max]: C = sum N L / sum L^2.
 double fit_log_law(const std::vector<double>& time, const std::vector<double>& count, double tau, double t_min,

@@ -58,10 +58,11 @@ void print_statistics(const roughgas::edmd::Statistics& st, double wall_seconds)
 void print_homogeneous_cooling(const roughgas::Scenario& scenario) {
   const auto h = roughgas::kinetic_theory::BoxModel(scenario).homogeneous_cooling();
   if (std::isfinite(h.ratio))
-    fmt::print("homogeneous cooling: T_r/T_t -> {:.4f}, tau = {:.4g} s, N_pp = {:.3f} ln(1 + t/tau), "
-               "N_wall = {:.3f} ln(1 + t/tau){}\n",
-               h.ratio, h.haff_time, h.pair_collision_coefficient, h.wall_collision_coefficient,
-               h.spin_freezes ? " (spins also freeze from large T_r/T_t: bistable)" : "");
+    fmt::print(
+        "homogeneous cooling: T_r/T_t -> {:.4f}, tau = {:.4g} s, N_pp = {:.3f} ln(1 + t/tau), "
+        "N_wall = {:.3f} ln(1 + t/tau){}\n",
+        h.ratio, h.haff_time, h.pair_collision_coefficient, h.wall_collision_coefficient,
+        h.spin_freezes ? " (spins also freeze from large T_r/T_t: bistable)" : "");
   else
     fmt::print("homogeneous cooling: no finite T_r/T_t; {}\n",
                h.spin_freezes ? "spins freeze (T_r/T_t grows without bound)" : "no fixed point found");
@@ -103,10 +104,11 @@ int run_command(const RunOptions& o) {
       fmt::print("wall-clock {:.3f} s\n", wall);
     } else if (o.model == "dem") {
       const auto& st = dem.statistics;
-      fmt::print("time step {:.3g} s ({:.3g} of the Hertz contact time {:.3g} s at {:.3g} m/s), {} steps, "
-                 "contacts: pair {}, wall {}\n",
-                 st.time_step, scenario.dem.time_step_safety, st.contact_time, st.design_impact_speed, st.steps,
-                 st.pair_contacts, st.wall_contacts);
+      fmt::print(
+          "time step {:.3g} s ({:.3g} of the Hertz contact time {:.3g} s at {:.3g} m/s), {} steps, "
+          "contacts: pair {}, wall {}\n",
+          st.time_step, scenario.dem.time_step_safety, st.contact_time, st.design_impact_speed, st.steps,
+          st.pair_contacts, st.wall_contacts);
       fmt::print("wall-clock {:.3f} s, {:.3g} particle-steps/s\n", wall,
                  wall > 0 ? st.steps * double(scenario.particles.count) / wall : 0.0);
     } else {
@@ -131,8 +133,8 @@ int compare_command(const CompareOptions& o) {
   if (files.empty())
     for (const char* name : {"drop57", "drop88"}) {
       const std::string local = fmt::format("data/scenarios/{}.toml", name);
-      files.push_back(std::filesystem::exists(local) ? local
-                                                     : fmt::format("{}/data/scenarios/{}.toml", ROUGHGAS_SOURCE_DIR, name));
+      files.push_back(
+          std::filesystem::exists(local) ? local : fmt::format("{}/data/scenarios/{}.toml", ROUGHGAS_SOURCE_DIR, name));
     }
   const auto start = std::chrono::steady_clock::now();
   std::vector<roughgas::compare::ScenarioComparison> results;
@@ -217,20 +219,24 @@ int fit_command(const FitCommandOptions& o) {
                d.baseline.chi2_per_dof, d.baseline.rms_relative_error);
     for (const auto& p : d.baseline.fitted) fmt::print("  {} = {:.4g} +- {:.2g}\n", p.key, p.value, p.sigma);
     if (d.baseline.verification.done)
-      fmt::print("  fresh {} ensemble at these values: chi2/dof = {:.2f}, rms = {:.3f}; generalized chi2 {:.1f} (weighted {:.1f})\n",
-                 d.baseline.model, d.baseline.verification.chi2_per_dof, d.baseline.verification.rms_relative_error,
-                 d.baseline.generalized_chi2, d.baseline.chi2);
+      fmt::print(
+          "  fresh {} ensemble at these values: chi2/dof = {:.2f}, rms = {:.3f}; generalized chi2 {:.1f} (weighted "
+          "{:.1f})\n",
+          d.baseline.model, d.baseline.verification.chi2_per_dof, d.baseline.verification.rms_relative_error,
+          d.baseline.generalized_chi2, d.baseline.chi2);
     for (std::size_t i = 0; i < d.candidates.size(); ++i)
       fmt::print("  + {:<32} BIC {:9.1f} (baseline {:.1f}), rms {:.3f}\n", d.candidate_effects[i], d.candidates[i].bic,
                  d.baseline.bic, d.candidates[i].rms_relative_error);
     if (!d.selected_effects.empty()) {
-      fmt::print("final fit with {}: chi2/dof = {:.2f}\n", fmt::join(d.selected_effects, ", "), d.final_fit.chi2_per_dof);
+      fmt::print("final fit with {}: chi2/dof = {:.2f}\n", fmt::join(d.selected_effects, ", "),
+                 d.final_fit.chi2_per_dof);
       for (const auto& p : d.final_fit.fitted) fmt::print("  {} = {:.4g} +- {:.2g}\n", p.key, p.value, p.sigma);
     }
-    fmt::print("selected: {}; error before {:.3f}, after {:.3f}; wrote {}/diagnosis.json, report.md, fit.png ({:.0f} s)\n",
-               d.selected_effects.empty() ? std::string("none") : fmt::format("{}", fmt::join(d.selected_effects, ", ")),
-               d.baseline.rms_relative_error, d.final_fit.rms_relative_error, o.output,
-               std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
+    fmt::print(
+        "selected: {}; error before {:.3f}, after {:.3f}; wrote {}/diagnosis.json, report.md, fit.png ({:.0f} s)\n",
+        d.selected_effects.empty() ? std::string("none") : fmt::format("{}", fmt::join(d.selected_effects, ", ")),
+        d.baseline.rms_relative_error, d.final_fit.rms_relative_error, o.output,
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
   }
   // Printed even with --quiet: "selected: none" must not read as "the model fits".
   fmt::print("{}", roughgas::compare::warnings_text(d));
@@ -261,21 +267,25 @@ int synthesize_command(const SynthesizeOptions& o) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  CLI::App app{"roughgas: granular gases of inelastic rough spheres through event-driven MD, "
-               "kinetic theory and DEM"};
+  CLI::App app{
+      "roughgas: granular gases of inelastic rough spheres through event-driven MD, "
+      "kinetic theory and DEM"};
   app.require_subcommand(1);
   app.set_version_flag("--version", std::string("roughgas ") + ROUGHGAS_VERSION);
 
   RunOptions run;
   CLI::App* run_cmd = app.add_subcommand("run", "Run one scenario through one model and write H5MD output");
   run_cmd->add_option("scenario", run.scenario, "Scenario file (TOML, SI units)")->required()->check(CLI::ExistingFile);
-  run_cmd->add_option("--model", run.model, "Model to run")->check(CLI::IsMember({"edmd", "theory", "dem"}))->capture_default_str();
+  run_cmd->add_option("--model", run.model, "Model to run")
+      ->check(CLI::IsMember({"edmd", "theory", "dem"}))
+      ->capture_default_str();
   run_cmd->add_option("-o,--output", run.output, "Output file (H5MD/HDF5); default <scenario>_<model>.h5");
   run_cmd->add_option("--set", run.overrides,
                       "Override a scenario key, the value read as TOML: --set particles.count=4000 "
                       "--set box.size=[1.2,1.2,1.2] (repeatable)");
-  run_cmd->add_option("--realization", run.realization,
-                      "Realization index: the initial state uses a seed derived from initial.seed and this")
+  run_cmd
+      ->add_option("--realization", run.realization,
+                   "Realization index: the initial state uses a seed derived from initial.seed and this")
       ->capture_default_str();
   run_cmd->add_flag("-q,--quiet", run.quiet, "No progress bar and no summary");
   run_cmd->add_option("--checkpoint", run.checkpoint.path,
@@ -283,13 +293,15 @@ int main(int argc, char** argv) {
   run_cmd->add_option("--checkpoint-interval", run.checkpoint.interval, "Seconds of wall-clock between checkpoints")
       ->check(CLI::PositiveNumber)
       ->capture_default_str();
-  run_cmd->add_option("--resume", run.checkpoint.resume,
-                      "Continue from a checkpoint written by --checkpoint for the same scenario and --set options")
+  run_cmd
+      ->add_option("--resume", run.checkpoint.resume,
+                   "Continue from a checkpoint written by --checkpoint for the same scenario and --set options")
       ->check(CLI::ExistingFile);
 
   CompareOptions cmp;
   CLI::App* compare_cmd = app.add_subcommand(
-      "compare", "Run scenarios through EDMD, DEM and kinetic theory, lay them over measured data, write plots and a report");
+      "compare",
+      "Run scenarios through EDMD, DEM and kinetic theory, lay them over measured data, write plots and a report");
   compare_cmd->add_option("scenarios", cmp.scenarios, "Scenario files; default the paper's drop57 and drop88")
       ->check(CLI::ExistingFile);
   compare_cmd->add_option("-o,--output", cmp.output, "Output directory")->capture_default_str();
@@ -298,8 +310,9 @@ int main(int argc, char** argv) {
       ->delimiter(',')
       ->check(CLI::IsMember({"edmd", "dem", "theory"}))
       ->capture_default_str();
-  compare_cmd->add_option("--realizations", cmp.realizations,
-                          "Realizations per particle model (default: run.realizations of each scenario)")
+  compare_cmd
+      ->add_option("--realizations", cmp.realizations,
+                   "Realizations per particle model (default: run.realizations of each scenario)")
       ->check(CLI::PositiveNumber);
   compare_cmd->add_flag("-q,--quiet", cmp.quiet, "No progress bars and no summary");
 
@@ -308,22 +321,27 @@ int main(int argc, char** argv) {
       "fit", "Fit a model to measured data, test the residual, diagnose the missing effect, report before/after");
   fit_cmd->add_option("--data", fitopt.data, "Measured data (CSV or HDF5, the roughgas measured-data format)")
       ->check(CLI::ExistingFile);
-  fit_cmd->add_option("--config", fitopt.config, "Scenario giving the box, spheres and contact law (default: the data header)")
+  fit_cmd
+      ->add_option("--config", fitopt.config,
+                   "Scenario giving the box, spheres and contact law (default: the data header)")
       ->check(CLI::ExistingFile);
-  fit_cmd->add_option("--model", fitopt.model,
-                      "Inner model of the fit; auto: the EDMD where it runs the declared law (up to 5000 spheres), "
-                      "else the theory")
+  fit_cmd
+      ->add_option("--model", fitopt.model,
+                   "Inner model of the fit; auto: the EDMD where it runs the declared law (up to 5000 spheres), "
+                   "else the theory")
       ->check(CLI::IsMember({"auto", "theory", "edmd", "dem"}))
       ->capture_default_str();
   fit_cmd->add_option("--fix", fitopt.fixes, "Hold a parameter: --fix contact.normal_restitution=0.8 (repeatable)");
-  fit_cmd->add_option("--free", fitopt.frees,
-                      "Fit a parameter held by default: --free contact.tangential_restitution (Walton's sticking beta_0; "
-                      "edmd, or theory without dem_contact_face)");
+  fit_cmd->add_option(
+      "--free", fitopt.frees,
+      "Fit a parameter held by default: --free contact.tangential_restitution (Walton's sticking beta_0; "
+      "edmd, or theory without dem_contact_face)");
   fit_cmd->add_option("--set", fitopt.overrides, "Override a key of the --config scenario (repeatable)");
   std::vector<std::string> effect_names;
   for (const auto& e : roughgas::effect_library()) effect_names.push_back(e.name);
-  fit_cmd->add_option("--candidates", fitopt.candidates,
-                      "Effects the diagnosis tries (repeatable; default the library's, see --list-effects)")
+  fit_cmd
+      ->add_option("--candidates", fitopt.candidates,
+                   "Effects the diagnosis tries (repeatable; default the library's, see --list-effects)")
       ->check(CLI::IsMember(effect_names));
   fit_cmd->add_option("--max-effects", fitopt.max_effects, "Effects the diagnosis may add (0: the baseline only)")
       ->check(CLI::Range(0, 6))
@@ -334,25 +352,33 @@ int main(int argc, char** argv) {
 
   SynthesizeOptions syn;
   CLI::App* syn_cmd = app.add_subcommand(
-      "synthesize", "Write measured-like data (the measured-data CSV format) from an ensemble of particle simulations; "
-                    "the scenario's effects act but are not written into the file");
-  syn_cmd->add_option("scenario", syn.scenario, "Scenario file (TOML, SI units); its [run] schedule gives the sample times")
+      "synthesize",
+      "Write measured-like data (the measured-data CSV format) from an ensemble of particle simulations; "
+      "the scenario's effects act but are not written into the file");
+  syn_cmd
+      ->add_option("scenario", syn.scenario,
+                   "Scenario file (TOML, SI units); its [run] schedule gives the sample times")
       ->required()
       ->check(CLI::ExistingFile);
-  syn_cmd->add_option("--model", syn.synthetic.model, "Particle model")->check(CLI::IsMember({"dem", "edmd"}))->capture_default_str();
+  syn_cmd->add_option("--model", syn.synthetic.model, "Particle model")
+      ->check(CLI::IsMember({"dem", "edmd"}))
+      ->capture_default_str();
   syn_cmd->add_option("--realizations", syn.synthetic.realizations, "Realizations averaged (at least 2)")
       ->check(CLI::Range(2, 100000))
       ->capture_default_str();
-  syn_cmd->add_option("--relative-error-floor", syn.synthetic.relative_error_floor,
-                      "Smallest sigma as a fraction of the value")
+  syn_cmd
+      ->add_option("--relative-error-floor", syn.synthetic.relative_error_floor,
+                   "Smallest sigma as a fraction of the value")
       ->check(CLI::Range(0.0, 0.999))
       ->capture_default_str();
-  syn_cmd->add_option("--observed-axes", syn.synthetic.observed_axes,
-                      "Components the energies are summed over, as a camera sees them (xz: two of each)")
+  syn_cmd
+      ->add_option("--observed-axes", syn.synthetic.observed_axes,
+                   "Components the energies are summed over, as a camera sees them (xz: two of each)")
       ->check(CLI::IsMember({"x", "y", "z", "xy", "xz", "yz", "xyz"}))
       ->capture_default_str();
-  syn_cmd->add_option("--set", syn.overrides,
-                      "Override a scenario key: --set effects.rolling_resistance.coefficient=0.05 --set initial.seed=3 (repeatable)");
+  syn_cmd->add_option(
+      "--set", syn.overrides,
+      "Override a scenario key: --set effects.rolling_resistance.coefficient=0.05 --set initial.seed=3 (repeatable)");
   syn_cmd->add_option("-o,--output", syn.output, "Output CSV file")->required();
   syn_cmd->add_flag("-q,--quiet", syn.quiet, "No summary");
 

@@ -16,14 +16,21 @@
 
 namespace roughgas::compare {
 
-const std::vector<std::string> kMeasuredColumns = {
-    "time", "translational_energy", "translational_energy_sigma", "rotational_energy", "rotational_energy_sigma",
-    "collisions_particle", "collisions_particle_sigma", "collisions_wall", "collisions_wall_sigma"};
+const std::vector<std::string> kMeasuredColumns = {"time",
+                                                   "translational_energy",
+                                                   "translational_energy_sigma",
+                                                   "rotational_energy",
+                                                   "rotational_energy_sigma",
+                                                   "collisions_particle",
+                                                   "collisions_particle_sigma",
+                                                   "collisions_wall",
+                                                   "collisions_wall_sigma"};
 
 namespace {
 
-const std::vector<std::string> kRequiredKeys = {"N", "box", "diameter", "mass", "moment_of_inertia",
-                                                "observed_translational_dof", "observed_rotational_dof", "source"};
+const std::vector<std::string> kRequiredKeys = {
+    "N",     "box", "diameter", "mass", "moment_of_inertia", "observed_translational_dof", "observed_rotational_dof",
+    "source"};
 
 std::string trim(const std::string& s) {
   const auto a = s.find_first_not_of(" \t\r\n");
@@ -100,16 +107,18 @@ void check_values(const MeasuredData& d, const std::string& path, LineOf line_of
   if (t.empty()) throw InputError(fmt::format("{}: no data rows", path));
   for (std::size_t i = 1; i < t.size(); ++i)
     if (!(t[i] > t[i - 1]))
-      throw InputError(fmt::format("{}{}: time = {} does not increase (previous row: {}); expected strictly "
-                                   "increasing times",
-                                   path, line_of(i), t[i], t[i - 1]));
+      throw InputError(
+          fmt::format("{}{}: time = {} does not increase (previous row: {}); expected strictly "
+                      "increasing times",
+                      path, line_of(i), t[i], t[i - 1]));
   for (const auto& [name, values] : d.columns) {
     if (name == "time") continue;
     for (std::size_t i = 0; i < values.size(); ++i) {
       const bool sigma = name.size() > 6 && name.compare(name.size() - 6, 6, "_sigma") == 0;
       if (values[i] < 0 || (sigma && values[i] == 0))
         throw InputError(fmt::format("{}{}: {} = {} is {}; expected {}", path, line_of(i), name, values[i],
-                                     values[i] < 0 ? "negative" : "zero", sigma ? "a positive uncertainty" : "a value >= 0"));
+                                     values[i] < 0 ? "negative" : "zero",
+                                     sigma ? "a positive uncertainty" : "a value >= 0"));
     }
   }
   for (const char* base : {"translational_energy", "rotational_energy", "collisions_particle", "collisions_wall"})
@@ -125,8 +134,8 @@ MeasuredData read_csv(const std::string& path) {
   std::string line;
   int number = 0;
   if (!std::getline(in, line) || trim(line) != "# roughgas measured-data v1")
-    throw InputError(fmt::format("{}:1: expected the first line '# roughgas measured-data v1', found '{}'", path,
-                                 trim(line)));
+    throw InputError(
+        fmt::format("{}:1: expected the first line '# roughgas measured-data v1', found '{}'", path, trim(line)));
   ++number;
   std::vector<std::string> names;
   std::vector<int> row_line;
@@ -136,7 +145,8 @@ MeasuredData read_csv(const std::string& path) {
     if (t.empty()) continue;
     if (t[0] == '#') {
       if (!names.empty())
-        throw InputError(fmt::format("{}:{}: header line after the column line; header lines come first", path, number));
+        throw InputError(
+            fmt::format("{}:{}: header line after the column line; header lines come first", path, number));
       const auto colon = t.find(':');
       if (colon == std::string::npos)
         throw InputError(fmt::format("{}:{}: header line '{}' is not of the form '# key: value'", path, number, t));

@@ -71,9 +71,9 @@ std::string verdict(const ScenarioComparison& c) {
     }
     const double dt = s.haff.tau - d.haff.tau;
     const double combined = std::hypot(s.haff.tau_sigma, d.haff.tau_sigma);
-    p << fmt::format("{} cools with tau = {:.3f} s ({} from the data, {} the combined uncertainty of {:.3f} s)", m.model,
-                     s.haff.tau, percent(*s.tau_deviation), std::abs(dt) <= 2 * combined ? "within twice" : "beyond twice",
-                     combined);
+    p << fmt::format("{} cools with tau = {:.3f} s ({} from the data, {} the combined uncertainty of {:.3f} s)",
+                     m.model, s.haff.tau, percent(*s.tau_deviation),
+                     std::abs(dt) <= 2 * combined ? "within twice" : "beyond twice", combined);
     if (!s.ratio_deviation.empty()) {
       double worst = 0.0;
       for (double x : s.ratio_deviation) worst = std::max(worst, std::abs(x));
@@ -88,8 +88,10 @@ std::string verdict(const ScenarioComparison& c) {
     p << ". ";
     if (std::abs(*s.tau_deviation) < best_tau_dev) best_tau_dev = std::abs(*s.tau_deviation), best_tau = m.model;
   }
-  if (!best_tau.empty()) p << fmt::format("Closest in the translational cooling: {} ({}). ", best_tau, percent(best_tau_dev));
-  if (!best_rot.empty()) p << fmt::format("Closest in the rotational share: {} (within {:.0f} %).", best_rot, 100 * best_rot_dev);
+  if (!best_tau.empty())
+    p << fmt::format("Closest in the translational cooling: {} ({}). ", best_tau, percent(best_tau_dev));
+  if (!best_rot.empty())
+    p << fmt::format("Closest in the rotational share: {} (within {:.0f} %).", best_rot, 100 * best_rot_dev);
   return p.str();
 }
 
@@ -98,16 +100,19 @@ std::string table(const ScenarioComparison& c) {
   std::string times;
   for (std::size_t k = 0; k < c.scenario.compare.ratio_times.size(); ++k)
     times += fmt::format("{}{:g}", k ? " / " : "", c.scenario.compare.ratio_times[k]);
-  t << fmt::format("| | tau (s) | E0 (J) | E_R/E_T at {} s | N_pp/N_wall | N_pp, N_wall x ln(1+t/tau) | deviation of tau | rms rel. error |\n",
-                   times);
+  t << fmt::format(
+      "| | tau (s) | E0 (J) | E_R/E_T at {} s | N_pp/N_wall | N_pp, N_wall x ln(1+t/tau) | deviation of tau | rms rel. "
+      "error |\n",
+      times);
   t << "|---|---|---|---|---|---|---|---|\n";
   auto row = [&](const std::string& name, const Summary& s) {
-    t << fmt::format("| {} | {} | {} | {} | {:.2f} | {:.2f}, {:.2f} | {} | {} |\n", name,
-                     s.haff.converged ? fmt::format("{:.3f} +- {:.3f}", s.haff.tau, s.haff.tau_sigma) : "no Haff law",
-                     s.haff.converged ? fmt::format("{:.3e} +- {:.1e}", s.haff.initial_energy, s.haff.initial_energy_sigma) : "-",
-                     ratios(s.ratio_rot_trans), s.collision_ratio, s.collisions_particle_coefficient,
-                     s.collisions_wall_coefficient, s.tau_deviation ? percent(*s.tau_deviation) : "-",
-                     s.rms_relative_error ? fmt::format("{:.3f}", *s.rms_relative_error) : "-");
+    t << fmt::format(
+        "| {} | {} | {} | {} | {:.2f} | {:.2f}, {:.2f} | {} | {} |\n", name,
+        s.haff.converged ? fmt::format("{:.3f} +- {:.3f}", s.haff.tau, s.haff.tau_sigma) : "no Haff law",
+        s.haff.converged ? fmt::format("{:.3e} +- {:.1e}", s.haff.initial_energy, s.haff.initial_energy_sigma) : "-",
+        ratios(s.ratio_rot_trans), s.collision_ratio, s.collisions_particle_coefficient, s.collisions_wall_coefficient,
+        s.tau_deviation ? percent(*s.tau_deviation) : "-",
+        s.rms_relative_error ? fmt::format("{:.3f}", *s.rms_relative_error) : "-");
   };
   for (const auto& m : c.models)
     row(fmt::format("{} ({} realization{})", m.model, m.realizations, m.realizations > 1 ? "s" : ""),

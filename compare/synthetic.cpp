@@ -28,11 +28,14 @@ MeasuredData synthesize(const Scenario& scenario, const SyntheticOptions& o) {
   if (o.model != "dem" && o.model != "edmd")
     throw InputError(fmt::format("synthesize: model '{}' is not a particle model; allowed dem, edmd", o.model));
   if (o.realizations < 2)
-    throw InputError(fmt::format("synthesize: realizations = {}; at least 2 are needed for the sigmas", o.realizations));
+    throw InputError(
+        fmt::format("synthesize: realizations = {}; at least 2 are needed for the sigmas", o.realizations));
   if (!(o.relative_error_floor >= 0.0 && o.relative_error_floor < 1.0))
     throw InputError(fmt::format("synthesize: relative error floor = {}; allowed [0, 1)", o.relative_error_floor));
-  if (o.observed_axes.empty() || o.observed_axes.size() > 3 || o.observed_axes.find_first_not_of("xyz") != std::string::npos)
-    throw InputError(fmt::format("synthesize: observed axes '{}'; allowed one to three of x, y, z (e.g. xz)", o.observed_axes));
+  if (o.observed_axes.empty() || o.observed_axes.size() > 3 ||
+      o.observed_axes.find_first_not_of("xyz") != std::string::npos)
+    throw InputError(
+        fmt::format("synthesize: observed axes '{}'; allowed one to three of x, y, z (e.g. xz)", o.observed_axes));
   Scenario s = scenario;
   s.output.collision_log = false;
   s.output.snapshots = 0;
@@ -47,8 +50,10 @@ MeasuredData synthesize(const Scenario& scenario, const SyntheticOptions& o) {
   // The counts' sigmas are floored also by one collision of the ensemble (1/(N R) per particle):
   // at t = 0 there is none.
   const double one_collision = 1.0 / (static_cast<double>(s.particles.count) * o.realizations);
-  for (const auto& [name, absolute_floor] : {std::pair{"translational_energy", 0.0}, {"rotational_energy", 0.0},
-                                             {"collisions_particle", one_collision}, {"collisions_wall", one_collision}}) {
+  for (const auto& [name, absolute_floor] : {std::pair{"translational_energy", 0.0},
+                                             {"rotational_energy", 0.0},
+                                             {"collisions_particle", one_collision},
+                                             {"collisions_wall", one_collision}}) {
     const bool energy = std::string(name).ends_with("_energy");  // in the observed components
     const auto& mean = r.mean.at(energy ? std::string(name) + "_observed" : std::string(name));
     const auto& se = r.standard_error.at(energy ? std::string(name) + "_observed" : std::string(name));

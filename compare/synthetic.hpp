@@ -12,8 +12,8 @@
 namespace roughgas::compare {
 
 struct SyntheticOptions {
-  std::string model = "dem";  // "dem" or "edmd"
-  int realizations = 8;       // averaged, as the drops of a campaign; at least 2 (the sigmas)
+  std::string model = "dem";           // "dem" or "edmd"
+  int realizations = 8;                // averaged, as the drops of a campaign; at least 2 (the sigmas)
   double relative_error_floor = 0.01;  // sigma >= this fraction of the value (a measurement's resolution)
   // The components a camera sees (the measured-data header's observed_axes): "xz" for the two
   // of a single view, as the drop-tower data; the energies are summed over these.

@@ -26,16 +26,18 @@ struct CheckpointOptions {
 inline void require_same_scenario(const std::string& checkpoint, const Scenario& scenario) {
   const std::string stored = h5md::read_string_attribute(checkpoint, "/parameters", "scenario_toml");
   if (stored != scenario.resolved_toml)
-    throw InputError(fmt::format("checkpoint '{}' was written for a different scenario than '{}' "
-                                 "(with the --set overrides given); resume with the same ones",
-                                 checkpoint, scenario.source));
+    throw InputError(
+        fmt::format("checkpoint '{}' was written for a different scenario than '{}' "
+                    "(with the --set overrides given); resume with the same ones",
+                    checkpoint, scenario.source));
 }
 
 // Between slices of a run: the samples so far and the engine's state (Simulation::write_checkpoint)
 // to options.path once options.interval of wall-clock has passed since the last write.
 class CheckpointWriter {
  public:
-  explicit CheckpointWriter(const CheckpointOptions& options) : options_(options), last_(std::chrono::steady_clock::now()) {}
+  explicit CheckpointWriter(const CheckpointOptions& options)
+      : options_(options), last_(std::chrono::steady_clock::now()) {}
   template <class Simulation>
   void maybe_write(const Simulation& simulation, const Recorder& recorder, const Scenario& scenario) {
     const auto now = std::chrono::steady_clock::now();

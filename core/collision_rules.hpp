@@ -28,23 +28,20 @@ struct BodyInertia {
   double radius;             // m
 };
 
-inline BodyInertia body_inertia(const ParticleSpec& p) {
-  return {p.mass, p.moment_of_inertia, p.radius()};
-}
+inline BodyInertia body_inertia(const ParticleSpec& p) { return {p.mass, p.moment_of_inertia, p.radius()}; }
 
 struct ContactImpulse {
-  Eigen::Vector3d impulse;   // on body 1 (N s); body 2 receives the opposite
+  Eigen::Vector3d impulse;        // on body 1 (N s); body 2 receives the opposite
   double tangential_restitution;  // the beta actually applied
-  bool sliding;              // Coulomb branch taken
+  bool sliding;                   // Coulomb branch taken
 };
 
 // Impulse that realises the restitution law for a contact velocity g with normal n.
 // inverse_mass_normal K_n = 1/m1 + 1/m2 relates the normal impulse to the change of g_n;
 // inverse_mass_tangential K_t = K_n + R1^2/I1 + R2^2/I2 the tangential one (an infinitely
 // massive wall contributes zero to both).
-inline ContactImpulse contact_impulse(const Eigen::Vector3d& g, const Eigen::Vector3d& n,
-                                      double inverse_mass_normal, double inverse_mass_tangential,
-                                      const ContactLaw& law) {
+inline ContactImpulse contact_impulse(const Eigen::Vector3d& g, const Eigen::Vector3d& n, double inverse_mass_normal,
+                                      double inverse_mass_tangential, const ContactLaw& law) {
   const double e = law.normal_restitution;
   const double g_n = g.dot(n);
   const Eigen::Vector3d g_t = g - g_n * n;
@@ -54,8 +51,7 @@ inline ContactImpulse contact_impulse(const Eigen::Vector3d& g, const Eigen::Vec
   if (law.tangential == TangentialModel::coulomb && g_t_norm > 0.0) {
     // Walton's sliding branch: the largest beta that keeps |J_t| <= mu |J_n|.
     const double beta_slide = -1.0 + law.friction_coefficient * (1.0 + e) *
-                                         (inverse_mass_tangential / inverse_mass_normal) *
-                                         std::abs(g_n) / g_t_norm;
+                                         (inverse_mass_tangential / inverse_mass_normal) * std::abs(g_n) / g_t_norm;
     if (beta_slide < beta) {
       beta = beta_slide;
       sliding = true;
@@ -74,13 +70,11 @@ struct PairCollision {
 
 // n: unit vector from the centre of `second` to the centre of `first`, at contact.
 inline PairCollision collide_pair(const Kinematics& a, const Kinematics& b, const Eigen::Vector3d& n,
-                                  const BodyInertia& ia, const BodyInertia& ib,
-                                  const ContactLaw& law) {
+                                  const BodyInertia& ia, const BodyInertia& ib, const ContactLaw& law) {
   const Eigen::Vector3d g =
       a.velocity - b.velocity - (ia.radius * a.angular_velocity + ib.radius * b.angular_velocity).cross(n);
   const double k_n = 1.0 / ia.mass + 1.0 / ib.mass;
-  const double k_t = k_n + ia.radius * ia.radius / ia.moment_of_inertia +
-                     ib.radius * ib.radius / ib.moment_of_inertia;
+  const double k_t = k_n + ia.radius * ia.radius / ia.moment_of_inertia + ib.radius * ib.radius / ib.moment_of_inertia;
   const ContactImpulse c = contact_impulse(g, n, k_n, k_t, law);
   // The impulse acts at the contact point, -R1 n from centre 1 and +R2 n from centre 2.
   const Eigen::Vector3d n_cross_j = n.cross(c.impulse);

@@ -41,8 +41,8 @@ struct TheoryState {
 };
 
 struct TemperatureRates {
-  double translational = 0.0;  // dT_t/dt, J/s
-  double rotational = 0.0;     // dT_r/dt, J/s
+  double translational = 0.0;           // dT_t/dt, J/s
+  double rotational = 0.0;              // dT_r/dt, J/s
   std::array<double, 3> bulk_energy{};  // d/dt of TheoryState::bulk_energy, J/s per particle
   // Relative increase of the pair collision frequency (and with it of every pair term) from an
   // inhomogeneous density the effect makes, and extra wall hits per particle per s.

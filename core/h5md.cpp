@@ -47,8 +47,7 @@ void quiet_hdf5() {
 }
 
 std::string describe(const H5::Exception& e) {
-  std::string msg = e.getFuncName().empty() ? e.getDetailMsg()
-                                            : e.getFuncName() + ": " + e.getDetailMsg();
+  std::string msg = e.getFuncName().empty() ? e.getDetailMsg() : e.getFuncName() + ": " + e.getDetailMsg();
   if (!first_hdf5_error.empty()) msg += " (" + first_hdf5_error + ")";
   return msg;
 }
@@ -129,8 +128,7 @@ void put_string(const H5::H5Object& obj, const std::string& name, const std::str
   put_attribute(obj, name, t, H5::DataSpace(H5S_SCALAR), t, buf.data());
 }
 
-void put_strings(const H5::H5Object& obj, const std::string& name,
-                 const std::vector<std::string>& values) {
+void put_strings(const H5::H5Object& obj, const std::string& name, const std::vector<std::string>& values) {
   std::size_t len = 0;
   for (const auto& v : values) len = std::max(len, v.size());
   H5::StrType t = string_type(len);
@@ -163,9 +161,14 @@ void with_object(H5::H5File& f, const std::string& path, F&& fn) {
     return;
   }
   switch (f.childObjType(p)) {
-    case H5O_TYPE_GROUP: fn(f.openGroup(p)); break;
-    case H5O_TYPE_DATASET: fn(f.openDataSet(p)); break;
-    default: throw std::invalid_argument("h5md: '" + p + "' is neither a group nor a dataset");
+    case H5O_TYPE_GROUP:
+      fn(f.openGroup(p));
+      break;
+    case H5O_TYPE_DATASET:
+      fn(f.openDataSet(p));
+      break;
+    default:
+      throw std::invalid_argument("h5md: '" + p + "' is neither a group nor a dataset");
   }
 }
 
@@ -173,15 +176,13 @@ std::vector<hsize_t> shape_of(std::size_t size, const std::vector<std::size_t>& 
   if (dims.empty()) return {static_cast<hsize_t>(size)};
   std::size_t product = 1;
   for (auto d : dims) product *= d;
-  if (product != size)
-    throw std::invalid_argument("h5md: dataset shape does not match its data size");
+  if (product != size) throw std::invalid_argument("h5md: dataset shape does not match its data size");
   return {dims.begin(), dims.end()};
 }
 
 // Contiguous layout: no extension is ever needed, and zero-sized datasets are allowed.
 H5::DataSet create_dataset(H5::H5File& f, const std::string& path, const H5::PredType& file_type,
-                           const H5::PredType& mem_type, const void* data,
-                           const std::vector<hsize_t>& shape) {
+                           const H5::PredType& mem_type, const void* data, const std::vector<hsize_t>& shape) {
   auto [parent, name] = split_parent(path);
   H5::Group g = ensure_group(f, parent);
   H5::DataSpace space(static_cast<int>(shape.size()), shape.data());
@@ -272,16 +273,14 @@ Writer::Writer(std::string final_path, const std::string& author)
     // dense attribute storage, so a long scenario_toml (>64 KiB) still fits.
     fapl.setFcloseDegree(H5F_CLOSE_STRONG);
     fapl.setLibverBounds(H5F_LIBVER_V18, H5F_LIBVER_V18);
-    impl_->file_ptr =
-        std::make_unique<H5::H5File>(temp_path_, H5F_ACC_TRUNC, H5::FileCreatPropList::DEFAULT, fapl);
+    impl_->file_ptr = std::make_unique<H5::H5File>(temp_path_, H5F_ACC_TRUNC, H5::FileCreatPropList::DEFAULT, fapl);
     impl_->open = true;
   } catch (const H5::Exception& e) {
     throw InputError("cannot create output file '" + final_path_ + "': " + describe(e));
   }
   try {
     H5::Group h5md = impl_->file().createGroup("/h5md");
-    put_array<std::int32_t>(h5md, "version", H5::PredType::STD_I32LE, H5::PredType::NATIVE_INT32,
-                            {1, 1});
+    put_array<std::int32_t>(h5md, "version", H5::PredType::STD_I32LE, H5::PredType::NATIVE_INT32, {1, 1});
     H5::Group a = h5md.createGroup("author");
     put_string(a, "name", author);
     H5::Group c = h5md.createGroup("creator");
@@ -289,7 +288,10 @@ Writer::Writer(std::string final_path, const std::string& author)
     put_string(c, "version", ROUGHGAS_VERSION);
   } catch (const H5::Exception& e) {
     // The destructor will not run for a half-constructed object; clean up here.
-    try { impl_->file().close(); } catch (...) {}
+    try {
+      impl_->file().close();
+    } catch (...) {
+    }
     std::remove(temp_path_.c_str());
     throw InputError("cannot write output file '" + final_path_ + "': " + describe(e));
   }
@@ -318,8 +320,8 @@ void guarded(bool open, const std::string& file, const std::string& object, F&& 
 }  // namespace
 
 void Writer::write_observable(const std::string& name, const std::vector<std::int64_t>& step,
-                              const std::vector<double>& time, const std::vector<double>& value,
-                              std::size_t components, const std::string& unit) {
+                              const std::vector<double>& time, const std::vector<double>& value, std::size_t components,
+                              const std::string& unit) {
   if (components == 0 || step.size() != time.size() || value.size() != step.size() * components)
     throw std::invalid_argument("h5md: observable '" + name + "': inconsistent step/time/value sizes");
   std::string base = "/observables/" + name;
@@ -357,8 +359,8 @@ void Writer::write_parameters(const std::string& toml_text_in) {
     table = toml::parse(toml_text_in);
   } catch (const toml::parse_error& e) {
     std::ostringstream msg;
-    msg << "cannot store parameters in '" << final_path_ << "': invalid TOML at line "
-        << e.source().begin.line << ", column " << e.source().begin.column << ": " << e.description();
+    msg << "cannot store parameters in '" << final_path_ << "': invalid TOML at line " << e.source().begin.line
+        << ", column " << e.source().begin.column << ": " << e.description();
     throw InputError(msg.str());
   }
   guarded(impl_->open, final_path_, "/parameters", [&] {
@@ -371,8 +373,8 @@ void Writer::write_dataset(const std::string& path, const std::vector<double>& d
                            const std::vector<std::size_t>& dims, const std::string& unit) {
   auto shape = shape_of(data.size(), dims);
   guarded(impl_->open, final_path_, path, [&] {
-    H5::DataSet ds = create_dataset(impl_->file(), path, H5::PredType::IEEE_F64LE,
-                                    H5::PredType::NATIVE_DOUBLE, data.data(), shape);
+    H5::DataSet ds =
+        create_dataset(impl_->file(), path, H5::PredType::IEEE_F64LE, H5::PredType::NATIVE_DOUBLE, data.data(), shape);
     if (!unit.empty()) put_string(ds, "unit", unit);
   });
 }
@@ -381,20 +383,16 @@ void Writer::write_dataset(const std::string& path, const std::vector<std::int64
                            const std::vector<std::size_t>& dims) {
   auto shape = shape_of(data.size(), dims);
   guarded(impl_->open, final_path_, path, [&] {
-    create_dataset(impl_->file(), path, H5::PredType::STD_I64LE, H5::PredType::NATIVE_INT64,
-                   data.data(), shape);
+    create_dataset(impl_->file(), path, H5::PredType::STD_I64LE, H5::PredType::NATIVE_INT64, data.data(), shape);
   });
 }
 
-void Writer::write_string_attribute(const std::string& object_path, const std::string& name,
-                                    const std::string& value) {
-  guarded(impl_->open, final_path_, object_path + "@" + name, [&] {
-    with_object(impl_->file(), object_path, [&](const H5::H5Object& o) { put_string(o, name, value); });
-  });
+void Writer::write_string_attribute(const std::string& object_path, const std::string& name, const std::string& value) {
+  guarded(impl_->open, final_path_, object_path + "@" + name,
+          [&] { with_object(impl_->file(), object_path, [&](const H5::H5Object& o) { put_string(o, name, value); }); });
 }
 
-void Writer::write_double_attribute(const std::string& object_path, const std::string& name,
-                                    double value) {
+void Writer::write_double_attribute(const std::string& object_path, const std::string& name, double value) {
   guarded(impl_->open, final_path_, object_path + "@" + name, [&] {
     with_object(impl_->file(), object_path, [&](const H5::H5Object& o) {
       put_scalar<double>(o, name, H5::PredType::IEEE_F64LE, H5::PredType::NATIVE_DOUBLE, value);
@@ -414,8 +412,7 @@ void Writer::commit() {
   }
   if (std::rename(temp_path_.c_str(), final_path_.c_str()) != 0) {
     int err = errno;
-    throw InputError("cannot rename '" + temp_path_ + "' onto '" + final_path_ +
-                     "': " + std::strerror(err));
+    throw InputError("cannot rename '" + temp_path_ + "' onto '" + final_path_ + "': " + std::strerror(err));
   }
   committed_ = true;
 }
@@ -436,13 +433,12 @@ H5::H5File open_for_reading(const std::string& file_path) {
   }
 }
 
-[[noreturn]] void malformed(const std::string& file_path, const std::string& object,
-                            const std::string& what) {
+[[noreturn]] void malformed(const std::string& file_path, const std::string& object, const std::string& what) {
   throw InputError("HDF5 file '" + file_path + "': '" + object + "' " + what);
 }
 
-H5::DataSet open_numeric(const H5::H5File& f, const std::string& file_path, const std::string& path,
-                         bool integer, std::vector<hsize_t>& dims) {
+H5::DataSet open_numeric(const H5::H5File& f, const std::string& file_path, const std::string& path, bool integer,
+                         std::vector<hsize_t>& dims) {
   if (!exists(f, path) || f.childObjType(path) != H5O_TYPE_DATASET)
     malformed(file_path, path, "does not exist or is not a dataset");
   H5::DataSet ds = f.openDataSet(path);
@@ -483,8 +479,7 @@ Observable read_observable(const std::string& file_path, const std::string& name
     H5::DataSet time = open_numeric(f, file_path, base + "/time", false, td);
     H5::DataSet value = open_numeric(f, file_path, base + "/value", false, vd);
     if (sd.size() != 1) malformed(file_path, base + "/step", "is not one-dimensional");
-    if (td.size() != 1 || td[0] != sd[0])
-      malformed(file_path, base + "/time", "does not have the shape of step");
+    if (td.size() != 1 || td[0] != sd[0]) malformed(file_path, base + "/time", "does not have the shape of step");
     if (vd.empty() || vd.size() > 2 || vd[0] != sd[0])
       malformed(file_path, base + "/value", "is not of shape (T) or (T, components) with T = len(step)");
     Observable obs;

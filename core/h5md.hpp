@@ -22,14 +22,13 @@ class Writer {
 
   // observables/<name>/{step,time,value}: step (T) int64, time (T) float64 in s, value (T) or
   // (T, components) float64. `unit` becomes the "unit" attribute of value when non-empty.
-  void write_observable(const std::string& name, const std::vector<std::int64_t>& step,
-                        const std::vector<double>& time, const std::vector<double>& value,
-                        std::size_t components = 1, const std::string& unit = "");
+  void write_observable(const std::string& name, const std::vector<std::int64_t>& step, const std::vector<double>& time,
+                        const std::vector<double>& value, std::size_t components = 1, const std::string& unit = "");
 
   // particles/all/<name>/{step,time,value}, value of shape (T, particles, 3), row-major.
   void write_particle_series(const std::string& name, const std::vector<std::int64_t>& step,
-                             const std::vector<double>& time, const std::vector<double>& value,
-                             std::size_t particles, const std::string& unit = "");
+                             const std::vector<double>& time, const std::vector<double>& value, std::size_t particles,
+                             const std::string& unit = "");
 
   // particles/all/box: attributes dimension = 3, boundary = "none"/"periodic" per axis, and
   // the dataset edges (3) in m.
@@ -46,8 +45,7 @@ class Writer {
                      const std::vector<std::size_t>& dims = {}, const std::string& unit = "");
   void write_dataset(const std::string& path, const std::vector<std::int64_t>& data,
                      const std::vector<std::size_t>& dims = {});
-  void write_string_attribute(const std::string& object_path, const std::string& name,
-                              const std::string& value);
+  void write_string_attribute(const std::string& object_path, const std::string& name, const std::string& value);
   void write_double_attribute(const std::string& object_path, const std::string& name, double value);
 
   // Flushes, closes and renames the temporary file onto the final path.

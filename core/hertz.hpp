@@ -15,15 +15,14 @@ inline double effective_modulus(double youngs_1, double poisson_1, double youngs
 // t_c = 2.8683 (m*^2 / (R* E*^2 v))^(1/5) for impact speed v (theory notes §4, verified there to 1e-6).
 inline double hertz_contact_time(double effective_mass, double effective_radius, double effective_mod,
                                  double impact_speed) {
-  return 2.8683 * std::pow(effective_mass * effective_mass /
-                               (effective_radius * effective_mod * effective_mod * impact_speed),
-                           0.2);
+  return 2.8683 *
+         std::pow(effective_mass * effective_mass / (effective_radius * effective_mod * effective_mod * impact_speed),
+                  0.2);
 }
 
 // Two equal spheres of the [contact] material: m* = m/2, R* = R/2.
 inline double pair_contact_time(const ParticleSpec& p, const ContactLaw& law, double impact_speed) {
-  const double e_star = effective_modulus(law.youngs_modulus, law.poisson_ratio, law.youngs_modulus,
-                                          law.poisson_ratio);
+  const double e_star = effective_modulus(law.youngs_modulus, law.poisson_ratio, law.youngs_modulus, law.poisson_ratio);
   return hertz_contact_time(0.5 * p.mass, 0.5 * p.radius(), e_star, impact_speed);
 }
 

@@ -49,8 +49,7 @@ std::vector<Eigen::Vector3d> random_positions(const Scenario& s, std::mt19937_64
   std::vector<std::vector<int>> grid(static_cast<std::size_t>(cells.prod()));
   auto cell_of = [&](const Eigen::Vector3d& x) {
     Eigen::Vector3i c;
-    for (int a = 0; a < 3; ++a)
-      c[a] = std::clamp(static_cast<int>(std::floor(x[a] / cell_size[a])), 0, cells[a] - 1);
+    for (int a = 0; a < 3; ++a) c[a] = std::clamp(static_cast<int>(std::floor(x[a] / cell_size[a])), 0, cells[a] - 1);
     return c;
   };
 
@@ -61,11 +60,11 @@ std::vector<Eigen::Vector3d> random_positions(const Scenario& s, std::mt19937_64
   long attempts = 0;
   while (static_cast<int>(pos.size()) < n) {
     if (++attempts > max_attempts)
-      throw InputError(fmt::format(
-          "initial.positions = \"random\": placed only {} of particles.count = {} spheres of "
-          "diameter {} m in box.size = [{}, {}, {}] after {} attempts (packing fraction {:.3f}); "
-          "random insertion jams near 0.38, use initial.positions = \"lattice\" for dense systems",
-          pos.size(), n, d, reg.box[0], reg.box[1], reg.box[2], max_attempts, packing_fraction(s)));
+      throw InputError(
+          fmt::format("initial.positions = \"random\": placed only {} of particles.count = {} spheres of "
+                      "diameter {} m in box.size = [{}, {}, {}] after {} attempts (packing fraction {:.3f}); "
+                      "random insertion jams near 0.38, use initial.positions = \"lattice\" for dense systems",
+                      pos.size(), n, d, reg.box[0], reg.box[1], reg.box[2], max_attempts, packing_fraction(s)));
     Eigen::Vector3d x;
     for (int a = 0; a < 3; ++a) x[a] = reg.lo[a] + (reg.hi[a] - reg.lo[a]) * u(rng);
     const Eigen::Vector3i c = cell_of(x);
@@ -94,14 +93,13 @@ std::vector<Eigen::Vector3d> lattice_positions(const Scenario& s, std::mt19937_6
   // end sites sit on the boundary of the centre region; periodic: spacing wraps).
   Eigen::Vector3i sites;
   for (int a = 0; a < 3; ++a)
-    sites[a] = reg.periodic ? static_cast<int>(std::floor(span[a] / d))
-                            : static_cast<int>(std::floor(span[a] / d)) + 1;
+    sites[a] = reg.periodic ? static_cast<int>(std::floor(span[a] / d)) : static_cast<int>(std::floor(span[a] / d)) + 1;
   const long total = static_cast<long>(sites[0]) * sites[1] * sites[2];
   if (sites.minCoeff() < 1 || total < n)
-    throw InputError(fmt::format(
-        "initial.positions = \"lattice\": particles.count = {} spheres of diameter {} m do not fit "
-        "on a simple cubic lattice in box.size = [{}, {}, {}] ({} sites)",
-        n, d, reg.box[0], reg.box[1], reg.box[2], std::max(0L, total)));
+    throw InputError(
+        fmt::format("initial.positions = \"lattice\": particles.count = {} spheres of diameter {} m do not fit "
+                    "on a simple cubic lattice in box.size = [{}, {}, {}] ({} sites)",
+                    n, d, reg.box[0], reg.box[1], reg.box[2], std::max(0L, total)));
   std::vector<long> order(total);
   std::iota(order.begin(), order.end(), 0L);
   std::shuffle(order.begin(), order.end(), rng);
@@ -112,16 +110,15 @@ std::vector<Eigen::Vector3d> lattice_positions(const Scenario& s, std::mt19937_6
                               static_cast<int>(k / (static_cast<long>(sites[0]) * sites[1])));
     for (int a = 0; a < 3; ++a) {
       const double spacing = reg.periodic ? span[a] / sites[a] : (sites[a] > 1 ? span[a] / (sites[a] - 1) : 0.0);
-      pos[i][a] = reg.lo[a] + (reg.periodic ? (idx[a] + 0.5) * spacing
-                                            : (sites[a] > 1 ? idx[a] * spacing : 0.5 * span[a]));
+      pos[i][a] =
+          reg.lo[a] + (reg.periodic ? (idx[a] + 0.5) * spacing : (sites[a] > 1 ? idx[a] * spacing : 0.5 * span[a]));
     }
   }
   return pos;
 }
 
 // Gaussian components, mean removed, scaled to the exact energy per particle.
-std::vector<Eigen::Vector3d> thermal_vectors(int n, double inertia, double energy_per_particle,
-                                             std::mt19937_64& rng) {
+std::vector<Eigen::Vector3d> thermal_vectors(int n, double inertia, double energy_per_particle, std::mt19937_64& rng) {
   std::vector<Eigen::Vector3d> x(n, Eigen::Vector3d::Zero());
   if (energy_per_particle <= 0.0) return x;
   std::normal_distribution<double> gauss(0.0, 1.0);
@@ -146,11 +143,10 @@ std::vector<Eigen::Vector3d> thermal_vectors(int n, double inertia, double energ
 ParticleState initial_state(const Scenario& s, std::uint64_t seed) {
   std::mt19937_64 rng(seed);
   ParticleState st;
-  st.position = s.initial.positions == InitialPositions::lattice ? lattice_positions(s, rng)
-                                                                 : random_positions(s, rng);
+  st.position = s.initial.positions == InitialPositions::lattice ? lattice_positions(s, rng) : random_positions(s, rng);
   st.velocity = thermal_vectors(s.particles.count, s.particles.mass, s.initial.translational_energy, rng);
-  st.angular_velocity = thermal_vectors(s.particles.count, s.particles.moment_of_inertia,
-                                        s.initial.rotational_energy, rng);
+  st.angular_velocity =
+      thermal_vectors(s.particles.count, s.particles.moment_of_inertia, s.initial.rotational_energy, rng);
   return st;
 }
 

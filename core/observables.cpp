@@ -107,9 +107,8 @@ Recorder::Recorder(const Scenario& s)
   for (int k = 0; k < s.output.snapshots && s.output.snapshots > 1; ++k)
     snapshot_due_[static_cast<std::size_t>(std::llround(double(k) * (n - 1) / (s.output.snapshots - 1)))] = 1;
   for (double th : s.output.histogram_times) {
-    const auto it = std::min_element(times_.begin(), times_.end(), [th](double a, double b) {
-      return std::abs(a - th) < std::abs(b - th);
-    });
+    const auto it = std::min_element(times_.begin(), times_.end(),
+                                     [th](double a, double b) { return std::abs(a - th) < std::abs(b - th); });
     histogram_due_[it - times_.begin()] = 1;
   }
 }
@@ -117,9 +116,8 @@ Recorder::Recorder(const Scenario& s)
 bool Recorder::wants_positions() const { return !done() && snapshot_due_[next_]; }
 
 void Recorder::record(std::int64_t step, std::span<const Eigen::Vector3d> position,
-                      std::span<const Eigen::Vector3d> velocity,
-                      std::span<const Eigen::Vector3d> angular_velocity, double particle_collisions,
-                      double wall_collisions) {
+                      std::span<const Eigen::Vector3d> velocity, std::span<const Eigen::Vector3d> angular_velocity,
+                      double particle_collisions, double wall_collisions) {
   const double t = times_[next_];
   const KineticMoments k = kinetic_moments(velocity, angular_velocity, mass_, moment_of_inertia_);
   Series& s = series_;
@@ -157,7 +155,8 @@ std::vector<double> flatten(const std::vector<Eigen::Vector3d>& v) {
 
 std::vector<Eigen::Vector3d> unflatten(const std::vector<double>& v, std::size_t offset, std::size_t count) {
   std::vector<Eigen::Vector3d> out(count);
-  for (std::size_t i = 0; i < count; ++i) out[i] = Eigen::Vector3d(v[offset + 3 * i], v[offset + 3 * i + 1], v[offset + 3 * i + 2]);
+  for (std::size_t i = 0; i < count; ++i)
+    out[i] = Eigen::Vector3d(v[offset + 3 * i], v[offset + 3 * i + 1], v[offset + 3 * i + 2]);
   return out;
 }
 
@@ -165,10 +164,9 @@ void write_series(h5md::Writer& out, const Series& s, const Scenario& scenario) 
   out.write_box(scenario.box.size, scenario.box.boundary == Boundary::periodic);
   out.write_observable("translational_energy", s.step, s.time, s.translational_energy, 1, "J");
   out.write_observable("rotational_energy", s.step, s.time, s.rotational_energy, 1, "J");
-  out.write_observable("translational_energy_components", s.step, s.time,
-                       flatten(s.translational_energy_components), 3, "J");
-  out.write_observable("rotational_energy_components", s.step, s.time,
-                       flatten(s.rotational_energy_components), 3, "J");
+  out.write_observable("translational_energy_components", s.step, s.time, flatten(s.translational_energy_components), 3,
+                       "J");
+  out.write_observable("rotational_energy_components", s.step, s.time, flatten(s.rotational_energy_components), 3, "J");
   out.write_observable("collisions_particle", s.step, s.time, s.collisions_particle);
   out.write_observable("collisions_wall", s.step, s.time, s.collisions_wall);
   if (!s.sonine_a20.empty()) {  // Maxwellian kinetic theory has none
@@ -185,8 +183,7 @@ void write_series(h5md::Writer& out, const Series& s, const Scenario& scenario) 
         const auto it = std::find(s.time.begin(), s.time.end(), h.time);
         step.push_back(it == s.time.end() ? 0 : s.step[it - s.time.begin()]);
         time.push_back(h.time);
-        const auto& d = std::string(which) == "velocity_histogram" ? h.velocity_density
-                                                                     : h.angular_velocity_density;
+        const auto& d = std::string(which) == "velocity_histogram" ? h.velocity_density : h.angular_velocity_density;
         value.insert(value.end(), d.begin(), d.end());
       }
       out.write_observable(which, step, time, value, s.histograms.front().velocity_density.size());
@@ -200,8 +197,8 @@ void write_series(h5md::Writer& out, const Series& s, const Scenario& scenario) 
     for (const auto& snap : s.snapshots) {
       step.push_back(snap.step);
       time.push_back(snap.time);
-      for (auto [dst, src] : {std::pair{&pos, &snap.position}, {&vel, &snap.velocity},
-                              {&spin, &snap.angular_velocity}}) {
+      for (auto [dst, src] :
+           {std::pair{&pos, &snap.position}, {&vel, &snap.velocity}, {&spin, &snap.angular_velocity}}) {
         const auto f = flatten(*src);
         dst->insert(dst->end(), f.begin(), f.end());
       }
@@ -239,7 +236,6 @@ void Recorder::resume(Series recorded) {
   series_ = std::move(recorded);
 }
 
-
 Series read_series(const std::string& file) {
   Series s;
   const h5md::Observable e_t = h5md::read_observable(file, "translational_energy");
@@ -248,7 +244,8 @@ Series read_series(const std::string& file) {
   s.translational_energy = e_t.value;
   s.rotational_energy = h5md::read_observable(file, "rotational_energy").value;
   const std::size_t n = s.time.size();
-  s.translational_energy_components = unflatten(h5md::read_observable(file, "translational_energy_components").value, 0, n);
+  s.translational_energy_components =
+      unflatten(h5md::read_observable(file, "translational_energy_components").value, 0, n);
   s.rotational_energy_components = unflatten(h5md::read_observable(file, "rotational_energy_components").value, 0, n);
   s.collisions_particle = h5md::read_observable(file, "collisions_particle").value;
   s.collisions_wall = h5md::read_observable(file, "collisions_wall").value;

@@ -43,9 +43,9 @@ Histogram component_histogram(double time, std::span<const Eigen::Vector3d> velo
                               std::span<const Eigen::Vector3d> angular_velocity, int bins);
 
 struct CollisionRecord {
-  double time;           // s
-  std::int32_t first;    // particle index
-  std::int32_t second;   // particle index, or -1 - w for wall w (0..5: -x, +x, -y, +y, -z, +z)
+  double time;          // s
+  std::int32_t first;   // particle index
+  std::int32_t second;  // particle index, or -1 - w for wall w (0..5: -x, +x, -y, +y, -z, +z)
 };
 
 struct Snapshot {
@@ -55,8 +55,8 @@ struct Snapshot {
 };
 
 struct Series {
-  std::vector<double> time;        // s
-  std::vector<std::int64_t> step;  // model-specific counter (events, time steps, sample index)
+  std::vector<double> time;                  // s
+  std::vector<std::int64_t> step;            // model-specific counter (events, time steps, sample index)
   std::vector<double> translational_energy;  // J per particle
   std::vector<double> rotational_energy;     // J per particle
   std::vector<Eigen::Vector3d> translational_energy_components;
@@ -82,10 +82,8 @@ class Recorder {
   double next_time() const { return times_[next_]; }
   bool wants_positions() const;
   // Records the sample due now. `positions` may be empty unless wants_positions().
-  void record(std::int64_t step, std::span<const Eigen::Vector3d> position,
-              std::span<const Eigen::Vector3d> velocity,
-              std::span<const Eigen::Vector3d> angular_velocity, double particle_collisions,
-              double wall_collisions);
+  void record(std::int64_t step, std::span<const Eigen::Vector3d> position, std::span<const Eigen::Vector3d> velocity,
+              std::span<const Eigen::Vector3d> angular_velocity, double particle_collisions, double wall_collisions);
   void log_collision(const CollisionRecord& c) {
     if (log_collisions_) series_.collision_log.push_back(c);
   }

@@ -33,9 +33,8 @@ void Progress::draw(double t, double work, bool final) {
   const double eta = fraction > 0 ? wall * (1.0 - fraction) / fraction : 0.0;
   const int width = 30;
   const int filled = static_cast<int>(fraction * width);
-  fmt::print(stderr, "\r{} [{}{}] t = {:.3g}/{:.3g} s  {:.3g}/s  ETA {:.0f} s   ", label_,
-             std::string(filled, '#'), std::string(width - filled, ' '), t, end_time_,
-             wall > 0 ? work / wall : 0.0, eta);
+  fmt::print(stderr, "\r{} [{}{}] t = {:.3g}/{:.3g} s  {:.3g}/s  ETA {:.0f} s   ", label_, std::string(filled, '#'),
+             std::string(width - filled, ' '), t, end_time_, wall > 0 ? work / wall : 0.0, eta);
   std::fflush(stderr);
   drew_ = true;
 }

@@ -32,14 +32,22 @@ constexpr double kMaxPackingFraction = 0.6;
 
 using Keys = std::vector<std::string_view>;
 
-const Keys kTopLevelKeys = {
-    "box", "particles", "contact", "wall", "initial", "run", "output", "edmd",
-    "dem", "effects", "data", "theory", "compare"};
+const Keys kTopLevelKeys = {"box",  "particles", "contact", "wall", "initial", "run",    "output",
+                            "edmd", "dem",       "effects", "data", "theory",  "compare"};
 // Tables reserved for later models: accepted as they are so that old binaries can read new files.
-const Keys kLawKeys = {
-    "normal_restitution", "tangential", "tangential_restitution", "friction_coefficient",
-    "youngs_modulus", "poisson_ratio", "damping", "rolling_friction", "twisting_friction",
-    "tangential_stiffness_ratio", "normal_model", "tangential_damping", "tangential_model"};
+const Keys kLawKeys = {"normal_restitution",
+                       "tangential",
+                       "tangential_restitution",
+                       "friction_coefficient",
+                       "youngs_modulus",
+                       "poisson_ratio",
+                       "damping",
+                       "rolling_friction",
+                       "twisting_friction",
+                       "tangential_stiffness_ratio",
+                       "normal_model",
+                       "tangential_damping",
+                       "tangential_model"};
 
 std::string fmt_number(double x) { return fmt::format("{}", x); }
 
@@ -164,12 +172,15 @@ struct Section {
   std::string name;
   const toml::table* table;
 
-  std::string dotted(std::string_view key) const { return name.empty() ? std::string(key) : name + "." + std::string(key); }
+  std::string dotted(std::string_view key) const {
+    return name.empty() ? std::string(key) : name + "." + std::string(key);
+  }
   const toml::node* get(std::string_view key) const { return table ? table->get(key) : nullptr; }
   bool has(std::string_view key) const { return get(key) != nullptr; }
 
   [[noreturn]] void wrong_type(std::string_view key, const toml::node& n, std::string_view expected) const {
-    ctx->fail(dotted(key), &n, fmt::format("{} = {} has the wrong type: expected {}", dotted(key), render(n), expected));
+    ctx->fail(dotted(key), &n,
+              fmt::format("{} = {} has the wrong type: expected {}", dotted(key), render(n), expected));
   }
   [[noreturn]] void out_of_range(std::string_view key, const toml::node& n, const std::string& allowed) const {
     ctx->fail(dotted(key), &n, fmt::format("{} = {} is out of range: allowed {}", dotted(key), render(n), allowed));
@@ -193,8 +204,9 @@ struct Section {
         }
       }
       // A "suggestion" that rewrites the whole key is noise, hence the length condition.
-      const std::string hint = best_distance <= 3 && best_distance < key.size() ? fmt::format("did you mean '{}'?", best)
-                                                  : fmt::format("allowed keys: {}", join_quoted(allowed, '\''));
+      const std::string hint = best_distance <= 3 && best_distance < key.size()
+                                   ? fmt::format("did you mean '{}'?", best)
+                                   : fmt::format("allowed keys: {}", join_quoted(allowed, '\''));
       const std::string full = dotted(key);
       ctx->fail(full, &v, fmt::format("unknown key '{}'; {}", full, hint));
     }
@@ -229,9 +241,10 @@ struct Section {
     if (x < lo || x > hi) {
       // Only a value past the storage limit needs to hear about that limit.
       const bool open_ended = hi == kIntMax || hi == kInt64Max;
-      out_of_range(key, *n, !open_ended ? fmt::format("[{}, {}]", lo, hi)
-                            : x < lo    ? fmt::format(">= {}", lo)
-                                        : fmt::format("[{}, {}]", lo, hi));
+      out_of_range(key, *n,
+                   !open_ended ? fmt::format("[{}, {}]", lo, hi)
+                   : x < lo    ? fmt::format(">= {}", lo)
+                               : fmt::format("[{}, {}]", lo, hi));
     }
     return x;
   }
@@ -242,8 +255,9 @@ struct Section {
     auto s = n->as_string();
     if (!s) wrong_type(key, *n, fmt::format("a string, one of {}", join_quoted(options, '"')));
     if (std::find(options.begin(), options.end(), std::string_view(s->get())) == options.end())
-      ctx->fail(dotted(key), n, fmt::format("{} = {} is not allowed: expected one of {}", dotted(key), render(*n),
-                                            join_quoted(options, '"')));
+      ctx->fail(dotted(key), n,
+                fmt::format("{} = {} is not allowed: expected one of {}", dotted(key), render(*n),
+                            join_quoted(options, '"')));
     return s->get();
   }
 
@@ -262,7 +276,8 @@ struct Section {
     auto arr = n->as_array();
     if (!arr) wrong_type(key, *n, what);
     if (required_size != 0 && arr->size() != required_size)
-      ctx->fail(dotted(key), n, fmt::format("{} = {} has {} elements: expected {}", dotted(key), render(*n), arr->size(), what));
+      ctx->fail(dotted(key), n,
+                fmt::format("{} = {} has {} elements: expected {}", dotted(key), render(*n), arr->size(), what));
     std::vector<double> out;
     for (std::size_t i = 0; i < arr->size(); ++i) {
       const toml::node& e = (*arr)[i];
@@ -272,10 +287,11 @@ struct Section {
       else if (auto fv = e.as_floating_point())
         x = fv->get();
       else
-        ctx->fail(dotted(key), &e, fmt::format("{}[{}] = {} has the wrong type: expected a number", dotted(key), i, render(e)));
+        ctx->fail(dotted(key), &e,
+                  fmt::format("{}[{}] = {} has the wrong type: expected a number", dotted(key), i, render(e)));
       if (!range.contains(x))
-        ctx->fail(dotted(key), &e, fmt::format("{}[{}] = {} is out of range: allowed {}", dotted(key), i, render(e),
-                                               range.describe()));
+        ctx->fail(dotted(key), &e,
+                  fmt::format("{}[{}] = {} is out of range: allowed {}", dotted(key), i, render(e), range.describe()));
       out.push_back(x);
     }
     return out;
@@ -296,7 +312,8 @@ toml::table parse_override_value(const std::string& override_text, const std::st
     if (t.size() == 1 && t.contains("v")) return t;
   } catch (const toml::parse_error& e) {
     if (value.find_first_of("\"'") != std::string::npos)
-      throw InputError(fmt::format("--set {}: the value is not a valid TOML value: {}", override_text, e.description()));
+      throw InputError(
+          fmt::format("--set {}: the value is not a valid TOML value: {}", override_text, e.description()));
   }
   if (value.find_first_of("\"'") != std::string::npos)
     throw InputError(fmt::format("--set {}: the value is not a single TOML value", override_text));
@@ -307,16 +324,17 @@ toml::table parse_override_value(const std::string& override_text, const std::st
 
 void apply_override(toml::table& root, Context& ctx, const std::string& override_text) {
   const auto eq = override_text.find('=');
-  if (eq == std::string::npos)
-    throw InputError(fmt::format("--set {}: expected 'dotted.key=value'", override_text));
+  if (eq == std::string::npos) throw InputError(fmt::format("--set {}: expected 'dotted.key=value'", override_text));
   const std::string key = trim(std::string_view(override_text).substr(0, eq));
   const std::string value = trim(std::string_view(override_text).substr(eq + 1));
-  if (key.empty()) throw InputError(fmt::format("--set {}: the key is empty; expected 'dotted.key=value'", override_text));
+  if (key.empty())
+    throw InputError(fmt::format("--set {}: the key is empty; expected 'dotted.key=value'", override_text));
 
   std::vector<std::string> parts;
   for (std::size_t start = 0;;) {
     const auto dot = key.find('.', start);
-    parts.push_back(trim(std::string_view(key).substr(start, dot == std::string::npos ? std::string::npos : dot - start)));
+    parts.push_back(
+        trim(std::string_view(key).substr(start, dot == std::string::npos ? std::string::npos : dot - start)));
     if (parts.back().empty())
       throw InputError(fmt::format("--set {}: the key '{}' has an empty component", override_text, key));
     if (dot == std::string::npos) break;
@@ -350,8 +368,10 @@ LawResult parse_law(const Section& s, const LawResult* inherit) {
   LawResult r;
   if (inherit) r = *inherit;
   auto e = s.number("normal_restitution", closed(0.0, 1.0));
-  if (!inherit) r.law.normal_restitution = s.required(e, "normal_restitution", "a number in [0, 1]");
-  else if (e) r.law.normal_restitution = *e;
+  if (!inherit)
+    r.law.normal_restitution = s.required(e, "normal_restitution", "a number in [0, 1]");
+  else if (e)
+    r.law.normal_restitution = *e;
   if (auto t = s.choice("tangential", {"constant", "coulomb"}))
     r.law.tangential = *t == "coulomb" ? TangentialModel::coulomb : TangentialModel::constant;
   if (auto b = s.number("tangential_restitution", closed(-1.0, 1.0))) r.law.tangential_restitution = *b;
@@ -376,10 +396,12 @@ LawResult parse_law(const Section& s, const LawResult* inherit) {
   if (r.law.tangential == TangentialModel::coulomb && !r.friction_given) {
     const toml::node* t = s.get("tangential");
     const std::string msg =
-        inherit ? fmt::format("{} is required for the coulomb model ({}.tangential = \"coulomb\"); [contact] gives none to inherit",
-                              s.dotted("friction_coefficient"), s.name)
-                : fmt::format("{} is required for the coulomb model ({}.tangential = \"coulomb\")",
-                              s.dotted("friction_coefficient"), s.name);
+        inherit
+            ? fmt::format(
+                  "{} is required for the coulomb model ({}.tangential = \"coulomb\"); [contact] gives none to inherit",
+                  s.dotted("friction_coefficient"), s.name)
+            : fmt::format("{} is required for the coulomb model ({}.tangential = \"coulomb\")",
+                          s.dotted("friction_coefficient"), s.name);
     s.ctx->fail(t ? s.dotted("tangential") : s.name, t ? t : s.table, msg);
   }
   return r;
@@ -406,7 +428,8 @@ void write_law(toml::table& t, const ContactLaw& law) {
   t.insert_or_assign("normal_model", law.normal_model == NormalForceModel::linear ? "linear" : "hertz");
   t.insert_or_assign("damping", law.damping == DampingModel::viscoelastic ? "viscoelastic" : "constant_restitution");
   t.insert_or_assign("tangential_model", law.tangential_model == TangentialForceModel::viscous ? "viscous" : "spring");
-  if (law.tangential_stiffness_ratio > 0) t.insert_or_assign("tangential_stiffness_ratio", law.tangential_stiffness_ratio);
+  if (law.tangential_stiffness_ratio > 0)
+    t.insert_or_assign("tangential_stiffness_ratio", law.tangential_stiffness_ratio);
   t.insert_or_assign("tangential_damping", law.tangential_damping);
   t.insert_or_assign("rolling_friction", law.rolling_friction);
   t.insert_or_assign("twisting_friction", law.twisting_friction);
@@ -499,11 +522,14 @@ Scenario parse_scenario(const std::string& toml_text, const std::string& source_
   Scenario s;
   s.source = source_name;
   // Which keys the user wrote (each model reports the ones it does not use).
-  std::function<void(const toml::table&, const std::string&)> collect = [&](const toml::table& t, const std::string& prefix) {
+  std::function<void(const toml::table&, const std::string&)> collect = [&](const toml::table& t,
+                                                                            const std::string& prefix) {
     for (const auto& [k, v] : t) {
       const std::string key = prefix.empty() ? std::string(k.str()) : prefix + "." + std::string(k.str());
-      if (const toml::table* sub = v.as_table()) collect(*sub, key);
-      else s.given_keys.push_back(key);
+      if (const toml::table* sub = v.as_table())
+        collect(*sub, key);
+      else
+        s.given_keys.push_back(key);
     }
   };
   collect(root, "");
@@ -581,8 +607,9 @@ Scenario parse_scenario(const std::string& toml_text, const std::string& source_
                              fmt::format("an array of particle indices in [0, {}]", s.particles.count - 1))) {
     for (std::size_t k = 0; k < ids->size(); ++k) {
       if ((*ids)[k] != std::floor((*ids)[k]))
-        ctx.fail("dem.sensor_particles", dem.get("sensor_particles"),
-                 fmt::format("dem.sensor_particles[{}] = {} is not an integer particle index", k, fmt_number((*ids)[k])));
+        ctx.fail(
+            "dem.sensor_particles", dem.get("sensor_particles"),
+            fmt::format("dem.sensor_particles[{}] = {} is not an integer particle index", k, fmt_number((*ids)[k])));
       s.dem.sensor_particles.push_back(static_cast<int>((*ids)[k]));
     }
   }
@@ -648,11 +675,11 @@ Scenario parse_scenario(const std::string& toml_text, const std::string& source_
                            render_vector(s.box.size), axis, "xyz"[axis], fmt_number(edge), fmt_number(3.0 * d)));
   }
   if (const double phi = packing_fraction(s); !(phi < kMaxPackingFraction))
-    ctx.fail("particles.count", parts.get("count"),
-             fmt::format("packing fraction N (pi/6) d^3 / V = {:.4g} of particles.count = {} spheres of "
-                         "particles.diameter = {} m in box.size = {} m is too high: allowed < {}",
-                         phi, s.particles.count, fmt_number(d), render_vector(s.box.size),
-                         fmt_number(kMaxPackingFraction)));
+    ctx.fail(
+        "particles.count", parts.get("count"),
+        fmt::format("packing fraction N (pi/6) d^3 / V = {:.4g} of particles.count = {} spheres of "
+                    "particles.diameter = {} m in box.size = {} m is too high: allowed < {}",
+                    phi, s.particles.count, fmt_number(d), render_vector(s.box.size), fmt_number(kMaxPackingFraction)));
 
   s.resolved_toml = resolve(std::move(root), s);
   return s;

@@ -39,12 +39,12 @@ struct ParticleSpec {
 
 // A contact's material law, for particle-particle ([contact]) or particle-wall ([wall]).
 struct ContactLaw {
-  double normal_restitution = 1.0;      // e, in [0, 1]
+  double normal_restitution = 1.0;  // e, in [0, 1]
   TangentialModel tangential = TangentialModel::constant;
-  double tangential_restitution = -1.0; // beta (constant model) or beta_0 (sticking value, coulomb), in [-1, 1]
-  double friction_coefficient = 0.0;    // mu, coulomb model only, >= 0
-  double youngs_modulus = 50e6;         // Pa; Hertz contact time (collapse protection, DEM)
-  double poisson_ratio = 0.45;          // Hertz effective modulus, in [-1, 0.5)
+  double tangential_restitution = -1.0;  // beta (constant model) or beta_0 (sticking value, coulomb), in [-1, 1]
+  double friction_coefficient = 0.0;     // mu, coulomb model only, >= 0
+  double youngs_modulus = 50e6;          // Pa; Hertz contact time (collapse protection, DEM)
+  double poisson_ratio = 0.45;           // Hertz effective modulus, in [-1, 0.5)
   // Soft-sphere (DEM) sub-models; the hard-sphere models ignore these.
   NormalForceModel normal_model = NormalForceModel::hertz;
   DampingModel damping = DampingModel::constant_restitution;
@@ -77,17 +77,17 @@ struct RunSpec {
 };
 
 struct OutputSpec {
-  int snapshots = 2;                      // particle snapshots, evenly spread over the samples (first and last included)
+  int snapshots = 2;  // particle snapshots, evenly spread over the samples (first and last included)
   std::vector<double> histogram_times{};  // s; velocity/spin histograms at these times
   int histogram_bins = 40;
-  bool collision_log = true;              // every collision's time and partners (for interval statistics)
+  bool collision_log = true;  // every collision's time and partners (for interval statistics)
 };
 
 struct DemSpec {
-  double time_step_safety = 0.02;  // time step over the Hertz contact time at the largest impact speed
-  double max_impact_speed = 0.0;   // m/s; 0: twice the largest initial contact speed
+  double time_step_safety = 0.02;       // time step over the Hertz contact time at the largest impact speed
+  double max_impact_speed = 0.0;        // m/s; 0: twice the largest initial contact speed
   std::vector<int> sensor_particles{};  // particles carrying an embedded IMU
-  double sensor_rate = 1600.0;     // Hz
+  double sensor_rate = 1600.0;          // Hz
 };
 
 struct DataSpec {
@@ -130,7 +130,8 @@ struct Scenario {
   DataSpec data;
   CompareSpec compare;
   std::vector<EffectSpec> effects;
-  std::vector<std::string> given_keys;  // dotted keys present in the file or set by --set  // switched on by [effects.NAME] tables, parameters resolved
+  std::vector<std::string> given_keys;  // dotted keys present in the file or set by --set  // switched on by
+                                        // [effects.NAME] tables, parameters resolved
   std::string resolved_toml;
 
   const EffectSpec* effect(std::string_view name) const {

@@ -11,7 +11,7 @@ namespace {
 constexpr double kLnRMin = -6.0 * std::numbers::ln10, kLnRMax = 6.0 * std::numbers::ln10;
 constexpr int kRNodes = 601;  // 0.02 decades apart
 constexpr double kLnRStep = (kLnRMax - kLnRMin) / (kRNodes - 1);
-constexpr double kSMax = 12.0;  // s^3 exp(-s^2/2) is below 1e-28 beyond
+constexpr double kSMax = 12.0;     // s^3 exp(-s^2/2) is below 1e-28 beyond
 constexpr int kSIntervals = 3000;  // composite Simpson in s, even
 }  // namespace
 
@@ -66,7 +66,8 @@ SoftTangentialRestitution::SoftTangentialRestitution(std::vector<double> chi, st
   // G_k(a) = int 2 u^2 exp(-u^2) g_k(a u) d ln u by the trapezoidal rule on ln u = j kLnRStep, the
   // r grid's own spacing, so a u falls on a node of g_k; the integrand vanishes at both ends
   // (below u = 1e-4 and above u = 6), where the rule converges faster than any power of the step.
-  const int j_low = static_cast<int>(std::floor(std::log(1e-4) / kLnRStep)), j_high = static_cast<int>(std::ceil(std::log(6.0) / kLnRStep));
+  const int j_low = static_cast<int>(std::floor(std::log(1e-4) / kLnRStep)),
+            j_high = static_cast<int>(std::ceil(std::log(6.0) / kLnRStep));
   std::vector<double> kernel;  // the weights at j = j_low, ..., j_high, the same for every node
   for (int j = j_low; j <= j_high; ++j) {
     const double u = std::exp(j * kLnRStep);

@@ -10,8 +10,8 @@ namespace roughgas {
 
 namespace {
 
-constexpr double kStep = 0.01;        // of delta
-constexpr double kFirst = -0.05;      // an anti-damped contact (eps > 1): the spline's free end lies outside the range used
+constexpr double kStep = 0.01;    // of delta
+constexpr double kFirst = -0.05;  // an anti-damped contact (eps > 1): the spline's free end lies outside the range used
 constexpr std::size_t kPoints = 806;  // delta up to 8, where eps ~ 1e-4; beyond it is taken as 0
 
 // In units of the Hertz contact (overlap g T, time T = (rho/m_eff)^{-2/5} g^{-1/5}, and kappa^{2/5}

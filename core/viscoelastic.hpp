@@ -45,8 +45,8 @@ inline double viscoelastic_restitution(double impact_speed, double dissipation_t
 // 1/tau0 = (2/5) sqrt(pi) 4^{11/10} Gamma(21/10) C1 A kappa^{2/5} n sigma^2 chi (T0/m)^{3/5}, the
 // first-order cooling rate of smooth viscoelastic spheres (theory notes §4, derived there and
 // re-derived from the flux-weighted moments <g^{11/5}>).
-inline double viscoelastic_cooling_time(double dissipation_time, double kappa, double n_sigma2_chi,
-                                        double temperature, double mass) {
+inline double viscoelastic_cooling_time(double dissipation_time, double kappa, double n_sigma2_chi, double temperature,
+                                        double mass) {
   return 1.0 / (0.4 * std::sqrt(std::numbers::pi) * std::pow(4.0, 1.1) * std::tgamma(2.1) * viscoelastic_c1() *
                 dissipation_time * std::pow(kappa, 0.4) * n_sigma2_chi * std::pow(temperature / mass, 0.6));
 }

@@ -17,7 +17,7 @@ namespace roughgas::dem {
 // Elastic normal force F(delta) and the incremental stiffness dF/d delta.
 struct NormalElasticity {
   NormalForceModel model;
-  double hertz_constant;  // K = (4/3) E* sqrt(R*): F = K delta^{3/2} (Hertz 1882; theory notes §4)
+  double hertz_constant;    // K = (4/3) E* sqrt(R*): F = K delta^{3/2} (Hertz 1882; theory notes §4)
   double linear_stiffness;  // F = k delta
   double force(double delta) const {
     return model == NormalForceModel::hertz ? hertz_constant * delta * std::sqrt(delta) : linear_stiffness * delta;
@@ -36,7 +36,8 @@ struct NormalDamping {
     if (model == DampingModel::viscoelastic)  // F = (3/2) A rho delta^{1/2} d(delta)/dt, Brilliantov et al. 1996
       return 1.5 * coefficient * elastic.hertz_constant * std::sqrt(delta) * approach_rate;
     if (elastic.model == NormalForceModel::hertz)  // alpha sqrt(m* K) delta^{1/4} d(delta)/dt (Tsuji 1992 form)
-      return coefficient * std::sqrt(effective_mass * elastic.hertz_constant) * std::sqrt(std::sqrt(delta)) * approach_rate;
+      return coefficient * std::sqrt(effective_mass * elastic.hertz_constant) * std::sqrt(std::sqrt(delta)) *
+             approach_rate;
     return coefficient * std::sqrt(effective_mass * elastic.linear_stiffness) * approach_rate;  // 2 zeta sqrt(m* k)
   }
 };
@@ -76,14 +77,14 @@ struct ContactModel {
   TangentialSpring tangential;
   RollingResistance rolling;
   TwistingResistance twisting;
-  double effective_radius;  // R*: R/2 for a pair, R at a wall
-  double effective_mass;    // m*
+  double effective_radius;    // R*: R/2 for a pair, R at a wall
+  double effective_mass;      // m*
   double rotational_inertia;  // I of the lighter partner's relative rotation: I/2 for a pair, I at a wall
 };
 
 struct ContactGeometry {
-  double overlap;          // delta > 0
-  Eigen::Vector3d normal;  // unit, from body 2 to body 1
+  double overlap;                     // delta > 0
+  Eigen::Vector3d normal;             // unit, from body 2 to body 1
   Eigen::Vector3d relative_velocity;  // contact-point velocity of 1 relative to 2, v1 - v2 - (R1 w1 + R2 w2) x n
   Eigen::Vector3d relative_spin;      // w1 - w2
 };
@@ -99,8 +100,7 @@ struct ContactForce {
 // `spring` is the tangential displacement carried by the contact; it is rotated into the current
 // tangent plane, advanced by the tangential velocity over dt and capped at the Coulomb limit.
 // The tangential force acts at the contact point: the caller adds -R_i n x F to the torques.
-inline ContactForce contact_force(const ContactModel& m, const ContactGeometry& c, Eigen::Vector3d& spring,
-                                  double dt) {
+inline ContactForce contact_force(const ContactModel& m, const ContactGeometry& c, Eigen::Vector3d& spring, double dt) {
   const Eigen::Vector3d& n = c.normal;
   const double approach = -c.relative_velocity.dot(n);  // d(delta)/dt
   const double f_elastic = m.normal.force(c.overlap);
@@ -126,23 +126,23 @@ inline ContactForce contact_force(const ContactModel& m, const ContactGeometry& 
     }
     spring.setZero();
   } else {
-  // Keep the history in the tangent plane with its length (the contact frame rotates).
-  const double length = spring.norm();
-  spring -= spring.dot(n) * n;
-  const double projected = spring.norm();
-  if (projected > 0.0) spring *= length / projected;
-  spring += v_t * dt;
+    // Keep the history in the tangent plane with its length (the contact frame rotates).
+    const double length = spring.norm();
+    spring -= spring.dot(n) * n;
+    const double projected = spring.norm();
+    if (projected > 0.0) spring *= length / projected;
+    spring += v_t * dt;
 
-  k_t = m.tangential.stiffness_ratio * k_n;
-  const double gamma_t = m.tangential.damping_ratio * normal_gamma;
-  f_t = -k_t * spring - gamma_t * v_t;
-  if (f_t.norm() > limit) {
-    // Sliding: force on the Coulomb cone, spring set to the value consistent with it.
-    sliding = true;
-    const double norm = f_t.norm();
-    f_t *= limit / norm;
-    spring = k_t > 0.0 ? Eigen::Vector3d(-(f_t + gamma_t * v_t) / k_t) : Eigen::Vector3d::Zero();
-  }
+    k_t = m.tangential.stiffness_ratio * k_n;
+    const double gamma_t = m.tangential.damping_ratio * normal_gamma;
+    f_t = -k_t * spring - gamma_t * v_t;
+    if (f_t.norm() > limit) {
+      // Sliding: force on the Coulomb cone, spring set to the value consistent with it.
+      sliding = true;
+      const double norm = f_t.norm();
+      f_t *= limit / norm;
+      spring = k_t > 0.0 ? Eigen::Vector3d(-(f_t + gamma_t * v_t) / k_t) : Eigen::Vector3d::Zero();
+    }
   }
 
   Eigen::Vector3d torque = Eigen::Vector3d::Zero();

@@ -34,8 +34,8 @@ ContactModel build_model(const Scenario& s, const ContactLaw& law, const Contact
                          double effective_mass, double effective_radius, double rotational_inertia,
                          double reference_speed) {
   ContactModel m{};
-  const double e_star = effective_modulus(body.youngs_modulus, body.poisson_ratio, other.youngs_modulus,
-                                          other.poisson_ratio);
+  const double e_star =
+      effective_modulus(body.youngs_modulus, body.poisson_ratio, other.youngs_modulus, other.poisson_ratio);
   m.effective_mass = effective_mass;
   m.effective_radius = effective_radius;
   m.rotational_inertia = rotational_inertia;
@@ -54,8 +54,8 @@ ContactModel build_model(const Scenario& s, const ContactLaw& law, const Contact
       m.damping.coefficient = (*viscoelastic)["dissipation_time"];
     } else {
       // A such that eps(reference speed) = e.
-      m.damping.coefficient = viscoelastic_delta_for(law.normal_restitution) /
-                              (std::pow(kappa, 0.4) * std::pow(reference_speed, 0.2));
+      m.damping.coefficient =
+          viscoelastic_delta_for(law.normal_restitution) / (std::pow(kappa, 0.4) * std::pow(reference_speed, 0.2));
     }
   } else {
     m.damping.model = DampingModel::constant_restitution;
@@ -114,8 +114,8 @@ Simulation::Simulation(const Scenario& s, const ParticleState& init, std::uint64
   stats_.time_step = dt_;
 
   if (const EffectSpec* d = s.effect("air_drag_linear")) {
-    drag_linear_ = 6.0 * std::numbers::pi * (*d)["viscosity"] * r;                 // Stokes
-    drag_linear_spin_ = 8.0 * std::numbers::pi * (*d)["viscosity"] * r * r * r;    // Lamb §334
+    drag_linear_ = 6.0 * std::numbers::pi * (*d)["viscosity"] * r;               // Stokes
+    drag_linear_spin_ = 8.0 * std::numbers::pi * (*d)["viscosity"] * r * r * r;  // Lamb §334
   }
   if (const EffectSpec* d = s.effect("air_drag_quadratic")) {
     drag_quadratic_ = 0.5 * (*d)["air_density"] * (*d)["drag_coefficient"] * std::numbers::pi * r * r;
@@ -164,8 +164,8 @@ void Simulation::pair_contact(int i, int j, const Eigen::Vector3d& dr) {
   c.normal = dr / dist;
   c.relative_velocity = v_[i] - v_[j] - (r * (w_[i] + w_[j])).cross(c.normal);
   c.relative_spin = w_[i] - w_[j];
-  const ContactForce f = touch(static_cast<std::uint64_t>(i) * x_.size() + static_cast<std::uint64_t>(j), pair_, c,
-                               stats_.pair_contacts);
+  const ContactForce f =
+      touch(static_cast<std::uint64_t>(i) * x_.size() + static_cast<std::uint64_t>(j), pair_, c, stats_.pair_contacts);
   // The tangential force acts at the contact point, -R n from i and +R n from j: both spins turn
   // the same way (as in core/collision_rules.hpp).
   const Eigen::Vector3d lever = -r * c.normal.cross(f.force);
@@ -227,8 +227,7 @@ void Simulation::compute_forces() {
   std::fill(cell_head_.begin(), cell_head_.end(), -1);
   auto cell_of = [&](const Eigen::Vector3d& p) {
     Eigen::Vector3i c;
-    for (int a = 0; a < 3; ++a)
-      c[a] = std::clamp(static_cast<int>(std::floor(p[a] / cell_size_[a])), 0, cells_[a] - 1);
+    for (int a = 0; a < 3; ++a) c[a] = std::clamp(static_cast<int>(std::floor(p[a] / cell_size_[a])), 0, cells_[a] - 1);
     return c;
   };
   for (int i = 0; i < n; ++i) {
@@ -302,8 +301,7 @@ void Simulation::sample(Recorder& recorder) {
     sample_position_.clear();
     if (recorder.wants_positions()) sample_position_ = x_;
     recorder.record(static_cast<std::int64_t>(step_), sample_position_, v_, w_,
-                    2.0 * static_cast<double>(stats_.pair_contacts) / n,
-                    static_cast<double>(stats_.wall_contacts) / n);
+                    2.0 * static_cast<double>(stats_.pair_contacts) / n, static_cast<double>(stats_.wall_contacts) / n);
   }
 }
 
@@ -321,7 +319,8 @@ void Simulation::run(double end_time, Recorder* recorder, Progress* progress) {
       x_[i] += dt_ * v_[i];
       const double angle = w_[i].norm() * dt_;
       if (angle > 0.0)
-        orientation_[i] = (Eigen::Quaterniond(Eigen::AngleAxisd(angle, w_[i] / w_[i].norm())) * orientation_[i]).normalized();
+        orientation_[i] =
+            (Eigen::Quaterniond(Eigen::AngleAxisd(angle, w_[i] / w_[i].norm())) * orientation_[i]).normalized();
     }
     time_ += dt_;
     ++step_;
@@ -355,7 +354,8 @@ Eigen::Vector3d Simulation::body_frame_angular_velocity(int i) const { return or
 
 std::size_t Simulation::bytes_per_particle() const {
   const std::size_t n = std::max<std::size_t>(1, x_.size());
-  const std::size_t bytes = 6 * x_.capacity() * sizeof(Eigen::Vector3d) + orientation_.capacity() * sizeof(Eigen::Quaterniond) +
+  const std::size_t bytes = 6 * x_.capacity() * sizeof(Eigen::Vector3d) +
+                            orientation_.capacity() * sizeof(Eigen::Quaterniond) +
                             (cell_head_.capacity() + cell_next_.capacity()) * sizeof(std::int32_t) +
                             active_.size() * (sizeof(ActiveContact) + 2 * sizeof(void*) + sizeof(std::uint64_t));
   return bytes / n;
@@ -409,11 +409,12 @@ void Simulation::write_checkpoint(h5md::Writer& out) const {
   out.write_dataset(g + "torque", flatten(torque_), {n, 3});
   out.write_dataset(g + "contact_force", flatten(contact_force_), {n, 3});
   out.write_dataset(g + "orientation", as_doubles(orientation_), {n, 4});
-  out.write_dataset(g + "scalars", std::vector<double>{time_, elastic_energy_, next_sensor_time_, field_.x(), field_.y(), field_.z()});
-  out.write_dataset(g + "counters", std::vector<std::int64_t>{static_cast<std::int64_t>(step_),
-                                                              static_cast<std::int64_t>(stats_.steps),
-                                                              static_cast<std::int64_t>(stats_.pair_contacts),
-                                                              static_cast<std::int64_t>(stats_.wall_contacts)});
+  out.write_dataset(g + "scalars",
+                    std::vector<double>{time_, elastic_energy_, next_sensor_time_, field_.x(), field_.y(), field_.z()});
+  out.write_dataset(g + "counters",
+                    std::vector<std::int64_t>{static_cast<std::int64_t>(step_), static_cast<std::int64_t>(stats_.steps),
+                                              static_cast<std::int64_t>(stats_.pair_contacts),
+                                              static_cast<std::int64_t>(stats_.wall_contacts)});
   std::vector<std::int64_t> key, seen;
   std::vector<Eigen::Vector3d> spring;
   std::vector<double> start, overlap;
@@ -430,7 +431,8 @@ void Simulation::write_checkpoint(h5md::Writer& out) const {
   out.write_dataset(g + "open/start_time", start);
   out.write_dataset(g + "open/max_overlap", overlap);
   write_contact_records(out, g + "finished/", finished_);
-  for (std::size_t k = 0; k < sensors_.size(); ++k) write_sensor_track(out, fmt::format("{}sensor_{}/", g, k), sensors_[k]);
+  for (std::size_t k = 0; k < sensors_.size(); ++k)
+    write_sensor_track(out, fmt::format("{}sensor_{}/", g, k), sensors_[k]);
   std::ostringstream generator;
   generator << rng_;
   out.write_string_attribute(g, "generator", generator.str());
@@ -443,7 +445,8 @@ Simulation Simulation::from_checkpoint(const Scenario& s, const std::string& fil
   auto vectors = [&](const std::string& name, std::size_t count) {
     const auto v = h5md::read_double_dataset(file, g + name);
     if (v.size() != 3 * count)
-      throw InputError(fmt::format("checkpoint '{}' is corrupt: {} holds {} numbers, expected {}", file, g + name, v.size(), 3 * count));
+      throw InputError(fmt::format("checkpoint '{}' is corrupt: {} holds {} numbers, expected {}", file, g + name,
+                                   v.size(), 3 * count));
     return unflatten(v, 0, count);
   };
   sim.x_ = vectors("position", n);
@@ -456,8 +459,10 @@ Simulation Simulation::from_checkpoint(const Scenario& s, const std::string& fil
   const auto scalars = h5md::read_double_dataset(file, g + "scalars");
   const auto counters = h5md::read_double_dataset(file, g + "counters");
   if (q.size() != 4 * n || scalars.size() != 6 || counters.size() != 4)
-    throw InputError(fmt::format("checkpoint '{}' does not hold the DEM state of {} particles of scenario '{}'", file, n, s.name));
-  for (std::size_t i = 0; i < n; ++i) sim.orientation_[i] = Eigen::Quaterniond(q[4 * i], q[4 * i + 1], q[4 * i + 2], q[4 * i + 3]);
+    throw InputError(
+        fmt::format("checkpoint '{}' does not hold the DEM state of {} particles of scenario '{}'", file, n, s.name));
+  for (std::size_t i = 0; i < n; ++i)
+    sim.orientation_[i] = Eigen::Quaterniond(q[4 * i], q[4 * i + 1], q[4 * i + 2], q[4 * i + 3]);
   sim.time_ = scalars[0];
   sim.elastic_energy_ = scalars[1];
   sim.next_sensor_time_ = scalars[2];
@@ -475,7 +480,8 @@ Simulation Simulation::from_checkpoint(const Scenario& s, const std::string& fil
   const auto spring = vectors("open/spring", key.size());
   sim.active_.clear();
   for (std::size_t k = 0; k < key.size(); ++k)
-    sim.active_[static_cast<std::uint64_t>(key[k])] = ActiveContact{spring[k], start[k], overlap[k], static_cast<std::uint64_t>(seen[k])};
+    sim.active_[static_cast<std::uint64_t>(key[k])] =
+        ActiveContact{spring[k], start[k], overlap[k], static_cast<std::uint64_t>(seen[k])};
   const auto f_start = h5md::read_double_dataset(file, g + "finished/start_time");
   const auto f_duration = h5md::read_double_dataset(file, g + "finished/duration");
   const auto f_overlap = h5md::read_double_dataset(file, g + "finished/max_overlap");
@@ -497,7 +503,8 @@ Simulation Simulation::from_checkpoint(const Scenario& s, const std::string& fil
   }
   std::istringstream generator(h5md::read_string_attribute(file, g, "generator"));
   generator >> sim.rng_;
-  if (!generator) throw InputError(fmt::format("checkpoint '{}' is corrupt: the random generator's state does not read", file));
+  if (!generator)
+    throw InputError(fmt::format("checkpoint '{}' is corrupt: the random generator's state does not read", file));
   return sim;
 }
 
@@ -509,7 +516,8 @@ double design_impact_speed(const Scenario& s, const ParticleState& initial) {
   return std::max(2.0 * fastest, 1e-6);
 }
 
-Output run(const Scenario& scenario, std::uint64_t realization, bool show_progress, const CheckpointOptions& checkpoint) {
+Output run(const Scenario& scenario, std::uint64_t realization, bool show_progress,
+           const CheckpointOptions& checkpoint) {
   const std::uint64_t seed = realization_seed(scenario.initial.seed, realization);
   Recorder recorder(scenario);
   std::optional<Simulation> sim;
@@ -530,7 +538,8 @@ Output run(const Scenario& scenario, std::uint64_t realization, bool show_progre
     CheckpointWriter writer(checkpoint);
     while (sim->time() + 0.5 * sim->time_step() < scenario.run.duration) {
       sim->run(std::min(scenario.run.duration, sim->time() + slice), &recorder, &progress);
-      if (sim->time() + 0.5 * sim->time_step() >= scenario.run.duration) break;  // done: the result supersedes a checkpoint
+      if (sim->time() + 0.5 * sim->time_step() >= scenario.run.duration)
+        break;  // done: the result supersedes a checkpoint
       writer.maybe_write(*sim, recorder, scenario);
     }
   }
@@ -551,11 +560,10 @@ Output run(const Scenario& scenario, std::uint64_t realization, bool show_progre
 }
 
 std::vector<std::string> ignored_keys(const Scenario& s) {
-  return given_keys_matching(s, {"contact.tangential", "contact.tangential_restitution", "wall.tangential",
-                                 "wall.tangential_restitution", "edmd", "theory", "effects.clustering",
-                                 "effects.torsional_friction.contact_radius_ratio",
-                                 "effects.wall_dissipation.tangential_restitution",
-                                 "effects.residual_acceleration.stream_dissipation"});
+  return given_keys_matching(
+      s, {"contact.tangential", "contact.tangential_restitution", "wall.tangential", "wall.tangential_restitution",
+          "edmd", "theory", "effects.clustering", "effects.torsional_friction.contact_radius_ratio",
+          "effects.wall_dissipation.tangential_restitution", "effects.residual_acceleration.stream_dissipation"});
 }
 
 void write_extras(h5md::Writer& out, const Output& o) {

@@ -25,10 +25,10 @@ class Progress;
 namespace roughgas::dem {
 
 struct ContactRecord {
-  double start_time;  // s
-  double duration;    // s
+  double start_time;           // s
+  double duration;             // s
   std::int32_t first, second;  // second = -1 - w for wall w, as in the EDMD collision log
-  double max_overlap;  // m
+  double max_overlap;          // m
 };
 
 // What an IMU inside a sphere records: proper acceleration (contact and drag forces over the
@@ -45,8 +45,8 @@ struct Statistics {
   std::uint64_t steps = 0;
   std::uint64_t pair_contacts = 0;
   std::uint64_t wall_contacts = 0;
-  double time_step = 0.0;          // s
-  double contact_time = 0.0;       // Hertz contact duration at the design impact speed, s
+  double time_step = 0.0;            // s
+  double contact_time = 0.0;         // Hertz contact duration at the design impact speed, s
   double design_impact_speed = 0.0;  // m/s
 };
 

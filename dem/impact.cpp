@@ -65,7 +65,9 @@ ImpactOutcome single_impact(const Scenario& scenario, bool wall, double tan_psi)
     // An impact lasts tens of steps (time_step_safety of the contact time). Near e = 0 the damped
     // spheres come to rest in contact and never part: no binary impact, so no beta(chi) there, and
     // the theory that needs one fails (a fit rejects that trial) instead of stepping forever.
-    if (step > 20000) throw std::runtime_error("single_impact: the contact did not end within 20000 steps (normal restitution near 0?)");
+    if (step > 20000)
+      throw std::runtime_error(
+          "single_impact: the contact did not end within 20000 steps (normal restitution near 0?)");
   }
   const ParticleState p = sim.state();
   Eigen::Vector3d g = p.velocity[0] - r * p.angular_velocity[0].cross(n);
@@ -77,7 +79,8 @@ SoftTangentialRestitution tangential_restitution_curve(const Scenario& scenario,
   Scenario s = scenario;
   // The gas's own time step (its discretization is part of what its contacts do), as the engine
   // sets it for the first realization.
-  s.dem.max_impact_speed = design_impact_speed(scenario, initial_state(scenario, realization_seed(scenario.initial.seed, 0)));
+  s.dem.max_impact_speed =
+      design_impact_speed(scenario, initial_state(scenario, realization_seed(scenario.initial.seed, 0)));
   const double stretch = 1.0 + 1.0 / s.particles.reduced_inertia();  // K_t/K_n, pair and wall alike
   std::vector<double> chi, beta;
   // From sticking (chi = 0.01) to the sliding limit chi = 1/(1 + beta_0) and past it
@@ -102,10 +105,12 @@ Scenario with_dem_contact_face(const Scenario& scenario) {
   Scenario s = scenario;
   if (!s.theory.dem_contact_face) return s;
   if (s.contact.tangential == TangentialModel::coulomb)
-    s.contact.soft_tangential = std::make_shared<const SoftTangentialRestitution>(tangential_restitution_curve(scenario, false));
+    s.contact.soft_tangential =
+        std::make_shared<const SoftTangentialRestitution>(tangential_restitution_curve(scenario, false));
   // wall_contact_law() keeps the [wall] table's curve when an effect replaces its numbers.
   if (wall_contact_law(scenario).tangential == TangentialModel::coulomb)
-    s.wall.soft_tangential = std::make_shared<const SoftTangentialRestitution>(tangential_restitution_curve(scenario, true));
+    s.wall.soft_tangential =
+        std::make_shared<const SoftTangentialRestitution>(tangential_restitution_curve(scenario, true));
   return s;
 }
 

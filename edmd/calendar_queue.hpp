@@ -66,8 +66,7 @@ class CalendarQueue {
   std::size_t bins() const { return static_cast<std::size_t>(mask_ + 1); }
   std::size_t memory_bytes() const {
     return key_.capacity() * sizeof(double) +
-           (next_.capacity() + prev_.capacity() + list_.capacity() + head_.capacity()) *
-               sizeof(std::int32_t);
+           (next_.capacity() + prev_.capacity() + list_.capacity() + head_.capacity()) * sizeof(std::int32_t);
   }
 
  private:
@@ -90,7 +89,10 @@ class CalendarQueue {
   }
   void unlink(std::int32_t i) {
     const std::int32_t list = list_[i];
-    if (prev_[i] != none) next_[prev_[i]] = next_[i]; else head_[list] = next_[i];
+    if (prev_[i] != none)
+      next_[prev_[i]] = next_[i];
+    else
+      head_[list] = next_[i];
     if (next_[i] != none) prev_[next_[i]] = prev_[i];
     list_[i] = none;
     if (list != overflow_) --in_bins_;

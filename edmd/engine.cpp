@@ -39,13 +39,12 @@ Simulation::Simulation(const Scenario& s)
   if (const EffectSpec* v = s.effect("velocity_dependent_restitution")) {
     dissipation_time_ = (*v)["dissipation_time"];
     const double r = s.particles.radius(), m = s.particles.mass;
-    pair_kappa_ = viscoelastic_kappa(
-        effective_modulus(s.contact.youngs_modulus, s.contact.poisson_ratio, s.contact.youngs_modulus,
-                          s.contact.poisson_ratio),
-        0.5 * r, 0.5 * m);
-    wall_kappa_ = viscoelastic_kappa(
-        effective_modulus(s.contact.youngs_modulus, s.contact.poisson_ratio, s.wall.youngs_modulus, s.wall.poisson_ratio),
-        r, m);
+    pair_kappa_ = viscoelastic_kappa(effective_modulus(s.contact.youngs_modulus, s.contact.poisson_ratio,
+                                                       s.contact.youngs_modulus, s.contact.poisson_ratio),
+                                     0.5 * r, 0.5 * m);
+    wall_kappa_ = viscoelastic_kappa(effective_modulus(s.contact.youngs_modulus, s.contact.poisson_ratio,
+                                                       s.wall.youngs_modulus, s.wall.poisson_ratio),
+                                     r, m);
   }
 }
 
@@ -67,10 +66,10 @@ Simulation::Simulation(const Scenario& s, const ParticleState& init) : Simulatio
       if (periodic_) {
         p.position[a] -= box_[a] * std::floor(p.position[a] / box_[a]);
       } else if (p.position[a] < species_.radius() || p.position[a] > box_[a] - species_.radius()) {
-        throw InputError(fmt::format(
-            "initial state: particle {} at ({:.6g}, {:.6g}, {:.6g}) m crosses a wall of box.size = "
-            "[{}, {}, {}]: centres must lie at least one radius ({} m) inside",
-            i, p.position[0], p.position[1], p.position[2], box_[0], box_[1], box_[2], species_.radius()));
+        throw InputError(
+            fmt::format("initial state: particle {} at ({:.6g}, {:.6g}, {:.6g}) m crosses a wall of box.size = "
+                        "[{}, {}, {}]: centres must lie at least one radius ({} m) inside",
+                        i, p.position[0], p.position[1], p.position[2], box_[0], box_[1], box_[2], species_.radius()));
       }
     }
   }
@@ -85,9 +84,10 @@ Simulation::Simulation(const Scenario& s, const ParticleState& init) : Simulatio
   start();
   const double gap = min_gap();
   if (gap < -1e-12 * diameter_)
-    throw InputError(fmt::format("initial state: spheres overlap (smallest gap {:.3g} m); "
-                                 "hard spheres must start apart",
-                                 gap));
+    throw InputError(
+        fmt::format("initial state: spheres overlap (smallest gap {:.3g} m); "
+                    "hard spheres must start apart",
+                    gap));
 }
 
 void Simulation::start(const std::vector<double>* pending) {
@@ -130,10 +130,10 @@ void Simulation::choose_cells() {
     cells_[a] = std::max({1, static_cast<int>(std::floor(box_[a] / min_edge)), periodic_ ? std::min(3, most[a]) : 1});
   }
   if (periodic_ && most.minCoeff() < 3)
-    throw InputError(fmt::format(
-        "box.boundary = \"periodic\" needs every edge of box.size = [{}, {}, {}] to be at least 3 "
-        "particle diameters ({} m)",
-        box_[0], box_[1], box_[2], 3 * diameter_));
+    throw InputError(
+        fmt::format("box.boundary = \"periodic\" needs every edge of box.size = [{}, {}, {}] to be at least 3 "
+                    "particle diameters ({} m)",
+                    box_[0], box_[1], box_[2], 3 * diameter_));
   cell_size_ = box_.cwiseQuotient(cells_.cast<double>());
 }
 
@@ -151,7 +151,10 @@ void Simulation::cell_insert(std::int32_t i, std::int32_t cell) {
 
 void Simulation::cell_remove(std::int32_t i) {
   const std::int32_t cell = particles_[i].cell;
-  if (cell_prev_[i] >= 0) cell_next_[cell_prev_[i]] = cell_next_[i]; else cell_head_[cell] = cell_next_[i];
+  if (cell_prev_[i] >= 0)
+    cell_next_[cell_prev_[i]] = cell_next_[i];
+  else
+    cell_head_[cell] = cell_next_[i];
   if (cell_next_[i] >= 0) cell_prev_[cell_next_[i]] = cell_prev_[i];
 }
 
@@ -171,8 +174,7 @@ double Simulation::pair_time(const Particle& a, const Particle& b, const Eigen::
   return t_ref + c / (-approach + std::sqrt(discriminant));  // the root without cancellation
 }
 
-void Simulation::scan_cells(std::int32_t i, const Eigen::Vector3i& lo, const Eigen::Vector3i& hi,
-                            Event& best) const {
+void Simulation::scan_cells(std::int32_t i, const Eigen::Vector3i& lo, const Eigen::Vector3i& hi, Event& best) const {
   const Particle& p = particles_[i];
   const Eigen::Vector3i c = cell_coords(p.cell);
   for (int dz = lo[2]; dz <= hi[2]; ++dz) {
@@ -291,9 +293,9 @@ void Simulation::process_pair(std::int32_t i, std::int32_t j, Recorder* recorder
   const bool protect = now_ - last_collision_[i] < collapse_time_ || now_ - last_collision_[j] < collapse_time_;
   static const ContactLaw elastic = elastic_smooth_law();
   const BodyInertia inertia = body_inertia(species_);
-  const PairCollision out = collide_pair({a.velocity, angular_velocity_[i]}, {b.velocity, angular_velocity_[j]},
-                                         n, inertia, inertia,
-                                         protect ? elastic : law_at(contact_, -(a.velocity - b.velocity).dot(n), pair_kappa_));
+  const PairCollision out =
+      collide_pair({a.velocity, angular_velocity_[i]}, {b.velocity, angular_velocity_[j]}, n, inertia, inertia,
+                   protect ? elastic : law_at(contact_, -(a.velocity - b.velocity).dot(n), pair_kappa_));
   a.velocity = out.first.velocity;
   b.velocity = out.second.velocity;
   angular_velocity_[i] = out.first.angular_velocity;
@@ -433,7 +435,8 @@ double Simulation::min_gap() const {
   double gap = kInf;
   const std::size_t n = particles_.size();
   std::vector<Eigen::Vector3d> x(n);
-  for (std::size_t i = 0; i < n; ++i) x[i] = particles_[i].position + particles_[i].velocity * (now_ - particles_[i].time);
+  for (std::size_t i = 0; i < n; ++i)
+    x[i] = particles_[i].position + particles_[i].velocity * (now_ - particles_[i].time);
   for (std::size_t i = 0; i < n; ++i) {
     if (!periodic_)
       for (int a = 0; a < 3; ++a)
@@ -532,12 +535,13 @@ Simulation Simulation::from_checkpoint(const Scenario& s, const std::string& fil
   const auto key = h5md::read_double_dataset(file, g + "queue_key");
   const std::size_t n = time.size();
   for (const auto* v : {&event_time, &partner, &partner_collisions, &crossing_time, &crossing_code, &key})
-    if (v->size() != n) throw InputError(fmt::format("checkpoint '{}' is corrupt: event arrays of the wrong size", file));
+    if (v->size() != n)
+      throw InputError(fmt::format("checkpoint '{}' is corrupt: event arrays of the wrong size", file));
   if (n != static_cast<std::size_t>(s.particles.count) || position.size() != 3 * n || velocity.size() != 3 * n ||
       spin.size() != 3 * n || cell.size() != n || collisions.size() != n || sim.last_collision_.size() != n ||
       stats.size() != 6)
-    throw InputError(fmt::format("checkpoint '{}' does not hold {} particles of scenario '{}'", file,
-                                 s.particles.count, s.name));
+    throw InputError(
+        fmt::format("checkpoint '{}' does not hold {} particles of scenario '{}'", file, s.particles.count, s.name));
   sim.now_ = h5md::read_double_dataset(file, g + "now").at(0);
   sim.particles_.resize(n);
   sim.angular_velocity_.resize(n);
@@ -552,11 +556,12 @@ Simulation Simulation::from_checkpoint(const Scenario& s, const std::string& fil
     p.cell = static_cast<std::int32_t>(cell[i]);
     p.collisions = static_cast<std::uint32_t>(collisions[i]);
     sim.angular_velocity_[i] = unflatten(spin, 3 * i, 1)[0];
-    sim.candidate_[i] = Event{event_time[i], static_cast<std::int32_t>(partner[i]),
-                              static_cast<std::uint32_t>(partner_collisions[i])};
+    sim.candidate_[i] =
+        Event{event_time[i], static_cast<std::int32_t>(partner[i]), static_cast<std::uint32_t>(partner_collisions[i])};
     sim.crossing_[i] = Crossing{crossing_time[i], static_cast<std::int32_t>(crossing_code[i])};
     if (partner[i] >= static_cast<double>(n) || partner[i] < kCrossing)
-      throw InputError(fmt::format("checkpoint '{}' is corrupt: particle {} has event partner {}", file, i, partner[i]));
+      throw InputError(
+          fmt::format("checkpoint '{}' is corrupt: particle {} has event partner {}", file, i, partner[i]));
     if (p.cell < 0 || p.cell >= sim.cells_.prod())
       throw InputError(fmt::format("checkpoint '{}' is corrupt: particle {} in cell {}", file, i, p.cell));
   }
@@ -573,8 +578,8 @@ std::vector<std::string> ignored_keys(const Scenario& s) {
   for (const auto& e : effect_library())
     if (!has_face(e, "edmd")) patterns.push_back("effects." + e.name);
   for (const char* table : {"contact", "wall"})
-    for (const char* key : {"normal_model", "damping", "tangential_model", "tangential_stiffness_ratio", "tangential_damping",
-                            "rolling_friction", "twisting_friction"})
+    for (const char* key : {"normal_model", "damping", "tangential_model", "tangential_stiffness_ratio",
+                            "tangential_damping", "rolling_friction", "twisting_friction"})
       patterns.push_back(std::string(table) + "." + key);
   return given_keys_matching(s, patterns);
 }

@@ -22,7 +22,7 @@ class Progress;
 namespace h5md {
 class Writer;
 }
-}
+}  // namespace roughgas
 
 namespace roughgas::edmd {
 
@@ -58,7 +58,7 @@ class Simulation {
 
   double time() const { return now_; }
   std::size_t size() const { return particles_.size(); }
-  ParticleState state() const;  // positions at time()
+  ParticleState state() const;          // positions at time()
   double translational_energy() const;  // J, whole system
   double rotational_energy() const;     // J, whole system
   // Smallest surface gap (distance - diameter) between neighbouring spheres, and between a
@@ -80,7 +80,7 @@ class Simulation {
   };
   struct Event {
     double time;
-    std::int32_t partner;           // particle, -1 - w for wall w
+    std::int32_t partner;  // particle, -1 - w for wall w
     std::uint32_t partner_collisions;
   };
   struct Crossing {
@@ -94,9 +94,7 @@ class Simulation {
   void start(const std::vector<double>* pending_times = nullptr);
   void choose_cells();  // grid dimensions from the box and the particle count
   Eigen::Vector3i cell_coords(std::int32_t cell) const;
-  std::int32_t cell_index(const Eigen::Vector3i& c) const {
-    return (c[2] * cells_[1] + c[1]) * cells_[0] + c[0];
-  }
+  std::int32_t cell_index(const Eigen::Vector3i& c) const { return (c[2] * cells_[1] + c[1]) * cells_[0] + c[0]; }
   void cell_insert(std::int32_t i, std::int32_t cell);
   void cell_remove(std::int32_t i);
 
@@ -128,7 +126,7 @@ class Simulation {
 
   std::vector<Particle> particles_;
   std::vector<Eigen::Vector3d> angular_velocity_;
-  std::vector<Event> candidate_;   // earliest pair or wall event found by the last scan
+  std::vector<Event> candidate_;  // earliest pair or wall event found by the last scan
   std::vector<Crossing> crossing_;
   std::vector<double> last_collision_;  // for collapse protection
   std::vector<std::int32_t> cell_next_, cell_prev_, cell_head_;

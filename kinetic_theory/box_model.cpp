@@ -22,8 +22,8 @@
 namespace roughgas::kinetic_theory {
 
 struct ImpactTable {
-  bool walls = false;  // wall geometry, else pair
-  std::mutex mutex;    // models on several threads may share the table
+  bool walls = false;                                    // wall geometry, else pair
+  std::mutex mutex;                                      // models on several threads may share the table
   std::unordered_map<std::int64_t, EnergyChange> nodes;  // key: temperature node (high 32 bits), theta node (low)
 };
 
@@ -43,7 +43,8 @@ EnergyChange direct_average(const ParticleSpec& p, bool walls, const ContactLaw&
 
 // The process's tables, one per (geometry, particles, contact law, speed dependence). The entry
 // holds the law's measured beta(chi) too, so that its address, part of the key, is not reused.
-std::shared_ptr<ImpactTable> shared_table(const ParticleSpec& p, bool walls, const ContactLaw& law, bool speed_dependent) {
+std::shared_ptr<ImpactTable> shared_table(const ParticleSpec& p, bool walls, const ContactLaw& law,
+                                          bool speed_dependent) {
   using Key = std::tuple<bool, bool, double, double, double, double, int, double, double, const void*>;
   struct Entry {
     std::shared_ptr<ImpactTable> table;
@@ -52,9 +53,16 @@ std::shared_ptr<ImpactTable> shared_table(const ParticleSpec& p, bool walls, con
   static std::mutex mutex;
   static std::map<Key, Entry> tables;
   constexpr std::size_t kMaxTables = 256;  // a long fit moves through many laws; older tables are rebuilt on demand
-  const Key key{walls, speed_dependent, p.mass, p.moment_of_inertia, p.diameter,
-                speed_dependent ? 0.0 : law.normal_restitution, static_cast<int>(law.tangential),
-                law.tangential_restitution, law.friction_coefficient, law.soft_tangential.get()};
+  const Key key{walls,
+                speed_dependent,
+                p.mass,
+                p.moment_of_inertia,
+                p.diameter,
+                speed_dependent ? 0.0 : law.normal_restitution,
+                static_cast<int>(law.tangential),
+                law.tangential_restitution,
+                law.friction_coefficient,
+                law.soft_tangential.get()};
   const std::lock_guard<std::mutex> lock(mutex);
   auto found = tables.find(key);
   if (found != tables.end()) return found->second.table;
@@ -70,9 +78,10 @@ std::shared_ptr<ImpactTable> shared_table(const ParticleSpec& p, bool walls, con
 BoxModel::BoxModel(const Scenario& s) : scenario_(s), pair_law_(s.contact), wall_law_(wall_contact_law(s)) {
   for (const ContactLaw* law : {&pair_law_, &wall_law_})
     if (s.theory.dem_contact_face && law->tangential == TangentialModel::coulomb && !law->soft_tangential)
-      throw InputError(fmt::format("{}: theory.dem_contact_face = true needs the DEM contacts' beta(chi), measured by "
-                                   "dem::with_dem_contact_face (as roughgas run, compare and fit do) before the theory runs",
-                                   s.source));
+      throw InputError(
+          fmt::format("{}: theory.dem_contact_face = true needs the DEM contacts' beta(chi), measured by "
+                      "dem::with_dem_contact_face (as roughgas run, compare and fit do) before the theory runs",
+                      s.source));
   const ParticleSpec& p = s.particles;
   const bool walls = s.box.boundary == Boundary::walls;
   const double volume = accessible_volume(s);
@@ -96,14 +105,12 @@ BoxModel::BoxModel(const Scenario& s) : scenario_(s), pair_law_(s.contact), wall
   if (const EffectSpec* c = s.effect("clustering")) pair_rate_ *= 1.0 + (*c)["density_variance"];
   if (const EffectSpec* v = s.effect("velocity_dependent_restitution")) {
     const double a = (*v)["dissipation_time"];
-    const double pair_kappa = viscoelastic_kappa(
-        effective_modulus(s.contact.youngs_modulus, s.contact.poisson_ratio, s.contact.youngs_modulus,
-                          s.contact.poisson_ratio),
-        0.5 * p.radius(), 0.5 * p.mass);
-    const double wall_kappa = viscoelastic_kappa(
-        effective_modulus(s.contact.youngs_modulus, s.contact.poisson_ratio, s.wall.youngs_modulus,
-                          s.wall.poisson_ratio),
-        p.radius(), p.mass);
+    const double pair_kappa = viscoelastic_kappa(effective_modulus(s.contact.youngs_modulus, s.contact.poisson_ratio,
+                                                                   s.contact.youngs_modulus, s.contact.poisson_ratio),
+                                                 0.5 * p.radius(), 0.5 * p.mass);
+    const double wall_kappa = viscoelastic_kappa(effective_modulus(s.contact.youngs_modulus, s.contact.poisson_ratio,
+                                                                   s.wall.youngs_modulus, s.wall.poisson_ratio),
+                                                 p.radius(), p.mass);
     pair_delta_scale_ = viscoelastic_delta_scale(a, pair_kappa);
     wall_delta_scale_ = viscoelastic_delta_scale(a, wall_kappa);
   }
@@ -133,10 +140,14 @@ Derivatives BoxModel::derivatives(double t_t, double t_r, const std::array<doubl
     // Effects see the restitution at the thermal normal impact speed sqrt(pi T/m) (pair) for
     // the laws that carry e as a prefactor, and the homogeneous gas's collision frequencies.
     const double thermal = std::sqrt(std::numbers::pi * t_t / p.mass);
-    const TheoryState state{t_t, t_r, omega, nu,
+    const TheoryState state{t_t,
+                            t_r,
+                            omega,
+                            nu,
                             restitution_at(pair_law_, pair_delta_scale_, thermal),
                             restitution_at(wall_law_, wall_delta_scale_, thermal / std::sqrt(2.0)),
-                            &scenario_, bulk};
+                            &scenario_,
+                            bulk};
     double enhancement = 0.0;
     for (const EffectSpec* e : additive_) {
       const TemperatureRates r = find_effect(e->name)->theory_rates(*e, state);
@@ -199,7 +210,8 @@ EnergyChange BoxModel::impact_average(ImpactTable& table, const ContactLaw& law,
     const double tt = speed_dependent ? std::exp(static_cast<double>(it_index) * kTemperatureStep) : 1.0;
     for (int j = 0; j < 4; ++j) {
       const long ith = k_theta - 1 + j;
-      const std::int64_t key = (static_cast<std::int64_t>(it_index) << 32) ^ static_cast<std::int64_t>(static_cast<std::uint32_t>(ith));
+      const std::int64_t key =
+          (static_cast<std::int64_t>(it_index) << 32) ^ static_cast<std::int64_t>(static_cast<std::uint32_t>(ith));
       auto node = table.nodes.find(key);
       if (node == table.nodes.end()) {
         const EnergyChange e = direct_average(p, table.walls, law, speed_dependent ? 1.0 : 0.0, tt,
@@ -284,8 +296,8 @@ int rhs(double, const double y[], double dydt[], void* params) {
 std::vector<std::string> ignored_keys(const Scenario& s) {
   std::vector<std::string> patterns = {"initial.seed", "initial.positions", "output", "edmd", "dem"};
   for (const char* table : {"contact", "wall"})
-    for (const char* key : {"normal_model", "damping", "tangential_model", "tangential_stiffness_ratio", "tangential_damping",
-                            "rolling_friction", "twisting_friction"})
+    for (const char* key : {"normal_model", "damping", "tangential_model", "tangential_stiffness_ratio",
+                            "tangential_damping", "rolling_friction", "twisting_friction"})
       patterns.push_back(std::string(table) + "." + key);
   return given_keys_matching(s, patterns);
 }
@@ -295,13 +307,13 @@ Series run(const Scenario& s) { return run(s, sample_times(s.run)); }
 Series run(const Scenario& s, const std::vector<double>& times) {
   const BoxModel model(s);
   // The initial state is at rest as a whole: no centre-of-mass flow.
-  double y[7] = {2.0 / 3.0 * s.initial.translational_energy, 2.0 / 3.0 * s.initial.rotational_energy, 0.0, 0.0, 0.0, 0.0, 0.0};
+  double y[7] = {
+      2.0 / 3.0 * s.initial.translational_energy, 2.0 / 3.0 * s.initial.rotational_energy, 0.0, 0.0, 0.0, 0.0, 0.0};
   gsl_odeiv2_system system{rhs, nullptr, 7, const_cast<BoxModel*>(&model)};
   // Absolute tolerance far below any temperature that matters, relative control does the work.
   const double abs_tol = 1e-30;
-  gsl_odeiv2_driver* driver = gsl_odeiv2_driver_alloc_y_new(&system, gsl_odeiv2_step_rk8pd,
-                                                             1e-6 * (times.size() > 1 ? times[1] : 1.0), abs_tol,
-                                                             s.theory.relative_tolerance);
+  gsl_odeiv2_driver* driver = gsl_odeiv2_driver_alloc_y_new(
+      &system, gsl_odeiv2_step_rk8pd, 1e-6 * (times.size() > 1 ? times[1] : 1.0), abs_tol, s.theory.relative_tolerance);
   // The cooling's rates fall with time, so a sample interval takes tens of steps; a stiff corner
   // of parameter space (a fit's trial with a strongly damped driven flow) would take millions.
   // It fails instead (GSL_EMAXITER, the error below), which the fit treats as a rejected trial.

@@ -18,10 +18,10 @@
 namespace roughgas::kinetic_theory {
 
 struct Derivatives {
-  double translational_temperature;  // J/s
-  double rotational_temperature;     // J/s
-  double pair_collisions;            // per particle per s
-  double wall_collisions;            // per particle per s
+  double translational_temperature;     // J/s
+  double rotational_temperature;        // J/s
+  double pair_collisions;               // per particle per s
+  double wall_collisions;               // per particle per s
   std::array<double, 3> bulk_energy{};  // J/s per particle, by axis
 };
 
@@ -34,9 +34,9 @@ struct RatioFixedPoint {
 
 struct HomogeneousCooling {
   std::vector<RatioFixedPoint> fixed_points;
-  bool spin_freezes;  // T_r/T_t grows without bound from large ratios (frozen-spin attractor)
-  double ratio;       // the stable finite fixed point nearest the initial ratio (NaN if none)
-  double haff_time;   // tau of T_t = T_t0/(1 + t/tau)^2 at that ratio (else at the initial one), s
+  bool spin_freezes;                  // T_r/T_t grows without bound from large ratios (frozen-spin attractor)
+  double ratio;                       // the stable finite fixed point nearest the initial ratio (NaN if none)
+  double haff_time;                   // tau of T_t = T_t0/(1 + t/tau)^2 at that ratio (else at the initial one), s
   double pair_collision_coefficient;  // N_pp(t) = C ln(1 + t/tau), collisions per particle
   double wall_collision_coefficient;
 };
@@ -63,8 +63,8 @@ class BoxModel {
   Scenario scenario_;
   ContactLaw pair_law_, wall_law_;
   double pair_delta_scale_ = 0.0, wall_delta_scale_ = 0.0;  // viscoelastic A kappa^{2/5}; 0: constant e
-  double pair_rate_ = 0.0;  // omega / sqrt(T_t/m)
-  double wall_rate_ = 0.0;  // nu_w / sqrt(T_t/m)
+  double pair_rate_ = 0.0;                                  // omega / sqrt(T_t/m)
+  double wall_rate_ = 0.0;                                  // nu_w / sqrt(T_t/m)
   std::vector<const EffectSpec*> additive_;
 
   // With a speed-independent restitution every impact average is T_t times a function of

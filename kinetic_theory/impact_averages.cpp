@@ -53,9 +53,9 @@ void tangential_at(double x, double e, const ImpactGeometry& g, const ContactLaw
   const double u_switch = c * x / b0;
   const double w = u_switch * u_switch / (2.0 * sg2);
   const double tail = std::exp(-w);
-  const double stick_u2 = 2.0 * sg2 * (1.0 - (1.0 + w) * tail);                 // int_0^U u^2 p du
+  const double stick_u2 = 2.0 * sg2 * (1.0 - (1.0 + w) * tail);  // int_0^U u^2 p du
   const double slide_u = std::sqrt(sg2 * std::numbers::pi / 2.0) * std::erfc(u_switch / std::sqrt(2.0 * sg2)) +
-                         u_switch * tail;                                       // int_U^inf u p du
+                         u_switch * tail;  // int_U^inf u p du
   t1 = b0 * stick_u2 + c * x * slide_u;
   t2 = b0 * b0 * stick_u2 + c * c * x * x * tail;
 }
@@ -72,8 +72,8 @@ void walton_flux_moments(const ImpactGeometry& g, const ContactLaw& law, double&
     t1 = t2 = 0.0;
     return;
   }
-  const double c = law.friction_coefficient * (1.0 + law.normal_restitution) * g.inverse_mass_tangential /
-                   g.inverse_mass_normal;
+  const double c =
+      law.friction_coefficient * (1.0 + law.normal_restitution) * g.inverse_mass_tangential / g.inverse_mass_normal;
   const double k = c * std::sqrt(g.velocity_variance / sg2) / b0;
   const double k2 = k * k;
   t1 = b0 * sg2 * (k * std::atan2(1.0, k) + k2 / (1.0 + k2));
@@ -132,7 +132,8 @@ Moments moments(const ImpactGeometry& g, const ContactLaw& law, const Restitutio
     tangential_at(0.0, law.normal_restitution, g, law, m.t1, m.t2);
   } else if (law.soft_tangential && closed_normal && sg2 > 0.0) {
     // r = c x / s_g with x^2 = 2 s_v^2 w, w exponential: the tabulated flux moments at a = c sqrt(2 s_v^2) / s_g.
-    const double c = law.friction_coefficient * (1.0 + law.normal_restitution) * g.inverse_mass_tangential / g.inverse_mass_normal;
+    const double c =
+        law.friction_coefficient * (1.0 + law.normal_restitution) * g.inverse_mass_tangential / g.inverse_mass_normal;
     const double a = c * std::sqrt(2.0 * sv2 / sg2);
     m.t1 = sg2 * law.soft_tangential->flux_g1(a);
     m.t2 = sg2 * law.soft_tangential->flux_g2(a);

@@ -12,8 +12,8 @@
 // with T1 = <(1+beta) u^2>, T2 = <(1+beta)^2 u^2>. For constant e and beta these reduce to the
 // Huthmann-Zippelius coefficients (theory notes §1) and the wall terms of §5a; for Walton's
 // beta = min{beta0, -1 + mu (1+e)(K_t/K_n) x/u} the inner u-integrals are closed forms, and so
-// is the x-integral at a constant e (GSL quadrature for a speed-dependent e); a soft contact's measured beta(chi) (ContactLaw::
-// soft_tangential) enters through its tabulated u-moments the same way.
+// is the x-integral at a constant e (GSL quadrature for a speed-dependent e); a soft contact's measured beta(chi)
+// (ContactLaw:: soft_tangential) enters through its tabulated u-moments the same way.
 #include <functional>
 
 #include "core/scenario.hpp"
@@ -39,7 +39,6 @@ struct EnergyChange {
 // restitution(x): normal restitution at normal impact speed x; empty means law.normal_restitution.
 using RestitutionLaw = std::function<double(double)>;
 
-EnergyChange mean_energy_change(const ImpactGeometry& g, const ContactLaw& law,
-                                const RestitutionLaw& restitution = {});
+EnergyChange mean_energy_change(const ImpactGeometry& g, const ContactLaw& law, const RestitutionLaw& restitution = {});
 
 }  // namespace roughgas::kinetic_theory

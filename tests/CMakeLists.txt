@@ -6,7 +6,8 @@ function(roughgas_test name)
   target_link_libraries(${name} PRIVATE roughgas_compare GTest::gtest GTest::gtest_main)
   target_compile_definitions(${name} PRIVATE ROUGHGAS_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
                                              ROUGHGAS_BINARY_DIR="${PROJECT_BINARY_DIR}")
-  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
+  # NO_PRETTY_VALUES: a case is named by its name generator, not by its bytes.
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 NO_PRETTY_VALUES PROPERTIES TIMEOUT 600)
 endfunction()
 
 roughgas_test(test_core
@@ -36,6 +37,6 @@ add_test(NAME cli.edmd_drop57
 add_executable(test_hidden_effect compare/test_hidden_effect.cpp)
 target_link_libraries(test_hidden_effect PRIVATE roughgas_compare GTest::gtest GTest::gtest_main)
 target_compile_definitions(test_hidden_effect PRIVATE ROUGHGAS_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-# A case runs 2-10 min alone; under ctest -j2 on 2 cores the Newton-drag case took 863 s (CI check,
-# session 6): the limit guards against a hang, not against a slow machine.
-gtest_discover_tests(test_hidden_effect DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 1800 LABELS hidden_effect)
+# A case runs 2-10 min alone and up to twice that beside another on 2 cores: the limit guards
+# against a hang, not against a slow machine.
+gtest_discover_tests(test_hidden_effect DISCOVERY_TIMEOUT 60 NO_PRETTY_VALUES PROPERTIES TIMEOUT 1800 LABELS hidden_effect)

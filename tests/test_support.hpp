@@ -1,8 +1,11 @@
 #pragma once
-// Small helpers shared by the test files: scenarios from TOML text and a least-squares line.
+// Small helpers shared by the test files: scenarios from TOML text, a least-squares line and
+// readable names of parameterized cases.
 #include <cmath>
 #include <cstdio>
+#include <initializer_list>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "core/scenario.hpp"
@@ -11,6 +14,18 @@ namespace roughgas::testing {
 
 inline Scenario scenario_from(const std::string& toml, const std::vector<std::string>& overrides = {}) {
   return parse_scenario(toml, "test.toml", overrides);
+}
+
+// A parameterized case's name from its parameters in hundredths, "e80_betam50" for e = 0.8,
+// beta = -0.5 (gtest names allow letters, digits and underscores only).
+inline std::string case_name(std::initializer_list<std::pair<const char*, double>> parameters) {
+  std::string name;
+  for (const auto& [key, value] : parameters) {
+    if (!name.empty()) name += "_";
+    const long hundredths = std::lround(100 * value);
+    name += std::string(key) + (hundredths < 0 ? "m" : "") + std::to_string(std::labs(hundredths));
+  }
+  return name;
 }
 
 struct Line {
@@ -37,7 +52,8 @@ inline std::string rubber_spheres(int count) {
 struct HaffFit {
   double initial_energy, tau;
 };
-inline HaffFit fit_haff(const std::vector<double>& time, const std::vector<double>& energy, double t_min, double t_max) {
+inline HaffFit fit_haff(const std::vector<double>& time, const std::vector<double>& energy, double t_min,
+                        double t_max) {
   std::vector<double> t, y;
   for (std::size_t i = 0; i < time.size(); ++i)
     if (time[i] >= t_min && time[i] <= t_max) {
@@ -49,8 +65,8 @@ inline HaffFit fit_haff(const std::vector<double>& time, const std::vector<doubl
 }
 
 // A periodic box of N spheres of diameter 1 cm at packing fraction phi.
-inline std::string periodic_gas(int n, double phi, double e, double beta, double energy_ratio,
-                                double duration, const std::string& extra = "") {
+inline std::string periodic_gas(int n, double phi, double e, double beta, double energy_ratio, double duration,
+                                const std::string& extra = "") {
   const double d = 0.01;
   const double edge = std::cbrt(n * 3.14159265358979323846 / 6.0 * d * d * d / phi);
   const double mass = 1e-3;

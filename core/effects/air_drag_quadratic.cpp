@@ -34,7 +34,8 @@ EffectInfo air_drag_quadratic_effect() {
            {"moment_coefficient", "1", 0.35, 0.0, 10.0,
             "C_M of a rotating sphere (Sawatzki: 6.45/sqrt(Re_w) + 32.1/Re_w, 0.35 at Re_w = 500)"}},
           theory,
-          "dT_t/dt -= (8 sqrt2/(3 sqrt pi)) rho C_D pi R^2 (T_t/m)^{3/2}; dT_r/dt -= the same with C_D pi R^2 -> C_M R^5, m -> I",
+          "dT_t/dt -= (8 sqrt2/(3 sqrt pi)) rho C_D pi R^2 (T_t/m)^{3/2}; dT_r/dt -= the same with C_D pi R^2 -> C_M "
+          "R^5, m -> I",
           "body force -(rho C_D pi R^2/2)|v| v and torque -(rho C_M R^5/2)|w| w",
           ""};
 }

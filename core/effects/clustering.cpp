@@ -1,5 +1,5 @@
-// Clustering correction to the pair collision rate. Its theory face changes the collision model itself (kinetic_theory/box_model.cpp,
-// where rates and restitution are built) rather than adding a term.
+// Clustering correction to the pair collision rate. Its theory face changes the collision model itself
+// (kinetic_theory/box_model.cpp, where rates and restitution are built) rather than adding a term.
 #include "core/effects.hpp"
 
 namespace roughgas {

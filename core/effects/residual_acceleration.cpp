@@ -42,7 +42,8 @@ namespace {
 
 // <v|v|>/sigma^2 and <|v|^3>/sigma^3 for v normal with mean u sigma and deviation sigma.
 double signed_square(double u) {
-  return (u * u + 1.0) * std::erf(u / std::numbers::sqrt2) + u * std::sqrt(2.0 / std::numbers::pi) * std::exp(-0.5 * u * u);
+  return (u * u + 1.0) * std::erf(u / std::numbers::sqrt2) +
+         u * std::sqrt(2.0 / std::numbers::pi) * std::exp(-0.5 * u * u);
 }
 double absolute_cube(double u) {
   return (u * u * u + 3.0 * u) * std::erf(u / std::numbers::sqrt2) +
@@ -76,13 +77,15 @@ TemperatureRates theory(const EffectSpec& spec, const TheoryState& s) {
     // The flow's momentum relaxation rate, (relaxed/(2 E_i), the linear one while there is no flow) + rubbing.
     const double damping = (u > 1e-8 ? relaxed / (2.0 * flow) : linear_damping) + eta * rubbing;
     const double omega = std::numbers::pi * sound / scenario.box.size[i];
-    const double power = std::isinf(t_j) ? 0.0 : (m * a * a / 3.0) * t_j / (1.0 + damping * t_j + omega * omega * t_j * t_j);
+    const double power =
+        std::isinf(t_j) ? 0.0 : (m * a * a / 3.0) * t_j / (1.0 + damping * t_j + omega * omega * t_j * t_j);
     out.bulk_energy[i] = power - relaxed - 2.0 * eta * flow * rubbing;
     out.rotational += (2.0 / 3.0) * q * std::pow((1.0 + beta) / (1.0 + q), 2) * flow * rubbing;
     out.translational += (2.0 / 3.0) * eta * eta * flow * rubbing;
     // Hits on the two walls of axis i, which take 2 A_i/A of the resting gas's: <|v|> of the
     // drifting Maxwellian over its value at rest.
-    const double hits = u * std::erf(u / std::numbers::sqrt2) + std::sqrt(2.0 / std::numbers::pi) * (std::exp(-0.5 * u * u) - 1.0);
+    const double hits =
+        u * std::erf(u / std::numbers::sqrt2) + std::sqrt(2.0 / std::numbers::pi) * (std::exp(-0.5 * u * u) - 1.0);
     out.wall_collisions += walls * hits;  // nu_w (2 A_i/A) hits/sqrt(2/pi)
     // The flow sloshes against the walls as the box's lowest acoustic modes, whose density
     // contrast is V/c (linear acoustics: delta n/n = v/c): the pair collisions, which go as n^2,
@@ -103,9 +106,11 @@ EffectInfo residual_acceleration_effect() {
            {"correlation_time", "s", std::numeric_limits<double>::infinity(), 1e-9,
             std::numeric_limits<double>::infinity(), "correlation time of the jitter (inf: a constant acceleration)"},
            {"stream_dissipation", "1", 0.0, 0.0, 1.0,
-            "share of the heat made by the walls from the flow that pair collisions dissipate before it is thermal (0: the dilute limit)"}},
+            "share of the heat made by the walls from the flow that pair collisions dissipate before it is thermal (0: "
+            "the dilute limit)"}},
           theory,
-          "centre-of-mass flow E_i as a state: dE_i/dt = (m a^2/3) t_j/(1 + g_i t_j + (pi c t_j/L_i)^2) - (wall relaxation of a "
+          "centre-of-mass flow E_i as a state: dE_i/dt = (m a^2/3) t_j/(1 + g_i t_j + (pi c t_j/L_i)^2) - (wall "
+          "relaxation of a "
           "drifting Maxwellian, any Mach number); heat: what the walls do not dissipate, less stream_dissipation; "
           "observed E_T = 3 T_t/2 + sum E_i",
           "uniform body force m a(t) (steady along -z, or an Ornstein-Uhlenbeck jitter)",

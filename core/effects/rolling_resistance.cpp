@@ -36,10 +36,12 @@ TemperatureRates theory(const EffectSpec& spec, const TheoryState& s) {
   const double root = std::sqrt(s.translational_temperature * t_r);
   const double pi = std::numbers::pi;
   auto capped = [](double uncapped, double cap) { return cap > 0 ? cap * capped_fraction(uncapped / cap) : 0.0; };
-  const double pair = capped((pi * (1.0 + s.pair_normal_restitution) / (12.0 * std::sqrt(q))) * mu_r * s.pair_collision_frequency * root,
-                             s.pair_collision_frequency / 3.0 * t_r);
-  const double wall = capped((pi * (1.0 + s.wall_normal_restitution) / (3.0 * std::sqrt(q))) * mu_r * s.wall_collision_frequency * root,
-                             2.0 / 3.0 * s.wall_collision_frequency * t_r);
+  const double pair = capped(
+      (pi * (1.0 + s.pair_normal_restitution) / (12.0 * std::sqrt(q))) * mu_r * s.pair_collision_frequency * root,
+      s.pair_collision_frequency / 3.0 * t_r);
+  const double wall =
+      capped((pi * (1.0 + s.wall_normal_restitution) / (3.0 * std::sqrt(q))) * mu_r * s.wall_collision_frequency * root,
+             2.0 / 3.0 * s.wall_collision_frequency * t_r);
   return {0.0, -(pair + wall)};
 }
 
@@ -51,8 +53,10 @@ EffectInfo rolling_resistance_effect() {
           "Ai, Chen, Rotter & Ooi, Powder Technol. 206, 269 (2011), model A",
           {{"coefficient", "1", 0.05, 0.0, 1.0, "rolling friction coefficient mu_r"}},
           theory,
-          "dT_r/dt -= c G(u/c) for pairs and walls: u = pi(1+e)/(12 sqrt q) mu_r omega sqrt(T_t T_r), c = omega T_r/3 (walls: "
-          "pi(1+e_w)/(3 sqrt q) mu_r nu_w sqrt(T_t T_r), 2 nu_w T_r/3); G(r) -> r uncapped, -> 1 when every contact stops the rolling",
+          "dT_r/dt -= c G(u/c) for pairs and walls: u = pi(1+e)/(12 sqrt q) mu_r omega sqrt(T_t T_r), c = omega T_r/3 "
+          "(walls: "
+          "pi(1+e_w)/(3 sqrt q) mu_r nu_w sqrt(T_t T_r), 2 nu_w T_r/3); G(r) -> r uncapped, -> 1 when every contact "
+          "stops the rolling",
           "rolling sub-model: torque mu_r R* F_n against the relative rolling",
           ""};
 }

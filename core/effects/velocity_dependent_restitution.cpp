@@ -1,5 +1,5 @@
-// Viscoelastic spheres: impact-speed dependent restitution. Its theory face changes the collision model itself (kinetic_theory/box_model.cpp,
-// where rates and restitution are built) rather than adding a term.
+// Viscoelastic spheres: impact-speed dependent restitution. Its theory face changes the collision model itself
+// (kinetic_theory/box_model.cpp, where rates and restitution are built) rather than adding a term.
 #include "core/effects.hpp"
 
 namespace roughgas {

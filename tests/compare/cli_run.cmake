@@ -95,7 +95,7 @@ foreach(f results.h5 summary.json report.md report.html drop57.png drop57.pdf)
   endif()
 endforeach()
 # A gas that g-jitter heats has no Haff time: the summary says null and the plots leave the Haff
-# curve out (they failed on it until session 11).
+# curve out (a Haff fit to a rising energy has no finite tau to plot).
 set(heated ${WORK}/compare_heated)
 file(REMOVE_RECURSE ${heated})
 run_ok("roughgas compare of a heated gas" compare ${SOURCE}/data/scenarios/hidden_effect.toml --models theory

@@ -44,7 +44,8 @@ MeasuredData synthetic(const Scenario& truth, std::uint64_t seed, double noise =
   std::mt19937_64 rng(seed);
   std::normal_distribution<double> g(0.0, 1.0);
   d.columns["time"] = t;
-  for (auto [name, values] : {std::pair{"translational_energy", &s.translational_energy}, {"rotational_energy", &s.rotational_energy}}) {
+  for (auto [name, values] :
+       {std::pair{"translational_energy", &s.translational_energy}, {"rotational_energy", &s.rotational_energy}}) {
     for (double v : *values) {
       d.columns[name].push_back(v * (1 + noise * g(rng)));
       d.columns[std::string(name) + "_sigma"].push_back(noise * v);
@@ -89,8 +90,8 @@ TEST(Diagnosis, FindsAHiddenRollingResistanceAndNothingInTheControl) {
 // box's mu = 0.5 Walton's matched beta_0 = 0.08 stands in for it; their spin transfer differs in
 // shape (the DEM contact sticks at beta = -0.28 and peaks at +0.27 in micro-slip).
 TEST(Diagnosis, TheoryFitCarriesTheDemContactFace) {
-  const Scenario truth =
-      load_scenario(std::string(ROUGHGAS_SOURCE_DIR) + "/data/scenarios/hidden_effect.toml", {"theory.dem_contact_face=true"});
+  const Scenario truth = load_scenario(std::string(ROUGHGAS_SOURCE_DIR) + "/data/scenarios/hidden_effect.toml",
+                                       {"theory.dem_contact_face=true"});
   const MeasuredData data = synthetic(truth, 3);
   Scenario start = fit_scenario(data, truth);
   start.contact.normal_restitution = 0.9;
@@ -117,8 +118,8 @@ TEST(Diagnosis, CollisionCountsAreWeightedByTheirSigmaColumnOrPoissonOverN) {
     const FitResult r = fit(fit_scenario(data, truth), data, {}, theory_fit());
     const std::vector<double>& counts = data["collisions_wall"];
     for (std::size_t i = 0; i < counts.size(); ++i)
-      EXPECT_NEAR(r.residual.at("collisions_wall")[i] * sigma_of(counts[i]), r.prediction.at("collisions_wall")[i] - counts[i],
-                  1e-9 * (1 + counts[i]));
+      EXPECT_NEAR(r.residual.at("collisions_wall")[i] * sigma_of(counts[i]),
+                  r.prediction.at("collisions_wall")[i] - counts[i], 1e-9 * (1 + counts[i]));
   };
   check([&](double n) { return std::sqrt((n + 1) / data.particles); });
   data.columns["collisions_wall_sigma"] = std::vector<double>(data.time().size(), 0.05);
@@ -134,8 +135,8 @@ TEST(Diagnosis, SecondContactStartMovesTheStickingRestitutionOnlyWhereItIsFitted
   FitOptions edmd;
   edmd.model = "edmd";
   const Scenario other = second_contact_start(coulomb, edmd);
-  EXPECT_EQ(other.contact.normal_restitution, 0.95);  // from the declared 0.8
-  EXPECT_EQ(other.contact.friction_coefficient, 0.15);  // from 0.5
+  EXPECT_EQ(other.contact.normal_restitution, 0.95);      // from the declared 0.8
+  EXPECT_EQ(other.contact.friction_coefficient, 0.15);    // from 0.5
   EXPECT_EQ(other.contact.tangential_restitution, 0.08);  // the declared beta_0
   EXPECT_EQ(holding_sticking_restitution(coulomb, edmd).fixed.at("contact.tangential_restitution"), 0.08);
   FitOptions freed = edmd;
@@ -159,12 +160,13 @@ TEST(Diagnosis, SecondContactStartMovesTheStickingRestitutionOnlyWhereItIsFitted
   EXPECT_THROW(holding_sticking_restitution(coulomb, other_key), InputError);
   Scenario constant = coulomb;
   constant.contact.tangential = TangentialModel::constant;
-  EXPECT_EQ(second_contact_start(constant, FitOptions{}).contact.tangential_restitution, -0.3);  // fitted: the other side
+  EXPECT_EQ(second_contact_start(constant, FitOptions{}).contact.tangential_restitution,
+            -0.3);  // fitted: the other side
 }
 
 // --free contact.tangential_restitution fits Walton's sticking beta_0 with e and mu: theory data
-// at beta_0 = -0.2 give it back from the scenario's 0.4, and e and mu with it (the three enter the Walton averages apart: theory notes
-// section 3, eta_0 and K). At 2 % noise on 19 points mu and beta_0 trade off (+-0.34 and +-0.5):
+// at beta_0 = -0.2 give it back from the scenario's 0.4, and e and mu with it (the three enter the Walton averages
+// apart: theory notes section 3, eta_0 and K). At 2 % noise on 19 points mu and beta_0 trade off (+-0.34 and +-0.5):
 // 0.2 % noise, as of the 256-realization ensembles the EDMD data are made of, separates them.
 TEST(Diagnosis, TheoryFitRecoversWaltonsStickingRestitution) {
   Scenario truth = load_scenario(std::string(ROUGHGAS_SOURCE_DIR) + "/data/scenarios/drop57.toml");
@@ -173,7 +175,8 @@ TEST(Diagnosis, TheoryFitRecoversWaltonsStickingRestitution) {
   truth.contact.friction_coefficient = 0.3;
   truth.wall = truth.contact;
   const MeasuredData data = synthetic(truth, 4, 0.002);
-  const Scenario start = fit_scenario(data, load_scenario(std::string(ROUGHGAS_SOURCE_DIR) + "/data/scenarios/drop57.toml"));
+  const Scenario start =
+      fit_scenario(data, load_scenario(std::string(ROUGHGAS_SOURCE_DIR) + "/data/scenarios/drop57.toml"));
   ASSERT_EQ(start.contact.tangential_restitution, 0.4);
   FitOptions o = theory_fit();
   o.freed.insert("contact.tangential_restitution");
@@ -196,7 +199,8 @@ TEST(Diagnosis, TheoryFitRecoversWaltonsStickingRestitution) {
 TEST(Diagnosis, TrialEnergiesFarFromTheDataAreImplausible) {
   MeasuredData data = synthetic(box_scenario(), 4);
   data.observed_translational_dof = 2;  // a camera's plane: 2 of the 3 translational dof
-  const double translational = data["translational_energy"].front() * 1.5, rotational = data["rotational_energy"].front() * 3.0 / data.observed_rotational_dof;
+  const double translational = data["translational_energy"].front() * 1.5,
+               rotational = data["rotational_energy"].front() * 3.0 / data.observed_rotational_dof;
   Scenario s = fit_scenario(data, std::nullopt);
   ASSERT_DOUBLE_EQ(s.initial.translational_energy, translational);
   EXPECT_TRUE(plausible_initial_energies(s, data));
@@ -233,7 +237,7 @@ TEST(Diagnosis, SecantPositionIsTheProjectionOnTheStepInInternalCoordinates) {
   s.initial.translational_energy = 4e-3;
   EXPECT_NEAR(secant_position(secant, s), 1.0, 1e-12);
   s.contact.normal_restitution = 1 / (1 + std::exp(-0.5 * std::log(4.0)));  // halfway in logit
-  s.initial.translational_energy = 2e-3;                                     // halfway in log
+  s.initial.translational_energy = 2e-3;                                    // halfway in log
   EXPECT_NEAR(secant_position(secant, s), 0.5, 1e-12);
   s.initial.translational_energy = 1e-3;  // half of the step along one of its two equal components
   EXPECT_NEAR(secant_position(secant, s), 0.25, 1e-12);
@@ -251,7 +255,9 @@ TEST(Diagnosis, DifferenceGaussNewtonFindsHaffsLawFromItsOwnPoints) {
   const double t0 = 1e-3, tau = 0.8;
   std::vector<double> times;
   for (int k = 0; k <= 24; ++k) times.push_back(0.25 * k);
-  const auto haff = [&](double energy, double time_scale, double t) { return energy / std::pow(1 + t / time_scale, 2); };
+  const auto haff = [&](double energy, double time_scale, double t) {
+    return energy / std::pow(1 + t / time_scale, 2);
+  };
   int calls = 0, failed = 0;
   const auto residual = [&](const Eigen::VectorXd& x, const std::string&) -> std::optional<Eigen::VectorXd> {
     ++calls;
@@ -329,7 +335,8 @@ TEST(Diagnosis, ParticleModelFitRecoversTheGeneratingParameters) {
   start.contact.normal_restitution = 0.9;  // away from the truth (0.8, 0.5)
   start.contact.friction_coefficient = 0.2;
   const FitResult r = fit(start, data, {}, o);
-  std::string table = fmt::format("chi2/dof {:.2f}, fresh ensemble {:.2f}:", r.chi2_per_dof, r.verification.chi2_per_dof);
+  std::string table =
+      fmt::format("chi2/dof {:.2f}, fresh ensemble {:.2f}:", r.chi2_per_dof, r.verification.chi2_per_dof);
   for (const auto& p : r.fitted) table += fmt::format(" {}={:.4g}+-{:.2g}", p.key, p.value, p.sigma);
   std::printf("%s\n", table.c_str());
   ASSERT_EQ(r.fitted[0].key, "contact.normal_restitution");
@@ -400,7 +407,8 @@ TEST(NoiseModel, ShrinkageRemovesSpuriousCorrelationAndKeepsARealOne) {
 // model misses and by how much; with the drag offered, it is found and nothing is unexplained.
 TEST(Diagnosis, AnEffectTheFitIsNotOfferedIsAnUnexplainedResidual) {
   Scenario truth = box_scenario();
-  truth.effects.push_back({"air_drag_quadratic", {{"air_density", 600.0}, {"drag_coefficient", 0.5}, {"moment_coefficient", 0.35}}});
+  truth.effects.push_back(
+      {"air_drag_quadratic", {{"air_density", 600.0}, {"drag_coefficient", 0.5}, {"moment_coefficient", 0.35}}});
   const MeasuredData data = synthetic(truth, 6);
   FitOptions o = theory_fit();
   o.candidates = {"velocity_dependent_restitution", "wall_dissipation"};
@@ -408,7 +416,8 @@ TEST(Diagnosis, AnEffectTheFitIsNotOfferedIsAnUnexplainedResidual) {
   std::string table = fmt::format("baseline chi2/dof {:.2f}, final {:.2f}, selected [{}]\n", d.baseline.chi2_per_dof,
                                   d.final_fit.chi2_per_dof, fmt::join(d.selected_effects, ", "));
   for (std::size_t i = 0; i < d.candidates.size(); ++i)
-    table += fmt::format("  {} BIC {:.1f} chi2/dof {:.2f}\n", d.candidate_effects[i], d.candidates[i].bic, d.candidates[i].chi2_per_dof);
+    table += fmt::format("  {} BIC {:.1f} chi2/dof {:.2f}\n", d.candidate_effects[i], d.candidates[i].bic,
+                         d.candidates[i].chi2_per_dof);
   EXPECT_TRUE(d.selected_effects.empty()) << table;
   ASSERT_TRUE(d.unexplained.has_value()) << table;
   EXPECT_GT(d.unexplained->chi2_per_dof, kUnexplainedChi2);

@@ -71,9 +71,7 @@ TEST(HaffFit, AHeatedGasHasNoHaffTime) {
   EXPECT_DOUBLE_EQ(s.ratio_rot_trans[0], 1.0);
 }
 
-TEST(HaffFit, TooFewPointsIsAnError) {
-  EXPECT_THROW(fit_haff({0, 1}, {1, 0.5}, {}, 0, 1), InputError);
-}
+TEST(HaffFit, TooFewPointsIsAnError) { EXPECT_THROW(fit_haff({0, 1}, {1, 0.5}, {}, 0, 1), InputError); }
 
 TEST(LogLaw, ExactCoefficient) {
   std::vector<double> t, n;
@@ -121,8 +119,8 @@ TEST(Summary, HandComputedCase) {
   d.columns["translational_energy"] = et;
   d.columns["rotational_energy"] = er;
   compare_with_data(m, data, model, d);
-  EXPECT_NEAR(*m.tau_deviation, 1.5 / 1.2 - 1, 1e-7);                // +25 %
-  EXPECT_NEAR(*m.collision_ratio_deviation, 2.4 / 2.0 - 1, 1e-9);     // +20 %
+  EXPECT_NEAR(*m.tau_deviation, 1.5 / 1.2 - 1, 1e-7);                       // +25 %
+  EXPECT_NEAR(*m.collision_ratio_deviation, 2.4 / 2.0 - 1, 1e-9);           // +20 %
   for (double x : m.ratio_deviation) EXPECT_NEAR(x, 0.75 / 0.6 - 1, 1e-9);  // +25 %
   // rms over the 19 + 19 points of (model/data - 1): E_T ratio ((1+t/1.2)/(1+t/1.5))^2, E_R the same x 1.25.
   double sum = 0;
@@ -143,7 +141,8 @@ TEST(Report, SummaryJsonHasTheContractKeys) {
   const auto& sc = j.at("scenarios").at("drop57");
   for (const char* model : {"theory", "edmd"}) {
     const auto& m = sc.at("models").at(model);
-    for (const char* key : {"tau", "tau_sigma", "ratio_rot_trans", "collision_ratio"}) EXPECT_TRUE(m.contains(key)) << key;
+    for (const char* key : {"tau", "tau_sigma", "ratio_rot_trans", "collision_ratio"})
+      EXPECT_TRUE(m.contains(key)) << key;
     EXPECT_DOUBLE_EQ(m.at("tau").get<double>(), c.summaries.at(model).haff.tau);
     EXPECT_EQ(m.at("ratio_rot_trans").size(), 3u);
   }

@@ -69,7 +69,8 @@ TEST_P(HiddenEffect, FitSelectsItAndHalvesTheError) {
   std::vector<std::string> overrides = c.run_settings;
   overrides.push_back(fmt::format("initial.seed={}", seed));
   if (!c.effect.empty())
-    for (const auto& [key, value] : c.settings(factor)) overrides.push_back(fmt::format("effects.{}.{}={:.10g}", c.effect, key, value));
+    for (const auto& [key, value] : c.settings(factor))
+      overrides.push_back(fmt::format("effects.{}.{}={:.10g}", c.effect, key, value));
   const Scenario truth = load_scenario(config, overrides);
   SyntheticOptions so;
   so.model = c.model;
@@ -97,10 +98,10 @@ TEST_P(HiddenEffect, FitSelectsItAndHalvesTheError) {
   for (std::size_t i = 0; i < d.candidates.size(); ++i)
     table += fmt::format("  {} BIC {:.1f} rms {:.3f}\n", d.candidate_effects[i], d.candidates[i].bic,
                          d.candidates[i].rms_relative_error);
-  const std::string report = fmt::format("{} (factor {}, seed {}): baseline BIC {:.1f} rms {:.3f}; selected [{}]; after {:.3f}\n{}",
-                                         c.effect.empty() ? "control" : c.effect, factor, seed, d.baseline.bic,
-                                         d.baseline.rms_relative_error, fmt::join(d.selected_effects, ", "),
-                                         d.final_fit.rms_relative_error, table);
+  const std::string report =
+      fmt::format("{} (factor {}, seed {}): baseline BIC {:.1f} rms {:.3f}; selected [{}]; after {:.3f}\n{}",
+                  c.effect.empty() ? "control" : c.effect, factor, seed, d.baseline.bic, d.baseline.rms_relative_error,
+                  fmt::join(d.selected_effects, ", "), d.final_fit.rms_relative_error, table);
   std::printf("%s", report.c_str());
   if (c.effect.empty()) {
     EXPECT_TRUE(d.selected_effects.empty()) << report;
@@ -114,13 +115,25 @@ INSTANTIATE_TEST_SUITE_P(
     Library, HiddenEffect,
     ::testing::Values(
         HiddenCase{"", {}, 101},
-        HiddenCase{"air_drag_linear", [](double f) { return std::vector<std::pair<std::string, double>>{{"viscosity", 5e-3 * f}}; }, 102},
+        HiddenCase{"air_drag_linear",
+                   [](double f) {
+                     return std::vector<std::pair<std::string, double>>{{"viscosity", 5e-3 * f}};
+                   },
+                   102},
         // 600 kg/m3 at C_D = 0.5: Newton drag ranks first by far on seeds 103 and 153. At 300 kg/m3
         // it passed on seed 103 only by Stokes drag entering first and
         // being eliminated beside it, and on seed 153 rolling resistance ranked first (README
         // "Hidden-effect test").
-        HiddenCase{"air_drag_quadratic", [](double f) { return std::vector<std::pair<std::string, double>>{{"air_density", 600.0 * f}}; }, 103},
-        HiddenCase{"rolling_resistance", [](double f) { return std::vector<std::pair<std::string, double>>{{"coefficient", 0.2 * f}}; }, 104},
+        HiddenCase{"air_drag_quadratic",
+                   [](double f) {
+                     return std::vector<std::pair<std::string, double>>{{"air_density", 600.0 * f}};
+                   },
+                   103},
+        HiddenCase{"rolling_resistance",
+                   [](double f) {
+                     return std::vector<std::pair<std::string, double>>{{"coefficient", 0.2 * f}};
+                   },
+                   104},
         // Viscoelastic spheres, by the EDMD (eps(g_n) per impact, Brilliantov et al. 1996): its
         // ensembles run in seconds, so the data average 256 realizations and the fit's ensembles
         // 1024. The effect's signature is small beside the noise of one realization of 57 spheres:
@@ -132,15 +145,33 @@ INSTANTIATE_TEST_SUITE_P(
         // here, 0.021 -> 0.008, 0.007, 0.006; at 1.2e-3 s, with the correction's smoothing of
         // raised degree, 0.042 -> 0.008, 0.035 -> 0.008, 0.036 -> 0.006), though the impacts overdamp
         // there and e(g) flattens (docs/user/fit.md "Viscoelastic spheres: a window"). 12 s, 49 points; 2-4 min.
-        HiddenCase{"velocity_dependent_restitution", [](double f) { return std::vector<std::pair<std::string, double>>{{"dissipation_time", 3e-4 * f}}; }, 105, 256,
-                   {"run.duration=12", "run.samples=49"}, "edmd", 1024},
+        HiddenCase{"velocity_dependent_restitution",
+                   [](double f) {
+                     return std::vector<std::pair<std::string, double>>{{"dissipation_time", 3e-4 * f}};
+                   },
+                   105,
+                   256,
+                   {"run.duration=12", "run.samples=49"},
+                   "edmd",
+                   1024},
         // Walls smoother and more elastic than the spheres: friction mu_w = 0.5 / (1 + 16 f). Found
         // because the walls' candidate starts where its grid puts it (a start inset from the
-        // range alone sits at mu_w = 1e3, a thousandth of it). At mu_w = 0.5 / (1 + 8) seed 156 ranks the walls first but does not halve the error: the baseline
-        // misses by about the noise (0.063); at this strength seeds 106 and 156 pass.
-        HiddenCase{"wall_dissipation", [](double f) { return std::vector<std::pair<std::string, double>>{{"normal_restitution", 0.95}, {"friction_coefficient", 0.5 / (1.0 + 16.0 * f)}}; }, 106},
+        // range alone sits at mu_w = 1e3, a thousandth of it). At mu_w = 0.5 / (1 + 8) seed 156 ranks the walls first
+        // but does not halve the error: the baseline misses by about the noise (0.063); at this strength seeds 106 and
+        // 156 pass.
+        HiddenCase{"wall_dissipation",
+                   [](double f) {
+                     return std::vector<std::pair<std::string, double>>{
+                         {"normal_restitution", 0.95}, {"friction_coefficient", 0.5 / (1.0 + 16.0 * f)}};
+                   },
+                   106},
         // g-jitter of a parabolic flight: rms 0.6 f m/s^2 (0.06 f g), correlation time 0.05 s.
-        HiddenCase{"residual_acceleration", [](double f) { return std::vector<std::pair<std::string, double>>{{"acceleration", 0.6 * f}, {"correlation_time", 0.05}}; }, 107, 16}),
+        HiddenCase{
+            "residual_acceleration",
+            [](double f) {
+              return std::vector<std::pair<std::string, double>>{{"acceleration", 0.6 * f}, {"correlation_time", 0.05}};
+            },
+            107, 16}),
     case_name);
 
 // An effect the fit is not offered: DEM data with Newton drag at the Newton case's strength, fitted
@@ -170,9 +201,9 @@ TEST(UnofferedEffect, IsAnUnexplainedResidualNotAWrongEffect) {
   fit_settings.push_back("run.realizations=16");
   fit_settings.push_back("theory.dem_contact_face=true");
   const Diagnosis d = diagnose(fit_scenario(data, load_scenario(config, fit_settings)), data, o);
-  const std::string report = fmt::format("baseline chi2/dof {:.2f} rms {:.3f}; selected [{}]; final chi2/dof {:.2f}\n{}",
-                                         d.baseline.chi2_per_dof, d.baseline.rms_relative_error,
-                                         fmt::join(d.selected_effects, ", "), d.final_fit.chi2_per_dof, warnings_text(d));
+  const std::string report = fmt::format(
+      "baseline chi2/dof {:.2f} rms {:.3f}; selected [{}]; final chi2/dof {:.2f}\n{}", d.baseline.chi2_per_dof,
+      d.baseline.rms_relative_error, fmt::join(d.selected_effects, ", "), d.final_fit.chi2_per_dof, warnings_text(d));
   std::printf("%s", report.c_str());
   EXPECT_TRUE(d.selected_effects.empty()) << report;
   ASSERT_TRUE(d.unexplained.has_value()) << report;
@@ -220,7 +251,8 @@ class DrawnControls : public ::testing::TestWithParam<int> {};
 
 TEST_P(DrawnControls, TheDefaultFitSelectsNothing) {
   const char* replay = std::getenv("ROUGHGAS_CONTROL_SEED");
-  const std::uint64_t seed = replay ? std::stoull(replay) : (std::uint64_t{std::random_device{}()} << 32) ^ std::random_device{}();
+  const std::uint64_t seed =
+      replay ? std::stoull(replay) : (std::uint64_t{std::random_device{}()} << 32) ^ std::random_device{}();
   const DrawnControl c = draw_control(seed);
   std::printf("%s\n", c.text.c_str());
   const std::string config = std::string(ROUGHGAS_SOURCE_DIR) + "/data/scenarios/hidden_effect.toml";
@@ -239,11 +271,12 @@ TEST_P(DrawnControls, TheDefaultFitSelectsNothing) {
   const Diagnosis d = diagnose(fit_scenario(data, load_scenario(config, declared_settings)), data, o);
   std::string table;
   for (std::size_t i = 0; i < d.candidates.size(); ++i)
-    table += fmt::format("  {} BIC {:.1f} rms {:.3f}\n", d.candidate_effects[i], d.candidates[i].bic, d.candidates[i].rms_relative_error);
-  const std::string report = fmt::format("{}\nmodel {}: baseline BIC {:.1f} chi2/dof {:.2f} (fresh {:.2f}) rms {:.3f}; selected [{}]\n{}{}",
-                                         c.text, d.baseline.model, d.baseline.bic, d.baseline.chi2_per_dof,
-                                         d.baseline.verification.chi2_per_dof, d.baseline.rms_relative_error,
-                                         fmt::join(d.selected_effects, ", "), table, warnings_text(d));
+    table += fmt::format("  {} BIC {:.1f} rms {:.3f}\n", d.candidate_effects[i], d.candidates[i].bic,
+                         d.candidates[i].rms_relative_error);
+  const std::string report = fmt::format(
+      "{}\nmodel {}: baseline BIC {:.1f} chi2/dof {:.2f} (fresh {:.2f}) rms {:.3f}; selected [{}]\n{}{}", c.text,
+      d.baseline.model, d.baseline.bic, d.baseline.chi2_per_dof, d.baseline.verification.chi2_per_dof,
+      d.baseline.rms_relative_error, fmt::join(d.selected_effects, ", "), table, warnings_text(d));
   std::printf("%s", report.c_str());
   EXPECT_EQ(d.baseline.model, "edmd");
   EXPECT_TRUE(d.selected_effects.empty()) << report;

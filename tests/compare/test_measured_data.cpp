@@ -59,7 +59,8 @@ TEST(MeasuredData, ShippedReconstructionsParse) {
 }
 
 TEST(MeasuredData, ColumnsMayBeAbsentButTime) {
-  const MeasuredData d = read_measured_data(write("partial.csv", kHeader + "time,translational_energy\n0,1e-3\n1,5e-4\n"));
+  const MeasuredData d =
+      read_measured_data(write("partial.csv", kHeader + "time,translational_energy\n0,1e-3\n1,5e-4\n"));
   EXPECT_TRUE(d.has("translational_energy"));
   EXPECT_FALSE(d.has("rotational_energy"));
   EXPECT_EQ(d.translational_axes(), (std::vector<int>{0, 1}));  // no observed_axes: the first ones
@@ -70,9 +71,14 @@ TEST(MeasuredData, HdfVariantReadsTheSameColumns) {
   {
     h5md::Writer w(path);
     w.write_string_attribute("/", "format", "roughgas measured-data v1");
-    for (auto [k, v] : {std::pair{"N", "3"}, {"box", "[0.3, 0.3, 0.4]"}, {"diameter", "0.035"}, {"mass", "0.0224"},
-                        {"moment_of_inertia", "2.74e-6"}, {"observed_translational_dof", "3"},
-                        {"observed_rotational_dof", "3"}, {"source", "synthetic"}})
+    for (auto [k, v] : {std::pair{"N", "3"},
+                        {"box", "[0.3, 0.3, 0.4]"},
+                        {"diameter", "0.035"},
+                        {"mass", "0.0224"},
+                        {"moment_of_inertia", "2.74e-6"},
+                        {"observed_translational_dof", "3"},
+                        {"observed_rotational_dof", "3"},
+                        {"source", "synthetic"}})
       w.write_string_attribute("/", k, v);
     w.write_dataset("/time", std::vector<double>{0.0, 1.0, 2.0});
     w.write_dataset("/translational_energy", std::vector<double>{3e-3, 2e-3, 1e-3});
@@ -85,11 +91,13 @@ TEST(MeasuredData, HdfVariantReadsTheSameColumns) {
 }
 
 TEST(MeasuredData, MalformedFilesAreRefusedWithTheLine) {
-  EXPECT_NE(error_of("a.csv", "time,translational_energy\n0,1\n").find("a.csv:1: expected the first line '# roughgas measured-data v1'"),
+  EXPECT_NE(error_of("a.csv", "time,translational_energy\n0,1\n")
+                .find("a.csv:1: expected the first line '# roughgas measured-data v1'"),
             std::string::npos);
-  const std::string no_mass = "# roughgas measured-data v1\n# N: 3\n# box: [0.3, 0.3, 0.4]\n# diameter: 0.035\n"
-                              "# moment_of_inertia: 2.74e-6\n# observed_translational_dof: 2\n"
-                              "# observed_rotational_dof: 2\n# source: test\ntime\n0\n";
+  const std::string no_mass =
+      "# roughgas measured-data v1\n# N: 3\n# box: [0.3, 0.3, 0.4]\n# diameter: 0.035\n"
+      "# moment_of_inertia: 2.74e-6\n# observed_translational_dof: 2\n"
+      "# observed_rotational_dof: 2\n# source: test\ntime\n0\n";
   EXPECT_NE(error_of("b.csv", no_mass).find("missing header key 'mass'"), std::string::npos);
   EXPECT_NE(error_of("c.csv", kHeader + "time,translational_energy\n0,1e-3\n1,abc\n")
                 .find("c.csv:12: column 'translational_energy': 'abc' is not a number"),
@@ -101,7 +109,8 @@ TEST(MeasuredData, MalformedFilesAreRefusedWithTheLine) {
                 .find("e.csv:12: rotational_energy = -0.0002 is negative"),
             std::string::npos);
   EXPECT_NE(error_of("f.csv", kHeader + "time,energy\n0,1\n").find("unknown column 'energy'"), std::string::npos);
-  EXPECT_NE(error_of("g.csv", kHeader + "time,translational_energy\n0\n").find("g.csv:11: 1 cells where the column line has 2"),
+  EXPECT_NE(error_of("g.csv", kHeader + "time,translational_energy\n0\n")
+                .find("g.csv:11: 1 cells where the column line has 2"),
             std::string::npos);
   EXPECT_NE(error_of("h.csv", kHeader + "translational_energy\n1e-3\n").find("lack 'time'"), std::string::npos);
   std::string fractional = kHeader;
@@ -119,8 +128,9 @@ TEST(MeasuredData, MalformedFilesAreRefusedWithTheLine) {
 // model gives (two EDMD realizations averaged by hand), sigma the standard error floored at 1 %,
 // and the file names no effect.
 TEST(MeasuredData, SynthesizedEnsembleReadsBackAndIsTheEnsembleMean) {
-  Scenario s = load_scenario(std::string(ROUGHGAS_SOURCE_DIR) + "/data/scenarios/hidden_effect.toml",
-                             {"run.duration=1.0", "run.samples=5", "effects.velocity_dependent_restitution.dissipation_time=2e-4"});
+  Scenario s = load_scenario(
+      std::string(ROUGHGAS_SOURCE_DIR) + "/data/scenarios/hidden_effect.toml",
+      {"run.duration=1.0", "run.samples=5", "effects.velocity_dependent_restitution.dissipation_time=2e-4"});
   SyntheticOptions o;
   o.model = "edmd";
   o.realizations = 2;

@@ -6,6 +6,7 @@
 #include <random>
 
 #include "core/collision_rules.hpp"
+#include "tests/test_support.hpp"
 
 using namespace roughgas;
 using Eigen::Vector3d;
@@ -113,7 +114,15 @@ TEST_P(PairRule, ContactVelocityAndEnergyLossFollowTheClosedForm) {
 INSTANTIATE_TEST_SUITE_P(Laws, PairRule,
                          ::testing::Values(constant_law(0.8, -1.0), constant_law(0.8, 0.0), constant_law(0.9, 0.4),
                                            constant_law(1.0, 1.0), coulomb_law(0.8, 0.4, 0.5),
-                                           coulomb_law(0.6, 1.0, 0.1), coulomb_law(0.95, -0.2, 2.0)));
+                                           coulomb_law(0.6, 1.0, 0.1), coulomb_law(0.95, -0.2, 2.0)),
+                         [](const ::testing::TestParamInfo<ContactLaw>& info) {
+                           const ContactLaw& l = info.param;
+                           const bool walton = l.tangential == TangentialModel::coulomb;
+                           return std::string(walton ? "walton_" : "constant_") +
+                                  roughgas::testing::case_name({{"e", l.normal_restitution},
+                                                                {"beta", l.tangential_restitution},
+                                                                {"mu", walton ? l.friction_coefficient : 0.0}});
+                         });
 
 // Walton: a non-spinning sphere pair hit at angle psi from the normal sticks (beta = beta0)
 // while tan psi < mu (1+e)(1+1/q)/(1+beta0), and slides with |J_t| = mu |J_n| beyond.
@@ -179,8 +188,9 @@ TEST(WallRule, RestitutionAndAngularMomentumAboutTheContactPoint) {
       // Energy loss: (1-e^2) m g_n^2/2 + (1-beta^2) (q_w/(1+q_w)) m g_t^2/2, q_w = I/(m R^2).
       const double qw = b.moment_of_inertia / (b.mass * b.radius * b.radius);
       const double beta = out.tangential_restitution;
-      const double expected = 0.5 * b.mass * (1 - law.normal_restitution * law.normal_restitution) * std::pow(g.dot(n), 2) +
-                              0.5 * b.mass * (qw / (1 + qw)) * (1 - beta * beta) * gt.squaredNorm();
+      const double expected =
+          0.5 * b.mass * (1 - law.normal_restitution * law.normal_restitution) * std::pow(g.dot(n), 2) +
+          0.5 * b.mass * (qw / (1 + qw)) * (1 - beta * beta) * gt.squaredNorm();
       EXPECT_NEAR(kinetic(a, b) - kinetic(out.body, b), expected, 1e-12 * kinetic(a, b));
     }
   }

@@ -22,9 +22,16 @@ namespace h5md = roughgas::h5md;
 namespace {
 
 // Values chosen so that any conversion or rounding on the way through HDF5 would show.
-const std::vector<double> kAwkward = {0.1, 1.0 / 3.0, -0.0, 5e-324, std::nextafter(1.0, 2.0),
-                                      1.7976931348623157e308, -2.5e-10,
-                                      std::numeric_limits<double>::infinity(), 0.0, -7.25};
+const std::vector<double> kAwkward = {0.1,
+                                      1.0 / 3.0,
+                                      -0.0,
+                                      5e-324,
+                                      std::nextafter(1.0, 2.0),
+                                      1.7976931348623157e308,
+                                      -2.5e-10,
+                                      std::numeric_limits<double>::infinity(),
+                                      0.0,
+                                      -7.25};
 
 void expect_bits_equal(const std::vector<double>& a, const std::vector<double>& b) {
   ASSERT_EQ(a.size(), b.size());
@@ -60,8 +67,7 @@ class H5mdTest : public ::testing::Test {
  protected:
   void SetUp() override {
     const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-    dir_ = fs::temp_directory_path() /
-           ("roughgas_h5md_" + std::to_string(::getpid()) + "_" + info->name());
+    dir_ = fs::temp_directory_path() / ("roughgas_h5md_" + std::to_string(::getpid()) + "_" + info->name());
     fs::remove_all(dir_);
     fs::create_directories(dir_);
   }
@@ -199,14 +205,13 @@ TEST_F(H5mdTest, NestedObservableNamesAndAttributes) {
     w.write_observable("energy/rotational", {1}, {2.0}, {3.0});
     w.write_dataset("/observables/collisions/pairs", std::vector<std::int64_t>{1, 2, 3, 4}, {2, 2});
     w.write_double_attribute("/observables/energy/rotational/value", "scale", 0.5);
-    w.write_string_attribute("/extra/info", "note", "");  // creates the group
+    w.write_string_attribute("/extra/info", "note", "");         // creates the group
     w.write_string_attribute("/extra/info", "note", "ünïcode");  // replaces
     w.commit();
   }
   EXPECT_EQ(h5md::read_observable(file, "energy/rotational").value, std::vector<double>{3.0});
   std::vector<std::size_t> dims;
-  EXPECT_EQ(h5md::read_double_dataset(file, "/observables/collisions/pairs", &dims),
-            (std::vector<double>{1, 2, 3, 4}));
+  EXPECT_EQ(h5md::read_double_dataset(file, "/observables/collisions/pairs", &dims), (std::vector<double>{1, 2, 3, 4}));
   EXPECT_EQ(dims, (std::vector<std::size_t>{2, 2}));
   EXPECT_EQ(h5md::read_string_attribute(file, "/extra/info", "note"), "ünïcode");
 }
@@ -308,8 +313,7 @@ class H5mdPythonTest : public H5mdTest {
       GTEST_SKIP() << "/usr/bin/python3 lacks h5py";
   }
   int check(const std::string& file, const std::string& extra = "") {
-    std::string cmd = "/usr/bin/python3 '" ROUGHGAS_SOURCE_DIR "/tests/core/check_h5md.py' '" + file +
-                      "' " + extra;
+    std::string cmd = "/usr/bin/python3 '" ROUGHGAS_SOURCE_DIR "/tests/core/check_h5md.py' '" + file + "' " + extra;
     int rc = std::system(cmd.c_str());
     return WIFEXITED(rc) ? WEXITSTATUS(rc) : -1;
   }

@@ -21,20 +21,20 @@ const std::string kDrop88 = std::string(ROUGHGAS_SOURCE_DIR) + "/data/scenarios/
 
 // The smallest complete scenario: only the required keys. Line numbers matter to the tests.
 const std::string kMinimal =
-    "[box]\n"                              // 1
-    "size = [0.30, 0.30, 0.40]\n"          // 2
-    "[particles]\n"                        // 3
-    "count = 57\n"                         // 4
-    "diameter = 0.035\n"                   // 5
-    "mass = 0.0224\n"                      // 6
-    "moment_of_inertia = 2.74e-6\n"        // 7
-    "[contact]\n"                          // 8
-    "normal_restitution = 0.8\n"           // 9
-    "[initial]\n"                          // 10
-    "translational_energy = 0.94e-3\n"     // 11
-    "rotational_energy = 0.58e-3\n"        // 12
-    "[run]\n"                              // 13
-    "duration = 10\n";                     // 14
+    "[box]\n"                           // 1
+    "size = [0.30, 0.30, 0.40]\n"       // 2
+    "[particles]\n"                     // 3
+    "count = 57\n"                      // 4
+    "diameter = 0.035\n"                // 5
+    "mass = 0.0224\n"                   // 6
+    "moment_of_inertia = 2.74e-6\n"     // 7
+    "[contact]\n"                       // 8
+    "normal_restitution = 0.8\n"        // 9
+    "[initial]\n"                       // 10
+    "translational_energy = 0.94e-3\n"  // 11
+    "rotational_energy = 0.58e-3\n"     // 12
+    "[run]\n"                           // 13
+    "duration = 10\n";                  // 14
 
 // The message of the InputError that parsing throws, or a test failure if it parses.
 std::string error_of(const std::string& text, const std::vector<std::string>& overrides = {},
@@ -176,8 +176,8 @@ TEST(Scenario, DefaultsFillIn) {
   EXPECT_LT(s.edmd.collapse_time, 0.0);
   // Every struct key is written out, so the resolved text documents what ran.
   for (const char* key : {"boundary", "tangential_restitution", "friction_coefficient", "youngs_modulus",
-                          "poisson_ratio", "seed", "positions", "samples", "spacing", "first_sample",
-                          "realizations", "snapshots", "histogram_times", "histogram_bins", "collision_log"})
+                          "poisson_ratio", "seed", "positions", "samples", "spacing", "first_sample", "realizations",
+                          "snapshots", "histogram_times", "histogram_bins", "collision_log"})
     EXPECT_CONTAINS(s.resolved_toml, key);
   EXPECT_CONTAINS(s.resolved_toml, "[wall]");
 }
@@ -211,8 +211,8 @@ TEST(Scenario, Overrides) {
   EXPECT_DOUBLE_EQ(accessible_volume(s), 1.2 * 1.2 * 1.2);
   EXPECT_EQ(accessible_area(s), 0.0);
   // Quoted strings, spaces around '=' and new intermediate tables.
-  const Scenario t = load_scenario(kDrop57, {"box.boundary = \"periodic\"", "edmd.collapse_time=1e-4",
-                                             "effects.air_drag_linear.viscosity=2e-5"});
+  const Scenario t = load_scenario(
+      kDrop57, {"box.boundary = \"periodic\"", "edmd.collapse_time=1e-4", "effects.air_drag_linear.viscosity=2e-5"});
   EXPECT_EQ(t.box.boundary, Boundary::periodic);
   EXPECT_DOUBLE_EQ(t.edmd.collapse_time, 1e-4);
   EXPECT_CONTAINS(t.resolved_toml, "air_drag_linear");
@@ -296,8 +296,9 @@ TEST(Scenario, BadChoiceListsTheAllowedValues) {
   const std::string m = error_of(kMinimal + "spacing = 'logarithmic'\n");
   EXPECT_CONTAINS(m, "test.toml:15: run.spacing = 'logarithmic' is not allowed: expected one of \"log\", \"linear\"");
   EXPECT_CONTAINS(error_of(kMinimal + "[contact]\n"), "test.toml:15:");  // a table defined twice
-  EXPECT_CONTAINS(error_of(minimal_with_line(9, "normal_restitution = 0.8\ndamping = 'hertz'")),
-                  "contact.damping = 'hertz' is not allowed: expected one of \"constant_restitution\", \"viscoelastic\"");
+  EXPECT_CONTAINS(
+      error_of(minimal_with_line(9, "normal_restitution = 0.8\ndamping = 'hertz'")),
+      "contact.damping = 'hertz' is not allowed: expected one of \"constant_restitution\", \"viscoelastic\"");
 }
 
 TEST(Scenario, UnknownKeySuggestsTheClosestKey) {
@@ -317,7 +318,8 @@ TEST(Scenario, MissingRequiredKeyIsNamed) {
   EXPECT_CONTAINS(error_of(minimal_with_line(9, "")), "missing required key 'contact.normal_restitution'");
   EXPECT_CONTAINS(error_of(minimal_with_line(14, "")), "missing required key 'run.duration'");
   EXPECT_CONTAINS(error_of(minimal_with_line(1, "[boxx]")), "unknown key 'boxx'; did you mean 'box'?");
-  EXPECT_CONTAINS(error_of(kMinimal.substr(kMinimal.find("[particles]"))), "test.toml: missing required key 'box.size'");
+  EXPECT_CONTAINS(error_of(kMinimal.substr(kMinimal.find("[particles]"))),
+                  "test.toml: missing required key 'box.size'");
   EXPECT_CONTAINS(error_of(kMinimal + "[particles.x]\n"), "test.toml:15: unknown key 'particles.x'");
 }
 
@@ -328,10 +330,9 @@ TEST(Scenario, CoulombWithoutFrictionIsRefused) {
   // A coulomb wall inherits mu from [contact]; when [contact] has none it is refused too.
   const std::string w = error_of(kMinimal + "[wall]\ntangential = 'coulomb'\n");
   EXPECT_CONTAINS(w, "wall.friction_coefficient is required for the coulomb model");
-  const Scenario s =
-      parse_scenario(minimal_with_line(9, "normal_restitution = 0.8\nfriction_coefficient = 0.2") +
-                         "[wall]\ntangential = 'coulomb'\n",
-                     "c.toml");
+  const Scenario s = parse_scenario(
+      minimal_with_line(9, "normal_restitution = 0.8\nfriction_coefficient = 0.2") + "[wall]\ntangential = 'coulomb'\n",
+      "c.toml");
   EXPECT_EQ(s.wall.tangential, TangentialModel::coulomb);
   EXPECT_DOUBLE_EQ(s.wall.friction_coefficient, 0.2);
 }
@@ -370,12 +371,13 @@ TEST(Scenario, HistogramTimesWithinTheRun) {
 }
 
 TEST(Scenario, LaterModelKeysAndTablesAreAccepted) {
-  const std::string text = minimal_with_line(9,
-                                             "normal_restitution = 0.8\ndamping = 'viscoelastic'\n"
-                                             "rolling_friction = 0.01\ntwisting_friction = 0\n"
-                                             "tangential_stiffness_ratio = 0.8") +
-                           "[dem]\ntime_step_safety = 0.01\nsensor_particles = [0, 2]\n[effects.rolling_resistance]\ncoefficient = 0.01\n"
-                           "[effects.air_drag_linear]\n[data]\nfile = 'x.json'\n[theory]\n[compare]\n";
+  const std::string text =
+      minimal_with_line(9,
+                        "normal_restitution = 0.8\ndamping = 'viscoelastic'\n"
+                        "rolling_friction = 0.01\ntwisting_friction = 0\n"
+                        "tangential_stiffness_ratio = 0.8") +
+      "[dem]\ntime_step_safety = 0.01\nsensor_particles = [0, 2]\n[effects.rolling_resistance]\ncoefficient = 0.01\n"
+      "[effects.air_drag_linear]\n[data]\nfile = 'x.json'\n[theory]\n[compare]\n";
   const Scenario s = parse_scenario(text, "later.toml");
   EXPECT_CONTAINS(s.resolved_toml, "rolling_resistance");
   EXPECT_CONTAINS(s.resolved_toml, "time_step_safety");
@@ -388,12 +390,14 @@ TEST(Scenario, LaterModelKeysAndTablesAreAccepted) {
                   "test.toml:10: contact.rolling_friction = -0.1 is out of range: allowed >= 0");
   EXPECT_CONTAINS(error_of(minimal_with_line(9, "normal_restitution = 0.8\ntangential_stiffness_ratio = 0")),
                   "contact.tangential_stiffness_ratio = 0 is out of range: allowed > 0");
-  EXPECT_CONTAINS(error_of("effects = 3\n" + kMinimal), "test.toml:1: effects = 3 has the wrong type: expected a table");
+  EXPECT_CONTAINS(error_of("effects = 3\n" + kMinimal),
+                  "test.toml:1: effects = 3 has the wrong type: expected a table");
 }
 
 TEST(Scenario, EffectsAreCheckedAgainstTheLibrary) {
-  const Scenario s = parse_scenario(kMinimal + "[effects.rolling_resistance]\ncoefficient = 0.02\n"
-                                               "[effects.air_drag_quadratic]\n",
+  const Scenario s = parse_scenario(kMinimal +
+                                        "[effects.rolling_resistance]\ncoefficient = 0.02\n"
+                                        "[effects.air_drag_quadratic]\n",
                                     "fx.toml");
   ASSERT_EQ(s.effects.size(), 2u);
   EXPECT_DOUBLE_EQ((*s.effect("rolling_resistance"))["coefficient"], 0.02);

@@ -23,7 +23,8 @@ Scenario pair_scenario(const std::vector<std::string>& set) {
   return scenario_from(R"(
 [box]
 size = [1.0, 1.0, 1.0]
-)" + roughgas::testing::rubber_spheres(2) + R"([contact]
+)" + roughgas::testing::rubber_spheres(2) +
+                           R"([contact]
 normal_restitution = 0.8
 tangential = "coulomb"
 friction_coefficient = 0.5
@@ -45,8 +46,8 @@ struct Impact {
   double tangential_restitution;  // -g_t'.g_t/|g_t|^2
   double duration;
   std::uint64_t contacts;
-  double energy_error;          // relative change of the kinetic energy, before to after
-  double max_energy_error;      // relative, kinetic plus elastic, during the contact
+  double energy_error;      // relative change of the kinetic energy, before to after
+  double max_energy_error;  // relative, kinetic plus elastic, during the contact
 };
 
 // Sphere 0 hits sphere 1 (at rest) with speed v at impact angle psi from the normal (tan psi =
@@ -64,12 +65,14 @@ Impact collide(const Scenario& s, double speed, double tan_psi) {
   dem::Simulation sim(sc, st, 1);
   const double e0 = sim.translational_energy() + sim.rotational_energy();
   auto contact_velocity = [&](const ParticleState& p, const Eigen::Vector3d& n) {
-    return Eigen::Vector3d(p.velocity[0] - p.velocity[1] - (r * (p.angular_velocity[0] + p.angular_velocity[1])).cross(n));
+    return Eigen::Vector3d(p.velocity[0] - p.velocity[1] -
+                           (r * (p.angular_velocity[0] + p.angular_velocity[1])).cross(n));
   };
   Eigen::Vector3d n_first = Eigen::Vector3d::Zero(), n_last = Eigen::Vector3d::Zero();
   double max_error = 0.0;
   bool touched = false;
-  while (!touched || sim.statistics().pair_contacts == 0 || (sim.state().position[0] - sim.state().position[1]).norm() < d) {
+  while (!touched || sim.statistics().pair_contacts == 0 ||
+         (sim.state().position[0] - sim.state().position[1]).norm() < d) {
     sim.run(sim.time() + sim.time_step());
     const ParticleState now = sim.state();
     const Eigen::Vector3d dr = now.position[0] - now.position[1];
@@ -80,7 +83,8 @@ Impact collide(const Scenario& s, double speed, double tan_psi) {
     }
     // While touching: at separation a tangential spring still loaded takes its energy with it.
     if (dr.norm() < d)
-      max_error = std::max(max_error, std::abs(sim.translational_energy() + sim.rotational_energy() + sim.elastic_energy() - e0) / e0);
+      max_error = std::max(
+          max_error, std::abs(sim.translational_energy() + sim.rotational_energy() + sim.elastic_energy() - e0) / e0);
     if (sim.time() > 1.0) break;
   }
   sim.run(sim.time() + 2 * sim.time_step());  // let the contact close
@@ -96,15 +100,14 @@ Impact collide(const Scenario& s, double speed, double tan_psi) {
   return out;
 }
 
-double hertz_time(const Scenario& s, double speed) {
-  return pair_contact_time(s.particles, s.contact, speed);
-}
+double hertz_time(const Scenario& s, double speed) { return pair_contact_time(s.particles, s.contact, speed); }
 
 }  // namespace
 
 TEST(DemImpact, ConstantRestitutionDampingGivesTheRestitutionAtEverySpeed) {
   for (double e : {0.5, 0.8, 0.9}) {
-    const Scenario s = pair_scenario({"contact.normal_restitution=" + std::to_string(e), "contact.friction_coefficient=0"});
+    const Scenario s =
+        pair_scenario({"contact.normal_restitution=" + std::to_string(e), "contact.friction_coefficient=0"});
     for (double v : {0.05, 0.5, 3.0}) {
       const Impact i = collide(s, v, 0.0);
       // Antypov & Elliott's alpha is exact for a contact that ends at delta = 0.
@@ -115,8 +118,8 @@ TEST(DemImpact, ConstantRestitutionDampingGivesTheRestitutionAtEverySpeed) {
 }
 
 TEST(DemImpact, ContactTimeIsHertz) {
-  const Scenario s = pair_scenario({"contact.normal_restitution=1.0", "contact.friction_coefficient=0",
-                                    "dem.time_step_safety=0.002"});
+  const Scenario s =
+      pair_scenario({"contact.normal_restitution=1.0", "contact.friction_coefficient=0", "dem.time_step_safety=0.002"});
   for (double v : {0.1, 1.0}) {
     const Impact i = collide(s, v, 0.0);
     // t_c = 2.8683 (m*^2/(R* E*^2 v))^{1/5}, resolved to the step (0.002 t_c).
@@ -129,7 +132,8 @@ TEST(DemImpact, ContactTimeIsHertz) {
 
 TEST(DemImpact, ViscoelasticRestitutionFollowsTheSeries) {
   const double a = 2e-5;  // dissipation time, s
-  const Scenario s = pair_scenario({"contact.friction_coefficient=0", "effects.velocity_dependent_restitution.dissipation_time=2e-5"});
+  const Scenario s =
+      pair_scenario({"contact.friction_coefficient=0", "effects.velocity_dependent_restitution.dissipation_time=2e-5"});
   const double e_star = effective_modulus(50e6, 0.45, 50e6, 0.45);
   const double kappa = viscoelastic_kappa(e_star, 0.25 * s.particles.diameter, 0.5 * s.particles.mass);
   double previous = 1.0;
@@ -196,10 +200,10 @@ TEST(DemImpact, StickingLinearSpringHasTheAnalyticTangentialRestitution) {
   // w_t = sqrt(k_t K_t) during the half period pi/w_n of the normal one, so
   // beta = -cos(pi w_t/w_n), w_t/w_n = sqrt((k_t/k_n)(K_t/K_n)) (Schaefer, Dippel & Wolf, J. Phys. I 6, 5 (1996)).
   for (double ratio : {0.2, 2.0 / 7.0, 0.5}) {
-    const Scenario s = pair_scenario({"contact.normal_model=linear", "contact.normal_restitution=1.0",
-                                      "contact.friction_coefficient=1e6", "contact.tangential_damping=0",
-                                      "contact.youngs_modulus=5e9",
-                                      "contact.tangential_stiffness_ratio=" + std::to_string(ratio)});
+    const Scenario s =
+        pair_scenario({"contact.normal_model=linear", "contact.normal_restitution=1.0",
+                       "contact.friction_coefficient=1e6", "contact.tangential_damping=0", "contact.youngs_modulus=5e9",
+                       "contact.tangential_stiffness_ratio=" + std::to_string(ratio)});
     const double q = s.particles.reduced_inertia();
     const double beta = -std::cos(std::numbers::pi * std::sqrt(ratio * (1 + 1 / q)));
     const Impact i = collide(s, 0.5, 0.3);
@@ -230,7 +234,8 @@ TEST(DemWall, WallRestitutionAndContactCount) {
   Scenario s = scenario_from(R"(
 [box]
 size = [0.3, 0.3, 0.3]
-)" + roughgas::testing::rubber_spheres(1) + R"([contact]
+)" + roughgas::testing::rubber_spheres(1) +
+                             R"([contact]
 normal_restitution = 0.8
 [wall]
 normal_restitution = 0.6
@@ -256,9 +261,9 @@ time_step_safety = 0.005
 }
 
 TEST(DemSensors, BodyFrameSpinAndSampleRate) {
-  Scenario s = load_scenario(std::string(ROUGHGAS_SOURCE_DIR) + "/data/scenarios/drop57.toml",
-                             {"dem.sensor_particles=[0, 5]", "dem.sensor_rate=1600", "run.duration=1.0",
-                              "output.histogram_times=[]"});
+  Scenario s = load_scenario(
+      std::string(ROUGHGAS_SOURCE_DIR) + "/data/scenarios/drop57.toml",
+      {"dem.sensor_particles=[0, 5]", "dem.sensor_rate=1600", "run.duration=1.0", "output.histogram_times=[]"});
   const dem::Output out = dem::run(s, 0);
   ASSERT_EQ(out.sensors.size(), 2u);
   const auto& track = out.sensors[0];
@@ -275,8 +280,8 @@ TEST(DemSensors, BodyFrameSpinAndSampleRate) {
 TEST(DemImpact, ViscousTangentialModelStopsOrSlides) {
   // Haff & Werner's history-free friction: below the critical angle the contact-point slip is
   // brought to rest (beta = 0), above it the contact slides (Walton's sliding branch).
-  const Scenario s = pair_scenario({"contact.tangential_model=viscous", "contact.youngs_modulus=5e9",
-                                    "contact.friction_coefficient=0.5"});
+  const Scenario s = pair_scenario(
+      {"contact.tangential_model=viscous", "contact.youngs_modulus=5e9", "contact.friction_coefficient=0.5"});
   const double q = s.particles.reduced_inertia();
   EXPECT_NEAR(collide(s, 0.5, 0.3).tangential_restitution, 0.0, 0.03);
   const Impact glancing = collide(s, 0.5, 8.0);
@@ -288,10 +293,10 @@ TEST(DemCheckpoint, ResumedRunIsIdenticalToAnUninterruptedOne) {
   // piece of state a checkpoint must carry.
   const std::string checkpoint = ROUGHGAS_BINARY_DIR "/tests/dem_resume_test_checkpoint.h5";
   std::remove(checkpoint.c_str());
-  const Scenario s = load_scenario(std::string(ROUGHGAS_SOURCE_DIR) + "/data/scenarios/hidden_effect.toml",
-                                   {"run.duration=0.6", "run.samples=13", "output.histogram_times=[]",
-                                    "dem.sensor_particles=[3]", "effects.residual_acceleration.acceleration=0.6",
-                                    "effects.residual_acceleration.correlation_time=0.05"});
+  const Scenario s = load_scenario(
+      std::string(ROUGHGAS_SOURCE_DIR) + "/data/scenarios/hidden_effect.toml",
+      {"run.duration=0.6", "run.samples=13", "output.histogram_times=[]", "dem.sensor_particles=[3]",
+       "effects.residual_acceleration.acceleration=0.6", "effects.residual_acceleration.correlation_time=0.05"});
   const dem::Output uninterrupted = dem::run(s, 2);
   CheckpointOptions write;
   write.path = checkpoint;

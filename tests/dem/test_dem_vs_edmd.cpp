@@ -77,7 +77,10 @@ double matched_sticking_restitution(const Scenario& drop) {
   const bool rising = walton(hi) > walton(lo);
   for (int it = 0; it < 60; ++it) {
     const double mid = 0.5 * (lo + hi);
-    if ((walton(mid) < target) == rising) lo = mid; else hi = mid;
+    if ((walton(mid) < target) == rising)
+      lo = mid;
+    else
+      hi = mid;
   }
   return 0.5 * (lo + hi);
 }
@@ -132,10 +135,11 @@ TEST(DemVsEdmd, Drop57CoolingWithWaltonFriction) {
   const double tau_edmd = fit_haff(edmd.time, edmd.translational, 0.0, window).tau;
   const double r_dem = dem.rotational.back() / dem.translational.back();
   const double r_edmd = edmd.rotational.back() / edmd.translational.back();
-  std::printf("drop57, matched beta_0 = %.3f: tau DEM %.3f s, EDMD %.3f s (%+.1f%%); E_R/E_T at 10 s DEM %.3f, EDMD %.3f; "
-              "N_pp/N_wall DEM %.3f, EDMD %.3f\n",
-              beta0, tau_dem, tau_edmd, 100 * (tau_dem / tau_edmd - 1), r_dem, r_edmd, dem.collision_ratio,
-              edmd.collision_ratio);
+  std::printf(
+      "drop57, matched beta_0 = %.3f: tau DEM %.3f s, EDMD %.3f s (%+.1f%%); E_R/E_T at 10 s DEM %.3f, EDMD %.3f; "
+      "N_pp/N_wall DEM %.3f, EDMD %.3f\n",
+      beta0, tau_dem, tau_edmd, 100 * (tau_dem / tau_edmd - 1), r_dem, r_edmd, dem.collision_ratio,
+      edmd.collision_ratio);
   EXPECT_NEAR(tau_dem / tau_edmd, 1.0, 0.05);
   EXPECT_NEAR(dem.collision_ratio / edmd.collision_ratio, 1.0, 0.1);
 }

@@ -42,15 +42,24 @@ TEST(DemVsTheory, CoherentFlowRelaxesAsTheJitterFacesSloshingMode) {
   }
   // The face's relaxation rate of a slow flow along x at the DEM's thermal temperature.
   EffectSpec face{"residual_acceleration", {}};
-  for (const auto& par : find_effect("residual_acceleration")->parameters) face.parameters[par.name] = par.default_value;
+  for (const auto& par : find_effect("residual_acceleration")->parameters)
+    face.parameters[par.name] = par.default_value;
   const kinetic_theory::BoxModel model(s);
   auto damping = [&](double t_t) {
     const double slow = 1e-8 * t_t;
-    const TheoryState state{t_t, 0.6 * t_t, model.pair_collision_frequency(t_t), model.wall_collision_frequency(t_t),
-                            s.contact.normal_restitution, s.wall.normal_restitution, &s, {slow, 0.0, 0.0}};
+    const TheoryState state{t_t,
+                            0.6 * t_t,
+                            model.pair_collision_frequency(t_t),
+                            model.wall_collision_frequency(t_t),
+                            s.contact.normal_restitution,
+                            s.wall.normal_restitution,
+                            &s,
+                            {slow, 0.0, 0.0}};
     return -find_effect("residual_acceleration")->theory_rates(face, state).bulk_energy[0] / (2.0 * slow);
   };
-  auto sloshing = [&](double t_t) { return std::numbers::pi * std::sqrt(5.0 * t_t / (3.0 * s.particles.mass)) / s.box.size.x(); };
+  auto sloshing = [&](double t_t) {
+    return std::numbers::pi * std::sqrt(5.0 * t_t / (3.0 * s.particles.mass)) / s.box.size.x();
+  };
   // dX/dt = V, dV/dt = -gamma V - omega^2 X from V = 1, X = 0, the rates at the DEM's T(t) (RK4).
   double x = 0.0, v = 1.0, worst = 0.0, worst_without_sloshing = 0.0, decay = 0.0;
   for (int k = 1; k < samples; ++k) {
@@ -72,8 +81,9 @@ TEST(DemVsTheory, CoherentFlowRelaxesAsTheJitterFacesSloshingMode) {
     worst = std::max(worst, std::abs(flow[k] - v));
     worst_without_sloshing = std::max(worst_without_sloshing, std::abs(flow[k] - std::exp(-decay)));
   }
-  std::printf("drift at 1.5 s: DEM %.3f, sloshing mode %.3f, decay alone %.3f; largest deviation %.3f (decay alone %.3f)\n",
-              flow.back(), v, std::exp(-decay), worst, worst_without_sloshing);
+  std::printf(
+      "drift at 1.5 s: DEM %.3f, sloshing mode %.3f, decay alone %.3f; largest deviation %.3f (decay alone %.3f)\n",
+      flow.back(), v, std::exp(-decay), worst, worst_without_sloshing);
   // Noise of the mean drift: sigma/sqrt(N R) over the drift, about 0.025 here.
   EXPECT_LT(worst, 0.08) << "DEM drift at 1.5 s " << flow.back() << ", the face's sloshing mode " << v;
   // The sloshing matters: a flow that only decayed would stay far above the DEM's by 1.5 s.

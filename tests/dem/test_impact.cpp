@@ -27,19 +27,22 @@ TEST(SoftContactFace, RestitutionHomogeneityAndGrossSliding) {
   for (bool wall : {false, true}) {
     // Hertz with the delta^{1/4} damping: e exactly (Antypov & Elliott 2011), at any angle that
     // does not turn a pair's normal much during the contact.
-    for (double t : {0.1, 1.0}) EXPECT_NEAR(dem::single_impact(s, wall, t).normal_restitution, 0.8, 0.005) << wall << " " << t;
+    for (double t : {0.1, 1.0})
+      EXPECT_NEAR(dem::single_impact(s, wall, t).normal_restitution, 0.8, 0.005) << wall << " " << t;
     // Half the friction at half the angle: the same beta (the spring's equations are homogeneous
     // in g_t and mu; the normal history differs only by the time step's share of it).
     Scenario half = s;
     half.contact.friction_coefficient = half.wall.friction_coefficient = 0.25;
     for (double t : {0.3, 1.2})
       EXPECT_NEAR(dem::single_impact(half, wall, 0.5 * t).tangential_restitution,
-                  dem::single_impact(s, wall, t).tangential_restitution, 5e-3) << wall << " " << t;
+                  dem::single_impact(s, wall, t).tangential_restitution, 5e-3)
+          << wall << " " << t;
   }
   // A wall does not turn: sliding from first touch to separation gives the Coulomb impulse
   // mu (1+e) m g_n, Walton's -1 + 1/chi (a soft pair gains normal speed at such angles).
   for (double chi : {3.0, 8.0})
-    EXPECT_NEAR(dem::single_impact(s, true, chi * 0.5 * 1.8 * stretch).tangential_restitution, -1.0 + 1.0 / chi, 5e-3) << chi;
+    EXPECT_NEAR(dem::single_impact(s, true, chi * 0.5 * 1.8 * stretch).tangential_restitution, -1.0 + 1.0 / chi, 5e-3)
+        << chi;
   // The curve: a sticking plateau, not Walton's beta_0 = 0.08 matched over the gas's impacts
   // but about -0.28, a maximum near chi = 0.55 (micro-slip; Maw, Barber & Fawcett 1976), then
   // the sliding branch.
@@ -88,7 +91,8 @@ TEST(SoftContactFace, TheoryWithTheMeasuredBetaAgainstTheDemGas) {
   const int realizations = 16;
   auto run = [&](std::vector<std::string> sets) {
     const Deviation d = theory_against_dem(hidden_effect_box(sets), realizations);
-    std::printf("%s: rms deviation, Walton %.4f, measured beta(chi) %.4f\n", sets.empty() ? "declared" : sets[0].c_str(), d.walton, d.soft);
+    std::printf("%s: rms deviation, Walton %.4f, measured beta(chi) %.4f\n",
+                sets.empty() ? "declared" : sets[0].c_str(), d.walton, d.soft);
     return d;
   };
   const Deviation sticking = run({"contact.friction_coefficient=2", "wall.friction_coefficient=2"});

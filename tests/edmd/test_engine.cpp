@@ -35,8 +35,7 @@ void run_conserving(edmd::Simulation& sim, std::uint64_t events, double toleranc
 }  // namespace
 
 TEST(Engine, ElasticSmoothSpheresConserveEnergyOverAMillionEvents) {
-  const Scenario s = scenario_from(periodic_gas(1000, 0.3, 1.0, -1.0, 1.0, 1.0),
-                                   {"initial.positions=\"lattice\""});
+  const Scenario s = scenario_from(periodic_gas(1000, 0.3, 1.0, -1.0, 1.0, 1.0), {"initial.positions=\"lattice\""});
   edmd::Simulation sim(s, initial_state(s, 1));
   run_conserving(sim, 1000000, 1e-10);
   EXPECT_GT(sim.statistics().pair_collisions, 300000u);
@@ -57,7 +56,8 @@ TEST(Engine, ElasticWallsKeepEverySphereInsideAndConserveEnergy) {
 [box]
 size = [0.30, 0.30, 0.40]
 boundary = "walls"
-)" + roughgas::testing::rubber_spheres(300) + R"([contact]
+)" + roughgas::testing::rubber_spheres(300) +
+                                   R"([contact]
 normal_restitution = 1.0
 tangential = "constant"
 tangential_restitution = 1.0
@@ -107,8 +107,7 @@ TEST(Engine, CollapseProtectionMakesQuickRepeatsElastic) {
 TEST(Engine, DenseVeryInelasticGasDoesNotCollapse) {
   // e = 0.1 at phi = 0.4 collapses without the TC model (McNamara & Young 1994); with the
   // default Hertz protection time the run completes.
-  const Scenario s =
-      scenario_from(periodic_gas(500, 0.4, 0.1, -1.0, 1.0, 0.5), {"initial.positions=\"lattice\""});
+  const Scenario s = scenario_from(periodic_gas(500, 0.4, 0.1, -1.0, 1.0, 0.5), {"initial.positions=\"lattice\""});
   edmd::Simulation sim(s, initial_state(s, 7));
   EXPECT_GT(sim.collapse_time(), 0.0);
   sim.run(0.5);
@@ -179,8 +178,9 @@ TEST(Engine, ResumedRunIsIdenticalToAnUninterruptedOne) {
 
 TEST(Engine, VelocityDependentRestitutionFollowsTheViscoelasticSeries) {
   // One head-on collision of two spheres: the restitution is eps(g) at the impact speed.
-  Scenario s = scenario_from(periodic_gas(2, 0.001, 1.0, -1.0, 0.0, 1.0, "[effects.velocity_dependent_restitution]\n"
-                                                                       "dissipation_time = 1e-5\n"),
+  Scenario s = scenario_from(periodic_gas(2, 0.001, 1.0, -1.0, 0.0, 1.0,
+                                          "[effects.velocity_dependent_restitution]\n"
+                                          "dissipation_time = 1e-5\n"),
                              {"edmd.collapse_time=0"});
   ParticleState st;
   const double g = 0.8;  // m/s

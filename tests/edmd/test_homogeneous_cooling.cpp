@@ -33,11 +33,12 @@ TEST_P(HomogeneousCooling, FollowsHaffWithTheTheoryTauAndRatio) {
   const double r_theory = kt::homogeneous_ratio(k);
   const bool smooth = c.beta == -1.0;
   // Start in the Maxwellian HCS ratio so the transient is short.
-  Scenario s = roughgas::testing::scenario_from(roughgas::testing::periodic_gas(c.particles, phi, c.e, c.beta, smooth ? 1.0 : r_theory, 1.0));
+  Scenario s = roughgas::testing::scenario_from(
+      roughgas::testing::periodic_gas(c.particles, phi, c.e, c.beta, smooth ? 1.0 : r_theory, 1.0));
   const double n = s.particles.count / s.box.size.prod();
   const double temperature0 = 2.0 / 3.0 * s.initial.translational_energy;
-  const double omega0 = kt::collision_frequency(n, s.particles.diameter, kt::contact_value(phi), temperature0,
-                                                s.particles.mass);
+  const double omega0 =
+      kt::collision_frequency(n, s.particles.diameter, kt::contact_value(phi), temperature0, s.particles.mass);
   const double tau = kt::haff_time(omega0, k);
   s.run.duration = 2.0 * tau;  // T_t falls ninefold
   // Kinetic theory is for instantaneous collisions: switch the TC model off, which with the
@@ -78,16 +79,12 @@ TEST_P(HomogeneousCooling, FollowsHaffWithTheTheoryTauAndRatio) {
 
 // Tolerances from theory notes §1: ED vs theory within about 1% at beta = +-1; for beta = 0
 // the Maxwellian ODE is 4% high in T_t, and its r (0.846, 0.574) exceeds DSMC's (0.798, 0.549).
-INSTANTIATE_TEST_SUITE_P(
-    TheoryNotesTable, HomogeneousCooling,
-    ::testing::Values(CoolingCase{0.8, -1.0, 0.0, 0.0, 0.015, 8000},    // Haff's smooth spheres
-                      CoolingCase{0.8, 1.0, 1.2445, 0.01, 0.015, 8000},  // perfectly rough
-                      CoolingCase{0.8, 0.0, 0.798, 0.04, 0.05, 8000},
-                      CoolingCase{0.9, 0.0, 0.549, 0.04, 0.05, 8000},
-                      CoolingCase{0.8, 0.5, 1.021, 0.04, 0.05, 8000}),
-    [](const ::testing::TestParamInfo<CoolingCase>& info) {
-      std::string name = "e" + std::to_string(static_cast<int>(std::lround(100 * info.param.e))) + "_beta" +
-                         std::to_string(static_cast<int>(std::lround(100 * info.param.beta)));
-      for (char& c : name) if (c == '-') c = 'm';
-      return name;
-    });
+INSTANTIATE_TEST_SUITE_P(TheoryNotesTable, HomogeneousCooling,
+                         ::testing::Values(CoolingCase{0.8, -1.0, 0.0, 0.0, 0.015, 8000},     // Haff's smooth spheres
+                                           CoolingCase{0.8, 1.0, 1.2445, 0.01, 0.015, 8000},  // perfectly rough
+                                           CoolingCase{0.8, 0.0, 0.798, 0.04, 0.05, 8000},
+                                           CoolingCase{0.9, 0.0, 0.549, 0.04, 0.05, 8000},
+                                           CoolingCase{0.8, 0.5, 1.021, 0.04, 0.05, 8000}),
+                         [](const ::testing::TestParamInfo<CoolingCase>& info) {
+                           return roughgas::testing::case_name({{"e", info.param.e}, {"beta", info.param.beta}});
+                         });

@@ -29,9 +29,9 @@ TEST(BoxModel, OdeSolutionMatchesTheExactSolutionInCollisionTime) {
     const auto k = cooling_coefficients(e, beta, s.particles.reduced_inertia());
     for (std::size_t i = 0; i < series.time.size(); ++i) {
       // s = int G sqrt(T_t) dt = (4/3) int omega dt = (4/3) N_pp.
-      const Temperatures exact = exact_temperatures(k, 2.0 / 3.0 * series.translational_energy[0],
-                                                    2.0 / 3.0 * series.rotational_energy[0],
-                                                    4.0 / 3.0 * series.collisions_particle[i]);
+      const Temperatures exact =
+          exact_temperatures(k, 2.0 / 3.0 * series.translational_energy[0], 2.0 / 3.0 * series.rotational_energy[0],
+                             4.0 / 3.0 * series.collisions_particle[i]);
       EXPECT_NEAR(2.0 / 3.0 * series.translational_energy[i] / exact.translational, 1.0, 1e-8) << e << " " << beta;
       EXPECT_NEAR(2.0 / 3.0 * series.rotational_energy[i] / exact.rotational, 1.0, 1e-8) << e << " " << beta;
     }
@@ -44,11 +44,13 @@ TEST(BoxModel, SmoothSpheresFollowHaffExactly) {
   const Series series = run(s);
   const double n = s.particles.count / s.box.size.prod();
   const double t0 = 2.0 / 3.0 * s.initial.translational_energy;
-  const double omega0 = collision_frequency(n, s.particles.diameter, contact_value(packing_fraction(s)), t0, s.particles.mass);
+  const double omega0 =
+      collision_frequency(n, s.particles.diameter, contact_value(packing_fraction(s)), t0, s.particles.mass);
   const double tau = 6.0 / ((1 - 0.8 * 0.8) * omega0);  // Haff, J. Fluid Mech. 134, 401 (1983)
   for (std::size_t i = 0; i < series.time.size(); ++i) {
-    EXPECT_NEAR(series.translational_energy[i] / (s.initial.translational_energy / std::pow(1 + series.time[i] / tau, 2)),
-                1.0, 1e-8);
+    EXPECT_NEAR(
+        series.translational_energy[i] / (s.initial.translational_energy / std::pow(1 + series.time[i] / tau, 2)), 1.0,
+        1e-8);
     EXPECT_DOUBLE_EQ(series.rotational_energy[i], s.initial.rotational_energy);  // no coupling
     EXPECT_NEAR(series.collisions_particle[i], omega0 * tau * std::log1p(series.time[i] / tau), 1e-7);
   }
@@ -67,8 +69,8 @@ Scenario walton_gas(double e, double beta0, double mu) {
 // Theory notes §3 (values verified there by Monte Carlo): e = 0.8, beta0 = 0.4: r = 1.161 (mu = 0.3),
 // 1.003 (0.5), 0.994 (1); e = 0.9: r = 0.590 (mu = 0.2), 0.728 (0.5). The notes round to 3 digits.
 TEST(BoxModel, WaltonHomogeneousRatiosOfTheTheoryNotes) {
-  for (auto [e, mu, r] : {std::tuple{0.8, 0.3, 1.161}, {0.8, 0.5, 1.003}, {0.8, 1.0, 0.994}, {0.9, 0.2, 0.590},
-                          {0.9, 0.5, 0.728}}) {
+  for (auto [e, mu, r] :
+       {std::tuple{0.8, 0.3, 1.161}, {0.8, 0.5, 1.003}, {0.8, 1.0, 0.994}, {0.9, 0.2, 0.590}, {0.9, 0.5, 0.728}}) {
     const HomogeneousCooling h = BoxModel(walton_gas(e, 0.4, mu)).homogeneous_cooling();
     EXPECT_NEAR(h.ratio, r, 1.5e-3) << "e " << e << " mu " << mu;
   }
@@ -118,8 +120,9 @@ TEST(Viscoelastic, SeriesCoefficients) {
 }
 
 TEST(Viscoelastic, CoolingLawExponentIsMinusFiveThirds) {
-  Scenario s = scenario_from(periodic_gas(1000, 0.05, 1.0, -1.0, 0.0, 1e5, "[effects.velocity_dependent_restitution]\n"
-                                                                          "dissipation_time = 2e-6\n"));
+  Scenario s = scenario_from(periodic_gas(1000, 0.05, 1.0, -1.0, 0.0, 1e5,
+                                          "[effects.velocity_dependent_restitution]\n"
+                                          "dissipation_time = 2e-6\n"));
   s.run.samples = 200;
   const Series series = run(s);
   const std::size_t n = series.time.size();
@@ -134,13 +137,13 @@ TEST(Viscoelastic, CoolingLawExponentIsMinusFiveThirds) {
   const double e_star = effective_modulus(s.contact.youngs_modulus, s.contact.poisson_ratio, s.contact.youngs_modulus,
                                           s.contact.poisson_ratio);
   const double kappa = viscoelastic_kappa(e_star, 0.5 * s.particles.radius(), 0.5 * s.particles.mass);
-  const double tau0 = viscoelastic_cooling_time(2e-6, kappa, nd * std::pow(s.particles.diameter, 2) *
-                                                                contact_value(packing_fraction(s)),
-                                                2.0 / 3.0 * s.initial.translational_energy, s.particles.mass);
+  const double tau0 = viscoelastic_cooling_time(
+      2e-6, kappa, nd * std::pow(s.particles.diameter, 2) * contact_value(packing_fraction(s)),
+      2.0 / 3.0 * s.initial.translational_energy, s.particles.mass);
   std::size_t j = 0;
   while (series.time[j] < 0.01 * tau0) ++j;
-  EXPECT_NEAR(series.translational_energy[j] / series.translational_energy[0], std::pow(1 + series.time[j] / tau0, -5.0 / 3.0),
-              2e-3);
+  EXPECT_NEAR(series.translational_energy[j] / series.translational_energy[0],
+              std::pow(1 + series.time[j] / tau0, -5.0 / 3.0), 2e-3);
 }
 
 // theory notes §5a: walls of the same (e, beta) act like extra collisions, omega -> omega + 2 nu_w,
@@ -149,7 +152,8 @@ TEST(BoxModel, WallsOfTheSameMaterialLeaveTheRatioUnchanged) {
   const std::string same_walls = R"(
 [box]
 size = [0.30, 0.30, 0.40]
-)" + roughgas::testing::rubber_spheres(57) + R"([contact]
+)" + roughgas::testing::rubber_spheres(57) +
+                                 R"([contact]
 normal_restitution = 0.8
 tangential_restitution = 0.2
 [initial]
@@ -173,8 +177,8 @@ duration = 5.0
 
 // The effect terms are Maxwellian averages; check them against sampled Maxwellian gases.
 TEST(Effects, DragTermsAreMaxwellianAveragesOfTheForces) {
-  const Scenario s = scenario_from(periodic_gas(10, 0.01, 0.8, 0.0, 0.7, 1.0,
-                                                "[effects.air_drag_linear]\n[effects.air_drag_quadratic]\n"));
+  const Scenario s = scenario_from(
+      periodic_gas(10, 0.01, 0.8, 0.0, 0.7, 1.0, "[effects.air_drag_linear]\n[effects.air_drag_quadratic]\n"));
   const ParticleSpec& p = s.particles;
   const double tt = 2.0 / 3.0 * s.initial.translational_energy, tr = 2.0 / 3.0 * s.initial.rotational_energy;
   const TheoryState state{tt, tr, 0.0, 0.0, 0.8, 0.8, &s};
@@ -208,8 +212,8 @@ TEST(Effects, RollingResistanceIsTheFluxWeightedTorqueWork) {
   // it stops it: loss min(mu_r R* m*(1+e) g_n |Omega_t|, (I/2)|Omega_t|^2/2) with R* = R/2,
   // m* = m/2; flux-weighted Monte Carlo, from nearly uncapped to fully capped.
   for (auto [mu_r, tr] : {std::pair{0.05, 0.7e-3}, {0.2, 0.1e-3}, {1.0, 1e-6}}) {
-    const Scenario s = scenario_from(periodic_gas(10, 0.01, 0.8, 0.0, 0.7, 1.0,
-                                                  fmt::format("[effects.rolling_resistance]\ncoefficient = {}\n", mu_r)));
+    const Scenario s = scenario_from(periodic_gas(
+        10, 0.01, 0.8, 0.0, 0.7, 1.0, fmt::format("[effects.rolling_resistance]\ncoefficient = {}\n", mu_r)));
     const ParticleSpec& p = s.particles;
     const double tt = 1e-3, omega = 10.0, e = 0.8;
     const TheoryState state{tt, tr, omega, 0.0, e, e, &s};
@@ -228,7 +232,8 @@ TEST(Effects, RollingResistanceIsTheFluxWeightedTorqueWork) {
                             0.25 * p.moment_of_inertia * rolling * rolling);
     }
     const double expected = -(omega / 3.0) * loss / weight;  // dT_r/dt = (omega/3) <dE_r>
-    const TemperatureRates got = find_effect("rolling_resistance")->theory_rates(*s.effect("rolling_resistance"), state);
+    const TemperatureRates got =
+        find_effect("rolling_resistance")->theory_rates(*s.effect("rolling_resistance"), state);
     EXPECT_NEAR(got.rotational / expected, 1.0, 0.01) << "mu_r " << mu_r << " T_r " << tr;
     EXPECT_EQ(got.translational, 0.0);
   }
@@ -241,7 +246,8 @@ Scenario jitter_box(const std::string& extra) {
   return scenario_from(R"(
 [box]
 size = [0.3, 0.3, 0.4]
-)" + roughgas::testing::rubber_spheres(57) + R"([contact]
+)" + roughgas::testing::rubber_spheres(57) +
+                       R"([contact]
 normal_restitution = 0.8
 [initial]
 translational_energy = 1e-3
@@ -301,7 +307,8 @@ TEST(Effects, ResidualAccelerationLimits) {
   {
     const double mach = 30.0, flow = 0.5 * mach * mach * t_t, v = mach * std::sqrt(t_t / m);
     const TemperatureRates r = rates(jitter, s, {flow, 0.0, 0.0}, e);
-    const double contact_rate = nu * std::sqrt(2.0 * std::numbers::pi * m / t_t) / area;  // nu_w per unit wall area and speed
+    const double contact_rate =
+        nu * std::sqrt(2.0 * std::numbers::pi * m / t_t) / area;  // nu_w per unit wall area and speed
     const double expected = (1.0 + e) * m * v * v * v * (reach.prod() / reach[0]) * contact_rate;
     EXPECT_NEAR(-r.bulk_energy[0] / expected, 1.0, 2.0 / (mach * mach));
     EXPECT_NEAR(1.5 * r.translational / ((1.0 - 0.5 * (1.0 - e)) * expected), 1.0, 3.0 / (mach * mach));
@@ -341,11 +348,13 @@ acceleration = 0.0
 correlation_time = 0.01
 )");
   const double nu = 2.0, t_t = 1e-3, flow = 1e-6 * 0.5 * t_t, q = s.particles.reduced_inertia(), beta = 0.3;
-  const TemperatureRates r = find_effect("residual_acceleration")->theory_rates(*s.effect("residual_acceleration"),
-                                                                                 {t_t, 0.6e-3, 5.0, nu, 0.8, 1.0, &s, {flow, 0.0, 0.0}});
+  const TemperatureRates r =
+      find_effect("residual_acceleration")
+          ->theory_rates(*s.effect("residual_acceleration"), {t_t, 0.6e-3, 5.0, nu, 0.8, 1.0, &s, {flow, 0.0, 0.0}});
   const Eigen::Vector3d reach = s.box.size.array() - s.particles.diameter;
   const double area = 2.0 * (reach.x() * reach.y() + reach.y() * reach.z() + reach.z() * reach.x());
-  const double rubbing = nu * 2.0 * (reach.x() * reach.y() + reach.x() * reach.z()) / area;  // hits on the y and z walls
+  const double rubbing =
+      nu * 2.0 * (reach.x() * reach.y() + reach.x() * reach.z()) / area;  // hits on the y and z walls
   const double eta = (1 + beta) * q / (1 + q), normal = 8.0 * 2.0 * (reach.y() * reach.z() / area) * nu * flow;
   const double spin = q * std::pow((1 + beta) / (1 + q), 2) * flow * rubbing;
   EXPECT_NEAR(-r.bulk_energy[0] / (normal + 2.0 * eta * flow * rubbing), 1.0, 1e-5);
@@ -362,7 +371,8 @@ TEST(BoxModel, JitterOnAnElasticGasAddsExactlyItsPower) {
   const Scenario s = scenario_from(R"(
 [box]
 size = [0.3, 0.3, 0.4]
-)" + roughgas::testing::rubber_spheres(57) + R"([contact]
+)" + roughgas::testing::rubber_spheres(57) +
+                                   R"([contact]
 normal_restitution = 1.0
 tangential = "constant"
 tangential_restitution = -1.0
@@ -383,7 +393,8 @@ correlation_time = 1e-5
   const Series out = run(s);
   const double power = s.particles.mass * 0.25 * 1e-5;
   for (std::size_t k = 0; k < out.time.size(); ++k) {
-    EXPECT_NEAR(out.translational_energy[k] - 1e-3, power * out.time[k], 1e-4 * power * out.time[k] + 1e-15) << out.time[k];
+    EXPECT_NEAR(out.translational_energy[k] - 1e-3, power * out.time[k], 1e-4 * power * out.time[k] + 1e-15)
+        << out.time[k];
     EXPECT_NEAR(out.rotational_energy[k], 0.6e-3, 1e-12);
   }
   // The flow is in the box's frame: its energy shows in the components, largest along the long
@@ -399,7 +410,8 @@ TEST(BoxModel, TabulatedWaltonAveragesMatchTheQuadrature) {
   const Scenario s = load_scenario(std::string(ROUGHGAS_SOURCE_DIR) + "/data/scenarios/drop57.toml");
   const BoxModel model(s);
   std::mt19937_64 rng(7);
-  std::uniform_real_distribution<double> log_theta(std::log(1e-3), std::log(1e3)), log_t(std::log(1e-9), std::log(1e-1));
+  std::uniform_real_distribution<double> log_theta(std::log(1e-3), std::log(1e3)),
+      log_t(std::log(1e-9), std::log(1e-1));
   for (int k = 0; k < 200; ++k) {
     const double t_t = std::exp(log_t(rng)), t_r = t_t * std::exp(log_theta(rng));
     const Derivatives d = model.derivatives(t_t, t_r);
@@ -420,20 +432,22 @@ TEST(BoxModel, TabulatedWaltonAveragesMatchTheQuadrature) {
 TEST(BoxModel, TabulatedViscoelasticAveragesMatchTheQuadrature) {
   // The second dissipation time reads the table the first built (one table per contact law).
   for (const double dissipation_time : {6e-4, 2.5e-4}) {
-    const Scenario s = load_scenario(std::string(ROUGHGAS_SOURCE_DIR) + "/data/scenarios/hidden_effect.toml",
-                                     {fmt::format("effects.velocity_dependent_restitution.dissipation_time={}", dissipation_time)});
+    const Scenario s =
+        load_scenario(std::string(ROUGHGAS_SOURCE_DIR) + "/data/scenarios/hidden_effect.toml",
+                      {fmt::format("effects.velocity_dependent_restitution.dissipation_time={}", dissipation_time)});
     const BoxModel model(s);
     const ParticleSpec& p = s.particles;
-    const double pair_kappa = viscoelastic_kappa(
-        effective_modulus(s.contact.youngs_modulus, s.contact.poisson_ratio, s.contact.youngs_modulus, s.contact.poisson_ratio),
-        0.5 * p.radius(), 0.5 * p.mass);
-    const double wall_kappa = viscoelastic_kappa(
-        effective_modulus(s.contact.youngs_modulus, s.contact.poisson_ratio, s.wall.youngs_modulus, s.wall.poisson_ratio),
-        p.radius(), p.mass);
+    const double pair_kappa = viscoelastic_kappa(effective_modulus(s.contact.youngs_modulus, s.contact.poisson_ratio,
+                                                                   s.contact.youngs_modulus, s.contact.poisson_ratio),
+                                                 0.5 * p.radius(), 0.5 * p.mass);
+    const double wall_kappa = viscoelastic_kappa(effective_modulus(s.contact.youngs_modulus, s.contact.poisson_ratio,
+                                                                   s.wall.youngs_modulus, s.wall.poisson_ratio),
+                                                 p.radius(), p.mass);
     const RestitutionLaw pair_eps = [&](double g) { return viscoelastic_restitution(g, dissipation_time, pair_kappa); };
     const RestitutionLaw wall_eps = [&](double g) { return viscoelastic_restitution(g, dissipation_time, wall_kappa); };
     std::mt19937_64 rng(11);
-    std::uniform_real_distribution<double> log_theta(std::log(1e-2), std::log(1e2)), log_t(std::log(1e-9), std::log(1e-2));
+    std::uniform_real_distribution<double> log_theta(std::log(1e-2), std::log(1e2)),
+        log_t(std::log(1e-9), std::log(1e-2));
     double worst = 0.0;
     for (int k = 0; k < 60; ++k) {
       const double t_t = std::exp(log_t(rng)), t_r = t_t * std::exp(log_theta(rng));
@@ -444,7 +458,8 @@ TEST(BoxModel, TabulatedViscoelasticAveragesMatchTheQuadrature) {
       const double dt = omega / 3.0 * pair.translational + 2.0 / 3.0 * nu * wall.translational;
       const double dr = omega / 3.0 * pair.rotational + 2.0 / 3.0 * nu * wall.rotational;
       const double scale = omega * (t_t + t_r);
-      worst = std::max({worst, std::abs(d.translational_temperature - dt) / scale, std::abs(d.rotational_temperature - dr) / scale});
+      worst = std::max(
+          {worst, std::abs(d.translational_temperature - dt) / scale, std::abs(d.rotational_temperature - dr) / scale});
       EXPECT_NEAR(d.translational_temperature, dt, 1e-6 * scale) << dissipation_time << " " << t_t << " " << t_r;
       EXPECT_NEAR(d.rotational_temperature, dr, 1e-6 * scale) << dissipation_time << " " << t_t << " " << t_r;
     }

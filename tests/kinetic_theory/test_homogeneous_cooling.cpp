@@ -2,6 +2,7 @@
 #include <gtest/gtest.h>
 
 #include "kinetic_theory/homogeneous_cooling.hpp"
+#include "tests/test_support.hpp"
 
 namespace kt = roughgas::kinetic_theory;
 
@@ -20,11 +21,15 @@ TEST_P(ReferenceTable, RatioAndSlowEigenvalue) {
   EXPECT_NEAR(kt::slow_eigenvalue(k), k.A - k.B * kt::homogeneous_ratio(k), 1e-12);
 }
 
-INSTANTIATE_TEST_SUITE_P(TheoryNotes, ReferenceTable,
-                         ::testing::Values(Row{0.8, -0.5, 0.4, 1.4471, 0.13787}, Row{0.8, 0.0, 0.4, 0.8460, 0.16929},
-                                           Row{0.8, 0.5, 0.4, 1.0429, 0.13865}, Row{0.8, 1.0, 0.4, 1.2445, 0.04010},
-                                           Row{0.9, 0.0, 0.4, 0.5738, 0.14067}, Row{1.0, 0.0, 0.4, 0.4000, 0.10204},
-                                           Row{0.8, 0.0, 2.0 / 3.0, 1.3874, 0.16675}));
+INSTANTIATE_TEST_SUITE_P(
+    TheoryNotes, ReferenceTable,
+    ::testing::Values(Row{0.8, -0.5, 0.4, 1.4471, 0.13787}, Row{0.8, 0.0, 0.4, 0.8460, 0.16929},
+                      Row{0.8, 0.5, 0.4, 1.0429, 0.13865}, Row{0.8, 1.0, 0.4, 1.2445, 0.04010},
+                      Row{0.9, 0.0, 0.4, 0.5738, 0.14067}, Row{1.0, 0.0, 0.4, 0.4000, 0.10204},
+                      Row{0.8, 0.0, 2.0 / 3.0, 1.3874, 0.16675}),
+    [](const ::testing::TestParamInfo<Row>& info) {
+      return roughgas::testing::case_name({{"e", info.param.e}, {"beta", info.param.beta}, {"q", info.param.q}});
+    });
 
 TEST(HaffTime, SmoothLimitIsHaff1983) {
   const double e = 0.8, omega0 = 3.0;

@@ -8,6 +8,7 @@
 #include <random>
 
 #include "core/collision_rules.hpp"
+#include "tests/test_support.hpp"
 #include "core/error.hpp"
 #include "core/scenario.hpp"
 #include "core/soft_tangential.hpp"
@@ -58,8 +59,9 @@ std::pair<Estimate, Estimate> monte_carlo(bool wall, const ContactLaw& l, double
       weight = std::max(0.0, -(a.velocity - c.velocity).dot(n));
       if (weight == 0) continue;
       const PairCollision out = collide_pair(a, c, n, b, b, l);
-      dt = 0.5 * b.mass * (out.first.velocity.squaredNorm() + out.second.velocity.squaredNorm() -
-                           a.velocity.squaredNorm() - c.velocity.squaredNorm());
+      dt = 0.5 * b.mass *
+           (out.first.velocity.squaredNorm() + out.second.velocity.squaredNorm() - a.velocity.squaredNorm() -
+            c.velocity.squaredNorm());
       dr = 0.5 * b.moment_of_inertia *
            (out.first.angular_velocity.squaredNorm() + out.second.angular_velocity.squaredNorm() -
             a.angular_velocity.squaredNorm() - c.angular_velocity.squaredNorm());
@@ -83,7 +85,8 @@ TEST(ImpactAverages, ConstantRestitutionIsHuthmannZippelius) {
     for (double beta : {-1.0, -0.3, 0.0, 0.4, 1.0}) {
       const auto k = cooling_coefficients(e, beta, q);
       const double tt = 1e-4, tr = 0.7e-4;
-      const EnergyChange d = mean_energy_change(pair_geometry(kSphere, tt, tr), law(e, TangentialModel::constant, beta));
+      const EnergyChange d =
+          mean_energy_change(pair_geometry(kSphere, tt, tr), law(e, TangentialModel::constant, beta));
       // (omega/3) <dE> = G [-A T^{3/2} + B T^{1/2} T_r] with G = (4/3) omega / sqrt(T): <dE> = 4(-A T + B T_r).
       EXPECT_NEAR(d.translational, 4 * (-k.A * tt + k.B * tr), 1e-13 * tt);
       EXPECT_NEAR(d.rotational, 4 * (k.B * tt - k.C * tr), 1e-13 * tt);
@@ -96,7 +99,8 @@ TEST(ImpactAverages, ConstantRestitutionAtTheWallIsTheNotesWallTerm) {
     for (double beta : {-1.0, 0.0, 0.5}) {
       const double tt = 2e-4, tr = 1e-4;
       const double eta = q * (1 + beta) / (1 + q);
-      const EnergyChange d = mean_energy_change(wall_geometry(kSphere, tt, tr), law(e, TangentialModel::constant, beta));
+      const EnergyChange d =
+          mean_energy_change(wall_geometry(kSphere, tt, tr), law(e, TangentialModel::constant, beta));
       // theory notes §5a: dT/dt = (2/3) nu_w <dE>.
       EXPECT_NEAR(d.translational, -(1 - e * e + 2 * eta - eta * eta) * tt + eta * eta / q * tr, 1e-13 * tt);
       EXPECT_NEAR(d.rotational, eta * eta / q * tt - 2 * eta / q * (1 - eta / (2 * q)) * tr, 1e-13 * tt);
@@ -126,7 +130,8 @@ TEST(ImpactAverages, TabulatedWaltonCurveReproducesWaltonsClosedForms) {
     tabulated.soft_tangential = std::make_shared<const SoftTangentialRestitution>(chi, beta);
     for (bool wall : {false, true})
       for (double theta : {0.1, 1.0, 10.0}) {
-        const ImpactGeometry g = wall ? wall_geometry(kSphere, 1e-4, theta * 1e-4) : pair_geometry(kSphere, 1e-4, theta * 1e-4);
+        const ImpactGeometry g =
+            wall ? wall_geometry(kSphere, 1e-4, theta * 1e-4) : pair_geometry(kSphere, 1e-4, theta * 1e-4);
         const EnergyChange a = mean_energy_change(g, walton), b = mean_energy_change(g, tabulated);
         // Relative to the energy exchanged: spin-rich, the translational net is a small difference.
         const double scale = std::abs(a.translational) + std::abs(a.rotational);
@@ -151,17 +156,22 @@ TEST(ImpactAverages, WaltonClosedFormMatchesTheQuadratureOverTheNormalSpeed) {
       for (bool wall : {false, true})
         for (double theta : {0.01, 1.0, 30.0}) {
           const ContactLaw walton = law(e, TangentialModel::coulomb, beta0, mu);
-          const ImpactGeometry g = wall ? wall_geometry(kSphere, 1e-4, theta * 1e-4) : pair_geometry(kSphere, 1e-4, theta * 1e-4);
-          const EnergyChange closed = mean_energy_change(g, walton), quadrature = mean_energy_change(g, walton, constant);
+          const ImpactGeometry g =
+              wall ? wall_geometry(kSphere, 1e-4, theta * 1e-4) : pair_geometry(kSphere, 1e-4, theta * 1e-4);
+          const EnergyChange closed = mean_energy_change(g, walton),
+                             quadrature = mean_energy_change(g, walton, constant);
           const double scale = std::abs(quadrature.translational) + std::abs(quadrature.rotational);
-          EXPECT_NEAR(closed.translational, quadrature.translational, 1e-9 * scale) << mu << " " << beta0 << " " << theta;
+          EXPECT_NEAR(closed.translational, quadrature.translational, 1e-9 * scale)
+              << mu << " " << beta0 << " " << theta;
           EXPECT_NEAR(closed.rotational, quadrature.rotational, 1e-9 * scale) << mu << " " << beta0 << " " << theta;
         }
 }
 
 TEST(ImpactAverages, SoftCurveFluxTableMatchesTheQuadrature) {
-  std::vector<double> chi, beta;  // the shape of the DEM contact's curve (dem/impact.hpp): -0.28 sticking, +0.27 at 0.55
-  for (double c = 0.01; c < 20.0; c *= 1.25) chi.push_back(c), beta.push_back(c < 0.55 ? -0.28 + 0.55 * c / 0.55 : std::min(0.27, -1.0 + 1.0 / c));
+  std::vector<double> chi,
+      beta;  // the shape of the DEM contact's curve (dem/impact.hpp): -0.28 sticking, +0.27 at 0.55
+  for (double c = 0.01; c < 20.0; c *= 1.25)
+    chi.push_back(c), beta.push_back(c < 0.55 ? -0.28 + 0.55 * c / 0.55 : std::min(0.27, -1.0 + 1.0 / c));
   const double e = 0.8;
   const RestitutionLaw constant = [e](double) { return e; };
   for (double mu : {0.01, 0.1, 0.5, 2.0, 10.0}) {
@@ -169,7 +179,8 @@ TEST(ImpactAverages, SoftCurveFluxTableMatchesTheQuadrature) {
     soft.soft_tangential = std::make_shared<const SoftTangentialRestitution>(chi, beta);
     for (bool wall : {false, true})
       for (double theta : {0.01, 0.3, 1.0, 30.0}) {
-        const ImpactGeometry g = wall ? wall_geometry(kSphere, 1e-4, theta * 1e-4) : pair_geometry(kSphere, 1e-4, theta * 1e-4);
+        const ImpactGeometry g =
+            wall ? wall_geometry(kSphere, 1e-4, theta * 1e-4) : pair_geometry(kSphere, 1e-4, theta * 1e-4);
         const EnergyChange table = mean_energy_change(g, soft), quadrature = mean_energy_change(g, soft, constant);
         const double scale = std::abs(quadrature.translational) + std::abs(quadrature.rotational);
         EXPECT_NEAR(table.translational, quadrature.translational, 3e-4 * scale) << mu << " " << wall << " " << theta;
@@ -197,10 +208,11 @@ TEST(ImpactAverages, WaltonPairMatchesTheNotesClosedForm) {
       const double eta_n = (1 + e) / 2, eta0 = q * (1 + beta0) / (2 * (1 + q));
       const double big_k = mu * (1 + e) * (1 + 1 / q) / (1 + beta0), k = big_k * std::sqrt(a / s);
       const double d = (1 + k * k) * (1 + k * k);
-      const double x = 2 * eta0 * s * std::pow(k, 4) / d +
-                       mu * eta_n * std::sqrt(a * s) * (std::atan(1 / k) + k * (1 - k * k) / d);
+      const double x =
+          2 * eta0 * s * std::pow(k, 4) / d + mu * eta_n * std::sqrt(a * s) * (std::atan(1 / k) + k * (1 - k * k) / d);
       const double y = 2 * eta0 * eta0 * s * std::pow(k, 4) / d + 2 * mu * mu * eta_n * eta_n * a / d;
-      const EnergyChange got = mean_energy_change(pair_geometry(kSphere, tt, tr), law(e, TangentialModel::coulomb, beta0, mu));
+      const EnergyChange got =
+          mean_energy_change(pair_geometry(kSphere, tt, tr), law(e, TangentialModel::coulomb, beta0, mu));
       EXPECT_NEAR(got.translational, -(1 - e * e) * tt - m * (a / s) * x + m * y, 1e-9 * tt) << mu << " " << ratio;
       EXPECT_NEAR(got.rotational, -m * (b / s) * x + (m / q) * y, 1e-9 * tt) << mu << " " << ratio;
     }
@@ -220,8 +232,8 @@ TEST_P(MonteCarlo, AveragesOfTheCollisionRuleAgree) {
   const auto [mt, mr] = monte_carlo(c.wall, c.law, tt, tr, 1000000);
   const EnergyChange d =
       mean_energy_change(c.wall ? wall_geometry(kSphere, tt, tr) : pair_geometry(kSphere, tt, tr), c.law);
-  std::printf("MC %+.5e +- %.1e (theory %+.5e), rot %+.5e +- %.1e (theory %+.5e)\n", mt.mean, mt.error,
-              d.translational, mr.mean, mr.error, d.rotational);
+  std::printf("MC %+.5e +- %.1e (theory %+.5e), rot %+.5e +- %.1e (theory %+.5e)\n", mt.mean, mt.error, d.translational,
+              mr.mean, mr.error, d.rotational);
   EXPECT_NEAR(d.translational, mt.mean, 5 * mt.error) << "MC " << mt.mean << " +- " << mt.error;
   EXPECT_NEAR(d.rotational, mr.mean, 5 * mr.error + 1e-12 * tt) << "MC " << mr.mean << " +- " << mr.error;
 }
@@ -232,4 +244,13 @@ INSTANTIATE_TEST_SUITE_P(Rules, MonteCarlo,
                                            McCase{false, law(0.9, TangentialModel::coulomb, 0.4, 0.15), 3.0},
                                            McCase{true, law(0.9, TangentialModel::constant, 0.2), 0.6},
                                            McCase{true, law(0.9, TangentialModel::coulomb, 0.4, 0.5), 0.62},
-                                           McCase{true, law(0.7, TangentialModel::coulomb, -0.2, 0.1), 2.0}));
+                                           McCase{true, law(0.7, TangentialModel::coulomb, -0.2, 0.1), 2.0}),
+                         [](const ::testing::TestParamInfo<McCase>& info) {
+                           const ContactLaw& l = info.param.law;
+                           const bool walton = l.tangential == TangentialModel::coulomb;
+                           return std::string(info.param.wall ? "wall_" : "pair_") +
+                                  (walton ? "walton_" : "constant_") +
+                                  roughgas::testing::case_name({{"e", l.normal_restitution},
+                                                                {"beta", l.tangential_restitution},
+                                                                {"mu", walton ? l.friction_coefficient : 0.0}});
+                         });

@@ -29,7 +29,7 @@ double late_ratio(const Series& s, double from) {
 
 struct PeriodicCase {
   double e, beta;
-  double mu;              // < 0: constant beta
+  double mu;               // < 0: constant beta
   double ratio_tolerance;  // relative, EDMD against theory (theory notes §1: 1% at beta = +-1)
 };
 
@@ -41,7 +41,8 @@ TEST_P(TheoryVsEdmdPeriodic, HaffTimeAndRatio) {
   const PeriodicCase c = GetParam();
   std::vector<std::string> set;
   if (c.mu >= 0) set = {"contact.tangential=\"coulomb\"", "contact.friction_coefficient=" + std::to_string(c.mu)};
-  Scenario s = roughgas::testing::scenario_from(roughgas::testing::periodic_gas(8000, 0.02, c.e, c.beta, 1.0, 1.0), set);
+  Scenario s =
+      roughgas::testing::scenario_from(roughgas::testing::periodic_gas(8000, 0.02, c.e, c.beta, 1.0, 1.0), set);
   s.edmd.collapse_time = 0.0;
   const kinetic_theory::HomogeneousCooling h = kinetic_theory::BoxModel(s).homogeneous_cooling();
   const bool smooth = c.beta == -1.0;
@@ -51,8 +52,8 @@ TEST_P(TheoryVsEdmdPeriodic, HaffTimeAndRatio) {
   const Series edmd = edmd::run(s, 0);
   const double tau_theory = fit_haff(theory.time, theory.translational_energy, 0.1 * h.haff_time, s.run.duration).tau;
   const double tau_edmd = fit_haff(edmd.time, edmd.translational_energy, 0.1 * h.haff_time, s.run.duration).tau;
-  std::printf("e = %.2f beta = %+.2f mu = %5.2f: tau theory %.5f s, EDMD %.5f s (%+.2f%%)", c.e, c.beta, c.mu, tau_theory,
-              tau_edmd, 100 * (tau_edmd / tau_theory - 1));
+  std::printf("e = %.2f beta = %+.2f mu = %5.2f: tau theory %.5f s, EDMD %.5f s (%+.2f%%)", c.e, c.beta, c.mu,
+              tau_theory, tau_edmd, 100 * (tau_edmd / tau_theory - 1));
   EXPECT_NEAR(tau_edmd / tau_theory, 1.0, 0.03);
   if (!smooth) {
     const double r_theory = late_ratio(theory, 1.5 * h.haff_time), r_edmd = late_ratio(edmd, 1.5 * h.haff_time);
@@ -71,11 +72,10 @@ INSTANTIATE_TEST_SUITE_P(Pairs, TheoryVsEdmdPeriodic,
                                            PeriodicCase{0.9, 0.0, -1.0, 0.06}, PeriodicCase{0.8, 0.5, -1.0, 0.04},
                                            PeriodicCase{0.8, 0.4, 0.5, 0.04}, PeriodicCase{0.9, 0.4, 0.2, 0.06}),
                          [](const ::testing::TestParamInfo<PeriodicCase>& info) {
-                           std::string name = "e" + std::to_string(std::lround(100 * info.param.e)) + "_beta" +
-                                              std::to_string(std::lround(100 * info.param.beta)) +
-                                              (info.param.mu >= 0 ? "_mu" + std::to_string(std::lround(100 * info.param.mu)) : "");
-                           for (char& c : name) if (c == '-') c = 'm';
-                           return name;
+                           return info.param.mu >= 0
+                                      ? roughgas::testing::case_name(
+                                            {{"e", info.param.e}, {"beta", info.param.beta}, {"mu", info.param.mu}})
+                                      : roughgas::testing::case_name({{"e", info.param.e}, {"beta", info.param.beta}});
                          });
 
 // The paper's box (30 x 30 x 40 cm, walls of the spheres' material but e_wall = 0.9), Walton
@@ -106,12 +106,14 @@ TEST_P(TheoryVsEdmdBox, CollisionRatioAndHaffTime) {
   const double ratio_edmd = pp / wall;
   const double rot_theory = theory.rotational_energy.back() / theory.translational_energy.back();
   const double rot_edmd = e_r.back() / e_t.back();
-  std::printf("%s: tau theory %.3f s, EDMD %.3f s (%+.1f%%); N_pp/N_wall theory %.3f, EDMD %.3f (%+.1f%%); "
-              "E_R/E_T at %.0f s theory %.3f, EDMD %.3f\n",
-              GetParam(), tau_theory, tau_edmd, 100 * (tau_edmd / tau_theory - 1), ratio_theory, ratio_edmd,
-              100 * (ratio_edmd / ratio_theory - 1), s.run.duration, rot_theory, rot_edmd);
+  std::printf(
+      "%s: tau theory %.3f s, EDMD %.3f s (%+.1f%%); N_pp/N_wall theory %.3f, EDMD %.3f (%+.1f%%); "
+      "E_R/E_T at %.0f s theory %.3f, EDMD %.3f\n",
+      GetParam(), tau_theory, tau_edmd, 100 * (tau_edmd / tau_theory - 1), ratio_theory, ratio_edmd,
+      100 * (ratio_edmd / ratio_theory - 1), s.run.duration, rot_theory, rot_edmd);
   EXPECT_NEAR(ratio_edmd / ratio_theory, 1.0, 0.05);
   EXPECT_NEAR(tau_edmd / tau_theory, 1.0, 0.08);
 }
 
-INSTANTIATE_TEST_SUITE_P(DropTower, TheoryVsEdmdBox, ::testing::Values("drop57", "drop88"));
+INSTANTIATE_TEST_SUITE_P(DropTower, TheoryVsEdmdBox, ::testing::Values("drop57", "drop88"),
+                         [](const ::testing::TestParamInfo<const char*>& info) { return std::string(info.param); });
