@@ -26,6 +26,8 @@ add_subdirectory(kinetic_theory)
 add_subdirectory(edmd)
 add_subdirectory(dem)
 add_subdirectory(compare)
+add_subdirectory(fit)
+add_subdirectory(cli)
 
 option(ROUGHGAS_TESTS "Build the test suite" ON)
 option(ROUGHGAS_BENCH "Build the benchmarks" ON)

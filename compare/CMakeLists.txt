@@ -1,14 +1,8 @@
 find_package(nlohmann_json 3 REQUIRED)
-add_library(roughgas_compare measured_data.cpp fit.cpp comparison.cpp report.cpp diagnosis.cpp synthetic.cpp)
+add_library(roughgas_compare measured_data.cpp fit.cpp comparison.cpp report.cpp synthetic.cpp)
 target_link_libraries(roughgas_compare PUBLIC roughgas_edmd roughgas_dem roughgas_kinetic_theory GSL::gsl
                                         nlohmann_json::nlohmann_json)
 target_compile_definitions(roughgas_compare PRIVATE ROUGHGAS_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 find_package(Threads REQUIRED)
 target_link_libraries(roughgas_compare PUBLIC Threads::Threads)
 
-add_executable(roughgas main.cpp)
-target_link_libraries(roughgas PRIVATE roughgas_compare CLI11::CLI11)
-target_compile_definitions(roughgas PRIVATE ROUGHGAS_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
-                                            ROUGHGAS_PYTHON="${ROUGHGAS_PYTHON}")
-# The README promises the binary at build/roughgas.
-set_target_properties(roughgas PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})

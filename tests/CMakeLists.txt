@@ -3,7 +3,7 @@ include(GoogleTest)
 
 function(roughgas_test name)
   add_executable(${name} ${ARGN})
-  target_link_libraries(${name} PRIVATE roughgas_compare GTest::gtest GTest::gtest_main)
+  target_link_libraries(${name} PRIVATE roughgas_fit GTest::gtest GTest::gtest_main)
   target_compile_definitions(${name} PRIVATE ROUGHGAS_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
                                              ROUGHGAS_BINARY_DIR="${PROJECT_BINARY_DIR}")
   # NO_PRETTY_VALUES: a case is named by its name generator, not by its bytes.
@@ -18,7 +18,8 @@ roughgas_test(test_kinetic_theory
   kinetic_theory/test_homogeneous_cooling.cpp
   kinetic_theory/test_impact_averages.cpp
   kinetic_theory/test_box_model.cpp)
-roughgas_test(test_compare compare/test_measured_data.cpp compare/test_fit_and_summary.cpp compare/test_diagnosis.cpp)
+roughgas_test(test_compare compare/test_measured_data.cpp compare/test_fit_and_summary.cpp)
+roughgas_test(test_fit fit/test_diagnosis.cpp)
 roughgas_test(test_dem dem/test_contacts.cpp dem/test_dem_vs_edmd.cpp dem/test_dem_vs_theory.cpp dem/test_impact.cpp)
 roughgas_test(test_theory_vs_edmd kinetic_theory/test_theory_vs_edmd.cpp)
 roughgas_test(test_edmd
@@ -34,8 +35,8 @@ add_test(NAME cli.edmd_drop57
 
 # The acceptance test of `roughgas fit`: DEM-generated data with a hidden effect (one ctest case
 # per effect, so they spread over the cores).
-add_executable(test_hidden_effect compare/test_hidden_effect.cpp)
-target_link_libraries(test_hidden_effect PRIVATE roughgas_compare GTest::gtest GTest::gtest_main)
+add_executable(test_hidden_effect fit/test_hidden_effect.cpp)
+target_link_libraries(test_hidden_effect PRIVATE roughgas_fit GTest::gtest GTest::gtest_main)
 target_compile_definitions(test_hidden_effect PRIVATE ROUGHGAS_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 # A case runs 2-10 min alone and up to twice that beside another on 2 cores: the limit guards
 # against a hang, not against a slow machine.

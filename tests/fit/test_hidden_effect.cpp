@@ -19,11 +19,12 @@
 #include <utility>
 #include <vector>
 
-#include "compare/diagnosis.hpp"
+#include "fit/report.hpp"
 #include "compare/synthetic.hpp"
 
 using namespace roughgas;
 using namespace roughgas::compare;
+using namespace roughgas::fit;
 
 namespace {
 

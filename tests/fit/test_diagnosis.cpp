@@ -9,7 +9,8 @@
 #include <functional>
 #include <random>
 
-#include "compare/diagnosis.hpp"
+#include "fit/gauss_newton.hpp"
+#include "fit/report.hpp"
 #include "compare/synthetic.hpp"
 #include "core/error.hpp"
 #include "dem/impact.hpp"
@@ -17,6 +18,7 @@
 
 using namespace roughgas;
 using namespace roughgas::compare;
+using namespace roughgas::fit;
 
 namespace {
 
@@ -96,7 +98,7 @@ TEST(Diagnosis, TheoryFitCarriesTheDemContactFace) {
   Scenario start = fit_scenario(data, truth);
   start.contact.normal_restitution = 0.9;
   start.contact.friction_coefficient = 0.2;
-  const FitResult r = fit(start, data, {}, theory_fit());
+  const FitResult r = fit_effects(start, data, {}, theory_fit());
   std::string table = fmt::format("chi2/dof {:.2f}:", r.chi2_per_dof);
   for (const auto& p : r.fitted) table += fmt::format(" {}={:.4g}+-{:.2g}", p.key, p.value, p.sigma);
   ASSERT_EQ(r.fitted[0].key, "contact.normal_restitution");
@@ -115,7 +117,7 @@ TEST(Diagnosis, CollisionCountsAreWeightedByTheirSigmaColumnOrPoissonOverN) {
   const Series s = kinetic_theory::run(dem::with_dem_contact_face(truth), data.time());
   for (double n : s.collisions_wall) data.columns["collisions_wall"].push_back(1.1 * n);
   const auto check = [&](const std::function<double(double)>& sigma_of) {
-    const FitResult r = fit(fit_scenario(data, truth), data, {}, theory_fit());
+    const FitResult r = fit_effects(fit_scenario(data, truth), data, {}, theory_fit());
     const std::vector<double>& counts = data["collisions_wall"];
     for (std::size_t i = 0; i < counts.size(); ++i)
       EXPECT_NEAR(r.residual.at("collisions_wall")[i] * sigma_of(counts[i]),
@@ -180,7 +182,7 @@ TEST(Diagnosis, TheoryFitRecoversWaltonsStickingRestitution) {
   ASSERT_EQ(start.contact.tangential_restitution, 0.4);
   FitOptions o = theory_fit();
   o.freed.insert("contact.tangential_restitution");
-  const FitResult r = fit(start, data, {}, o);
+  const FitResult r = fit_effects(start, data, {}, o);
   std::string table = fmt::format("chi2/dof {:.2f}:", r.chi2_per_dof);
   for (const auto& p : r.fitted) table += fmt::format(" {}={:.4g}+-{:.2g}", p.key, p.value, p.sigma);
   std::printf("%s\n", table.c_str());
@@ -284,7 +286,7 @@ TEST(Diagnosis, DifferenceGaussNewtonFindsHaffsLawFromItsOwnPoints) {
   EXPECT_GE(failed, 1);
 }
 
-// The correction's smoothing (compare/diagnosis.cpp, correction): a cubic where a cubic is within
+// The correction's smoothing (fit/correction.cpp, correction): a cubic where a cubic is within
 // the noise, and the lowest degree that is where it is not. Noise drawn from a seeded normal
 // distribution; the curves are analytic, so the bias left is known.
 TEST(Diagnosis, CorrectionSmoothingRaisesItsDegreeOnlyWhereTheCubicIsBiased) {
@@ -334,7 +336,7 @@ TEST(Diagnosis, ParticleModelFitRecoversTheGeneratingParameters) {
   Scenario start = fit_scenario(data, load_scenario(config, {"run.realizations=16"}));
   start.contact.normal_restitution = 0.9;  // away from the truth (0.8, 0.5)
   start.contact.friction_coefficient = 0.2;
-  const FitResult r = fit(start, data, {}, o);
+  const FitResult r = fit_effects(start, data, {}, o);
   std::string table =
       fmt::format("chi2/dof {:.2f}, fresh ensemble {:.2f}:", r.chi2_per_dof, r.verification.chi2_per_dof);
   for (const auto& p : r.fitted) table += fmt::format(" {}={:.4g}+-{:.2g}", p.key, p.value, p.sigma);

@@ -13,7 +13,7 @@
 #include <vector>
 
 #include "compare/comparison.hpp"
-#include "compare/diagnosis.hpp"
+#include "fit/report.hpp"
 #include "compare/synthetic.hpp"
 #include "core/error.hpp"
 #include "core/h5md.hpp"
@@ -182,15 +182,15 @@ struct FitCommandOptions {
 
 int fit_command(const FitCommandOptions& o) {
   if (o.list_effects) {
-    fmt::print("{}", roughgas::compare::effect_library_text());
+    fmt::print("{}", roughgas::fit::effect_library_text());
     return 0;
   }
   if (o.data.empty()) throw roughgas::InputError("fit: --data FILE is required (or --list-effects)");
   const roughgas::compare::MeasuredData data = roughgas::compare::read_measured_data(o.data);
   std::optional<roughgas::Scenario> config;
   if (!o.config.empty()) config = roughgas::load_scenario(o.config, o.overrides);
-  const roughgas::Scenario s = roughgas::compare::fit_scenario(data, config);
-  roughgas::compare::FitOptions options;
+  const roughgas::Scenario s = roughgas::fit::fit_scenario(data, config);
+  roughgas::fit::FitOptions options;
   options.model = o.model;
   options.progress = !o.quiet;
   options.max_effects = o.max_effects;
@@ -211,8 +211,8 @@ int fit_command(const FitCommandOptions& o) {
   }
   options.freed.insert(o.frees.begin(), o.frees.end());
   const auto start = std::chrono::steady_clock::now();
-  const roughgas::compare::Diagnosis d = roughgas::compare::diagnose(s, data, options);
-  roughgas::compare::write_diagnosis(d, data, o.output, ROUGHGAS_PYTHON);
+  const roughgas::fit::Diagnosis d = roughgas::fit::diagnose(s, data, options);
+  roughgas::fit::write_diagnosis(d, data, o.output, ROUGHGAS_PYTHON);
   if (!o.quiet) {
     fmt::print("inner model: {} ({})\n", d.baseline.model, d.model_choice);
     fmt::print("baseline ({}): chi2/dof = {:.2f}, rms relative error = {:.3f}\n", d.baseline.model,
@@ -239,7 +239,7 @@ int fit_command(const FitCommandOptions& o) {
         std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
   }
   // Printed even with --quiet: "selected: none" must not read as "the model fits".
-  fmt::print("{}", roughgas::compare::warnings_text(d));
+  fmt::print("{}", roughgas::fit::warnings_text(d));
   return 0;
 }
 

@@ -1,0 +1,378 @@
+#include "fit/diagnosis.hpp"
+
+#include <fmt/format.h>
+#include <fmt/ranges.h>
+
+#include <algorithm>
+#include <cmath>
+
+#include "core/effects.hpp"
+#include "fit/candidates.hpp"
+#include "fit/space_mapping.hpp"
+
+namespace roughgas::fit {
+
+bool is_particle_model(const FitOptions& o) { return o.model == "edmd" || o.model == "dem"; }
+
+namespace {
+
+// The scenario as the fit's surrogate sees it: [theory] dem_contact_face puts the DEM contact's
+// beta(chi) in place of Walton's rule; the EDMD's collisions are Walton's rule itself, so its
+// surrogate keeps that whatever the flag says.
+Scenario for_inner_model(const Scenario& s, const FitOptions& o) {
+  Scenario out = s;
+  if (o.model == "edmd") out.theory.dem_contact_face = false;
+  return out;
+}
+
+// The scenario and options a fit runs with: the inner model chosen, the surrogate's law set for
+// it, Walton's beta_0 held unless freed. The default EDMD's ensembles have at least
+// kDefaultEdmdRealizations runs: fewer (the paper's DEM averaged 4) carry the data's own noise
+// again into the comparison, and EDMD ensembles of a few hundred spheres take milliseconds.
+constexpr int kDefaultEdmdRealizations = 16;
+std::pair<Scenario, FitOptions> prepared(const Scenario& declared, const FitOptions& given) {
+  const FitOptions resolved = with_inner_model(declared, given);
+  Scenario scenario = for_inner_model(declared, resolved);
+  if (given.model == "auto" && resolved.model == "edmd")
+    scenario.run.realizations = std::max(scenario.run.realizations, kDefaultEdmdRealizations);
+  FitOptions options = holding_sticking_restitution(scenario, resolved);
+  return {std::move(scenario), std::move(options)};
+}
+
+}  // namespace
+
+FitOptions theory_of(const FitOptions& o) {
+  FitOptions t = o;
+  t.model = "theory";
+  return t;
+}
+
+FitResult fit_effects(const Scenario& declared, const MeasuredData& data, const std::vector<std::string>& effects,
+                      const FitOptions& given) {
+  const auto [scenario, options] = prepared(declared, given);
+  if (!is_particle_model(options)) return fit_surrogate(scenario, data, effects, options, nullptr);
+  FitResult start = fit_surrogate(scenario, data, effects, theory_of(options), nullptr);
+  return refine(start, scenario.contact, data, effects, options);
+}
+
+FitOptions holding_sticking_restitution(const Scenario& s, const FitOptions& given) {
+  FitOptions o = with_inner_model(s, given);
+  const std::string sticking = "contact.tangential_restitution";
+  for (const auto& key : o.freed)
+    if (key != sticking)
+      throw InputError(fmt::format("--free {}: not a parameter held by default; allowed {} (Walton's sticking beta_0)",
+                                   key, sticking));
+  if (s.contact.tangential != TangentialModel::coulomb) return o;  // the constant model's beta: fitted anyway
+  if (!o.freed.count(sticking)) {
+    if (!o.fixed.count(sticking)) o.fixed[sticking] = s.contact.tangential_restitution;
+    return o;
+  }
+  if (o.fixed.count(sticking)) throw InputError(fmt::format("--free {0} and --fix {0}: choose one", sticking));
+  if (o.model == "dem" || (o.model == "theory" && s.theory.dem_contact_face))
+    throw InputError(
+        fmt::format("--free {}: the {} does not read Walton's beta_0 (the DEM's tangential spring has none, and "
+                    "[theory] dem_contact_face puts its beta(chi) in place of Walton's rule); allowed with "
+                    "--model edmd, or theory without dem_contact_face",
+                    sticking, o.model == "dem" ? "DEM" : "theory with dem_contact_face"));
+  return o;
+}
+
+Scenario second_contact_start(const Scenario& s, const FitOptions& options) {
+  Scenario other = s;
+  other.contact.normal_restitution = s.contact.normal_restitution > 0.85 ? 0.7 : 0.95;
+  other.contact.friction_coefficient = s.contact.friction_coefficient > 0.3 ? 0.15 : 0.8;
+  if (!holding_sticking_restitution(s, options).fixed.count("contact.tangential_restitution"))
+    other.contact.tangential_restitution = s.contact.tangential_restitution > 0.0 ? -0.3 : 0.5;
+  return other;
+}
+
+std::pair<std::string, std::string> default_inner_model(const Scenario& s) {
+  if (s.theory.dem_contact_face)
+    return {"theory",
+            "the declared law is the DEM contact's beta(chi) ([theory] dem_contact_face), which the EDMD does "
+            "not run; --model dem fits the DEM itself"};
+  if (s.particles.count > kAutoEdmdParticles)
+    return {"theory",
+            fmt::format("{} spheres, more than the {} an EDMD ensemble fit runs by default; --model edmd fits "
+                        "them anyway",
+                        s.particles.count, kAutoEdmdParticles)};
+  return {"edmd", fmt::format("the exact hard-sphere model of the declared {} law at N = {}",
+                              s.contact.tangential == TangentialModel::coulomb ? "Coulomb (Walton)"
+                                                                               : "constant tangential restitution",
+                              s.particles.count)};
+}
+
+FitOptions with_inner_model(const Scenario& s, const FitOptions& given) {
+  FitOptions o = given;
+  if (o.model == "auto") o.model = default_inner_model(s).first;
+  return o;
+}
+
+namespace {
+
+// The measure the user reads of a fit, and of the fit it is compared with (fits_better).
+struct Judged {
+  double chi2_per_dof, rms;
+};
+std::pair<Judged, Judged> judged(const FitResult& a, const FitResult& b) {
+  const bool fresh = a.verification.done && b.verification.done;
+  const auto of = [&](const FitResult& r) {
+    return fresh ? Judged{r.verification.chi2_per_dof, r.verification.rms_relative_error}
+                 : Judged{r.chi2_per_dof, r.rms_relative_error};
+  };
+  return {of(a), of(b)};
+}
+
+RejectedEffect rejection(const std::string& effect, const FitResult& with, const FitResult& without) {
+  const auto [w, wo] = judged(with, without);
+  return {effect, wo.chi2_per_dof, w.chi2_per_dof, wo.rms, w.rms};
+}
+
+}  // namespace
+
+bool fits_better(const FitResult& with, const FitResult& without) {
+  const auto [w, wo] = judged(with, without);
+  return w.chi2_per_dof < wo.chi2_per_dof && w.rms <= wo.rms;
+}
+
+namespace {
+
+// What a diagnosis carries from one step to the next.
+struct Search {
+  const Scenario& scenario;  // prepared for the inner model
+  const MeasuredData& data;
+  const FitOptions& options;
+  bool particles;                   // the inner model is a particle model
+  std::vector<std::string> chosen;  // the effects in the current model
+  FitResult current;
+};
+
+// --candidates, else every effect of the library the cooling curves can tell apart: torsional
+// friction looks like rolling resistance there, clustering like a change of e.
+std::vector<std::string> candidate_effects(const FitOptions& options) {
+  std::vector<std::string> candidates = options.candidates;
+  if (candidates.empty())
+    for (const auto& e : effect_library())
+      if (e.name != "torsional_friction" && e.name != "clustering") candidates.push_back(e.name);
+  return candidates;
+}
+
+// The baseline: the theory from the declared contact law and from a second start (e and mu trade
+// off), the better refined into a particle-model fit where the inner model is one.
+FitResult baseline_fit(const Scenario& scenario, const MeasuredData& data, const FitOptions& options) {
+  const FitOptions theory = theory_of(options);
+  FitResult start = fit_surrogate(scenario, data, {}, theory, nullptr);
+  if (!options.fixed.count("contact.normal_restitution") || !options.fixed.count("contact.friction_coefficient")) {
+    FitResult second = fit_surrogate(second_contact_start(scenario, options), data, {}, theory, nullptr);
+    if (second.chi2 < start.chi2) start = std::move(second);
+  }
+  return is_particle_model(options) ? refine(start, scenario.contact, data, {}, options) : start;
+}
+
+// A round's candidates ranked against the model without them.
+struct Ranking {
+  FitResult reference;
+  std::optional<FitResult> best;
+  std::string best_name;
+  Tie tie;  // the candidates as good as the best within the threshold, each significant on its own
+};
+
+// For a particle model the candidates are fitted on the current correction (each effect by its
+// theory face) and measured against the current model refitted on that same correction, so that
+// what a candidate gains is its own and not the correction's shift between nearby parameters; the
+// winner is then refined with its particle face and compared in full. Judging every candidate by
+// an ensemble at its own fitted point instead fails: the surrogate's optimum is not the particle
+// model's to the precision of a BIC difference of 10, so nested candidates come out worse than the
+// model without them. Both are fitted by the generalized chi2 the BIC ranks them by (Aitken):
+// fitted by the weighted one, walls of their own gain in it and end above the model without them
+// in the BIC.
+Ranking rank_candidates(const Search& s, const std::vector<std::string>& candidates, bool first_round, Diagnosis& d) {
+  const Estimator ranking = s.particles ? Estimator::generalized : Estimator::weighted;
+  Ranking out{s.particles
+                  ? fit_surrogate(s.current.scenario, s.data, s.chosen, s.options, &s.current.correction, ranking)
+                  : s.current,
+              std::nullopt,
+              {},
+              {}};
+  std::vector<std::pair<std::string, FitResult>> ranked;
+  for (const auto& name : candidates) {
+    if (std::find(s.chosen.begin(), s.chosen.end(), name) != s.chosen.end()) continue;
+    std::vector<std::string> with = s.chosen;
+    with.push_back(name);
+    // From the current best fit and from the declared contact law (fit_from_both).
+    const EnsembleCorrection* on = s.particles ? &s.current.correction : nullptr;
+    FitResult r = fit_from_both(s.current.scenario, s.scenario.contact, s.data, with, s.options, on, ranking,
+                                "candidate " + name);
+    if (s.options.progress)
+      fmt::print(stderr, "  candidate {}: BIC {:.1f} (reference {:.1f})\n", name, r.bic, out.reference.bic);
+    if (first_round) {
+      d.candidates.push_back(r);
+      d.candidate_effects.push_back(name);
+    }
+    if (!out.best || r.bic < out.best->bic) {
+      out.best = r;
+      out.best_name = name;
+    }
+    ranked.emplace_back(name, std::move(r));
+  }
+  const std::optional<FitResult>& best = out.best;
+  out.tie = Tie{
+      {out.best_name}, {best ? best->bic : 0.0}, {best ? best->rms_relative_error : 0.0}, out.reference.bic, "ranking"};
+  for (const auto& [name, r] : ranked)
+    if (name != out.best_name && r.bic - best->bic <= s.options.significance_bic &&
+        out.reference.bic - r.bic > s.options.significance_bic) {
+      out.tie.effects.push_back(name);
+      out.tie.bic.push_back(r.bic);
+      out.tie.rms_relative_error.push_back(r.rms_relative_error);
+    }
+  return out;
+}
+
+// A particle model's round winner refined with its particle face (into r.best), and whether it is
+// still significant against the model without it.
+bool refined_winner_significant(const Search& s, Ranking& r) {
+  const Estimator ranking = Estimator::generalized;
+  std::vector<std::string> with = s.chosen;
+  with.push_back(r.best_name);
+  // Walls of their own start also from walls of the spheres' material (the current fit's values),
+  // where the candidate nests the model without it: the theory's Walton walls and the DEM's
+  // Hertz-Mindlin walls differ most where the walls differ from the spheres, and the surrogate's
+  // optimum can lie farther from the particle model's than the model without walls.
+  std::vector<AlternativeStart> starts;
+  if (r.best_name == "wall_dissipation") {
+    starts.push_back({walls_of_the_spheres(*r.best, s.current), "nested start"});
+    if (std::optional<AlternativeStart> a =
+            walls_apart_from_declared_spheres(s.current, s.scenario.contact, s.data, with, s.options))
+      starts.push_back(std::move(*a));
+  }
+  // And from the uncorrected theory's own fit with the effect: the correction was measured at the
+  // model without it, which can lie far from the data (Stokes drag at twice the test's strength:
+  // the baseline at rms 0.55, e near 0) where the particle model departs from the theory in ways
+  // that do not carry over to the truth; the theory alone, close to the particle model there,
+  // lands near it (DEM chi2/dof 1.20 there against 677 at the corrected optimum; 1.08 against
+  // 49.3 at the test's strength).
+  starts.push_back({fit_from_both(s.current.scenario, s.scenario.contact, s.data, with, theory_of(s.options), nullptr,
+                                  Estimator::weighted)
+                        .fitted,
+                    "theory's own optimum"});
+  r.best = refine(*r.best, s.scenario.contact, s.data, with, s.options, starts);
+  // Paired: the model without the effect refitted on the winner's own correction, so that the
+  // comparison does not see the ensemble noise between two corrections. Both refitted there, as
+  // in the ranking: the particle model at the refined point against a refitted model without the
+  // effect would charge the effect with the refinement's last rejected trials (walls of their
+  // own, hidden-effect data by the CLI: 84.3 at the refined point against 81.6 without them; both
+  // refitted, 50.2 against 70.5).
+  const FitResult paired = fit_surrogate(s.current.scenario, s.data, s.chosen, s.options, &r.best->correction, ranking);
+  const FitResult own = fit_surrogate(r.best->scenario, s.data, with, s.options, &r.best->correction, ranking);
+  if (s.options.progress)
+    fmt::print(stderr,
+               "  {} refined: BIC {:.1f} ({:.1f} refitted on its correction) against {:.1f} without it on the same "
+               "correction\n",
+               r.best_name, r.best->bic, own.bic, paired.bic);
+  return paired.bic - own.bic > s.options.significance_bic &&
+         strength_significant(*r.best, r.best_name, s.data, s.options);
+}
+
+// One round of forward selection; whether an effect was added and the residual still has
+// structure (the search goes on).
+bool selection_round(Search& s, const std::vector<std::string>& candidates, int round, Diagnosis& d) {
+  Ranking r = rank_candidates(s, candidates, round == 0, d);
+  // Selected only if significant: BIC lower by more than the threshold, strength non-zero.
+  if (!r.best || r.reference.bic - r.best->bic <= s.options.significance_bic ||
+      !strength_significant(*r.best, r.best_name, s.data, s.options))
+    return false;
+  if (s.particles && !refined_winner_significant(s, r)) return false;
+  // Never what leaves the fit worse than the model without it: the BIC of a particle model is
+  // judged on a shared correction, and what the user reads is a fresh ensemble (viscoelastic
+  // spheres selected beside a hidden rolling resistance took chi2/dof 0.49 -> 0.88).
+  if (!fits_better(*r.best, s.current)) {
+    d.rejected.push_back(rejection(r.best_name, *r.best, s.current));
+    if (s.options.progress)
+      fmt::print(stderr,
+                 "  {} not selected: the fit with it is not better (chi2/dof {:.2f} -> {:.2f}, rms {:.3f} -> {:.3f})\n",
+                 r.best_name, d.rejected.back().chi2_per_dof_without, d.rejected.back().chi2_per_dof_with,
+                 d.rejected.back().rms_without, d.rejected.back().rms_with);
+    return false;
+  }
+  if (r.tie.effects.size() > 1) d.ties.push_back(std::move(r.tie));
+  s.chosen.push_back(r.best_name);
+  d.selected_effects.push_back(r.best_name);
+  s.current = *r.best;
+  // Stop when the residual has no structure left.
+  return std::any_of(s.current.structure.begin(), s.current.structure.end(),
+                     [](const auto& structure) { return structure.systematic; });
+}
+
+// Backward elimination (stepwise selection, Efroymson 1960): with a later effect in, an earlier
+// one must still earn its place, refitted without it on the same correction. Two sinks that look
+// alike (Stokes drag and rolling resistance both drain translation and spin) can let the wrong
+// one in first and the right one second.
+void backward_elimination(Search& s, Diagnosis& d) {
+  for (std::size_t k = 0; s.chosen.size() >= 2 && k + 1 < s.chosen.size(); ++k) {
+    const std::string name = s.chosen[k];
+    std::vector<std::string> without = s.chosen;
+    without.erase(without.begin() + static_cast<std::ptrdiff_t>(k));
+    Scenario reduced_scenario = s.current.scenario;
+    std::erase_if(reduced_scenario.effects, [&](const EffectSpec& e) { return e.name == name; });
+    const FitResult reduced =
+        fit_surrogate(reduced_scenario, s.data, without, s.options, s.particles ? &s.current.correction : nullptr);
+    if (s.options.progress)
+      fmt::print(stderr, "  without {}: BIC {:.1f} against {:.1f} with it\n", name, reduced.bic, s.current.bic);
+    if (reduced.bic - s.current.bic > s.options.significance_bic) continue;
+    // Degenerate on these data: the effects kept explain what this one did.
+    std::vector<std::string> tied = without;
+    tied.push_back(name);
+    d.ties.push_back({std::move(tied),
+                      {reduced.bic, s.current.bic},
+                      {reduced.rms_relative_error, s.current.rms_relative_error},
+                      s.current.bic,
+                      "elimination"});
+    s.chosen = without;
+    std::erase(d.selected_effects, name);
+    s.current = s.particles ? refine(reduced, s.scenario.contact, s.data, s.chosen, s.options) : reduced;
+    k = static_cast<std::size_t>(-1);  // from the first again (the loop's ++k)
+  }
+}
+
+// The final model: the baseline where the selection leaves the fit no better than it, or where
+// the residual stays unexplained (the effects then reported as partial: what does not explain
+// the data is not a finding).
+void conclude(FitResult current, const MeasuredData& data, Diagnosis& d) {
+  if (!d.selected_effects.empty() && !fits_better(current, d.baseline)) {
+    for (const auto& name : d.selected_effects) d.rejected.push_back(rejection(name, current, d.baseline));
+    d.selected_effects.clear();
+    d.ties.clear();
+    current = d.baseline;
+  }
+  d.unexplained = unexplained_residual(current, data);
+  if (d.unexplained && !d.selected_effects.empty()) {
+    d.partial_effects = std::exchange(d.selected_effects, {});
+    d.partial_fit = std::move(current);
+    d.ties.clear();
+    current = d.baseline;
+  }
+  d.final_fit = current;
+}
+
+}  // namespace
+
+Diagnosis diagnose(const Scenario& declared, const MeasuredData& data, const FitOptions& given) {
+  const auto [scenario, options] = prepared(declared, given);
+  Diagnosis d;
+  d.model_choice =
+      given.model == "auto" ? "the default: " + default_inner_model(declared).second : "--model " + options.model;
+  if (is_particle_model(options))
+    d.model_choice += fmt::format("; ensembles of {} realizations", scenario.run.realizations);
+  d.declared_wall_restitution = scenario.wall.normal_restitution;
+  const std::vector<std::string> candidates = candidate_effects(options);
+  d.baseline = baseline_fit(scenario, data, options);
+  Search search{scenario, data, options, is_particle_model(options), {}, d.baseline};
+  for (int round = 0; round < options.max_effects; ++round)
+    if (!selection_round(search, candidates, round, d)) break;
+  backward_elimination(search, d);
+  conclude(std::move(search.current), data, d);
+  if (!search.particles) d.closure_bias = closure_bias(d.baseline, data);
+  return d;
+}
+
+}  // namespace roughgas::fit

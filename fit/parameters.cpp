@@ -1,0 +1,152 @@
+#include "fit/parameters.hpp"
+
+#include <algorithm>
+#include <filesystem>
+
+#include "core/effects.hpp"
+
+namespace roughgas::fit {
+
+// "effects.NAME.PARAM" -> {NAME, PARAM}; empty names for any other key.
+std::pair<std::string, std::string> effect_key(const std::string& key) {
+  if (key.rfind("effects.", 0) != 0) return {};
+  const auto dot = key.find('.', 8);
+  return {key.substr(8, dot - 8), dot == std::string::npos ? std::string() : key.substr(dot + 1)};
+}
+
+void set_key(Scenario& s, const std::string& key, double v) { key_value(s, key) = v; }
+
+bool walls_follow_contact(const Scenario& s) { return s.effect("wall_dissipation") == nullptr; }
+
+// The walls of the paper's DEM are of the spheres' material; wall_dissipation gives them their
+// own (every model reads them through wall_contact_law).
+void apply(Scenario& s, const std::vector<FittedParameter>& p, const FitOptions& o) {
+  for (const auto& [k, v] : o.fixed)
+    if (k.rfind("effects.", 0) != 0 || s.effect(effect_key(k).first)) set_key(s, k, v);
+  for (const auto& x : p) set_key(s, x.key, x.value);
+  if (walls_follow_contact(s)) {
+    const ContactLaw keep = s.wall;
+    s.wall = s.contact;
+    for (const char* k : {"normal_restitution", "tangential_restitution", "friction_coefficient"})
+      if (o.fixed.count(std::string("wall.") + k))
+        set_key(s, std::string("wall.") + k, o.fixed.at(std::string("wall.") + k));
+    s.wall.youngs_modulus = keep.youngs_modulus;
+    s.wall.poisson_ratio = keep.poisson_ratio;
+  }
+}
+
+// Bounded parameters enter the solver through smooth maps of the real line.
+double to_internal(const FittedParameter& p, double v) {
+  if (std::isinf(p.upper)) return std::log(v - p.lower + 1e-300);
+  const double u = std::clamp((v - p.lower) / (p.upper - p.lower), 1e-9, 1 - 1e-9);
+  return std::log(u / (1 - u));
+}
+double to_external(const FittedParameter& p, double x) {
+  if (std::isinf(p.upper)) return p.lower + std::exp(x);
+  return p.lower + (p.upper - p.lower) / (1 + std::exp(-x));
+}
+double derivative(const FittedParameter& p, double x) {
+  if (std::isinf(p.upper)) return std::exp(x);
+  const double s = 1 / (1 + std::exp(-x));
+  return (p.upper - p.lower) * s * (1 - s);
+}
+
+// Which parameters of an effect the fit frees: its strengths; the others would only make the
+// problem degenerate (a drag coefficient beside the gas density, a correlation time). For Newton
+// drag the sphere's C_D and C_M are known and the residual gas's density is not (an evacuated
+// drop capsule, a parabolic-flight cabin).
+bool is_free(const std::string& effect, const std::string& parameter) {
+  static const std::map<std::string, std::vector<std::string>> strengths = {
+      {"air_drag_linear", {"viscosity"}},
+      {"air_drag_quadratic", {"air_density"}},
+      {"rolling_resistance", {"coefficient"}},
+      {"torsional_friction", {"coefficient"}},
+      {"velocity_dependent_restitution", {"dissipation_time"}},
+      {"wall_dissipation", {"normal_restitution", "friction_coefficient"}},
+      {"residual_acceleration", {"acceleration", "stream_dissipation"}},
+      {"clustering", {"density_variance"}}};
+  const auto it = strengths.find(effect);
+  return it != strengths.end() && std::find(it->second.begin(), it->second.end(), parameter) != it->second.end();
+}
+
+// Parameters that only the theory's face of an effect has (closures of the surrogate), which the
+// particle models do not read (dem::ignored_keys).
+bool surrogate_only(const std::string& key) { return key == "effects.residual_acceleration.stream_dissipation"; }
+
+// The baseline's free parameters for the scenario's contact law, minus the fixed ones.
+std::vector<FittedParameter> baseline_parameters(const Scenario& s, const FitOptions& o) {
+  std::vector<FittedParameter> p;
+  auto add = [&](const std::string& key, double value, double lo, double hi) {
+    if (!o.fixed.count(key)) p.push_back({key, value, 0.0, lo, hi});
+  };
+  // From the scenario's values (fit_surrogate starts bounded ones just inside their ranges).
+  add("contact.normal_restitution", s.contact.normal_restitution, 0.0, 1.0);
+  if (s.contact.tangential == TangentialModel::coulomb)
+    add("contact.friction_coefficient", s.contact.friction_coefficient, 0.0, 5.0);
+  // Under Coulomb friction Walton's sticking beta_0, held unless freed (holding_sticking_restitution).
+  add("contact.tangential_restitution", s.contact.tangential_restitution, -1.0, 1.0);
+  add("initial.translational_energy", s.initial.translational_energy, 0.0, kInf);
+  add("initial.rotational_energy", std::max(s.initial.rotational_energy, 1e-3 * s.initial.translational_energy), 0.0,
+      kInf);
+  return p;
+}
+
+// How far inside its range a bounded parameter starts: 1e-3 of the range, or of the effect's
+// default where that is smaller. Of the range alone, a strength allowed over decades started far
+// from where its scan put it: walls of their own (friction up to 1e6) started sticking at 1e3
+// whatever their grid chose, a viscoelastic dissipation time at 1e-3 s or more.
+double start_inset(const FittedParameter& q) {
+  double scale = q.upper - q.lower;
+  const auto [effect, parameter] = effect_key(q.key);
+  if (const EffectInfo* info = effect.empty() ? nullptr : find_effect(effect))
+    for (const auto& par : info->parameters)
+      if (par.name == parameter && par.default_value > 0 && std::isfinite(par.default_value))
+        scale = std::min(scale, par.default_value);
+  return 1e-3 * scale;
+}
+
+namespace {
+
+// The data's first energies, brought to 3D by the observed degrees of freedom (NaN where the
+// data do not measure one).
+std::pair<double, double> first_energies_3d(const MeasuredData& d) {
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  return {d.has("translational_energy") ? d["translational_energy"].front() * 3.0 / d.observed_translational_dof : nan,
+          d.has("rotational_energy") ? d["rotational_energy"].front() * 3.0 / d.observed_rotational_dof : nan};
+}
+
+}  // namespace
+
+bool plausible_initial_energies(const Scenario& s, const MeasuredData& data) {
+  const auto [translational, rotational] = first_energies_3d(data);
+  const auto near = [](double energy, double measured) {
+    return !(std::isfinite(measured) && measured > 0) || (energy >= 1e-3 * measured && energy <= 1e3 * measured);
+  };
+  return near(s.initial.translational_energy, translational) && near(s.initial.rotational_energy, rotational);
+}
+
+Scenario fit_scenario(const MeasuredData& d, const std::optional<Scenario>& config) {
+  Scenario s;
+  if (config) {
+    s = *config;
+  } else {
+    // The paper's rubber and contact law as a starting point (data/scenarios/drop57.toml).
+    s.name = std::filesystem::path(d.path).stem().string();
+    s.source = d.path;
+    s.box.size = d.box;
+    s.particles = {d.particles, d.diameter, d.mass, d.moment_of_inertia};
+    s.contact.normal_restitution = 0.8;
+    s.contact.tangential = TangentialModel::coulomb;
+    s.contact.tangential_restitution = 0.4;
+    s.contact.friction_coefficient = 0.5;
+    s.run.realizations = 4;
+  }
+  s.data.file.clear();
+  const auto [translational, rotational] = first_energies_3d(d);
+  if (std::isfinite(translational)) s.initial.translational_energy = translational;
+  if (std::isfinite(rotational)) s.initial.rotational_energy = rotational;
+  s.run.duration = d.time().back();
+  return s;
+}
+
+}  // namespace roughgas::fit
