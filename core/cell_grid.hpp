@@ -1,9 +1,16 @@
 #pragma once
 // The 3 x 3 x 3 block of cells around a cell of a regular grid, with periodic wrap where the box
-// is periodic (and the axis has at least three cells, so no neighbour is visited twice).
+// is periodic (and the axis has at least three cells, so no neighbour is visited twice), and the
+// minimum image of a separation in a periodic box.
 #include <Eigen/Core>
+#include <cmath>
 
 namespace roughgas {
+
+// The periodic image of the separation dr nearest to zero, in a box of edges `box`.
+inline void minimum_image(Eigen::Vector3d& dr, const Eigen::Vector3d& box) {
+  for (int a = 0; a < 3; ++a) dr[a] -= box[a] * std::round(dr[a] / box[a]);
+}
 
 inline int cell_linear_index(const Eigen::Vector3i& c, const Eigen::Vector3i& cells) {
   return (c[2] * cells[1] + c[1]) * cells[0] + c[0];

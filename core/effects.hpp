@@ -1,14 +1,18 @@
 #pragma once
 // The library of physical effects beyond the baseline contact model. Each effect is one file in
-// core/effects/ holding its name, parameters (unit, default, allowed range), citation and its
-// faces: a kinetic-theory term now, DEM forces and EDMD forms where they exist. This table is
-// the single registry: the scenario parser, the theory, `fit --list-effects` and the diagnosis
-// all read it, so adding an effect is one file and one line in effects.cpp.
+// core/effects/ holding its name, parameters (unit, default, allowed range, what the fit does with
+// each), citation and its faces: its kinetic-theory rate terms, what `roughgas fit` needs (which
+// parameters it frees, how a candidate starts, the plausibility of a fitted value), and the
+// descriptions of its DEM and EDMD faces. This table is the single registry: the scenario
+// parser, the theory, the fit and `fit --list-effects` read it. The DEM's forces and contact
+// sub-models and the EDMD's collision-rule forms of an effect are set up in dem/engine.cpp and
+// edmd/engine.cpp by the effect's name.
 //
 // In a scenario an effect is switched on by its table, e.g.
 //   [effects.rolling_resistance]
 //   coefficient = 0.05
 #include <array>
+#include <limits>
 #include <map>
 #include <string>
 #include <string_view>
@@ -17,6 +21,14 @@
 namespace roughgas {
 
 struct Scenario;
+struct EffectSpec;
+
+// What `roughgas fit` does with a parameter of a candidate effect.
+enum class FitRole {
+  held,              // kept at its value: a drag coefficient beside the gas density, a correlation time
+  free,              // fitted: a strength of the effect
+  free_theory_only,  // fitted, but a closure of the theory's face alone, which the particle models do not read
+};
 
 struct EffectParameter {
   std::string name;
@@ -24,6 +36,16 @@ struct EffectParameter {
   double default_value;
   double minimum, maximum;  // allowed closed range (maximum may be +inf)
   std::string meaning;
+  // The fit's face of the parameter. The first free parameter is the effect's strength, whose
+  // log-spaced scan over its range gives a candidate its start.
+  FitRole fit = FitRole::held;
+  // Where a candidate starts the parameter in place of its default (NaN: the default).
+  double fit_start = std::numeric_limits<double>::quiet_NaN();
+  // Values of a second free parameter scanned beside the strength (a start at a bound has no
+  // gradient through the fit's bounded maps).
+  std::vector<double> start_scan = {};
+  // The fitted value against what is known of it, one line of report.md (null: nothing to say).
+  std::string (*plausibility)(double value, const EffectSpec& spec, const Scenario& scenario) = nullptr;
 };
 
 // What the kinetic theory knows about the gas when it asks an effect for its term.
@@ -50,8 +72,6 @@ struct TemperatureRates {
   double wall_collisions = 0.0;
 };
 
-struct EffectSpec;
-
 struct EffectInfo {
   std::string name;
   std::string summary;
@@ -63,6 +83,16 @@ struct EffectInfo {
   std::string theory_face;  // one line: how kinetic theory includes it
   std::string dem_face;     // one line: how the DEM includes it; empty: it does not
   std::string edmd_face;    // the same for the EDMD
+  // The fit's face of the effect.
+  bool default_candidate = true;             // offered by `roughgas fit` when --candidates names none
+  bool replaces_normal_restitution = false;  // its restitution law takes the place of contact.normal_restitution
+  // The walls no longer share the spheres' contact law: the effect has parameters
+  // normal_restitution and friction_coefficient of the walls, and no off switch that keeps the
+  // rest of the model as it is.
+  bool gives_walls_their_own_law = false;
+  // A candidate's starting points where a scan of its strength does not serve: values of its
+  // parameters, tried in order on the current model, the best kept (null: the scan).
+  std::vector<std::map<std::string, double>> (*start_grid)(const Scenario& current) = nullptr;
 };
 
 // An effect switched on in a scenario, every parameter resolved (defaults filled in).

@@ -72,8 +72,7 @@ std::vector<Eigen::Vector3d> random_positions(const Scenario& s, std::mt19937_64
     for_each_neighbour_cell(c, cells, reg.periodic, [&](int cell) {
       for (int j : grid[cell]) {
         Eigen::Vector3d dr = x - pos[j];
-        if (reg.periodic)
-          for (int a = 0; a < 3; ++a) dr[a] -= reg.box[a] * std::round(dr[a] / reg.box[a]);
+        if (reg.periodic) minimum_image(dr, reg.box);
         overlap = overlap || dr.squaredNorm() < d * d;
       }
     });

@@ -42,6 +42,16 @@ inline double viscoelastic_restitution(double impact_speed, double dissipation_t
   return viscoelastic_restitution_at_scale(impact_speed, viscoelastic_delta_scale(dissipation_time, kappa));
 }
 
+struct Scenario;
+
+// A kappa^{2/5} of a scenario's pair contacts (equal spheres: R_eff = R/2, m_eff = m/2) and of a
+// sphere on its walls' material (R, m), from [effects.velocity_dependent_restitution]; zero where
+// that effect is off (core/effects/velocity_dependent_restitution.cpp).
+struct ViscoelasticScales {
+  double pair = 0.0, wall = 0.0;
+};
+ViscoelasticScales viscoelastic_scales(const Scenario& s);
+
 // 1/tau0 = (2/5) sqrt(pi) 4^{11/10} Gamma(21/10) C1 A kappa^{2/5} n sigma^2 chi (T0/m)^{3/5}, the
 // first-order cooling rate of smooth viscoelastic spheres (theory notes §4, derived there and
 // re-derived from the flux-weighted moments <g^{11/5}>).

@@ -243,8 +243,7 @@ void Simulation::compute_forces() {
       for (int j = cell_head_[cell]; j >= 0; j = cell_next_[j]) {
         if (j <= i) continue;
         Eigen::Vector3d dr = x_[i] - x_[j];
-        if (periodic_)
-          for (int a = 0; a < 3; ++a) dr[a] -= box_[a] * std::round(dr[a] / box_[a]);
+        if (periodic_) minimum_image(dr, box_);
         if (dr.squaredNorm() < d2) pair_contact(i, j, dr);
       }
     });

@@ -36,16 +36,9 @@ Simulation::Simulation(const Scenario& s)
                        ? s.edmd.collapse_time
                        : pair_contact_time(s.particles, s.contact,
                                            std::sqrt(4.0 * s.initial.translational_energy / s.particles.mass));
-  if (const EffectSpec* v = s.effect("velocity_dependent_restitution")) {
-    dissipation_time_ = (*v)["dissipation_time"];
-    const double r = s.particles.radius(), m = s.particles.mass;
-    pair_kappa_ = viscoelastic_kappa(effective_modulus(s.contact.youngs_modulus, s.contact.poisson_ratio,
-                                                       s.contact.youngs_modulus, s.contact.poisson_ratio),
-                                     0.5 * r, 0.5 * m);
-    wall_kappa_ = viscoelastic_kappa(effective_modulus(s.contact.youngs_modulus, s.contact.poisson_ratio,
-                                                       s.wall.youngs_modulus, s.wall.poisson_ratio),
-                                     r, m);
-  }
+  const ViscoelasticScales scales = viscoelastic_scales(s);
+  pair_delta_scale_ = scales.pair;
+  wall_delta_scale_ = scales.wall;
 }
 
 Simulation::Simulation(const Scenario& s, const ParticleState& init) : Simulation(s) {
@@ -272,10 +265,10 @@ void Simulation::advance_particle(std::int32_t i) {
 
 // The contact law of one collision: the scenario's, with the viscoelastic restitution at this
 // impact speed when [effects.velocity_dependent_restitution] is on.
-ContactLaw Simulation::law_at(const ContactLaw& law, double impact_speed, double kappa) const {
-  if (dissipation_time_ <= 0.0) return law;
+ContactLaw Simulation::law_at(const ContactLaw& law, double impact_speed, double delta_scale) const {
+  if (delta_scale <= 0.0) return law;
   ContactLaw out = law;
-  out.normal_restitution = viscoelastic_restitution(impact_speed, dissipation_time_, kappa);
+  out.normal_restitution = viscoelastic_restitution_at_scale(impact_speed, delta_scale);
   return out;
 }
 
@@ -286,8 +279,7 @@ void Simulation::process_pair(std::int32_t i, std::int32_t j, Recorder* recorder
   Particle& a = particles_[i];
   Particle& b = particles_[j];
   Eigen::Vector3d dr = a.position - b.position;
-  if (periodic_)
-    for (int k = 0; k < 3; ++k) dr[k] -= box_[k] * std::round(dr[k] / box_[k]);
+  if (periodic_) minimum_image(dr, box_);
   assert(std::abs(dr.norm() - diameter_) < 1e-6 * diameter_ && "colliding spheres must touch");
   const Eigen::Vector3d n = dr.normalized();
   const bool protect = now_ - last_collision_[i] < collapse_time_ || now_ - last_collision_[j] < collapse_time_;
@@ -295,7 +287,7 @@ void Simulation::process_pair(std::int32_t i, std::int32_t j, Recorder* recorder
   const BodyInertia inertia = body_inertia(species_);
   const PairCollision out =
       collide_pair({a.velocity, angular_velocity_[i]}, {b.velocity, angular_velocity_[j]}, n, inertia, inertia,
-                   protect ? elastic : law_at(contact_, -(a.velocity - b.velocity).dot(n), pair_kappa_));
+                   protect ? elastic : law_at(contact_, -(a.velocity - b.velocity).dot(n), pair_delta_scale_));
   a.velocity = out.first.velocity;
   b.velocity = out.second.velocity;
   angular_velocity_[i] = out.first.angular_velocity;
@@ -322,7 +314,7 @@ void Simulation::process_wall(std::int32_t i, int wall, Recorder* recorder) {
   const bool protect = now_ - last_collision_[i] < collapse_time_;
   static const ContactLaw elastic = elastic_smooth_law();
   const WallCollision out = collide_wall({p.velocity, angular_velocity_[i]}, n, body_inertia(species_),
-                                         protect ? elastic : law_at(wall_law_, -p.velocity.dot(n), wall_kappa_));
+                                         protect ? elastic : law_at(wall_law_, -p.velocity.dot(n), wall_delta_scale_));
   p.velocity = out.body.velocity;
   angular_velocity_[i] = out.body.angular_velocity;
   ++p.collisions;
@@ -445,8 +437,7 @@ double Simulation::min_gap() const {
       for (std::int32_t j = cell_head_[cell]; j >= 0; j = cell_next_[j]) {
         if (static_cast<std::size_t>(j) <= i) continue;
         Eigen::Vector3d dr = x[i] - x[j];
-        if (periodic_)
-          for (int a = 0; a < 3; ++a) dr[a] -= box_[a] * std::round(dr[a] / box_[a]);
+        if (periodic_) minimum_image(dr, box_);
         gap = std::min(gap, dr.norm() - diameter_);
       }
     });

@@ -107,7 +107,7 @@ class Simulation {
   void predict_after_crossing(std::int32_t i, int axis, int direction);
   void schedule(std::int32_t i);
 
-  ContactLaw law_at(const ContactLaw& law, double impact_speed, double kappa) const;
+  ContactLaw law_at(const ContactLaw& law, double impact_speed, double delta_scale) const;
   void process_pair(std::int32_t i, std::int32_t j, Recorder* recorder);
   void process_wall(std::int32_t i, int wall, Recorder* recorder);
   void process_crossing(std::int32_t i);
@@ -118,7 +118,7 @@ class Simulation {
   ContactLaw contact_, wall_law_;
   // [effects.velocity_dependent_restitution]: e = eps(g_n) per collision (Schwager & Poeschel
   // 1998), with the dissipation time A and the kappa of each contact type; A = 0 when off.
-  double dissipation_time_ = 0.0, pair_kappa_ = 0.0, wall_kappa_ = 0.0;
+  double pair_delta_scale_ = 0.0, wall_delta_scale_ = 0.0;  // viscoelastic A kappa^{2/5}; 0: constant e
   bool periodic_;
   Eigen::Vector3d box_;
   double diameter_, diameter2_;

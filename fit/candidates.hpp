@@ -18,11 +18,13 @@ Scenario with_candidate(const Scenario& current, const std::string& name, const 
 bool strength_significant(const FitResult& r, const std::string& effect, const MeasuredData& data,
                           const FitOptions& options);
 
-// A wall_dissipation candidate's parameters moved to the nested point: the current fit's values,
-// and the walls' own restitution and friction equal to the spheres'.
-std::vector<FittedParameter> walls_of_the_spheres(const FitResult& candidate, const FitResult& current);
+// The parameters of a candidate `effect` that gives the walls their own law moved to the nested
+// point: the current fit's values, and the walls' own restitution and friction equal to the
+// spheres'.
+std::vector<FittedParameter> walls_of_the_spheres(const FitResult& candidate, const std::string& effect,
+                                                  const FitResult& current);
 
-// A wall_dissipation candidate's start with the spheres of the declared contact law held and the
+// Such a candidate's start with the spheres of the declared contact law held and the
 // walls and the initial energies fitted; none where the contact is held.
 std::optional<AlternativeStart> walls_apart_from_declared_spheres(const FitResult& current, const ContactLaw& declared,
                                                                   const MeasuredData& data,

@@ -147,13 +147,13 @@ struct Search {
   FitResult current;
 };
 
-// --candidates, else every effect of the library the cooling curves can tell apart: torsional
-// friction looks like rolling resistance there, clustering like a change of e.
+// --candidates, else every effect of the library the cooling curves can tell apart
+// (EffectInfo::default_candidate).
 std::vector<std::string> candidate_effects(const FitOptions& options) {
   std::vector<std::string> candidates = options.candidates;
   if (candidates.empty())
     for (const auto& e : effect_library())
-      if (e.name != "torsional_friction" && e.name != "clustering") candidates.push_back(e.name);
+      if (e.default_candidate) candidates.push_back(e.name);
   return candidates;
 }
 
@@ -239,8 +239,8 @@ bool refined_winner_significant(const Search& s, Ranking& r) {
   // Hertz-Mindlin walls differ most where the walls differ from the spheres, and the surrogate's
   // optimum can lie farther from the particle model's than the model without walls.
   std::vector<AlternativeStart> starts;
-  if (r.best_name == "wall_dissipation") {
-    starts.push_back({walls_of_the_spheres(*r.best, s.current), "nested start"});
+  if (find_effect(r.best_name)->gives_walls_their_own_law) {
+    starts.push_back({walls_of_the_spheres(*r.best, r.best_name, s.current), "nested start"});
     if (std::optional<AlternativeStart> a =
             walls_apart_from_declared_spheres(s.current, s.scenario.contact, s.data, with, s.options))
       starts.push_back(std::move(*a));

@@ -135,7 +135,8 @@ FitResult fit_surrogate(const Scenario& scenario, const MeasuredData& data, cons
   }
   // Viscoelastic spheres have no constant restitution: e(g) replaces it in every model, and a
   // free e would only be a dead parameter charged to the BIC.
-  if (p.base.effect("velocity_dependent_restitution"))
+  if (std::any_of(p.base.effects.begin(), p.base.effects.end(),
+                  [](const EffectSpec& e) { return find_effect(e.name)->replaces_normal_restitution; }))
     std::erase_if(p.params, [](const FittedParameter& q) { return q.key == "contact.normal_restitution"; });
   const std::size_t n = p.residual_count, k = p.params.size();
   if (n <= k) throw InputError(fmt::format("{}: {} data points cannot fix {} parameters", data.path, n, k));

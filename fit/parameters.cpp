@@ -16,7 +16,10 @@ std::pair<std::string, std::string> effect_key(const std::string& key) {
 
 void set_key(Scenario& s, const std::string& key, double v) { key_value(s, key) = v; }
 
-bool walls_follow_contact(const Scenario& s) { return s.effect("wall_dissipation") == nullptr; }
+bool walls_follow_contact(const Scenario& s) {
+  return std::none_of(s.effects.begin(), s.effects.end(),
+                      [](const EffectSpec& e) { return find_effect(e.name)->gives_walls_their_own_law; });
+}
 
 // The walls of the paper's DEM are of the spheres' material; wall_dissipation gives them their
 // own (every model reads them through wall_contact_law).
@@ -51,27 +54,29 @@ double derivative(const FittedParameter& p, double x) {
   return (p.upper - p.lower) * s * (1 - s);
 }
 
-// Which parameters of an effect the fit frees: its strengths; the others would only make the
-// problem degenerate (a drag coefficient beside the gas density, a correlation time). For Newton
-// drag the sphere's C_D and C_M are known and the residual gas's density is not (an evacuated
-// drop capsule, a parabolic-flight cabin).
-bool is_free(const std::string& effect, const std::string& parameter) {
-  static const std::map<std::string, std::vector<std::string>> strengths = {
-      {"air_drag_linear", {"viscosity"}},
-      {"air_drag_quadratic", {"air_density"}},
-      {"rolling_resistance", {"coefficient"}},
-      {"torsional_friction", {"coefficient"}},
-      {"velocity_dependent_restitution", {"dissipation_time"}},
-      {"wall_dissipation", {"normal_restitution", "friction_coefficient"}},
-      {"residual_acceleration", {"acceleration", "stream_dissipation"}},
-      {"clustering", {"density_variance"}}};
-  const auto it = strengths.find(effect);
-  return it != strengths.end() && std::find(it->second.begin(), it->second.end(), parameter) != it->second.end();
+namespace {
+
+// The library's parameter `key` names (effects.NAME.PARAM), or null.
+const EffectParameter* effect_parameter(const std::string& effect, const std::string& parameter) {
+  const EffectInfo* info = effect.empty() ? nullptr : find_effect(effect);
+  if (info)
+    for (const auto& par : info->parameters)
+      if (par.name == parameter) return &par;
+  return nullptr;
 }
 
-// Parameters that only the theory's face of an effect has (closures of the surrogate), which the
-// particle models do not read (dem::ignored_keys).
-bool surrogate_only(const std::string& key) { return key == "effects.residual_acceleration.stream_dissipation"; }
+}  // namespace
+
+bool is_free(const std::string& effect, const std::string& parameter) {
+  const EffectParameter* par = effect_parameter(effect, parameter);
+  return par && par->fit != FitRole::held;
+}
+
+bool surrogate_only(const std::string& key) {
+  const auto [effect, parameter] = effect_key(key);
+  const EffectParameter* par = effect_parameter(effect, parameter);
+  return par && par->fit == FitRole::free_theory_only;
+}
 
 // The baseline's free parameters for the scenario's contact law, minus the fixed ones.
 std::vector<FittedParameter> baseline_parameters(const Scenario& s, const FitOptions& o) {

@@ -37,6 +37,15 @@ nlohmann::json structure_json(const FitResult& r) {
   return j;
 }
 
+// What the library says of an effect's fitted parameter (EffectParameter::plausibility).
+std::string effect_note(const std::string& effect, const std::string& parameter, double value, const Scenario& s) {
+  const EffectSpec* spec = s.effect(effect);
+  if (const EffectInfo* info = find_effect(effect); info && spec)
+    for (const auto& par : info->parameters)
+      if (par.name == parameter && par.plausibility) return par.plausibility(value, *spec, s);
+  return {};
+}
+
 // The fitted values against what is known of them, one line each.
 std::string plausibility(const Diagnosis& d) {
   std::ostringstream out;
@@ -68,20 +77,8 @@ std::string plausibility(const Diagnosis& d) {
             "the walls share it, but the scenario's sphere-wall restitution is {:.3g}: the walls then dissipate {}",
             d.declared_wall_restitution,
             v < d.declared_wall_restitution ? "more than that says" : "less than that says");
-      else if (p.key == "effects.air_drag_linear.viscosity")
-        note = fmt::format("{:.3g} times the viscosity of air at 20 C (1.81e-5 Pa s)", v / 1.81e-5);
-      else if (p.key == "effects.air_drag_quadratic.air_density")
-        note =
-            fmt::format("{:.3g} times the density of air at 1 atm (1.2 kg/m3); a drop capsule is evacuated", v / 1.2);
-      else if (p.key == "effects.residual_acceleration.acceleration")
-        note = fmt::format(
-            "{:.3g} g (drop towers about 1e-6 g, parabolic flights up to 1e-2 g) at a correlation time of {:.3g} s: "
-            "a jitter power m a^2 t_j of {:.3g} W per sphere",
-            v / 9.81, r->scenario.effect("residual_acceleration")->parameters.at("correlation_time"),
-            r->scenario.particles.mass * v * v *
-                r->scenario.effect("residual_acceleration")->parameters.at("correlation_time"));
-      else if (p.key == "effects.rolling_resistance.coefficient")
-        note = "rolling friction of rubber: of order 0.01-0.1 (theory notes: about 0.05)";
+      else if (const auto [effect, parameter] = effect_key(p.key); !effect.empty())
+        note = effect_note(effect, parameter, v, r->scenario);
       if (!note.empty()) out << fmt::format("- {} {} = {:.4g}: {}\n", which, p.key, v, note);
     }
   }

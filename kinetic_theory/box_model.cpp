@@ -103,17 +103,9 @@ BoxModel::BoxModel(const Scenario& s) : scenario_(s), pair_law_(s.contact), wall
     wall_rate_ *= 1.0 + 4.0 * phi * chi;
   }
   if (const EffectSpec* c = s.effect("clustering")) pair_rate_ *= 1.0 + (*c)["density_variance"];
-  if (const EffectSpec* v = s.effect("velocity_dependent_restitution")) {
-    const double a = (*v)["dissipation_time"];
-    const double pair_kappa = viscoelastic_kappa(effective_modulus(s.contact.youngs_modulus, s.contact.poisson_ratio,
-                                                                   s.contact.youngs_modulus, s.contact.poisson_ratio),
-                                                 0.5 * p.radius(), 0.5 * p.mass);
-    const double wall_kappa = viscoelastic_kappa(effective_modulus(s.contact.youngs_modulus, s.contact.poisson_ratio,
-                                                                   s.wall.youngs_modulus, s.wall.poisson_ratio),
-                                                 p.radius(), p.mass);
-    pair_delta_scale_ = viscoelastic_delta_scale(a, pair_kappa);
-    wall_delta_scale_ = viscoelastic_delta_scale(a, wall_kappa);
-  }
+  const ViscoelasticScales scales = viscoelastic_scales(s);
+  pair_delta_scale_ = scales.pair;
+  wall_delta_scale_ = scales.wall;
   pair_table_ = shared_table(p, false, pair_law_, pair_delta_scale_ > 0.0);
   wall_table_ = shared_table(p, true, wall_law_, wall_delta_scale_ > 0.0);
   for (const auto& e : s.effects)

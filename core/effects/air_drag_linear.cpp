@@ -1,4 +1,7 @@
 // Stokes drag of the surrounding gas on translation and rotation.
+#include <fmt/format.h>
+
+#include <limits>
 #include <numbers>
 
 #include "core/effects.hpp"
@@ -7,6 +10,10 @@
 namespace roughgas {
 
 namespace {
+
+std::string plausible_viscosity(double v, const EffectSpec&, const Scenario&) {
+  return fmt::format("{:.3g} times the viscosity of air at 20 C (1.81e-5 Pa s)", v / 1.81e-5);
+}
 
 TemperatureRates theory(const EffectSpec& spec, const TheoryState& s) {
   const ParticleSpec& p = s.scenario->particles;
@@ -24,7 +31,16 @@ EffectInfo air_drag_linear_effect() {
   return {"air_drag_linear",
           "Stokes drag of the residual gas on translation and rotation (low Reynolds number)",
           "Stokes, Trans. Camb. Phil. Soc. 9, 8 (1851); Lamb, Hydrodynamics (1932) §334",
-          {{"viscosity", "Pa s", 1.81e-5, 0.0, 1.0, "dynamic viscosity of the gas (air at 20 C: 1.81e-5)"}},
+          {{"viscosity",
+            "Pa s",
+            1.81e-5,
+            0.0,
+            1.0,
+            "dynamic viscosity of the gas (air at 20 C: 1.81e-5)",
+            FitRole::free,
+            std::numeric_limits<double>::quiet_NaN(),
+            {},
+            plausible_viscosity}},
           theory,
           "dT_t/dt -= (6 pi mu d/m) T_t, dT_r/dt -= (16 pi mu R^3/I) T_r",
           "body force -6 pi mu R v and torque -8 pi mu R^3 w on every sphere",

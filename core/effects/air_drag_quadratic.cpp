@@ -1,4 +1,7 @@
 // Quadratic (Newton) drag of the surrounding gas on translation and rotation.
+#include <fmt/format.h>
+
+#include <limits>
 #include <cmath>
 #include <numbers>
 
@@ -10,6 +13,12 @@ namespace roughgas {
 namespace {
 
 // <|x|^3> of a Maxwellian 3-vector with <x_i^2> = s2: 8 sqrt(2/pi) s2^{3/2}.
+// The sphere's C_D and C_M are known; the residual gas's density is not (an evacuated drop
+// capsule, a parabolic-flight cabin): the fit frees the density alone.
+std::string plausible_density(double v, const EffectSpec&, const Scenario&) {
+  return fmt::format("{:.3g} times the density of air at 1 atm (1.2 kg/m3); a drop capsule is evacuated", v / 1.2);
+}
+
 TemperatureRates theory(const EffectSpec& spec, const TheoryState& s) {
   const ParticleSpec& p = s.scenario->particles;
   const double rho = spec["air_density"], c_d = spec["drag_coefficient"], c_m = spec["moment_coefficient"];
@@ -29,7 +38,16 @@ EffectInfo air_drag_quadratic_effect() {
           "Newton drag of the residual gas, force (1/2) rho C_D pi R^2 v^2 and torque (1/2) rho C_M R^5 w^2",
           "Newton drag, e.g. Clift, Grace & Weber, Bubbles, Drops and Particles (1978); rotating sphere: "
           "Sawatzki, Acta Mech. 9, 159 (1970)",
-          {{"air_density", "kg m-3", 1.2, 0.0, 1e3, "density of the gas (air at 20 C, 1 atm: 1.2)"},
+          {{"air_density",
+            "kg m-3",
+            1.2,
+            0.0,
+            1e3,
+            "density of the gas (air at 20 C, 1 atm: 1.2)",
+            FitRole::free,
+            std::numeric_limits<double>::quiet_NaN(),
+            {},
+            plausible_density},
            {"drag_coefficient", "1", 0.5, 0.0, 10.0, "C_D of a sphere (about 0.5 at Re 1e3-1e5)"},
            {"moment_coefficient", "1", 0.35, 0.0, 10.0,
             "C_M of a rotating sphere (Sawatzki: 6.45/sqrt(Re_w) + 32.1/Re_w, 0.35 at Re_w = 500)"}},

@@ -5,14 +5,16 @@
 namespace roughgas {
 
 EffectInfo clustering_effect() {
-  return {"clustering",
-          "Density fluctuations raise the pair collision rate by 1 + <dn^2>/n^2",
-          "Goldhirsch & Zanetti, PRL 70, 1619 (1993); theory notes §5f",
-          {{"density_variance", "1", 0.1, 0.0, 10.0, "<dn^2>/n^2 of the number density"}},
-          nullptr,
-          "multiplies the pair collision frequency by 1 + <dn^2>/n^2",
-          "",
-          ""};
+  EffectInfo info{"clustering",
+                  "Density fluctuations raise the pair collision rate by 1 + <dn^2>/n^2",
+                  "Goldhirsch & Zanetti, PRL 70, 1619 (1993); theory notes §5f",
+                  {{"density_variance", "1", 0.1, 0.0, 10.0, "<dn^2>/n^2 of the number density", FitRole::free}},
+                  nullptr,
+                  "multiplies the pair collision frequency by 1 + <dn^2>/n^2",
+                  "",
+                  ""};
+  info.default_candidate = false;  // from the cooling curves alone it is a change of e
+  return info;
 }
 
 }  // namespace roughgas

@@ -1,4 +1,6 @@
 // Residual acceleration (g-jitter) of the container, acting on the gas through its walls.
+#include <fmt/format.h>
+
 #include <cmath>
 #include <limits>
 #include <numbers>
@@ -96,25 +98,56 @@ TemperatureRates theory(const EffectSpec& spec, const TheoryState& s) {
   return out;
 }
 
+std::string plausible_acceleration(double a, const EffectSpec& spec, const Scenario& s) {
+  const double t_j = spec["correlation_time"];
+  return fmt::format(
+      "{:.3g} g (drop towers about 1e-6 g, parabolic flights up to 1e-2 g) at a correlation time of {:.3g} s: "
+      "a jitter power m a^2 t_j of {:.3g} W per sphere",
+      a / 9.81, t_j, s.particles.mass * a * a * t_j);
+}
+
 }  // namespace
 
 EffectInfo residual_acceleration_effect() {
-  return {"residual_acceleration",
-          "Residual acceleration of the container (g-jitter), feeding energy through the walls",
-          "this work (theory face); drop tower 1e-6 g, parabolic flight up to 0.1 g: seed paper §2",
-          {{"acceleration", "m s-2", 9.81e-6, 0.0, 100.0, "rms magnitude of the container's acceleration"},
-           {"correlation_time", "s", std::numeric_limits<double>::infinity(), 1e-9,
-            std::numeric_limits<double>::infinity(), "correlation time of the jitter (inf: a constant acceleration)"},
-           {"stream_dissipation", "1", 0.0, 0.0, 1.0,
-            "share of the heat made by the walls from the flow that pair collisions dissipate before it is thermal (0: "
-            "the dilute limit)"}},
-          theory,
-          "centre-of-mass flow E_i as a state: dE_i/dt = (m a^2/3) t_j/(1 + g_i t_j + (pi c t_j/L_i)^2) - (wall "
-          "relaxation of a "
-          "drifting Maxwellian, any Mach number); heat: what the walls do not dissipate, less stream_dissipation; "
-          "observed E_T = 3 T_t/2 + sum E_i",
-          "uniform body force m a(t) (steady along -z, or an Ornstein-Uhlenbeck jitter)",
-          ""};
+  return {
+      "residual_acceleration",
+      "Residual acceleration of the container (g-jitter), feeding energy through the walls",
+      "this work (theory face); drop tower 1e-6 g, parabolic flight up to 0.1 g: seed paper §2",
+      {{"acceleration",
+        "m s-2",
+        9.81e-6,
+        0.0,
+        100.0,
+        "rms magnitude of the container's acceleration",
+        FitRole::free,
+        std::numeric_limits<double>::quiet_NaN(),
+        {},
+        plausible_acceleration},
+       // The library's default is a steady field, which a confined gas only settles in (no
+       // heating, nothing to fit). Jitter faster than the wall relaxation (1/gamma_i, about
+       // 0.3 s here) and the samples heats by its low-frequency power m a^2 t_j alone, so a
+       // fit's candidate is white jitter of 0.01 s and the fitted acceleration measures that
+       // power (report: "power").
+       {"correlation_time", "s", std::numeric_limits<double>::infinity(), 1e-9, std::numeric_limits<double>::infinity(),
+        "correlation time of the jitter (inf: a constant acceleration)", FitRole::held, 0.01},
+       // A dimensionless share the data may put anywhere in [0, 1]: scanned beside the strength.
+       {"stream_dissipation",
+        "1",
+        0.0,
+        0.0,
+        1.0,
+        "share of the heat made by the walls from the flow that pair collisions dissipate before it is thermal (0: "
+        "the dilute limit)",
+        FitRole::free_theory_only,
+        std::numeric_limits<double>::quiet_NaN(),
+        {0.0, 0.4, 0.8}}},
+      theory,
+      "centre-of-mass flow E_i as a state: dE_i/dt = (m a^2/3) t_j/(1 + g_i t_j + (pi c t_j/L_i)^2) - (wall "
+      "relaxation of a "
+      "drifting Maxwellian, any Mach number); heat: what the walls do not dissipate, less stream_dissipation; "
+      "observed E_T = 3 T_t/2 + sum E_i",
+      "uniform body force m a(t) (steady along -z, or an Ornstein-Uhlenbeck jitter)",
+      ""};
 }
 
 }  // namespace roughgas

@@ -22,15 +22,18 @@ TemperatureRates theory(const EffectSpec& spec, const TheoryState& s) {
 }  // namespace
 
 EffectInfo torsional_friction_effect() {
-  return {"torsional_friction",
-          "Coulomb friction over the Hertz contact disc resisting relative spin about the normal",
-          "Lubkin, J. Appl. Mech. 18, 183 (1951); Luding, Granular Matter 10, 235 (2008)",
-          {{"coefficient", "1", 0.5, 0.0, 10.0, "sliding friction coefficient over the contact disc"},
-           {"contact_radius_ratio", "1", 0.02, 0.0, 0.5, "contact radius over diameter, a/sigma"}},
-          theory,
-          "dT_r/dt -= (omega/3)(3 pi/8)(a/sigma)(1+e) mu sqrt(T_t T_r/q)",
-          "twisting sub-model: torque against the relative spin about the normal",
-          ""};
+  EffectInfo info{
+      "torsional_friction",
+      "Coulomb friction over the Hertz contact disc resisting relative spin about the normal",
+      "Lubkin, J. Appl. Mech. 18, 183 (1951); Luding, Granular Matter 10, 235 (2008)",
+      {{"coefficient", "1", 0.5, 0.0, 10.0, "sliding friction coefficient over the contact disc", FitRole::free},
+       {"contact_radius_ratio", "1", 0.02, 0.0, 0.5, "contact radius over diameter, a/sigma"}},
+      theory,
+      "dT_r/dt -= (omega/3)(3 pi/8)(a/sigma)(1+e) mu sqrt(T_t T_r/q)",
+      "twisting sub-model: torque against the relative spin about the normal",
+      ""};
+  info.default_candidate = false;  // from the cooling curves alone it is rolling resistance
+  return info;
 }
 
 }  // namespace roughgas

@@ -9,6 +9,7 @@
 #include <functional>
 #include <random>
 
+#include "fit/candidates.hpp"
 #include "fit/gauss_newton.hpp"
 #include "fit/report.hpp"
 #include "compare/synthetic.hpp"
@@ -495,4 +496,32 @@ TEST(Diagnosis, DegenerateEffectsAreReportedAsATie) {
     EXPECT_LE(b - t.bic.front(), o.significance_bic);    // and within the threshold of the kept one
   }
   EXPECT_NE(text.find("TIE"), std::string::npos);
+}
+
+// The fit's face of the library (core/effects.hpp): every effect the fit offers by default must
+// give a candidate something to fit, a free strength or a start grid, and every free parameter's
+// start must lie in its range; and a candidate starts where its effect says (with_candidate).
+TEST(EffectLibrary, EveryDefaultCandidateHasSomethingToFit) {
+  for (const EffectInfo& e : effect_library()) {
+    const bool free = std::any_of(e.parameters.begin(), e.parameters.end(),
+                                  [](const EffectParameter& p) { return p.fit != FitRole::held; });
+    if (e.default_candidate) EXPECT_TRUE(free || e.start_grid) << e.name;
+    for (const EffectParameter& p : e.parameters) {
+      const double start = std::isnan(p.fit_start) ? p.default_value : p.fit_start;
+      EXPECT_TRUE(start >= p.minimum && start <= p.maximum) << e.name << "." << p.name;
+      for (double v : p.start_scan) EXPECT_TRUE(v >= p.minimum && v <= p.maximum) << e.name << "." << p.name;
+    }
+  }
+}
+
+TEST(EffectLibrary, CandidatesStartAtTheirEffectsFitStart) {
+  Scenario s = load_scenario(std::string(ROUGHGAS_SOURCE_DIR) + "/data/scenarios/hidden_effect.toml");
+  const MeasuredData data = synthesize(s, {"edmd", 2, 0.01, "xyz"});
+  const Scenario jitter = with_candidate(s, "residual_acceleration", data, nullptr, Estimator::weighted);
+  EXPECT_EQ((*jitter.effect("residual_acceleration"))["correlation_time"], 0.01);  // white jitter, not a steady field
+  const Scenario walls = with_candidate(s, "wall_dissipation", data, nullptr, Estimator::weighted);
+  // The grid holds the walls of the spheres' tangential law and its first point their whole law.
+  EXPECT_EQ((*walls.effect("wall_dissipation"))["tangential_restitution"], s.contact.tangential_restitution);
+  EXPECT_FALSE(walls_follow_contact(walls));
+  EXPECT_TRUE(walls_follow_contact(s));
 }
