@@ -83,6 +83,9 @@ struct EffectInfo {
   std::string theory_face;  // one line: how kinetic theory includes it
   std::string dem_face;     // one line: how the DEM includes it; empty: it does not
   std::string edmd_face;    // the same for the EDMD
+  // The theory's face beside its rate terms: a factor on the pair collision rate (its every
+  // pair term), or null.
+  double (*pair_rate_factor)(const EffectSpec& spec) = nullptr;
   // The fit's face of the effect.
   bool default_candidate = true;             // offered by `roughgas fit` when --candidates names none
   bool replaces_normal_restitution = false;  // its restitution law takes the place of contact.normal_restitution

@@ -102,7 +102,8 @@ BoxModel::BoxModel(const Scenario& s) : scenario_(s), pair_law_(s.contact), wall
     pair_rate_ *= 1.0 - area * p.diameter / (4.0 * volume);
     wall_rate_ *= 1.0 + 4.0 * phi * chi;
   }
-  if (const EffectSpec* c = s.effect("clustering")) pair_rate_ *= 1.0 + (*c)["density_variance"];
+  for (const auto& e : s.effects)
+    if (const auto factor = find_effect(e.name)->pair_rate_factor) pair_rate_ *= factor(e);
   const ViscoelasticScales scales = viscoelastic_scales(s);
   pair_delta_scale_ = scales.pair;
   wall_delta_scale_ = scales.wall;

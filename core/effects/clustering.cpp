@@ -1,8 +1,16 @@
-// Clustering correction to the pair collision rate. Its theory face changes the collision model itself
-// (kinetic_theory/box_model.cpp, where rates and restitution are built) rather than adding a term.
+// Clustering correction to the pair collision rate. Its theory face is a factor on the pair
+// collision rate, which every pair term of the theory carries, rather than a term of its own.
 #include "core/effects.hpp"
 
 namespace roughgas {
+
+namespace {
+
+// <n^2>/<n>^2 = 1 + <dn^2>/n^2: the pair rate, quadratic in the local density, averaged over
+// uncorrelated density fluctuations (Goldhirsch & Zanetti 1993).
+double pair_rate_factor(const EffectSpec& spec) { return 1.0 + spec["density_variance"]; }
+
+}  // namespace
 
 EffectInfo clustering_effect() {
   EffectInfo info{"clustering",
@@ -13,6 +21,7 @@ EffectInfo clustering_effect() {
                   "multiplies the pair collision frequency by 1 + <dn^2>/n^2",
                   "",
                   ""};
+  info.pair_rate_factor = pair_rate_factor;
   info.default_candidate = false;  // from the cooling curves alone it is a change of e
   return info;
 }

@@ -466,3 +466,18 @@ TEST(BoxModel, TabulatedViscoelasticAveragesMatchTheQuadrature) {
     std::printf("A = %.1e s: worst relative deviation %.2e\n", dissipation_time, worst);
   }
 }
+
+// Clustering's theory face (core/effects/clustering.cpp): the pair rate, quadratic in the local
+// density, averaged over density fluctuations is <n^2>/<n>^2 = 1 + <dn^2>/n^2 times the uniform
+// gas's (Goldhirsch & Zanetti 1993), and the cooling it drives with it.
+TEST(Effects, ClusteringRaisesThePairRateByOnePlusTheDensityVariance) {
+  const Scenario uniform = scenario_from(periodic_gas(1000, 0.05, 0.8, 0.0, 0.5, 1.0));
+  const Scenario clustered =
+      scenario_from(periodic_gas(1000, 0.05, 0.8, 0.0, 0.5, 1.0, "[effects.clustering]\ndensity_variance = 0.3\n"));
+  const double t_t = 1e-4, t_r = 0.5e-4;
+  EXPECT_NEAR(BoxModel(clustered).pair_collision_frequency(t_t) / BoxModel(uniform).pair_collision_frequency(t_t), 1.3,
+              1e-12);
+  const Derivatives a = BoxModel(uniform).derivatives(t_t, t_r), b = BoxModel(clustered).derivatives(t_t, t_r);
+  EXPECT_NEAR(b.translational_temperature / a.translational_temperature, 1.3, 1e-12);
+  EXPECT_NEAR(b.rotational_temperature / a.rotational_temperature, 1.3, 1e-12);
+}
