@@ -2,11 +2,12 @@
 // The library of physical effects beyond the baseline contact model. Each effect is one file in
 // core/effects/ holding its name, parameters (unit, default, allowed range, what the fit does with
 // each), citation and its faces: its kinetic-theory rate terms, what `roughgas fit` needs (which
-// parameters it frees, how a candidate starts, the plausibility of a fitted value), and the
-// descriptions of its DEM and EDMD faces. This table is the single registry: the scenario
-// parser, the theory, the fit and `fit --list-effects` read it. The DEM's forces and contact
-// sub-models and the EDMD's collision-rule forms of an effect are set up in dem/engine.cpp and
-// edmd/engine.cpp by the effect's name.
+// parameters it frees, how a candidate starts, the plausibility of a fitted value), what it sets
+// in the DEM (body forces and torques, contact sub-model coefficients), and the descriptions of
+// its faces. This table is the single registry: the scenario parser, the theory, the DEM, the fit
+// and `fit --list-effects` read it, and no code outside core/effects/ names an effect
+// (tests/core/test_effect_registry.cpp). The EDMD's viscoelastic restitution comes from its
+// effect file (viscoelastic_scales), the walls' own law from wall_contact_law.
 //
 // In a scenario an effect is switched on by its table, e.g.
 //   [effects.rolling_resistance]
@@ -72,6 +73,19 @@ struct TemperatureRates {
   double wall_collisions = 0.0;
 };
 
+// What effects set in the DEM, filled by their faces and read once at set-up by dem/engine.cpp.
+// The drags add up; NaN keeps the scenario's own contact coefficients.
+struct DemSettings {
+  double linear_drag = 0.0, linear_spin_drag = 0.0;        // F = -c v (N s/m), M = -c w (N m s)
+  double quadratic_drag = 0.0, quadratic_spin_drag = 0.0;  // F = -c |v| v (N s^2/m^2), M = -c |w| w (N m s^2)
+  bool container_jitter = false;                           // the container accelerates:
+  double jitter_rms = 0.0;                                 //   rms acceleration, m/s^2
+  double jitter_time = 0.0;                                //   correlation time, s (inf: steady along -z)
+  double rolling_friction = std::numeric_limits<double>::quiet_NaN();   // mu_r of every contact
+  double twisting_friction = std::numeric_limits<double>::quiet_NaN();  // mu of the contact disc
+  double dissipation_time = std::numeric_limits<double>::quiet_NaN();   // viscoelastic damping's A
+};
+
 struct EffectInfo {
   std::string name;
   std::string summary;
@@ -86,6 +100,11 @@ struct EffectInfo {
   // The theory's face beside its rate terms: a factor on the pair collision rate (its every
   // pair term), or null.
   double (*pair_rate_factor)(const EffectSpec& spec) = nullptr;
+  // The DEM's face: what the effect sets there (null: nothing; the walls' law is read through
+  // wall_contact_law), and whether it shapes a single contact's impact, so that the single
+  // impacts which measure a soft contact's beta(chi) keep it (dem/impact.cpp).
+  void (*dem_setup)(const EffectSpec& spec, const Scenario& scenario, DemSettings& dem) = nullptr;
+  bool shapes_single_impacts = false;
   // The fit's face of the effect.
   bool default_candidate = true;             // offered by `roughgas fit` when --candidates names none
   bool replaces_normal_restitution = false;  // its restitution law takes the place of contact.normal_restitution

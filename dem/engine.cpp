@@ -29,8 +29,9 @@ double effective_shear_modulus(const ContactLaw& a, const ContactLaw& b) {
 }
 
 // The contact model of one contact type. `body` and `other` are the two materials; the
-// restitution and friction come from `law` (the [contact] or [wall] table, or an effect).
-ContactModel build_model(const Scenario& s, const ContactLaw& law, const ContactLaw& body, const ContactLaw& other,
+// restitution and friction come from `law` (the [contact] or [wall] table, or an effect), the
+// effects' contact coefficients from `dem`.
+ContactModel build_model(const DemSettings& dem, const ContactLaw& law, const ContactLaw& body, const ContactLaw& other,
                          double effective_mass, double effective_radius, double rotational_inertia,
                          double reference_speed) {
   ContactModel m{};
@@ -45,13 +46,13 @@ ContactModel build_model(const Scenario& s, const ContactLaw& law, const Contact
   const double t_c = hertz_contact_time(effective_mass, effective_radius, e_star, reference_speed);
   m.normal.linear_stiffness = effective_mass * std::pow(std::numbers::pi / t_c, 2);
 
-  const EffectSpec* viscoelastic = s.effect("velocity_dependent_restitution");
+  const bool viscoelastic = !std::isnan(dem.dissipation_time);
   m.damping.effective_mass = effective_mass;
   if (viscoelastic || law.damping == DampingModel::viscoelastic) {
     m.damping.model = DampingModel::viscoelastic;
     const double kappa = viscoelastic_kappa(e_star, effective_radius, effective_mass);
     if (viscoelastic) {
-      m.damping.coefficient = (*viscoelastic)["dissipation_time"];
+      m.damping.coefficient = dem.dissipation_time;
     } else {
       // A such that eps(reference speed) = e.
       m.damping.coefficient =
@@ -70,8 +71,8 @@ ContactModel build_model(const Scenario& s, const ContactLaw& law, const Contact
   m.tangential.friction_coefficient = law.friction_coefficient;
   m.rolling.coefficient = law.rolling_friction;
   m.twisting.coefficient = law.twisting_friction;
-  if (const EffectSpec* r = s.effect("rolling_resistance")) m.rolling.coefficient = (*r)["coefficient"];
-  if (const EffectSpec* t = s.effect("torsional_friction")) m.twisting.coefficient = (*t)["coefficient"];
+  if (!std::isnan(dem.rolling_friction)) m.rolling.coefficient = dem.rolling_friction;
+  if (!std::isnan(dem.twisting_friction)) m.twisting.coefficient = dem.twisting_friction;
   return m;
 }
 
@@ -105,25 +106,24 @@ Simulation::Simulation(const Scenario& s, const ParticleState& init, std::uint64
   stats_.design_impact_speed = design_impact_speed(s, init);
   const double reference = std::sqrt(4.0 * s.initial.translational_energy / m);  // rms relative speed
 
+  DemSettings dem;
+  for (const auto& e : s.effects)
+    if (const auto setup = find_effect(e.name)->dem_setup) setup(e, s, dem);
   const ContactLaw wall_law = wall_contact_law(s);
-  pair_ = build_model(s, s.contact, s.contact, s.contact, 0.5 * m, 0.5 * r, 0.5 * inertia, reference);
-  wall_ = build_model(s, wall_law, s.contact, s.wall, m, r, inertia, reference);
+  pair_ = build_model(dem, s.contact, s.contact, s.contact, 0.5 * m, 0.5 * r, 0.5 * inertia, reference);
+  wall_ = build_model(dem, wall_law, s.contact, s.wall, m, r, inertia, reference);
   stats_.contact_time = std::min(contact_duration(pair_, stats_.design_impact_speed),
                                  contact_duration(wall_, stats_.design_impact_speed));
   dt_ = s.dem.time_step_safety * stats_.contact_time;
   stats_.time_step = dt_;
 
-  if (const EffectSpec* d = s.effect("air_drag_linear")) {
-    drag_linear_ = 6.0 * std::numbers::pi * (*d)["viscosity"] * r;               // Stokes
-    drag_linear_spin_ = 8.0 * std::numbers::pi * (*d)["viscosity"] * r * r * r;  // Lamb §334
-  }
-  if (const EffectSpec* d = s.effect("air_drag_quadratic")) {
-    drag_quadratic_ = 0.5 * (*d)["air_density"] * (*d)["drag_coefficient"] * std::numbers::pi * r * r;
-    drag_quadratic_spin_ = 0.5 * (*d)["air_density"] * (*d)["moment_coefficient"] * std::pow(r, 5);
-  }
-  if (const EffectSpec* a = s.effect("residual_acceleration")) {
-    jitter_rms_ = (*a)["acceleration"];
-    jitter_time_ = (*a)["correlation_time"];
+  drag_linear_ = dem.linear_drag;
+  drag_linear_spin_ = dem.linear_spin_drag;
+  drag_quadratic_ = dem.quadratic_drag;
+  drag_quadratic_spin_ = dem.quadratic_spin_drag;
+  if (dem.container_jitter) {
+    jitter_rms_ = dem.jitter_rms;
+    jitter_time_ = dem.jitter_time;
     if (std::isinf(jitter_time_)) {
       field_ = Eigen::Vector3d(0.0, 0.0, -jitter_rms_);  // a steady residual field along -z (the drop axis)
     } else {

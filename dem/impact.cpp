@@ -15,9 +15,7 @@ namespace {
 // The scenario's contacts alone: no body forces, no rolling or twisting torque.
 Scenario contact_only(const Scenario& scenario) {
   Scenario s = scenario;
-  std::erase_if(s.effects, [](const EffectSpec& e) {
-    return e.name != "velocity_dependent_restitution" && e.name != "wall_dissipation";
-  });
+  std::erase_if(s.effects, [](const EffectSpec& e) { return !find_effect(e.name)->shapes_single_impacts; });
   for (ContactLaw* law : {&s.contact, &s.wall}) law->rolling_friction = law->twisting_friction = 0.0;
   return s;
 }

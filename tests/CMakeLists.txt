@@ -13,7 +13,8 @@ endfunction()
 roughgas_test(test_core
   core/test_collision_rules.cpp
   core/test_scenario.cpp
-  core/test_h5md.cpp)
+  core/test_h5md.cpp
+  core/test_effect_registry.cpp)
 roughgas_test(test_kinetic_theory
   kinetic_theory/test_homogeneous_cooling.cpp
   kinetic_theory/test_impact_averages.cpp

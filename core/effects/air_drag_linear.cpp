@@ -25,26 +25,35 @@ TemperatureRates theory(const EffectSpec& spec, const TheoryState& s) {
           -16.0 * std::numbers::pi * viscosity * r * r * r / p.moment_of_inertia * s.rotational_temperature};
 }
 
+// F = -6 pi mu R v (Stokes 1851), M = -8 pi mu R^3 w (Lamb §334) on every sphere.
+void dem_setup(const EffectSpec& spec, const Scenario& s, DemSettings& dem) {
+  const double r = s.particles.radius();
+  dem.linear_drag += 6.0 * std::numbers::pi * spec["viscosity"] * r;
+  dem.linear_spin_drag += 8.0 * std::numbers::pi * spec["viscosity"] * r * r * r;
+}
+
 }  // namespace
 
 EffectInfo air_drag_linear_effect() {
-  return {"air_drag_linear",
-          "Stokes drag of the residual gas on translation and rotation (low Reynolds number)",
-          "Stokes, Trans. Camb. Phil. Soc. 9, 8 (1851); Lamb, Hydrodynamics (1932) §334",
-          {{"viscosity",
-            "Pa s",
-            1.81e-5,
-            0.0,
-            1.0,
-            "dynamic viscosity of the gas (air at 20 C: 1.81e-5)",
-            FitRole::free,
-            std::numeric_limits<double>::quiet_NaN(),
-            {},
-            plausible_viscosity}},
-          theory,
-          "dT_t/dt -= (6 pi mu d/m) T_t, dT_r/dt -= (16 pi mu R^3/I) T_r",
-          "body force -6 pi mu R v and torque -8 pi mu R^3 w on every sphere",
-          ""};
+  EffectInfo info{"air_drag_linear",
+                  "Stokes drag of the residual gas on translation and rotation (low Reynolds number)",
+                  "Stokes, Trans. Camb. Phil. Soc. 9, 8 (1851); Lamb, Hydrodynamics (1932) §334",
+                  {{"viscosity",
+                    "Pa s",
+                    1.81e-5,
+                    0.0,
+                    1.0,
+                    "dynamic viscosity of the gas (air at 20 C: 1.81e-5)",
+                    FitRole::free,
+                    std::numeric_limits<double>::quiet_NaN(),
+                    {},
+                    plausible_viscosity}},
+                  theory,
+                  "dT_t/dt -= (6 pi mu d/m) T_t, dT_r/dt -= (16 pi mu R^3/I) T_r",
+                  "body force -6 pi mu R v and torque -8 pi mu R^3 w on every sphere",
+                  ""};
+  info.dem_setup = dem_setup;
+  return info;
 }
 
 }  // namespace roughgas

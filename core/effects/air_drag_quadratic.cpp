@@ -31,31 +31,41 @@ TemperatureRates theory(const EffectSpec& spec, const TheoryState& s) {
           -k * rho * c_m * std::pow(r, 5) * std::pow(s.rotational_temperature / p.moment_of_inertia, 1.5)};
 }
 
+// F = -(1/2) rho C_D pi R^2 |v| v, M = -(1/2) rho C_M R^5 |w| w on every sphere.
+void dem_setup(const EffectSpec& spec, const Scenario& s, DemSettings& dem) {
+  const double r = s.particles.radius();
+  dem.quadratic_drag += 0.5 * spec["air_density"] * spec["drag_coefficient"] * std::numbers::pi * r * r;
+  dem.quadratic_spin_drag += 0.5 * spec["air_density"] * spec["moment_coefficient"] * std::pow(r, 5);
+}
+
 }  // namespace
 
 EffectInfo air_drag_quadratic_effect() {
-  return {"air_drag_quadratic",
-          "Newton drag of the residual gas, force (1/2) rho C_D pi R^2 v^2 and torque (1/2) rho C_M R^5 w^2",
-          "Newton drag, e.g. Clift, Grace & Weber, Bubbles, Drops and Particles (1978); rotating sphere: "
-          "Sawatzki, Acta Mech. 9, 159 (1970)",
-          {{"air_density",
-            "kg m-3",
-            1.2,
-            0.0,
-            1e3,
-            "density of the gas (air at 20 C, 1 atm: 1.2)",
-            FitRole::free,
-            std::numeric_limits<double>::quiet_NaN(),
-            {},
-            plausible_density},
-           {"drag_coefficient", "1", 0.5, 0.0, 10.0, "C_D of a sphere (about 0.5 at Re 1e3-1e5)"},
-           {"moment_coefficient", "1", 0.35, 0.0, 10.0,
-            "C_M of a rotating sphere (Sawatzki: 6.45/sqrt(Re_w) + 32.1/Re_w, 0.35 at Re_w = 500)"}},
-          theory,
-          "dT_t/dt -= (8 sqrt2/(3 sqrt pi)) rho C_D pi R^2 (T_t/m)^{3/2}; dT_r/dt -= the same with C_D pi R^2 -> C_M "
-          "R^5, m -> I",
-          "body force -(rho C_D pi R^2/2)|v| v and torque -(rho C_M R^5/2)|w| w",
-          ""};
+  EffectInfo info{
+      "air_drag_quadratic",
+      "Newton drag of the residual gas, force (1/2) rho C_D pi R^2 v^2 and torque (1/2) rho C_M R^5 w^2",
+      "Newton drag, e.g. Clift, Grace & Weber, Bubbles, Drops and Particles (1978); rotating sphere: "
+      "Sawatzki, Acta Mech. 9, 159 (1970)",
+      {{"air_density",
+        "kg m-3",
+        1.2,
+        0.0,
+        1e3,
+        "density of the gas (air at 20 C, 1 atm: 1.2)",
+        FitRole::free,
+        std::numeric_limits<double>::quiet_NaN(),
+        {},
+        plausible_density},
+       {"drag_coefficient", "1", 0.5, 0.0, 10.0, "C_D of a sphere (about 0.5 at Re 1e3-1e5)"},
+       {"moment_coefficient", "1", 0.35, 0.0, 10.0,
+        "C_M of a rotating sphere (Sawatzki: 6.45/sqrt(Re_w) + 32.1/Re_w, 0.35 at Re_w = 500)"}},
+      theory,
+      "dT_t/dt -= (8 sqrt2/(3 sqrt pi)) rho C_D pi R^2 (T_t/m)^{3/2}; dT_r/dt -= the same with C_D pi R^2 -> C_M "
+      "R^5, m -> I",
+      "body force -(rho C_D pi R^2/2)|v| v and torque -(rho C_M R^5/2)|w| w",
+      ""};
+  info.dem_setup = dem_setup;
+  return info;
 }
 
 }  // namespace roughgas

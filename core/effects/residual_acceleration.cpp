@@ -106,10 +106,17 @@ std::string plausible_acceleration(double a, const EffectSpec& spec, const Scena
       a / 9.81, t_j, s.particles.mass * a * a * t_j);
 }
 
+// The container's acceleration as a uniform field on every sphere.
+void dem_setup(const EffectSpec& spec, const Scenario&, DemSettings& dem) {
+  dem.container_jitter = true;
+  dem.jitter_rms = spec["acceleration"];
+  dem.jitter_time = spec["correlation_time"];
+}
+
 }  // namespace
 
 EffectInfo residual_acceleration_effect() {
-  return {
+  EffectInfo info{
       "residual_acceleration",
       "Residual acceleration of the container (g-jitter), feeding energy through the walls",
       "this work (theory face); drop tower 1e-6 g, parabolic flight up to 0.1 g: seed paper §2",
@@ -148,6 +155,8 @@ EffectInfo residual_acceleration_effect() {
       "observed E_T = 3 T_t/2 + sum E_i",
       "uniform body force m a(t) (steady along -z, or an Ornstein-Uhlenbeck jitter)",
       ""};
+  info.dem_setup = dem_setup;
+  return info;
 }
 
 }  // namespace roughgas

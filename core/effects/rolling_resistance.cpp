@@ -49,29 +49,37 @@ std::string plausible_rolling(double, const EffectSpec&, const Scenario&) {
   return "rolling friction of rubber: of order 0.01-0.1 (theory notes: about 0.05)";
 }
 
+// The DEM's rolling sub-model with this coefficient at every contact.
+void dem_setup(const EffectSpec& spec, const Scenario&, DemSettings& dem) {
+  dem.rolling_friction = spec["coefficient"];
+}
+
 }  // namespace
 
 EffectInfo rolling_resistance_effect() {
-  return {"rolling_resistance",
-          "Rolling resistance torque mu_r R* F_n opposing the relative rolling of the contact",
-          "Ai, Chen, Rotter & Ooi, Powder Technol. 206, 269 (2011), model A",
-          {{"coefficient",
-            "1",
-            0.05,
-            0.0,
-            1.0,
-            "rolling friction coefficient mu_r",
-            FitRole::free,
-            std::numeric_limits<double>::quiet_NaN(),
-            {},
-            plausible_rolling}},
-          theory,
-          "dT_r/dt -= c G(u/c) for pairs and walls: u = pi(1+e)/(12 sqrt q) mu_r omega sqrt(T_t T_r), c = omega T_r/3 "
-          "(walls: "
-          "pi(1+e_w)/(3 sqrt q) mu_r nu_w sqrt(T_t T_r), 2 nu_w T_r/3); G(r) -> r uncapped, -> 1 when every contact "
-          "stops the rolling",
-          "rolling sub-model: torque mu_r R* F_n against the relative rolling",
-          ""};
+  EffectInfo info{
+      "rolling_resistance",
+      "Rolling resistance torque mu_r R* F_n opposing the relative rolling of the contact",
+      "Ai, Chen, Rotter & Ooi, Powder Technol. 206, 269 (2011), model A",
+      {{"coefficient",
+        "1",
+        0.05,
+        0.0,
+        1.0,
+        "rolling friction coefficient mu_r",
+        FitRole::free,
+        std::numeric_limits<double>::quiet_NaN(),
+        {},
+        plausible_rolling}},
+      theory,
+      "dT_r/dt -= c G(u/c) for pairs and walls: u = pi(1+e)/(12 sqrt q) mu_r omega sqrt(T_t T_r), c = omega T_r/3 "
+      "(walls: "
+      "pi(1+e_w)/(3 sqrt q) mu_r nu_w sqrt(T_t T_r), 2 nu_w T_r/3); G(r) -> r uncapped, -> 1 when every contact "
+      "stops the rolling",
+      "rolling sub-model: torque mu_r R* F_n against the relative rolling",
+      ""};
+  info.dem_setup = dem_setup;
+  return info;
 }
 
 }  // namespace roughgas

@@ -19,6 +19,11 @@ TemperatureRates theory(const EffectSpec& spec, const TheoryState& s) {
                    (1.0 + s.pair_normal_restitution) * spec["coefficient"] * root};
 }
 
+// The DEM's twisting sub-model with this coefficient at every contact.
+void dem_setup(const EffectSpec& spec, const Scenario&, DemSettings& dem) {
+  dem.twisting_friction = spec["coefficient"];
+}
+
 }  // namespace
 
 EffectInfo torsional_friction_effect() {
@@ -32,6 +37,7 @@ EffectInfo torsional_friction_effect() {
       "dT_r/dt -= (omega/3)(3 pi/8)(a/sigma)(1+e) mu sqrt(T_t T_r/q)",
       "twisting sub-model: torque against the relative spin about the normal",
       ""};
+  info.dem_setup = dem_setup;
   info.default_candidate = false;  // from the cooling curves alone it is rolling resistance
   return info;
 }

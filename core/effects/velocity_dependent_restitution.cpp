@@ -7,6 +7,15 @@
 
 namespace roughgas {
 
+namespace {
+
+// The DEM's viscoelastic damping sub-model with this dissipative constant at every contact.
+void dem_setup(const EffectSpec& spec, const Scenario&, DemSettings& dem) {
+  dem.dissipation_time = spec["dissipation_time"];
+}
+
+}  // namespace
+
 EffectInfo velocity_dependent_restitution_effect() {
   EffectInfo info{
       "velocity_dependent_restitution",
@@ -21,6 +30,8 @@ EffectInfo velocity_dependent_restitution_effect() {
   // Viscoelastic spheres have no constant restitution: e(g) replaces it in every model, and a free
   // e would only be a dead parameter charged to the BIC.
   info.replaces_normal_restitution = true;
+  info.dem_setup = dem_setup;
+  info.shapes_single_impacts = true;
   return info;
 }
 

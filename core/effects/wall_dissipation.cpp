@@ -41,6 +41,7 @@ EffectInfo wall_dissipation_effect() {
                   "wall contacts with this restitution and friction",
                   "wall collision rule with these values"};
   info.gives_walls_their_own_law = true;
+  info.shapes_single_impacts = true;
   info.start_grid = start_grid;
   return info;
 }
