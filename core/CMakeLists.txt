@@ -1,3 +1,5 @@
+# The effect library: every file of core/effects/, registered in core/effects/registry.hpp.
+file(GLOB effect_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/effects/*.cpp)
 add_library(roughgas_core
   scenario.cpp
   initial_state.cpp
@@ -7,14 +9,7 @@ add_library(roughgas_core
   effects.cpp
   viscoelastic.cpp
   soft_tangential.cpp
-  effects/air_drag_linear.cpp
-  effects/air_drag_quadratic.cpp
-  effects/rolling_resistance.cpp
-  effects/torsional_friction.cpp
-  effects/residual_acceleration.cpp
-  effects/velocity_dependent_restitution.cpp
-  effects/wall_dissipation.cpp
-  effects/clustering.cpp
+  ${effect_sources}
 )
 target_include_directories(roughgas_core PUBLIC ${PROJECT_SOURCE_DIR} ${HDF5_INCLUDE_DIRS})
 target_compile_definitions(roughgas_core PUBLIC ${HDF5_DEFINITIONS} ROUGHGAS_VERSION="${PROJECT_VERSION}")

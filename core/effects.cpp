@@ -4,14 +4,9 @@ namespace roughgas {
 
 const std::vector<EffectInfo>& effect_library() {
   static const std::vector<EffectInfo> library = {
-      air_drag_linear_effect(),
-      air_drag_quadratic_effect(),
-      rolling_resistance_effect(),
-      torsional_friction_effect(),
-      velocity_dependent_restitution_effect(),
-      wall_dissipation_effect(),
-      residual_acceleration_effect(),
-      clustering_effect(),
+#define ROUGHGAS_EFFECT(name) name##_effect(),
+#include "core/effects/registry.hpp"
+#undef ROUGHGAS_EFFECT
   };
   return library;
 }

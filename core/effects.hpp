@@ -129,15 +129,10 @@ const std::vector<EffectInfo>& effect_library();
 bool has_face(const EffectInfo& effect, const std::string& model);
 const EffectInfo* find_effect(std::string_view name);
 
-// One factory per file in core/effects/.
-EffectInfo air_drag_linear_effect();
-EffectInfo air_drag_quadratic_effect();
-EffectInfo rolling_resistance_effect();
-EffectInfo torsional_friction_effect();
-EffectInfo velocity_dependent_restitution_effect();
-EffectInfo wall_dissipation_effect();
-EffectInfo residual_acceleration_effect();
-EffectInfo clustering_effect();
+// One factory per file in core/effects/, declared from the registration list.
+#define ROUGHGAS_EFFECT(name) EffectInfo name##_effect();
+#include "core/effects/registry.hpp"
+#undef ROUGHGAS_EFFECT
 
 struct ContactLaw;
 // The sphere-wall law of a scenario: [wall], or the walls' own values of wall_dissipation
