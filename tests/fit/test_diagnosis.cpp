@@ -505,7 +505,9 @@ TEST(EffectLibrary, EveryDefaultCandidateHasSomethingToFit) {
   for (const EffectInfo& e : effect_library()) {
     const bool free = std::any_of(e.parameters.begin(), e.parameters.end(),
                                   [](const EffectParameter& p) { return p.fit != FitRole::held; });
-    if (e.default_candidate) EXPECT_TRUE(free || e.start_grid) << e.name;
+    if (e.default_candidate) {
+      EXPECT_TRUE(free || e.start_grid) << e.name;
+    }
     for (const EffectParameter& p : e.parameters) {
       const double start = std::isnan(p.fit_start) ? p.default_value : p.fit_start;
       EXPECT_TRUE(start >= p.minimum && start <= p.maximum) << e.name << "." << p.name;
