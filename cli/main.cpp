@@ -19,6 +19,7 @@
 #include "core/h5md.hpp"
 #include "core/observables.hpp"
 #include "core/scenario.hpp"
+#include "core/schema.hpp"
 #include "dem/engine.hpp"
 #include "edmd/engine.hpp"
 #include "dem/impact.hpp"
@@ -382,12 +383,16 @@ int main(int argc, char** argv) {
   syn_cmd->add_option("-o,--output", syn.output, "Output CSV file")->required();
   syn_cmd->add_flag("-q,--quiet", syn.quiet, "No summary");
 
+  CLI::App* schema_cmd = app.add_subcommand(
+      "schema", "Print the scenario reference (every key: type, unit, default, allowed values, models) as Markdown");
+
   CLI11_PARSE(app, argc, argv);
   try {
     if (run_cmd->parsed()) return run_command(run);
     if (compare_cmd->parsed()) return compare_command(cmp);
     if (fit_cmd->parsed()) return fit_command(fitopt);
     if (syn_cmd->parsed()) return synthesize_command(syn);
+    if (schema_cmd->parsed()) fmt::print("{}", roughgas::scenario_reference());
   } catch (const roughgas::InputError& e) {
     std::fprintf(stderr, "roughgas: error: %s\n", e.what());
     return 2;

@@ -1,5 +1,7 @@
 #include "core/effects.hpp"
 
+#include <stdexcept>
+
 namespace roughgas {
 
 const std::vector<EffectInfo>& effect_library() {
@@ -15,6 +17,12 @@ const EffectInfo* find_effect(std::string_view name) {
   for (const auto& e : effect_library())
     if (e.name == name) return &e;
   return nullptr;
+}
+
+EffectParameter& parameter(EffectInfo& effect, std::string_view name) {
+  for (auto& p : effect.parameters)
+    if (p.name == name) return p;
+  throw std::out_of_range("effect " + effect.name + " has no parameter " + std::string(name));
 }
 
 bool has_face(const EffectInfo& e, const std::string& model) {

@@ -31,6 +31,13 @@ enum class FitRole {
   free_theory_only,  // fitted, but a closure of the theory's face alone, which the particle models do not read
 };
 
+// Which models read a scenario key (core/schema.hpp) or an effect's parameter.
+struct UsedBy {
+  bool theory = true;
+  bool edmd = true;
+  bool dem = true;
+};
+
 struct EffectParameter {
   std::string name;
   std::string unit;  // SI, "1" for dimensionless
@@ -47,6 +54,8 @@ struct EffectParameter {
   std::vector<double> start_scan = {};
   // The fitted value against what is known of it, one line of report.md (null: nothing to say).
   std::string (*plausibility)(double value, const EffectSpec& spec, const Scenario& scenario) = nullptr;
+  // The models whose face of the effect reads the parameter (of those that have a face).
+  UsedBy used_by = {};
 };
 
 // What the kinetic theory knows about the gas when it asks an effect for its term.
@@ -74,16 +83,16 @@ struct TemperatureRates {
 };
 
 // What effects set in the DEM, filled by their faces and read once at set-up by dem/engine.cpp.
-// The drags add up; NaN keeps the scenario's own contact coefficients.
+// The drags add up; contact sub-models (by role key, core/contact/submodel.hpp) and their
+// coefficients set here take the place of the scenario's own at every contact.
 struct DemSettings {
   double linear_drag = 0.0, linear_spin_drag = 0.0;        // F = -c v (N s/m), M = -c w (N m s)
   double quadratic_drag = 0.0, quadratic_spin_drag = 0.0;  // F = -c |v| v (N s^2/m^2), M = -c |w| w (N m s^2)
   bool container_jitter = false;                           // the container accelerates:
   double jitter_rms = 0.0;                                 //   rms acceleration, m/s^2
   double jitter_time = 0.0;                                //   correlation time, s (inf: steady along -z)
-  double rolling_friction = std::numeric_limits<double>::quiet_NaN();   // mu_r of every contact
-  double twisting_friction = std::numeric_limits<double>::quiet_NaN();  // mu of the contact disc
-  double dissipation_time = std::numeric_limits<double>::quiet_NaN();   // viscoelastic damping's A
+  std::map<std::string, std::string> contact_submodels;    // e.g. "damping" -> "viscoelastic"
+  std::map<std::string, double> contact_coefficients;      // e.g. "rolling_friction" -> mu_r
 };
 
 struct EffectInfo {
@@ -125,6 +134,8 @@ struct EffectSpec {
 };
 
 const std::vector<EffectInfo>& effect_library();
+// The parameter called `name` of `effect` (std::out_of_range if it has none).
+EffectParameter& parameter(EffectInfo& effect, std::string_view name);
 // Whether `model` ("theory", "dem", "edmd") has a face of the effect.
 bool has_face(const EffectInfo& effect, const std::string& model);
 const EffectInfo* find_effect(std::string_view name);

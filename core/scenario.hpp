@@ -3,11 +3,13 @@
 // parsed from TOML (SI units throughout) and validated. Every model consumes this struct.
 #include <Eigen/Core>
 #include <cstdint>
+#include <map>
 #include <memory>
 #include <string>
 #include <string_view>
 #include <vector>
 
+#include "core/contact/submodel.hpp"
 #include "core/effects.hpp"
 
 namespace roughgas {
@@ -18,9 +20,6 @@ enum class Boundary { walls, periodic };
 enum class TangentialModel { constant, coulomb };
 enum class SampleSpacing { log, linear };
 enum class InitialPositions { random, lattice };
-enum class NormalForceModel { hertz, linear };
-enum class DampingModel { constant_restitution, viscoelastic };
-enum class TangentialForceModel { spring, viscous };
 
 struct BoxSpec {
   Eigen::Vector3d size{0.30, 0.30, 0.40};  // m, edge lengths along x, y, z
@@ -45,16 +44,10 @@ struct ContactLaw {
   double friction_coefficient = 0.0;     // mu, coulomb model only, >= 0
   double youngs_modulus = 50e6;          // Pa; Hertz contact time (collapse protection, DEM)
   double poisson_ratio = 0.45;           // Hertz effective modulus, in [-1, 0.5)
-  // Soft-sphere (DEM) sub-models; the hard-sphere models ignore these.
-  NormalForceModel normal_model = NormalForceModel::hertz;
-  DampingModel damping = DampingModel::constant_restitution;
-  // spring: Mindlin/Cundall-Strack spring with history; viscous: Haff & Werner's
-  // -min(gamma_t |v_t|, mu F_n) without history (a constant effective friction coefficient).
-  TangentialForceModel tangential_model = TangentialForceModel::spring;
-  double tangential_stiffness_ratio = -1.0;  // k_t / k_n; < 0: Mindlin's 4 G*/E*
-  double tangential_damping = 1.0;           // tangential over normal damping ratio
-  double rolling_friction = 0.0;             // mu_r, rolling resistance torque mu_r R* F_n
-  double twisting_friction = 0.0;            // friction over the contact disc, torque (3 pi/16) mu a F_n
+  // Soft-sphere (DEM) sub-models by role key ("normal_model" -> "hertz") and their coefficients
+  // ("rolling_friction" -> mu_r), core/contact/; the hard-sphere models ignore these.
+  std::map<std::string, std::string> submodels = contact::default_submodels();
+  std::map<std::string, double> coefficients = contact::default_coefficients();
   // Not read from a scenario file: the DEM contact's beta(chi), measured by single impacts when
   // [theory] dem_contact_face is set; it replaces Walton's rule of a coulomb law in the theory
   // (core/soft_tangential.hpp). The particle models ignore it.

@@ -8,6 +8,7 @@
 #include <numbers>
 #include <optional>
 #include <sstream>
+#include <stdexcept>
 #include <tuple>
 
 #include "core/cell_grid.hpp"
@@ -15,6 +16,7 @@
 #include "core/h5md.hpp"
 #include "core/hertz.hpp"
 #include "core/progress.hpp"
+#include "core/schema.hpp"
 #include "core/viscoelastic.hpp"
 
 namespace roughgas::dem {
@@ -29,59 +31,27 @@ double effective_shear_modulus(const ContactLaw& a, const ContactLaw& b) {
 }
 
 // The contact model of one contact type. `body` and `other` are the two materials; the
-// restitution and friction come from `law` (the [contact] or [wall] table, or an effect), the
-// effects' contact coefficients from `dem`.
+// restitution, friction and sub-models come from `law` (the [contact] or [wall] table, or an
+// effect), with the sub-models and coefficients the effects' DEM faces set in their place.
 ContactModel build_model(const DemSettings& dem, const ContactLaw& law, const ContactLaw& body, const ContactLaw& other,
                          double effective_mass, double effective_radius, double rotational_inertia,
                          double reference_speed) {
-  ContactModel m{};
-  const double e_star =
-      effective_modulus(body.youngs_modulus, body.poisson_ratio, other.youngs_modulus, other.poisson_ratio);
-  m.effective_mass = effective_mass;
-  m.effective_radius = effective_radius;
-  m.rotational_inertia = rotational_inertia;
-  m.normal.model = law.normal_model;
-  m.normal.hertz_constant = 4.0 / 3.0 * e_star * std::sqrt(effective_radius);
-  // The linear spring is given the Hertz contact time at the reference speed: pi/sqrt(k/m*) = t_c.
-  const double t_c = hertz_contact_time(effective_mass, effective_radius, e_star, reference_speed);
-  m.normal.linear_stiffness = effective_mass * std::pow(std::numbers::pi / t_c, 2);
-
-  const bool viscoelastic = !std::isnan(dem.dissipation_time);
-  m.damping.effective_mass = effective_mass;
-  if (viscoelastic || law.damping == DampingModel::viscoelastic) {
-    m.damping.model = DampingModel::viscoelastic;
-    const double kappa = viscoelastic_kappa(e_star, effective_radius, effective_mass);
-    if (viscoelastic) {
-      m.damping.coefficient = dem.dissipation_time;
-    } else {
-      // A such that eps(reference speed) = e.
-      m.damping.coefficient =
-          viscoelastic_delta_for(law.normal_restitution) / (std::pow(kappa, 0.4) * std::pow(reference_speed, 0.2));
-    }
-  } else {
-    m.damping.model = DampingModel::constant_restitution;
-    m.damping.coefficient = damping_for_restitution(law.normal_model, law.normal_restitution);
-  }
-  // Mindlin (1949): k_t/k_n = 8 G* a / (2 E* a) = 4 G*/E*.
-  m.tangential.stiffness_ratio = law.tangential_stiffness_ratio > 0
-                                     ? law.tangential_stiffness_ratio
-                                     : 4.0 * effective_shear_modulus(body, other) / e_star;
-  m.tangential.model = law.tangential_model;
-  m.tangential.damping_ratio = law.tangential_damping;
-  m.tangential.friction_coefficient = law.friction_coefficient;
-  m.rolling.coefficient = law.rolling_friction;
-  m.twisting.coefficient = law.twisting_friction;
-  if (!std::isnan(dem.rolling_friction)) m.rolling.coefficient = dem.rolling_friction;
-  if (!std::isnan(dem.twisting_friction)) m.twisting.coefficient = dem.twisting_friction;
-  return m;
-}
-
-double contact_duration(const ContactModel& m, double speed) {
-  if (m.normal.model == NormalForceModel::linear)
-    return std::numbers::pi / std::sqrt(m.normal.linear_stiffness / m.effective_mass);
-  // Invert K = (4/3) E* sqrt(R*) for E*, then Hertz's t_c (theory notes §4).
-  const double e_star = 0.75 * m.normal.hertz_constant / std::sqrt(m.effective_radius);
-  return hertz_contact_time(m.effective_mass, m.effective_radius, e_star, speed);
+  const contact::Setup setup{
+      effective_modulus(body.youngs_modulus, body.poisson_ratio, other.youngs_modulus, other.poisson_ratio),
+      effective_shear_modulus(body, other),
+      effective_mass,
+      effective_radius,
+      rotational_inertia,
+      reference_speed,
+      law.normal_restitution,
+      &law.coefficients,
+      &dem.contact_coefficients};
+  for (const auto& [key, value] : dem.contact_coefficients)
+    if (!law.coefficients.contains(key)) throw std::logic_error("an effect sets '" + key + "', no contact coefficient");
+  std::map<std::string, std::string> submodels = law.submodels;
+  for (const auto& [role, name] : dem.contact_submodels) submodels.at(role) = name;
+  return {contact::compose(setup, submodels), law.friction_coefficient, effective_radius, effective_mass,
+          rotational_inertia};
 }
 
 }  // namespace
@@ -112,8 +82,8 @@ Simulation::Simulation(const Scenario& s, const ParticleState& init, std::uint64
   const ContactLaw wall_law = wall_contact_law(s);
   pair_ = build_model(dem, s.contact, s.contact, s.contact, 0.5 * m, 0.5 * r, 0.5 * inertia, reference);
   wall_ = build_model(dem, wall_law, s.contact, s.wall, m, r, inertia, reference);
-  stats_.contact_time = std::min(contact_duration(pair_, stats_.design_impact_speed),
-                                 contact_duration(wall_, stats_.design_impact_speed));
+  stats_.contact_time =
+      std::min(pair_.duration(stats_.design_impact_speed), wall_.duration(stats_.design_impact_speed));
   dt_ = s.dem.time_step_safety * stats_.contact_time;
   stats_.time_step = dt_;
 
@@ -558,12 +528,7 @@ Output run(const Scenario& scenario, std::uint64_t realization, bool show_progre
   return out;
 }
 
-std::vector<std::string> ignored_keys(const Scenario& s) {
-  return given_keys_matching(
-      s, {"contact.tangential", "contact.tangential_restitution", "wall.tangential", "wall.tangential_restitution",
-          "edmd", "theory", "effects.clustering", "effects.torsional_friction.contact_radius_ratio",
-          "effects.wall_dissipation.tangential_restitution", "effects.residual_acceleration.stream_dissipation"});
-}
+std::vector<std::string> ignored_keys(const Scenario& s) { return keys_unused_by(s, &UsedBy::dem); }
 
 void write_extras(h5md::Writer& out, const Output& o) {
   write_contact_records(out, "/contacts/", o.contacts);

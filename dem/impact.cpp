@@ -16,7 +16,8 @@ namespace {
 Scenario contact_only(const Scenario& scenario) {
   Scenario s = scenario;
   std::erase_if(s.effects, [](const EffectSpec& e) { return !find_effect(e.name)->shapes_single_impacts; });
-  for (ContactLaw* law : {&s.contact, &s.wall}) law->rolling_friction = law->twisting_friction = 0.0;
+  for (ContactLaw* law : {&s.contact, &s.wall})
+    law->coefficients.at("rolling_friction") = law->coefficients.at("twisting_friction") = 0.0;
   return s;
 }
 

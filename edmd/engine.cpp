@@ -11,6 +11,7 @@
 #include "core/cell_grid.hpp"
 #include "core/collision_rules.hpp"
 #include "core/error.hpp"
+#include "core/schema.hpp"
 #include "core/h5md.hpp"
 #include "core/hertz.hpp"
 #include "core/progress.hpp"
@@ -563,17 +564,7 @@ Simulation Simulation::from_checkpoint(const Scenario& s, const std::string& fil
   return sim;
 }
 
-std::vector<std::string> ignored_keys(const Scenario& s) {
-  // Effects with an EDMD face are used; the others are not (yet).
-  std::vector<std::string> patterns = {"dem", "theory"};
-  for (const auto& e : effect_library())
-    if (!has_face(e, "edmd")) patterns.push_back("effects." + e.name);
-  for (const char* table : {"contact", "wall"})
-    for (const char* key : {"normal_model", "damping", "tangential_model", "tangential_stiffness_ratio",
-                            "tangential_damping", "rolling_friction", "twisting_friction"})
-      patterns.push_back(std::string(table) + "." + key);
-  return given_keys_matching(s, patterns);
-}
+std::vector<std::string> ignored_keys(const Scenario& s) { return keys_unused_by(s, &UsedBy::edmd); }
 
 Series run(const Scenario& scenario, std::uint64_t realization, bool show_progress, Statistics* statistics,
            const CheckpointOptions& checkpoint) {

@@ -110,7 +110,7 @@ double secant_position(const EnsembleCorrection::Secant& secant, const Scenario&
   for (std::size_t k = 0; k < secant.from.size(); ++k) {
     const FittedParameter& q = secant.from[k];
     const double x0 = to_internal(q, q.value), d = to_internal(q, secant.to[k].value) - x0;
-    along += (to_internal(q, key_value(s, q.key)) - x0) * d;
+    along += (to_internal(q, fit_parameter(s, q.key)) - x0) * d;
     length += d * d;
   }
   return length > 0 ? std::clamp(along / length, -1.0, 2.0) : 0.0;

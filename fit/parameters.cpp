@@ -14,7 +14,7 @@ std::pair<std::string, std::string> effect_key(const std::string& key) {
   return {key.substr(8, dot - 8), dot == std::string::npos ? std::string() : key.substr(dot + 1)};
 }
 
-void set_key(Scenario& s, const std::string& key, double v) { key_value(s, key) = v; }
+void set_key(Scenario& s, const std::string& key, double v) { fit_parameter(s, key) = v; }
 
 bool walls_follow_contact(const Scenario& s) {
   return std::none_of(s.effects.begin(), s.effects.end(),

@@ -16,6 +16,7 @@
 #include "compare/measured_data.hpp"
 #include "core/error.hpp"
 #include "core/scenario.hpp"
+#include "core/schema.hpp"
 
 namespace roughgas::fit {
 
@@ -45,31 +46,6 @@ struct FitOptions {
 
 // "effects.NAME.PARAM" -> {NAME, PARAM}; empty names for any other key.
 std::pair<std::string, std::string> effect_key(const std::string& key);
-
-// The scenario's value under a dotted key (S: Scenario or const Scenario).
-template <class S>
-auto& key_value(S& s, const std::string& key) {
-  if (key == "contact.normal_restitution") return s.contact.normal_restitution;
-  if (key == "contact.tangential_restitution") return s.contact.tangential_restitution;
-  if (key == "contact.friction_coefficient") return s.contact.friction_coefficient;
-  if (key == "wall.normal_restitution") return s.wall.normal_restitution;
-  if (key == "wall.tangential_restitution") return s.wall.tangential_restitution;
-  if (key == "wall.friction_coefficient") return s.wall.friction_coefficient;
-  if (key == "initial.translational_energy") return s.initial.translational_energy;
-  if (key == "initial.rotational_energy") return s.initial.rotational_energy;
-  if (key.rfind("effects.", 0) == 0) {
-    const auto [name, param] = effect_key(key);
-    for (auto& e : s.effects)
-      if (e.name == name)
-        if (auto it = e.parameters.find(param); it != e.parameters.end()) return it->second;
-    throw InputError(fmt::format("--fix {}: no such parameter of an active effect", key));
-  }
-  throw InputError(
-      fmt::format("--fix {}: not a fit parameter; allowed contact.normal_restitution, "
-                  "contact.tangential_restitution, contact.friction_coefficient, wall.*, "
-                  "initial.translational_energy, initial.rotational_energy, effects.NAME.PARAM",
-                  key));
-}
 
 void set_key(Scenario& s, const std::string& key, double v);
 

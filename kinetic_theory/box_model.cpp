@@ -15,6 +15,7 @@
 
 #include "core/error.hpp"
 #include "core/hertz.hpp"
+#include "core/schema.hpp"
 #include "core/soft_tangential.hpp"
 #include "kinetic_theory/homogeneous_cooling.hpp"
 #include "core/viscoelastic.hpp"
@@ -286,14 +287,7 @@ int rhs(double, const double y[], double dydt[], void* params) {
 
 }  // namespace
 
-std::vector<std::string> ignored_keys(const Scenario& s) {
-  std::vector<std::string> patterns = {"initial.seed", "initial.positions", "output", "edmd", "dem"};
-  for (const char* table : {"contact", "wall"})
-    for (const char* key : {"normal_model", "damping", "tangential_model", "tangential_stiffness_ratio",
-                            "tangential_damping", "rolling_friction", "twisting_friction"})
-      patterns.push_back(std::string(table) + "." + key);
-  return given_keys_matching(s, patterns);
-}
+std::vector<std::string> ignored_keys(const Scenario& s) { return keys_unused_by(s, &UsedBy::theory); }
 
 Series run(const Scenario& s) { return run(s, sample_times(s.run)); }
 

@@ -14,7 +14,9 @@ roughgas_test(test_core
   core/test_collision_rules.cpp
   core/test_scenario.cpp
   core/test_h5md.cpp
-  core/test_effect_registry.cpp)
+  core/test_effect_registry.cpp
+  core/test_schema.cpp
+  core/test_contact_submodels.cpp)
 roughgas_test(test_kinetic_theory
   kinetic_theory/test_homogeneous_cooling.cpp
   kinetic_theory/test_impact_averages.cpp

@@ -156,6 +156,8 @@ EffectInfo residual_acceleration_effect() {
       "uniform body force m a(t) (steady along -z, or an Ornstein-Uhlenbeck jitter)",
       ""};
   info.dem_setup = dem_setup;
+  // A closure of the theory's flow states: the particle models resolve the streaming layer.
+  parameter(info, "stream_dissipation").used_by = {true, false, false};
   return info;
 }
 

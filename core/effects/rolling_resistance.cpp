@@ -51,7 +51,7 @@ std::string plausible_rolling(double, const EffectSpec&, const Scenario&) {
 
 // The DEM's rolling sub-model with this coefficient at every contact.
 void dem_setup(const EffectSpec& spec, const Scenario&, DemSettings& dem) {
-  dem.rolling_friction = spec["coefficient"];
+  dem.contact_coefficients["rolling_friction"] = spec["coefficient"];
 }
 
 }  // namespace

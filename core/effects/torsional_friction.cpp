@@ -21,7 +21,7 @@ TemperatureRates theory(const EffectSpec& spec, const TheoryState& s) {
 
 // The DEM's twisting sub-model with this coefficient at every contact.
 void dem_setup(const EffectSpec& spec, const Scenario&, DemSettings& dem) {
-  dem.twisting_friction = spec["coefficient"];
+  dem.contact_coefficients["twisting_friction"] = spec["coefficient"];
 }
 
 }  // namespace
@@ -38,6 +38,8 @@ EffectInfo torsional_friction_effect() {
       "twisting sub-model: torque against the relative spin about the normal",
       ""};
   info.dem_setup = dem_setup;
+  // The DEM's contact disc has the radius of its overlap, sqrt(R* delta).
+  parameter(info, "contact_radius_ratio").used_by = {true, false, false};
   info.default_candidate = false;  // from the cooling curves alone it is rolling resistance
   return info;
 }

@@ -11,7 +11,8 @@ namespace {
 
 // The DEM's viscoelastic damping sub-model with this dissipative constant at every contact.
 void dem_setup(const EffectSpec& spec, const Scenario&, DemSettings& dem) {
-  dem.dissipation_time = spec["dissipation_time"];
+  dem.contact_submodels["damping"] = "viscoelastic";
+  dem.contact_coefficients["dissipation_time"] = spec["dissipation_time"];
 }
 
 }  // namespace

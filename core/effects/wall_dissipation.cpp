@@ -43,6 +43,8 @@ EffectInfo wall_dissipation_effect() {
   info.gives_walls_their_own_law = true;
   info.shapes_single_impacts = true;
   info.start_grid = start_grid;
+  // A soft contact's tangential restitution emerges from its spring: the DEM reads mu alone.
+  parameter(info, "tangential_restitution").used_by.dem = false;
   return info;
 }
 

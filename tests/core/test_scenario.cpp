@@ -383,8 +383,10 @@ TEST(Scenario, LaterModelKeysAndTablesAreAccepted) {
   EXPECT_CONTAINS(s.resolved_toml, "time_step_safety");
   EXPECT_DOUBLE_EQ(s.dem.time_step_safety, 0.01);
   EXPECT_EQ(s.dem.sensor_particles, (std::vector<int>{0, 2}));
-  EXPECT_EQ(s.contact.damping, DampingModel::viscoelastic);
-  EXPECT_DOUBLE_EQ(s.contact.rolling_friction, 0.01);
+  EXPECT_EQ(s.contact.submodels.at("damping"), "viscoelastic");
+  EXPECT_EQ(s.wall.submodels.at("damping"), "viscoelastic");  // inherited
+  EXPECT_DOUBLE_EQ(s.contact.coefficients.at("rolling_friction"), 0.01);
+  EXPECT_DOUBLE_EQ(s.contact.coefficients.at("tangential_stiffness_ratio"), 0.8);
   EXPECT_CONTAINS(s.resolved_toml, "damping = 'viscoelastic'");
   EXPECT_CONTAINS(error_of(minimal_with_line(9, "normal_restitution = 0.8\nrolling_friction = -0.1")),
                   "test.toml:10: contact.rolling_friction = -0.1 is out of range: allowed >= 0");
