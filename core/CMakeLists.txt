@@ -17,6 +17,7 @@ add_library(roughgas_core
   progress.cpp
   effects.cpp
   viscoelastic.cpp
+  hertz.cpp
   soft_tangential.cpp
   contact/catalogue.cpp
   ${effect_sources}

@@ -12,7 +12,9 @@
 #include <Eigen/Geometry>
 #include <algorithm>
 #include <cmath>
+#include <numbers>
 
+#include "core/hertz.hpp"
 #include "core/scenario.hpp"
 
 namespace roughgas {
@@ -105,6 +107,36 @@ inline WallCollision collide_wall(const Kinematics& a, const Eigen::Vector3d& n,
   out.body.velocity += c.impulse / ia.mass;
   out.body.angular_velocity -= (ia.radius / ia.moment_of_inertia) * n.cross(c.impulse);
   return out;
+}
+
+// The hard-sphere limit of the soft contact's torques against relative rolling, mu_r R* F_n (Ai et
+// al., Powder Technol. 206, 269 (2011)), and against relative twisting, (3 pi/16) mu a F_n with
+// a = sqrt(R* delta) (Lubkin 1951), integrated over one Hertz contact of normal impulse J_n:
+// angular impulses mu_r R* J_n and (3 pi/16) mu kappa sqrt(R* delta_max) J_n (core/hertz.hpp),
+// each capped where it stops the relative rotation, as the DEM's cap I*/dt never reverses it.
+struct SpinResistance {
+  double rolling_friction = 0.0;   // mu_r
+  double twisting_friction = 0.0;  // mu over the contact disc
+  bool active() const { return rolling_friction > 0.0 || twisting_friction > 0.0; }
+};
+
+// The angular impulse on body 1 (body 2 receives the opposite) for relative spin w1 - w2 (w at a
+// wall), contact normal n, normal impulse J_n, R*, the deepest overlap and I* (I/2 for a pair of
+// equal spheres, I at a wall: the relative spin changes by L/I*).
+inline Eigen::Vector3d spin_resistance_impulse(const Eigen::Vector3d& relative_spin, const Eigen::Vector3d& n,
+                                               double normal_impulse, double effective_radius, double max_overlap,
+                                               double effective_inertia, const SpinResistance& r) {
+  Eigen::Vector3d impulse = Eigen::Vector3d::Zero();
+  const double twist = relative_spin.dot(n);
+  const Eigen::Vector3d roll = relative_spin - twist * n;
+  if (const double rate = roll.norm(); r.rolling_friction > 0.0 && rate > 0.0)
+    impulse -= std::min(r.rolling_friction * effective_radius * normal_impulse, effective_inertia * rate) / rate * roll;
+  if (r.twisting_friction > 0.0 && twist != 0.0) {
+    const double arm = 3.0 * std::numbers::pi / 16.0 * hertz_twist_factor() * std::sqrt(effective_radius * max_overlap);
+    impulse -= std::min(r.twisting_friction * arm * normal_impulse, effective_inertia * std::abs(twist)) *
+               (twist > 0 ? 1.0 : -1.0) * n;
+  }
+  return impulse;
 }
 
 // The law of a perfectly elastic, perfectly smooth contact: what the TC model applies to a

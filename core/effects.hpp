@@ -95,6 +95,17 @@ struct DemSettings {
   std::map<std::string, double> contact_coefficients;      // e.g. "rolling_friction" -> mu_r
 };
 
+// What effects set in the EDMD, filled by their faces and read once at set-up by edmd/engine.cpp:
+// the free flight between collisions and impulses added to the collision rule.
+struct EdmdSettings {
+  double drag_rate = 0.0, spin_drag_rate = 0.0;  // Stokes drag: dv/dt = -drag_rate v, dw/dt = -spin_drag_rate w, 1/s
+  bool container_jitter = false;                 // a uniform field on every sphere, as DemSettings:
+  double jitter_rms = 0.0;                       //   rms acceleration, m/s^2
+  double jitter_time = 0.0;                      //   correlation time, s (inf: steady along -z)
+  double rolling_friction = 0.0;                 // mu_r of the angular impulse against relative rolling
+  double twisting_friction = 0.0;                // mu of the angular impulse against relative twisting
+};
+
 struct EffectInfo {
   std::string name;
   std::string summary;
@@ -114,6 +125,9 @@ struct EffectInfo {
   // impacts which measure a soft contact's beta(chi) keep it (dem/impact.cpp).
   void (*dem_setup)(const EffectSpec& spec, const Scenario& scenario, DemSettings& dem) = nullptr;
   bool shapes_single_impacts = false;
+  // The EDMD's face: its free flight and collision impulses (null: nothing; viscoelastic
+  // restitution and the walls' own law are read through viscoelastic_scales and wall_contact_law).
+  void (*edmd_setup)(const EffectSpec& spec, const Scenario& scenario, EdmdSettings& edmd) = nullptr;
   // The fit's face of the effect.
   bool default_candidate = true;             // offered by `roughgas fit` when --candidates names none
   bool replaces_normal_restitution = false;  // its restitution law takes the place of contact.normal_restitution

@@ -20,6 +20,19 @@ inline double hertz_contact_time(double effective_mass, double effective_radius,
                   0.2);
 }
 
+// delta_max = (15 m* v^2 / (16 E* sqrt(R*)))^{2/5}, the deepest overlap of an elastic head-on
+// impact at speed v (Landau & Lifshitz §9).
+inline double hertz_max_overlap(double effective_mass, double effective_radius, double effective_mod,
+                                double impact_speed) {
+  return std::pow(
+      15.0 * effective_mass * impact_speed * impact_speed / (16.0 * effective_mod * std::sqrt(effective_radius)), 0.4);
+}
+
+// kappa = Int g^2 dt / Int g^{3/2} dt over the Hertz pulse g = delta(t)/delta_max (u'' = -u^{3/2}
+// from u = 0, u' = 1), so that Int sqrt(R* delta) F_n dt = kappa sqrt(R* delta_max) J_n for an
+// impact of normal impulse J_n; 0.8955 (classical RK4, computed once).
+double hertz_twist_factor();
+
 // Two equal spheres of the [contact] material: m* = m/2, R* = R/2.
 inline double pair_contact_time(const ParticleSpec& p, const ContactLaw& law, double impact_speed) {
   const double e_star = effective_modulus(law.youngs_modulus, law.poisson_ratio, law.youngs_modulus, law.poisson_ratio);

@@ -37,7 +37,7 @@ struct Field {
 struct Table {
   std::string name;
   std::vector<Field> fields;
-  std::string description = {};  // one paragraph of the reference page
+  std::string description = {};                                    // one paragraph of the reference page
   std::function<void(Scenario&)> before = nullptr;                 // e.g. [wall] inherits [contact]
   std::function<void(const Section&, Scenario&)> after = nullptr;  // checks across its keys
   bool written_when_empty = true;  // the resolved TOML shows the table even when it writes no key
@@ -77,7 +77,8 @@ template <class I>
 Field integer(std::string table, std::string leaf, std::int64_t lo, std::int64_t hi, UsedBy used, std::string meaning,
               Ref<I> ref, Need need = Need::optional) {
   Scenario defaults;
-  const std::string allowed = hi == kIntMax || hi == kInt64Max ? fmt::format(">= {}", lo) : fmt::format("[{}, {}]", lo, hi);
+  const std::string allowed =
+      hi == kIntMax || hi == kInt64Max ? fmt::format(">= {}", lo) : fmt::format("[{}, {}]", lo, hi);
   Field f{{table + "." + leaf, "integer", "", need == Need::required ? "required" : fmt::format("{}", ref(defaults)),
            allowed, used, false, std::move(meaning)},
           leaf};
@@ -172,15 +173,19 @@ Table box_table() {
 
 Table particles_table() {
   Table t{"particles",
-          {integer<int>("particles", "count", 1, kIntMax, kAll, "number of spheres N",
-                        [](Scenario& s) -> int& { return s.particles.count; }, Need::required),
-           number("particles", "diameter", "m", positive(), kAll, "sphere diameter sigma",
-                  [](Scenario& s) -> double& { return s.particles.diameter; }, Need::required),
-           number("particles", "mass", "kg", positive(), kAll, "sphere mass m",
-                  [](Scenario& s) -> double& { return s.particles.mass; }, Need::required),
-           number("particles", "moment_of_inertia", "kg m^2", positive(), kAll,
-                  "I about a diameter; q = 4I/(m sigma^2) in (0, 1] (solid sphere 0.4, thin shell 2/3)",
-                  [](Scenario& s) -> double& { return s.particles.moment_of_inertia; }, Need::required)}};
+          {integer<int>(
+               "particles", "count", 1, kIntMax, kAll, "number of spheres N",
+               [](Scenario& s) -> int& { return s.particles.count; }, Need::required),
+           number(
+               "particles", "diameter", "m", positive(), kAll, "sphere diameter sigma",
+               [](Scenario& s) -> double& { return s.particles.diameter; }, Need::required),
+           number(
+               "particles", "mass", "kg", positive(), kAll, "sphere mass m",
+               [](Scenario& s) -> double& { return s.particles.mass; }, Need::required),
+           number(
+               "particles", "moment_of_inertia", "kg m^2", positive(), kAll,
+               "I about a diameter; q = 4I/(m sigma^2) in (0, 1] (solid sphere 0.4, thin shell 2/3)",
+               [](Scenario& s) -> double& { return s.particles.moment_of_inertia; }, Need::required)}};
   t.after = [](const Section& sec, Scenario& s) {
     if (const double q = s.particles.reduced_inertia(); !(q <= 1.0))
       sec.ctx->fail("particles.moment_of_inertia", sec.get("moment_of_inertia"),
@@ -198,8 +203,8 @@ Field submodel_field(const std::string& table, ContactLaw Scenario::*law, contac
   const contact::RoleInfo& info = contact::role_info(role);
   const std::string leaf(info.key);
   const std::vector<std::string_view> names = contact::names(role);
-  Field f{{table + "." + leaf, "string", "", fmt::format("\"{}\"", names.front()), join_quoted(names, '"'), kDem,
-           false, std::string(info.meaning) + " (DEM sub-model)"},
+  Field f{{table + "." + leaf, "string", "", fmt::format("\"{}\"", names.front()), join_quoted(names, '"'), kDem, false,
+           std::string(info.meaning) + " (DEM sub-model)"},
           leaf};
   f.read = [leaf, names, law](const Section& t, Scenario& s) {
     if (const auto v = t.choice(leaf, names)) (s.*law).submodels.at(leaf) = *v;
@@ -213,10 +218,10 @@ Field coefficient_field(const std::string& table, ContactLaw Scenario::*law, con
                         const std::string& meaning) {
   const std::string leaf(c.key);
   const Range range{c.minimum, c.maximum, c.minimum_open, false};
-  Field f{{table + "." + leaf, "number", std::string(c.unit),
-           std::isnan(c.default_value) ? "derived" : fmt_number(c.default_value), range.describe(), kDem, false,
-           meaning},
-          leaf};
+  Field f{
+      {table + "." + leaf, "number", std::string(c.unit),
+       std::isnan(c.default_value) ? "derived" : fmt_number(c.default_value), range.describe(), kDem, false, meaning},
+      leaf};
   f.read = [leaf, range, law](const Section& t, Scenario& s) {
     if (const auto x = t.number(leaf, range)) (s.*law).coefficients.at(leaf) = *x;
   };
@@ -275,14 +280,16 @@ Table law_table(const std::string& name, ContactLaw Scenario::*law, bool inherit
   }
   t.after = [law, inherits](const Section& sec, Scenario& s) {
     if ((s.*law).tangential != TangentialModel::coulomb) return;
-    const bool given = sec.has("friction_coefficient") || (inherits && !given_keys_matching(s, {"contact.friction_coefficient"}).empty());
+    const bool given = sec.has("friction_coefficient") ||
+                       (inherits && !given_keys_matching(s, {"contact.friction_coefficient"}).empty());
     if (given) return;
     const toml::node* t = sec.get("tangential");
     const std::string key = sec.dotted("friction_coefficient");
     const std::string msg =
-        inherits ? fmt::format("{} is required for the coulomb model ({}.tangential = \"coulomb\"); [contact] gives "
-                               "none to inherit",
-                               key, sec.name)
+        inherits ? fmt::format(
+                       "{} is required for the coulomb model ({}.tangential = \"coulomb\"); [contact] gives "
+                       "none to inherit",
+                       key, sec.name)
                  : fmt::format("{} is required for the coulomb model ({}.tangential = \"coulomb\")", key, sec.name);
     sec.ctx->fail(t ? sec.dotted("tangential") : sec.name, t ? t : sec.table, msg);
   };
@@ -291,19 +298,21 @@ Table law_table(const std::string& name, ContactLaw Scenario::*law, bool inherit
 
 Table initial_table() {
   return {"initial",
-          {number("initial", "translational_energy", "J", positive(), kAll,
-                  "translational kinetic energy per particle at t = 0, (1/N) sum m v^2/2",
-                  [](Scenario& s) -> double& { return s.initial.translational_energy; }, Need::required, true),
-           number("initial", "rotational_energy", "J", non_negative(), kAll,
-                  "rotational kinetic energy per particle at t = 0, (1/N) sum I w^2/2",
-                  [](Scenario& s) -> double& { return s.initial.rotational_energy; }, Need::required, true),
+          {number(
+               "initial", "translational_energy", "J", positive(), kAll,
+               "translational kinetic energy per particle at t = 0, (1/N) sum m v^2/2",
+               [](Scenario& s) -> double& { return s.initial.translational_energy; }, Need::required, true),
+           number(
+               "initial", "rotational_energy", "J", non_negative(), kAll,
+               "rotational kinetic energy per particle at t = 0, (1/N) sum I w^2/2",
+               [](Scenario& s) -> double& { return s.initial.rotational_energy; }, Need::required, true),
            integer<std::uint64_t>("initial", "seed", 0, kInt64Max, kParticleModels,
                                   "random seed of positions and velocities (realization r uses a seed derived from it)",
                                   [](Scenario& s) -> std::uint64_t& { return s.initial.seed; }),
-           choice<InitialPositions>("initial", "positions",
-                                    {{"random", InitialPositions::random}, {"lattice", InitialPositions::lattice}},
-                                    kParticleModels, "random placement, or a shuffled simple cubic lattice (dense systems)",
-                                    [](Scenario& s) -> InitialPositions& { return s.initial.positions; })}};
+           choice<InitialPositions>(
+               "initial", "positions", {{"random", InitialPositions::random}, {"lattice", InitialPositions::lattice}},
+               kParticleModels, "random placement, or a shuffled simple cubic lattice (dense systems)",
+               [](Scenario& s) -> InitialPositions& { return s.initial.positions; })}};
 }
 
 Table run_table() {
@@ -315,8 +324,9 @@ Table run_table() {
     if (const auto x = t.number("first_sample", Range{0.0, s.run.duration, false, true})) s.run.first_sample = *x;
   };
   return {"run",
-          {number("run", "duration", "s", positive(), kAll, "simulated time",
-                  [](Scenario& s) -> double& { return s.run.duration; }, Need::required),
+          {number(
+               "run", "duration", "s", positive(), kAll, "simulated time",
+               [](Scenario& s) -> double& { return s.run.duration; }, Need::required),
            integer<int>("run", "samples", 2, kIntMax, kAll, "sample times, t = 0 included",
                         [](Scenario& s) -> int& { return s.run.samples; }),
            choice<SampleSpacing>("run", "spacing", {{"log", SampleSpacing::log}, {"linear", SampleSpacing::linear}},
@@ -439,8 +449,9 @@ Table described(Table t, std::string description) {
 const std::vector<Table>& tables() {
   static const std::vector<Table> all = [] {
     std::vector<Table> t;
-    t.push_back(described(box_table(), "The container: a rectangular box with hard walls (the drop tower's cell) or "
-                                        "periodic images."));
+    t.push_back(described(box_table(),
+                          "The container: a rectangular box with hard walls (the drop tower's cell) or "
+                          "periodic images."));
     t.push_back(described(particles_table(), "Identical spheres."));
     t.push_back(described(law_table("contact", &Scenario::contact, false),
                           "The sphere-sphere contact law. The hard-sphere models (theory, EDMD) read the restitution "
@@ -449,15 +460,18 @@ const std::vector<Table>& tables() {
     t.push_back(described(law_table("wall", &Scenario::wall, true),
                           "The sphere-wall contact law: the keys of [contact], each inherited from [contact] unless "
                           "given."));
-    t.push_back(described(initial_table(), "The initial state: Maxwellian velocities and spins of the given energies; "
-                                            "positions at random without overlap, or on a shuffled lattice."));
+    t.push_back(described(initial_table(),
+                          "The initial state: Maxwellian velocities and spins of the given energies; "
+                          "positions at random without overlap, or on a shuffled lattice."));
     t.push_back(described(run_table(), "The run schedule: the sample times and the number of realizations."));
-    t.push_back(described(output_table(), "What the particle models write beside the sampled observables "
-                                           "(docs/user/outputs.md)."));
+    t.push_back(described(output_table(),
+                          "What the particle models write beside the sampled observables "
+                          "(docs/user/outputs.md)."));
     t.push_back(described(edmd_table(), "Settings of the event-driven hard-sphere model."));
     t.push_back(described(dem_table(), "Settings of the soft-sphere model: its time step and its embedded sensors."));
-    t.push_back(described(data_table(), "The measured data that `roughgas compare` and `roughgas fit` read "
-                                         "(docs/user/measured-data.md)."));
+    t.push_back(described(data_table(),
+                          "The measured data that `roughgas compare` and `roughgas fit` read "
+                          "(docs/user/measured-data.md)."));
     t.push_back(described(compare_table(), "Settings of `roughgas compare`."));
     t.push_back(described(theory_table(), "Settings of the kinetic theory of the box (docs/user/models.md)."));
     return t;
@@ -599,7 +613,8 @@ std::string models_text(const UsedBy& u) {
 }
 
 std::string key_rows(const std::vector<ScenarioKey>& keys, std::size_t prefix) {
-  std::string out = "| key | type | unit | default | allowed | read by | fit | meaning |\n|---|---|---|---|---|---|---|---|\n";
+  std::string out =
+      "| key | type | unit | default | allowed | read by | fit | meaning |\n|---|---|---|---|---|---|---|---|\n";
   for (const ScenarioKey& k : keys)
     out += fmt::format("| `{}` | {} | {} | {} | {} | {} | {} | {} |\n", k.key.substr(prefix), k.type, k.unit,
                        k.default_value, k.allowed, models_text(k.used_by), k.fit_may_free ? "yes" : "", k.meaning);
@@ -662,8 +677,6 @@ std::string scenario_reference() {
   return out + "\n" + submodel_section() + "\n" + effect_section();
 }
 
-double fit_parameter(const Scenario& s, const std::string& key) {
-  return fit_parameter(const_cast<Scenario&>(s), key);
-}
+double fit_parameter(const Scenario& s, const std::string& key) { return fit_parameter(const_cast<Scenario&>(s), key); }
 
 }  // namespace roughgas

@@ -7,6 +7,7 @@
 #include <cassert>
 #include <cmath>
 #include <limits>
+#include <numbers>
 
 #include "core/cell_grid.hpp"
 #include "core/collision_rules.hpp"
@@ -23,7 +24,7 @@ namespace {
 constexpr double kInf = std::numeric_limits<double>::infinity();
 }
 
-Simulation::Simulation(const Scenario& s)
+Simulation::Simulation(const Scenario& s, std::uint64_t seed)
     : species_(s.particles),
       contact_(s.contact),
       wall_law_(wall_contact_law(s)),
@@ -40,9 +41,32 @@ Simulation::Simulation(const Scenario& s)
   const ViscoelasticScales scales = viscoelastic_scales(s);
   pair_delta_scale_ = scales.pair;
   wall_delta_scale_ = scales.wall;
+  EdmdSettings faces;
+  for (const auto& e : s.effects)
+    if (const auto setup = find_effect(e.name)->edmd_setup) setup(e, s, faces);
+  flight_.drag_rate = faces.drag_rate;
+  flight_.spin_drag_rate = faces.spin_drag_rate;
+  spin_resistance_ = {faces.rolling_friction, faces.twisting_friction};
+  pair_modulus_ = effective_modulus(s.contact.youngs_modulus, s.contact.poisson_ratio, s.contact.youngs_modulus,
+                                    s.contact.poisson_ratio);
+  wall_modulus_ =
+      effective_modulus(s.contact.youngs_modulus, s.contact.poisson_ratio, s.wall.youngs_modulus, s.wall.poisson_ratio);
+  seed_ = seed;
+  if (faces.container_jitter) {
+    jitter_rms_ = faces.jitter_rms;
+    jitter_time_ = faces.jitter_time;
+    if (std::isinf(jitter_time_)) {
+      flight_.field = Eigen::Vector3d(0.0, 0.0, -jitter_rms_);  // a steady residual field along -z (the drop axis)
+    } else {
+      // Steps of a tenth of the correlation time: the held field's zero-frequency power, which
+      // heats a confined gas, is the continuous process's to (1 + (step/t_j)^2/12).
+      field_step_ = 0.1 * jitter_time_;
+      flight_.field = jitter_rms_ / std::sqrt(3.0) * jitter_sample(0);
+    }
+  }
 }
 
-Simulation::Simulation(const Scenario& s, const ParticleState& init) : Simulation(s) {
+Simulation::Simulation(const Scenario& s, const ParticleState& init, std::uint64_t seed) : Simulation(s, seed) {
   const std::size_t n = init.position.size();
   if (n == 0 || init.velocity.size() != n || init.angular_velocity.size() != n)
     throw InputError("edmd: the initial state must hold positions, velocities and spins for every particle");
@@ -156,16 +180,18 @@ void Simulation::cell_remove(std::int32_t i) {
 // brought to the later of their two clocks, so the answer depends only on the two records.
 double Simulation::pair_time(const Particle& a, const Particle& b, const Eigen::Vector3d& image) const {
   const double t_ref = std::max(a.time, b.time);
-  const Eigen::Vector3d dr =
-      (a.position + a.velocity * (t_ref - a.time)) - (b.position + b.velocity * (t_ref - b.time) + image);
-  const Eigen::Vector3d dv = a.velocity - b.velocity;
+  const Eigen::Vector3d dr = flight_.position(a.position, a.velocity, t_ref - a.time) -
+                             (flight_.position(b.position, b.velocity, t_ref - b.time) + image);
+  const Eigen::Vector3d dv =
+      flight_.velocity(a.velocity, t_ref - a.time) - flight_.velocity(b.velocity, t_ref - b.time);
   const double approach = dr.dot(dv);
   if (approach >= 0.0) return kInf;
   const double c = dr.squaredNorm() - diameter2_;
   if (c <= 0.0) return t_ref;  // touching within rounding and approaching: collide at once
   const double discriminant = approach * approach - dv.squaredNorm() * c;
   if (discriminant < 0.0) return kInf;
-  return t_ref + c / (-approach + std::sqrt(discriminant));  // the root without cancellation
+  // The root without cancellation, in s(t) (core of free_flight.hpp: t itself in straight flight).
+  return t_ref + flight_.time_at_reach(c / (-approach + std::sqrt(discriminant)));
 }
 
 void Simulation::scan_cells(std::int32_t i, const Eigen::Vector3i& lo, const Eigen::Vector3i& hi, Event& best) const {
@@ -214,9 +240,19 @@ Simulation::Event Simulation::wall_event(const Particle& p) const {
   const double r = species_.radius();
   for (int a = 0; a < 3; ++a) {
     const double v = p.velocity[a];
-    if (v == 0.0) continue;
-    const double t = p.time + (v < 0 ? (r - p.position[a]) : (box_[a] - r - p.position[a])) / v;
-    if (t < e.time) e = Event{t, -1 - (2 * a + (v > 0)), 0};
+    if (flight_.straight()) {
+      if (v == 0.0) continue;
+      const double t = p.time + (v < 0 ? (r - p.position[a]) : (box_[a] - r - p.position[a])) / v;
+      if (t < e.time) e = Event{t, -1 - (2 * a + (v > 0)), 0};
+      continue;
+    }
+    // A field may turn a sphere back: both walls of the axis.
+    for (int up = 0; up < 2; ++up) {
+      const double target = up ? box_[a] - r : r;
+      const double t = p.time + flight_.first_passage(p.position[a], v, flight_.field[a], target, up ? 1 : -1,
+                                                      std::max(0.0, now_ - p.time));
+      if (t < e.time) e = Event{t, -1 - (2 * a + up), 0};
+    }
   }
   return e;
 }
@@ -226,12 +262,15 @@ Simulation::Crossing Simulation::crossing_event(const Particle& p) const {
   const Eigen::Vector3i c = cell_coords(p.cell);
   for (int a = 0; a < 3; ++a) {
     const double v = p.velocity[a];
-    if (v == 0.0) continue;
-    const bool up = v > 0;
-    if (!periodic_ && (up ? c[a] == cells_[a] - 1 : c[a] == 0)) continue;  // a wall comes first
-    const double face = up ? (c[a] + 1 == cells_[a] ? box_[a] : (c[a] + 1) * cell_size_[a]) : c[a] * cell_size_[a];
-    const double t = p.time + (face - p.position[a]) / v;
-    if (t < x.time) x = Crossing{t, 2 * a + up};
+    for (const bool up : {false, true}) {
+      if (flight_.straight() && (v == 0.0 || up != (v > 0))) continue;       // only the face ahead
+      if (!periodic_ && (up ? c[a] == cells_[a] - 1 : c[a] == 0)) continue;  // a wall comes first
+      const double face = up ? (c[a] + 1 == cells_[a] ? box_[a] : (c[a] + 1) * cell_size_[a]) : c[a] * cell_size_[a];
+      const double t = flight_.straight() ? p.time + (face - p.position[a]) / v
+                                          : p.time + flight_.first_passage(p.position[a], v, flight_.field[a], face,
+                                                                           up ? 1 : -1, std::max(0.0, now_ - p.time));
+      if (t < x.time) x = Crossing{t, 2 * a + up};
+    }
   }
   return x;
 }
@@ -260,7 +299,14 @@ void Simulation::predict_after_crossing(std::int32_t i, int axis, int direction)
 
 void Simulation::advance_particle(std::int32_t i) {
   Particle& p = particles_[i];
-  p.position += p.velocity * (now_ - p.time);
+  const double dt = now_ - p.time;
+  if (flight_.straight()) {
+    p.position += p.velocity * dt;
+  } else {
+    p.position = flight_.position(p.position, p.velocity, dt);
+    p.velocity = flight_.velocity(p.velocity, dt);
+  }
+  angular_velocity_[i] = flight_.spin(angular_velocity_[i], dt);
   p.time = now_;
 }
 
@@ -286,9 +332,20 @@ void Simulation::process_pair(std::int32_t i, std::int32_t j, Recorder* recorder
   const bool protect = now_ - last_collision_[i] < collapse_time_ || now_ - last_collision_[j] < collapse_time_;
   static const ContactLaw elastic = elastic_smooth_law();
   const BodyInertia inertia = body_inertia(species_);
-  const PairCollision out =
+  PairCollision out =
       collide_pair({a.velocity, angular_velocity_[i]}, {b.velocity, angular_velocity_[j]}, n, inertia, inertia,
                    protect ? elastic : law_at(contact_, -(a.velocity - b.velocity).dot(n), pair_delta_scale_));
+  if (spin_resistance_.active() && !protect) {
+    // The normal impulse on i, m (v_i' - v_i).n, at the Hertz overlap of this impact speed.
+    const double m = species_.mass, r = species_.radius();
+    const double j_n = m * (out.first.velocity - a.velocity).dot(n);
+    const double speed = -(a.velocity - b.velocity).dot(n);
+    const Eigen::Vector3d l = spin_resistance_impulse(
+        out.first.angular_velocity - out.second.angular_velocity, n, j_n, 0.5 * r,
+        hertz_max_overlap(0.5 * m, 0.5 * r, pair_modulus_, speed), 0.5 * species_.moment_of_inertia, spin_resistance_);
+    out.first.angular_velocity += l / species_.moment_of_inertia;
+    out.second.angular_velocity -= l / species_.moment_of_inertia;
+  }
   a.velocity = out.first.velocity;
   b.velocity = out.second.velocity;
   angular_velocity_[i] = out.first.angular_velocity;
@@ -314,8 +371,16 @@ void Simulation::process_wall(std::int32_t i, int wall, Recorder* recorder) {
   n[axis] = (wall % 2 == 1) ? -1.0 : 1.0;  // from the wall into the box
   const bool protect = now_ - last_collision_[i] < collapse_time_;
   static const ContactLaw elastic = elastic_smooth_law();
-  const WallCollision out = collide_wall({p.velocity, angular_velocity_[i]}, n, body_inertia(species_),
-                                         protect ? elastic : law_at(wall_law_, -p.velocity.dot(n), wall_delta_scale_));
+  WallCollision out = collide_wall({p.velocity, angular_velocity_[i]}, n, body_inertia(species_),
+                                   protect ? elastic : law_at(wall_law_, -p.velocity.dot(n), wall_delta_scale_));
+  if (spin_resistance_.active() && !protect) {
+    const double m = species_.mass, r = species_.radius();
+    const double j_n = m * (out.body.velocity - p.velocity).dot(n);
+    const Eigen::Vector3d l = spin_resistance_impulse(out.body.angular_velocity, n, j_n, r,
+                                                      hertz_max_overlap(m, r, wall_modulus_, -p.velocity.dot(n)),
+                                                      species_.moment_of_inertia, spin_resistance_);
+    out.body.angular_velocity += l / species_.moment_of_inertia;
+  }
   p.velocity = out.body.velocity;
   angular_velocity_[i] = out.body.angular_velocity;
   ++p.collisions;
@@ -346,24 +411,38 @@ void Simulation::process_crossing(std::int32_t i) {
 void Simulation::sample(double t, Recorder& recorder) {
   const std::size_t n = particles_.size();
   sample_velocity_.resize(n);
-  for (std::size_t i = 0; i < n; ++i) sample_velocity_[i] = particles_[i].velocity;
+  sample_spin_.resize(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    sample_velocity_[i] = flight_.velocity(particles_[i].velocity, t - particles_[i].time);
+    sample_spin_[i] = flight_.spin(angular_velocity_[i], t - particles_[i].time);
+  }
   sample_position_.clear();
   if (recorder.wants_positions()) {
     sample_position_.resize(n);
     for (std::size_t i = 0; i < n; ++i)
-      sample_position_[i] = particles_[i].position + particles_[i].velocity * (t - particles_[i].time);
+      sample_position_[i] = flight_.position(particles_[i].position, particles_[i].velocity, t - particles_[i].time);
   }
   const double per = 1.0 / static_cast<double>(n);
-  recorder.record(static_cast<std::int64_t>(stats_.events), sample_position_, sample_velocity_, angular_velocity_,
+  recorder.record(static_cast<std::int64_t>(stats_.events), sample_position_, sample_velocity_, sample_spin_,
                   2.0 * static_cast<double>(stats_.pair_collisions) * per,
                   static_cast<double>(stats_.wall_collisions) * per);
 }
 
 bool Simulation::run(double end_time, Recorder* recorder, Progress* progress, std::uint64_t max_events) {
   bool reached = false;
-  for (std::uint64_t processed = 0; processed < max_events; ++processed) {
+  for (std::uint64_t processed = 0; processed < max_events;) {
     const std::int32_t i = queue_.pop_min();
     const double t_event = i >= 0 ? queue_.key(i) : kInf;
+    // The jitter's field changes between events: the gas is brought to the step, predicted anew.
+    const double t_field = static_cast<double>(field_steps_ + 1) * field_step_;
+    if (t_field < t_event && t_field <= end_time) {
+      if (i >= 0) queue_.insert(i, t_event);
+      while (recorder && !recorder->done() && recorder->next_time() <= t_field)
+        sample(recorder->next_time(), *recorder);
+      now_ = t_field;
+      step_field();
+      continue;
+    }
     while (recorder && !recorder->done() && recorder->next_time() <= std::min(t_event, end_time))
       sample(recorder->next_time(), *recorder);
     if (i < 0 || t_event > end_time) {  // nothing left before end_time (or nothing at all)
@@ -373,6 +452,7 @@ bool Simulation::run(double end_time, Recorder* recorder, Progress* progress, st
       break;
     }
     now_ = t_event;
+    ++processed;
     ++stats_.events;
     if (progress) progress->update(now_, static_cast<double>(stats_.events));
     const Event& e = candidate_[i];
@@ -393,6 +473,34 @@ bool Simulation::run(double end_time, Recorder* recorder, Progress* progress, st
   return reached;
 }
 
+Eigen::Vector3d Simulation::jitter_sample(std::uint64_t step) const {
+  // Box-Muller on SplitMix64 of (seed, step, axis): the field depends on nothing but its step,
+  // so a resumed run draws the same field.
+  auto uniform = [&](std::uint64_t k) {
+    std::uint64_t z = seed_ + 0x9E3779B97F4A7C15ULL * (k + 1);
+    z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ULL;
+    z = (z ^ (z >> 27)) * 0x94D049BB133111EBULL;
+    z ^= z >> 31;
+    return (static_cast<double>(z >> 11) + 0.5) * 0x1.0p-53;  // (0, 1)
+  };
+  Eigen::Vector3d g;
+  for (int a = 0; a < 3; ++a) {
+    const std::uint64_t k = 6 * step + 2 * static_cast<std::uint64_t>(a);
+    g[a] = std::sqrt(-2.0 * std::log(uniform(k))) * std::cos(2.0 * std::numbers::pi * uniform(k + 1));
+  }
+  return g;
+}
+
+void Simulation::step_field() {
+  for (std::size_t i = 0; i < particles_.size(); ++i) advance_particle(static_cast<std::int32_t>(i));
+  ++field_steps_;
+  // The Ornstein-Uhlenbeck process sampled exactly at the step (Gillespie, PRE 54, 2084 (1996)).
+  const double decay = std::exp(-field_step_ / jitter_time_);
+  flight_.field = decay * flight_.field +
+                  jitter_rms_ / std::sqrt(3.0) * std::sqrt(1.0 - decay * decay) * jitter_sample(field_steps_);
+  for (std::size_t i = 0; i < particles_.size(); ++i) predict(static_cast<std::int32_t>(i));
+}
+
 void Simulation::scale_velocities(double factor) {
   for (std::size_t i = 0; i < particles_.size(); ++i) {
     advance_particle(static_cast<std::int32_t>(i));
@@ -404,23 +512,24 @@ void Simulation::scale_velocities(double factor) {
 
 ParticleState Simulation::state() const {
   ParticleState s;
-  for (const Particle& p : particles_) {
-    s.position.push_back(p.position + p.velocity * (now_ - p.time));
-    s.velocity.push_back(p.velocity);
+  for (std::size_t i = 0; i < particles_.size(); ++i) {
+    const Particle& p = particles_[i];
+    s.position.push_back(flight_.position(p.position, p.velocity, now_ - p.time));
+    s.velocity.push_back(flight_.velocity(p.velocity, now_ - p.time));
+    s.angular_velocity.push_back(flight_.spin(angular_velocity_[i], now_ - p.time));
   }
-  s.angular_velocity = angular_velocity_;
   return s;
 }
 
 double Simulation::translational_energy() const {
   double sum = 0.0;
-  for (const Particle& p : particles_) sum += p.velocity.squaredNorm();
+  for (const Eigen::Vector3d& v : state().velocity) sum += v.squaredNorm();
   return 0.5 * species_.mass * sum;
 }
 
 double Simulation::rotational_energy() const {
   double sum = 0.0;
-  for (const auto& w : angular_velocity_) sum += w.squaredNorm();
+  for (const Eigen::Vector3d& w : state().angular_velocity) sum += w.squaredNorm();
   return 0.5 * species_.moment_of_inertia * sum;
 }
 
@@ -429,7 +538,7 @@ double Simulation::min_gap() const {
   const std::size_t n = particles_.size();
   std::vector<Eigen::Vector3d> x(n);
   for (std::size_t i = 0; i < n; ++i)
-    x[i] = particles_[i].position + particles_[i].velocity * (now_ - particles_[i].time);
+    x[i] = flight_.position(particles_[i].position, particles_[i].velocity, now_ - particles_[i].time);
   for (std::size_t i = 0; i < n; ++i) {
     if (!periodic_)
       for (int a = 0; a < 3; ++a)
@@ -482,6 +591,11 @@ void Simulation::write_checkpoint(h5md::Writer& out) const {
   out.write_dataset(g + "collisions", collisions);
   out.write_dataset(g + "last_collision", last_collision_);
   out.write_dataset(g + "now", std::vector<double>{now_});
+  // The jitter: its seed, steps taken and the field held now.
+  out.write_dataset(g + "field", std::vector<double>{flight_.field.x(), flight_.field.y(), flight_.field.z()});
+  out.write_dataset(g + "field_steps", std::vector<std::int64_t>{static_cast<std::int64_t>(field_steps_),
+                                                                 static_cast<std::int64_t>(seed_ >> 32),
+                                                                 static_cast<std::int64_t>(seed_ & 0xFFFFFFFFULL)});
   // The pending events themselves, not a fresh prediction: a prediction depends on when it is
   // made (a periodic wrap moves a record by one box length, which changes the rounding).
   std::vector<double> event_time(n), partner(n), partner_collisions(n), crossing_time(n), crossing_code(n), key(n);
@@ -535,6 +649,13 @@ Simulation Simulation::from_checkpoint(const Scenario& s, const std::string& fil
     throw InputError(
         fmt::format("checkpoint '{}' does not hold {} particles of scenario '{}'", file, s.particles.count, s.name));
   sim.now_ = h5md::read_double_dataset(file, g + "now").at(0);
+  const auto field = h5md::read_double_dataset(file, g + "field");
+  const auto field_steps = h5md::read_double_dataset(file, g + "field_steps");
+  if (field.size() != 3 || field_steps.size() != 3)
+    throw InputError(fmt::format("checkpoint '{}' is corrupt: no jitter field", file));
+  sim.flight_.field = Eigen::Vector3d(field[0], field[1], field[2]);
+  sim.field_steps_ = static_cast<std::uint64_t>(field_steps[0]);
+  sim.seed_ = (static_cast<std::uint64_t>(field_steps[1]) << 32) | static_cast<std::uint64_t>(field_steps[2]);
   sim.particles_.resize(n);
   sim.angular_velocity_.resize(n);
   sim.candidate_.resize(n);
@@ -575,7 +696,8 @@ Series run(const Scenario& scenario, std::uint64_t realization, bool show_progre
     sim.emplace(Simulation::from_checkpoint(scenario, checkpoint.resume));
     recorder.resume(read_series(checkpoint.resume));
   } else {
-    sim.emplace(scenario, initial_state(scenario, realization_seed(scenario.initial.seed, realization)));
+    const std::uint64_t seed = realization_seed(scenario.initial.seed, realization);
+    sim.emplace(scenario, initial_state(scenario, seed), seed ^ 0x6A09E667F3BCC909ULL);
   }
   Progress progress(fmt::format("edmd {}#{}", scenario.name, realization), scenario.run.duration, show_progress);
   if (checkpoint.path.empty()) {

@@ -15,7 +15,9 @@
 #include "core/checkpoint.hpp"
 #include "core/observables.hpp"
 #include "core/scenario.hpp"
+#include "core/collision_rules.hpp"
 #include "edmd/calendar_queue.hpp"
+#include "edmd/free_flight.hpp"
 
 namespace roughgas {
 class Progress;
@@ -37,8 +39,9 @@ struct Statistics {
 
 class Simulation {
  public:
-  // Throws InputError if the initial spheres overlap or lie outside the box.
-  Simulation(const Scenario& scenario, const ParticleState& initial);
+  // Throws InputError if the initial spheres overlap or lie outside the box. `seed` drives the
+  // container's jitter, where an effect makes one.
+  Simulation(const Scenario& scenario, const ParticleState& initial, std::uint64_t seed = 0);
 
   // Processes every event up to end_time, recording the samples the recorder asks for on the
   // way (recorder may be null). Ends with all particles' clocks still lazy; time() = end_time.
@@ -88,7 +91,8 @@ class Simulation {
     std::int32_t axis_direction;  // 2 * axis + (direction > 0)
   };
 
-  explicit Simulation(const Scenario& scenario);  // parameters only; the callers fill the records
+  explicit Simulation(const Scenario& scenario,
+                      std::uint64_t seed = 0);  // parameters only; the callers fill the records
   // Cell lists from the records' cells, then the calendar: with first predictions, or with the
   // pending event times of a checkpoint (whose events are already in candidate_/crossing_).
   void start(const std::vector<double>* pending_times = nullptr);
@@ -111,6 +115,9 @@ class Simulation {
   void process_pair(std::int32_t i, std::int32_t j, Recorder* recorder);
   void process_wall(std::int32_t i, int wall, Recorder* recorder);
   void process_crossing(std::int32_t i);
+  // The jitter's next piecewise-constant field: every record is brought to now and predicted anew.
+  void step_field();
+  Eigen::Vector3d jitter_sample(std::uint64_t step) const;  // N(0, 1) per axis, from (seed, step) alone
   void advance_particle(std::int32_t i);
   void sample(double t, Recorder& recorder);
 
@@ -119,6 +126,14 @@ class Simulation {
   // [effects.velocity_dependent_restitution]: e = eps(g_n) per collision (Schwager & Poeschel
   // 1998), with the dissipation time A and the kappa of each contact type; A = 0 when off.
   double pair_delta_scale_ = 0.0, wall_delta_scale_ = 0.0;  // viscoelastic A kappa^{2/5}; 0: constant e
+  // The effects' EDMD faces: free flight under drag and the container's field, angular impulses
+  // against rolling and twisting (with each contact type's E* for the Hertz overlap), and the
+  // jitter, an Ornstein-Uhlenbeck field held constant over steps of field_step_.
+  FreeFlight flight_;
+  SpinResistance spin_resistance_;
+  double pair_modulus_ = 0.0, wall_modulus_ = 0.0;
+  double jitter_rms_ = 0.0, jitter_time_ = 0.0, field_step_ = FreeFlight::kInf;
+  std::uint64_t seed_ = 0, field_steps_ = 0;
   bool periodic_;
   Eigen::Vector3d box_;
   double diameter_, diameter2_;
@@ -136,7 +151,7 @@ class Simulation {
   double now_ = 0.0;
   Statistics stats_;
   // Sampling buffers, kept to avoid reallocating at every sample.
-  std::vector<Eigen::Vector3d> sample_position_, sample_velocity_;
+  std::vector<Eigen::Vector3d> sample_position_, sample_velocity_, sample_spin_;
 };
 
 // Scenario keys the hard-sphere engine does not use (soft-sphere sub-models, other models'

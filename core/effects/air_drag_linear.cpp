@@ -25,6 +25,13 @@ TemperatureRates theory(const EffectSpec& spec, const TheoryState& s) {
           -16.0 * std::numbers::pi * viscosity * r * r * r / p.moment_of_inertia * s.rotational_temperature};
 }
 
+// The same force and torque as rates of the exact free flight: 1/tau_d = 6 pi mu R/m, 1/tau_r = 8 pi mu R^3/I.
+void edmd_setup(const EffectSpec& spec, const Scenario& s, EdmdSettings& edmd) {
+  const double r = s.particles.radius();
+  edmd.drag_rate += 6.0 * std::numbers::pi * spec["viscosity"] * r / s.particles.mass;
+  edmd.spin_drag_rate += 8.0 * std::numbers::pi * spec["viscosity"] * r * r * r / s.particles.moment_of_inertia;
+}
+
 // F = -6 pi mu R v (Stokes 1851), M = -8 pi mu R^3 w (Lamb §334) on every sphere.
 void dem_setup(const EffectSpec& spec, const Scenario& s, DemSettings& dem) {
   const double r = s.particles.radius();
@@ -51,8 +58,9 @@ EffectInfo air_drag_linear_effect() {
                   theory,
                   "dT_t/dt -= (6 pi mu d/m) T_t, dT_r/dt -= (16 pi mu R^3/I) T_r",
                   "body force -6 pi mu R v and torque -8 pi mu R^3 w on every sphere",
-                  ""};
+                  "exact free flight: v e^{-t/tau_d}, w e^{-t/tau_r}, collisions in s = tau_d (1 - e^{-t/tau_d})"};
   info.dem_setup = dem_setup;
+  info.edmd_setup = edmd_setup;
   return info;
 }
 

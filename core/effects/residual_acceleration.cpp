@@ -106,6 +106,13 @@ std::string plausible_acceleration(double a, const EffectSpec& spec, const Scena
       a / 9.81, t_j, s.particles.mass * a * a * t_j);
 }
 
+// The EDMD's flight under the same field: pair predictions stay straight (every sphere feels it).
+void edmd_setup(const EffectSpec& spec, const Scenario&, EdmdSettings& edmd) {
+  edmd.container_jitter = true;
+  edmd.jitter_rms = spec["acceleration"];
+  edmd.jitter_time = spec["correlation_time"];
+}
+
 // The container's acceleration as a uniform field on every sphere.
 void dem_setup(const EffectSpec& spec, const Scenario&, DemSettings& dem) {
   dem.container_jitter = true;
@@ -154,8 +161,9 @@ EffectInfo residual_acceleration_effect() {
       "drifting Maxwellian, any Mach number); heat: what the walls do not dissipate, less stream_dissipation; "
       "observed E_T = 3 T_t/2 + sum E_i",
       "uniform body force m a(t) (steady along -z, or an Ornstein-Uhlenbeck jitter)",
-      ""};
+      "exact parabolic free flight in a(t), held over steps of t_j/10 of the Ornstein-Uhlenbeck jitter"};
   info.dem_setup = dem_setup;
+  info.edmd_setup = edmd_setup;
   // A closure of the theory's flow states: the particle models resolve the streaming layer.
   parameter(info, "stream_dissipation").used_by = {true, false, false};
   return info;

@@ -49,6 +49,11 @@ std::string plausible_rolling(double, const EffectSpec&, const Scenario&) {
   return "rolling friction of rubber: of order 0.01-0.1 (theory notes: about 0.05)";
 }
 
+// The DEM torque integrated over a contact: an angular impulse mu_r R* J_n (core/collision_rules.hpp).
+void edmd_setup(const EffectSpec& spec, const Scenario&, EdmdSettings& edmd) {
+  edmd.rolling_friction = spec["coefficient"];
+}
+
 // The DEM's rolling sub-model with this coefficient at every contact.
 void dem_setup(const EffectSpec& spec, const Scenario&, DemSettings& dem) {
   dem.contact_coefficients["rolling_friction"] = spec["coefficient"];
@@ -77,8 +82,9 @@ EffectInfo rolling_resistance_effect() {
       "pi(1+e_w)/(3 sqrt q) mu_r nu_w sqrt(T_t T_r), 2 nu_w T_r/3); G(r) -> r uncapped, -> 1 when every contact "
       "stops the rolling",
       "rolling sub-model: torque mu_r R* F_n against the relative rolling",
-      ""};
+      "angular impulse mu_r R* J_n against the relative rolling, capped where it stops it"};
   info.dem_setup = dem_setup;
+  info.edmd_setup = edmd_setup;
   return info;
 }
 

@@ -19,6 +19,11 @@ TemperatureRates theory(const EffectSpec& spec, const TheoryState& s) {
                    (1.0 + s.pair_normal_restitution) * spec["coefficient"] * root};
 }
 
+// The DEM torque integrated over a Hertz contact: an angular impulse (core/collision_rules.hpp).
+void edmd_setup(const EffectSpec& spec, const Scenario&, EdmdSettings& edmd) {
+  edmd.twisting_friction = spec["coefficient"];
+}
+
 // The DEM's twisting sub-model with this coefficient at every contact.
 void dem_setup(const EffectSpec& spec, const Scenario&, DemSettings& dem) {
   dem.contact_coefficients["twisting_friction"] = spec["coefficient"];
@@ -36,8 +41,9 @@ EffectInfo torsional_friction_effect() {
       theory,
       "dT_r/dt -= (omega/3)(3 pi/8)(a/sigma)(1+e) mu sqrt(T_t T_r/q)",
       "twisting sub-model: torque against the relative spin about the normal",
-      ""};
+      "angular impulse (3 pi/16) mu kappa sqrt(R* delta_max) J_n against the relative twisting, capped"};
   info.dem_setup = dem_setup;
+  info.edmd_setup = edmd_setup;
   // The DEM's contact disc has the radius of its overlap, sqrt(R* delta).
   parameter(info, "contact_radius_ratio").used_by = {true, false, false};
   info.default_candidate = false;  // from the cooling curves alone it is rolling resistance

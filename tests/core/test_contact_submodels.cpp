@@ -14,7 +14,8 @@ namespace {
 
 TEST(ContactSubmodels, EveryHeaderIsRegisteredAndEveryRoleHasOne) {
   std::size_t headers = 0;
-  for (const auto& f : std::filesystem::directory_iterator(std::string(ROUGHGAS_SOURCE_DIR) + "/core/contact/submodels"))
+  for (const auto& f :
+       std::filesystem::directory_iterator(std::string(ROUGHGAS_SOURCE_DIR) + "/core/contact/submodels"))
     headers += f.path().extension() == ".hpp";
   EXPECT_EQ(catalogue().size(), headers) << "a header of core/contact/submodels/ is missing from registry.hpp";
   for (const RoleInfo& r : kRoleKeys) {
@@ -32,7 +33,8 @@ TEST(ContactSubmodels, SharedCoefficientsAgree) {
         for (const auto& y : b.coefficients)
           if (x.key == y.key) {
             EXPECT_EQ(x.unit, y.unit) << x.key;
-            EXPECT_TRUE(x.default_value == y.default_value || (std::isnan(x.default_value) && std::isnan(y.default_value)))
+            EXPECT_TRUE(x.default_value == y.default_value ||
+                        (std::isnan(x.default_value) && std::isnan(y.default_value)))
                 << x.key;
             EXPECT_EQ(x.minimum, y.minimum) << x.key;
             EXPECT_EQ(x.maximum, y.maximum) << x.key;
@@ -41,8 +43,7 @@ TEST(ContactSubmodels, SharedCoefficientsAgree) {
 
 Setup rubber_pair(const std::map<std::string, double>& law, const std::map<std::string, double>& effects) {
   const double e_star = effective_modulus(50e6, 0.45, 50e6, 0.45);
-  return {e_star, 1.0 / (2.0 * (2.0 - 0.45) / (50e6 / (2.0 * 1.45))), 0.0112, 0.00875, 1e-9, 0.3, 0.8,
-          &law, &effects};
+  return {e_star, 1.0 / (2.0 * (2.0 - 0.45) / (50e6 / (2.0 * 1.45))), 0.0112, 0.00875, 1e-9, 0.3, 0.8, &law, &effects};
 }
 
 // F = dU/d delta and k = dF/d delta for each normal law; Hertz's K and the linear spring's contact

@@ -20,8 +20,7 @@ struct NormalLinear {
   double stiffness_constant;  // k, N/m
 
   static NormalLinear make(const Setup& s) {
-    const double t_c =
-        hertz_contact_time(s.effective_mass, s.effective_radius, s.effective_modulus, s.reference_speed);
+    const double t_c = hertz_contact_time(s.effective_mass, s.effective_radius, s.effective_modulus, s.reference_speed);
     return {s.effective_mass * std::pow(std::numbers::pi / t_c, 2)};
   }
   double force(double delta) const { return stiffness_constant * delta; }

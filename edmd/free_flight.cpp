@@ -1,0 +1,67 @@
+#include "edmd/free_flight.hpp"
+
+#include <algorithm>
+
+namespace roughgas::edmd {
+
+namespace {
+
+// The roots of a t^2 + b t + c = 0 in increasing order, without cancellation (NaN: none).
+std::pair<double, double> quadratic_roots(double a, double b, double c) {
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  const double disc = b * b - 4.0 * a * c;
+  if (disc < 0.0) return {nan, nan};
+  const double q = -0.5 * (b + std::copysign(std::sqrt(disc), b));
+  double r1 = q / a, r2 = q != 0.0 ? c / q : -b / a;
+  if (r1 > r2) std::swap(r1, r2);
+  return {r1, r2};
+}
+
+}  // namespace
+
+double FreeFlight::first_passage(double x0, double v0, double g, double target, int direction, double after) const {
+  const double c = x0 - target;
+  if (g == 0.0) {
+    // Straight in s: one crossing, in the direction of v0.
+    if (v0 == 0.0 || (v0 > 0) != (direction > 0)) return kInf;
+    return time_at_reach(-c / v0);
+  }
+  auto speed = [&](double t) { return v0 * std::exp(-drag_rate * t) + g * reach(t); };
+  auto offset = [&](double t) { return c + v0 * reach(t) + g * field_reach(t); };
+  if (drag_rate == 0.0) {
+    // c + v0 t + g t^2/2 = 0: the earliest root crossed in `direction` (a root at t ~ 0 where the
+    // sphere leaves the target, as after a bounce, is moving the other way).
+    const auto [r1, r2] = quadratic_roots(0.5 * g, v0, c);
+    for (double r : {r1, r2})
+      if (!std::isnan(r) && r >= after - 1e-12 * std::abs(r2) && (v0 + g * r) * direction > 0.0)
+        return std::max(r, after);
+    return kInf;
+  }
+  // The speed runs monotonically from v0 towards g/gamma: it changes sign at most once, so the
+  // offset is monotone on [0, t_turn] and on [t_turn, inf), and grows like g t/gamma at the end.
+  double t_turn = kInf;
+  if (const double ratio = g / (g - drag_rate * v0); ratio > 0.0 && ratio < 1.0) t_turn = -std::log(ratio) / drag_rate;
+  const double starts[2] = {after, std::max(t_turn, after)};
+  for (int piece = 0; piece < 2; ++piece) {
+    double lo = starts[piece];
+    if (!std::isfinite(lo)) break;
+    const double hi_limit = piece == 0 ? t_turn : kInf;
+    if (lo >= hi_limit) continue;  // the piece ended before `after`
+    const double mid = std::isfinite(hi_limit) ? 0.5 * (lo + hi_limit) : lo + 1.0 / drag_rate;
+    if (speed(mid) * direction <= 0.0) continue;  // this piece moves away from the target
+    const double f_lo = offset(lo);
+    if (f_lo * direction > 0.0) continue;  // already beyond the target on this side
+    double hi = std::isfinite(hi_limit) ? hi_limit : lo + 1.0 / drag_rate;
+    while (!std::isfinite(hi_limit) && offset(hi) * direction < 0.0) hi = lo + 2.0 * (hi - lo);
+    if (offset(hi) * direction < 0.0) continue;  // the piece ends short of the target
+    for (int k = 0; k < 200 && hi - lo > 0.0; ++k) {  // bisection to the last bit
+      const double m = 0.5 * (lo + hi);
+      if (m <= lo || m >= hi) break;
+      (offset(m) * direction < 0.0 ? lo : hi) = m;
+    }
+    return hi;
+  }
+  return kInf;
+}
+
+}  // namespace roughgas::edmd

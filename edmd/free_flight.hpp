@@ -1,0 +1,56 @@
+#pragma once
+// Exact free flight of a hard sphere between collisions under a Stokes drag (rate gamma = 1/tau_d
+// on translation, gamma_r on rotation) and a uniform acceleration g (a residual field of the
+// container): v(t) = v0 e^{-gamma t} + g s(t), x(t) = x0 + v0 s(t) + g h(t) with
+// s(t) = (1 - e^{-gamma t})/gamma and h(t) = (t - s(t))/gamma (t and t^2/2 without drag);
+// w(t) = w0 e^{-gamma_r t}. Every sphere has the same gamma and feels the same g, so the relative
+// motion of a pair is the straight line dr0 + dv0 s(t) and its collision time stays a quadratic's
+// root in s; a wall or a cell face is a first passage of one coordinate.
+#include <Eigen/Core>
+#include <cmath>
+#include <limits>
+
+namespace roughgas::edmd {
+
+struct FreeFlight {
+  double drag_rate = 0.0;       // gamma, 1/s
+  double spin_drag_rate = 0.0;  // gamma_r, 1/s
+  Eigen::Vector3d field = Eigen::Vector3d::Zero();  // g, m/s^2
+
+  static constexpr double kInf = std::numeric_limits<double>::infinity();
+
+  bool straight() const { return drag_rate == 0.0 && field.isZero(); }
+
+  // s(t): the displacement of a unit initial velocity.
+  double reach(double t) const { return drag_rate > 0.0 ? -std::expm1(-drag_rate * t) / drag_rate : t; }
+  // h(t): the displacement of a unit field from rest; its series where t - s(t) would cancel.
+  double field_reach(double t) const {
+    const double x = drag_rate * t;
+    if (x < 1e-4) return 0.5 * t * t * (1.0 - x / 3.0 + x * x / 12.0);
+    return (t - reach(t)) / drag_rate;
+  }
+  Eigen::Vector3d position(const Eigen::Vector3d& x0, const Eigen::Vector3d& v0, double t) const {
+    if (straight()) return x0 + v0 * t;
+    return x0 + v0 * reach(t) + field * field_reach(t);
+  }
+  Eigen::Vector3d velocity(const Eigen::Vector3d& v0, double t) const {
+    if (straight()) return v0;
+    return v0 * std::exp(-drag_rate * t) + field * reach(t);
+  }
+  Eigen::Vector3d spin(const Eigen::Vector3d& w0, double t) const {
+    return spin_drag_rate > 0.0 ? Eigen::Vector3d(w0 * std::exp(-spin_drag_rate * t)) : w0;
+  }
+  // The t at which s(t) = s (inf if the drag stops the motion first: s >= 1/gamma).
+  double time_at_reach(double s) const {
+    if (drag_rate == 0.0) return s;
+    const double x = drag_rate * s;
+    return x >= 1.0 ? kInf : -std::log1p(-x) / drag_rate;
+  }
+
+  // Earliest t >= after at which the coordinate x0 + v0 s(t) + g h(t) reaches `target` moving in
+  // `direction` (+1 upward, -1 downward), or inf: a wall or a cell face ahead. A field may bring a
+  // sphere back through a face it crossed since its record's time, hence `after`.
+  double first_passage(double x0, double v0, double g, double target, int direction, double after = 0.0) const;
+};
+
+}  // namespace roughgas::edmd
