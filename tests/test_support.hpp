@@ -1,9 +1,13 @@
 #pragma once
-// Small helpers shared by the test files: scenarios from TOML text, a least-squares line and
-// readable names of parameterized cases.
+// Small helpers shared by the test files: scenarios from TOML text, a least-squares line,
+// readable names of parameterized cases and a walk over the library's sources.
 #include <cmath>
 #include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <functional>
 #include <initializer_list>
+#include <sstream>
 #include <string>
 #include <utility>
 #include <vector>
@@ -48,12 +52,14 @@ inline std::string rubber_spheres(int count) {
 }
 
 // Haff's law E = E0/(1 + t/tau)^2 fitted over t in [t_min, t_max] as the straight line
-// sqrt(E(0)/E(t)) = c (1 + t/tau): tau = intercept/slope, E0 free through c.
-struct HaffFit {
+// sqrt(E(0)/E(t)) = c (1 + t/tau): tau = intercept/slope, E0 free through c. Not the
+// comparison's compare::fit_haff (nonlinear least squares weighted by the ensemble's sigmas): the
+// physics tests state their tolerances for this closed-form estimate, which needs no sigmas.
+struct HaffLine {
   double initial_energy, tau;
 };
-inline HaffFit fit_haff(const std::vector<double>& time, const std::vector<double>& energy, double t_min,
-                        double t_max) {
+inline HaffLine haff_line(const std::vector<double>& time, const std::vector<double>& energy, double t_min,
+                          double t_max) {
   std::vector<double> t, y;
   for (std::size_t i = 0; i < time.size(); ++i)
     if (time[i] >= t_min && time[i] <= t_max) {
@@ -62,6 +68,26 @@ inline HaffFit fit_haff(const std::vector<double>& time, const std::vector<doubl
     }
   const Line line = fit_line(t, y);
   return {energy.front() / (line.intercept * line.intercept), line.intercept / line.slope};
+}
+
+// Calls `visit` with the path below the source root (e.g. "fit/diagnosis.cpp") and the text of
+// every C++ and Python source of the libraries, the command line and the benchmarks; returns
+// how many it read.
+inline int for_each_source(const std::function<void(const std::string& file, const std::string& text)>& visit) {
+  namespace fs = std::filesystem;
+  const fs::path root = ROUGHGAS_SOURCE_DIR;
+  int files = 0;
+  for (const char* folder : {"core", "edmd", "dem", "kinetic_theory", "compare", "fit", "cli", "bench"})
+    for (const auto& entry : fs::recursive_directory_iterator(root / folder)) {
+      const std::string ext = entry.path().extension().string();
+      if (!entry.is_regular_file() || (ext != ".cpp" && ext != ".hpp" && ext != ".py")) continue;
+      std::ifstream in(entry.path());
+      std::stringstream text;
+      text << in.rdbuf();
+      visit(fs::relative(entry.path(), root).generic_string(), text.str());
+      ++files;
+    }
+  return files;
 }
 
 // A periodic box of N spheres of diameter 1 cm at packing fraction phi.

@@ -14,7 +14,7 @@
 #include "tests/test_support.hpp"
 
 using namespace roughgas;
-using roughgas::testing::fit_haff;
+using roughgas::testing::haff_line;
 
 namespace {
 
@@ -131,8 +131,8 @@ TEST(DemVsEdmd, Drop57CoolingWithWaltonFriction) {
   const Ensemble dem = average(realizations, [&](int k) { return dem::run(s, k).series; });
   const Ensemble edmd = average(realizations, [&](int k) { return edmd::run(hard, k); });
   const double window = 4.7;
-  const double tau_dem = fit_haff(dem.time, dem.translational, 0.0, window).tau;
-  const double tau_edmd = fit_haff(edmd.time, edmd.translational, 0.0, window).tau;
+  const double tau_dem = haff_line(dem.time, dem.translational, 0.0, window).tau;
+  const double tau_edmd = haff_line(edmd.time, edmd.translational, 0.0, window).tau;
   const double r_dem = dem.rotational.back() / dem.translational.back();
   const double r_edmd = edmd.rotational.back() / edmd.translational.back();
   std::printf(

@@ -10,7 +10,7 @@
 #include "tests/test_support.hpp"
 
 using namespace roughgas;
-using roughgas::testing::fit_haff;
+using roughgas::testing::haff_line;
 
 namespace {
 
@@ -50,8 +50,8 @@ TEST_P(TheoryVsEdmdPeriodic, HaffTimeAndRatio) {
   s.run.duration = 2.0 * h.haff_time;
   const Series theory = kinetic_theory::run(s);
   const Series edmd = edmd::run(s, 0);
-  const double tau_theory = fit_haff(theory.time, theory.translational_energy, 0.1 * h.haff_time, s.run.duration).tau;
-  const double tau_edmd = fit_haff(edmd.time, edmd.translational_energy, 0.1 * h.haff_time, s.run.duration).tau;
+  const double tau_theory = haff_line(theory.time, theory.translational_energy, 0.1 * h.haff_time, s.run.duration).tau;
+  const double tau_edmd = haff_line(edmd.time, edmd.translational_energy, 0.1 * h.haff_time, s.run.duration).tau;
   std::printf("e = %.2f beta = %+.2f mu = %5.2f: tau theory %.5f s, EDMD %.5f s (%+.2f%%)", c.e, c.beta, c.mu,
               tau_theory, tau_edmd, 100 * (tau_edmd / tau_theory - 1));
   EXPECT_NEAR(tau_edmd / tau_theory, 1.0, 0.03);
@@ -100,8 +100,8 @@ TEST_P(TheoryVsEdmdBox, CollisionRatioAndHaffTime) {
     wall += r.collisions_wall.back() / realizations;
   }
   const double window = 4.7;  // s of microgravity in the drop tower
-  const double tau_theory = fit_haff(theory.time, theory.translational_energy, 0.0, window).tau;
-  const double tau_edmd = fit_haff(theory.time, e_t, 0.0, window).tau;
+  const double tau_theory = haff_line(theory.time, theory.translational_energy, 0.0, window).tau;
+  const double tau_edmd = haff_line(theory.time, e_t, 0.0, window).tau;
   const double ratio_theory = theory.collisions_particle.back() / theory.collisions_wall.back();
   const double ratio_edmd = pp / wall;
   const double rot_theory = theory.rotational_energy.back() / theory.translational_energy.back();
