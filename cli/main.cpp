@@ -13,21 +13,22 @@
 #include <vector>
 
 #include "compare/comparison.hpp"
-#include "fit/report.hpp"
+#include "compare/models.hpp"
 #include "compare/synthetic.hpp"
 #include "core/error.hpp"
 #include "core/h5md.hpp"
+#include "core/model.hpp"
 #include "core/observables.hpp"
 #include "core/scenario.hpp"
-#include "dem/engine.hpp"
-#include "edmd/engine.hpp"
-#include "dem/impact.hpp"
-#include "kinetic_theory/box_model.hpp"
+#include "fit/report.hpp"
 
 namespace {
 
+// `fit --model` beside the models' names: the inner model default_inner_model chooses.
+constexpr const char* kAutoModel = "auto";
+
 struct RunOptions {
-  std::string model = "edmd";
+  std::string model = roughgas::model_name(roughgas::Model::edmd);
   std::string scenario;
   std::string output;
   std::vector<std::string> overrides;
@@ -48,72 +49,27 @@ void print_series(const roughgas::Series& s) {
   }
 }
 
-void print_statistics(const roughgas::edmd::Statistics& st, double wall_seconds) {
-  fmt::print("events {} (pair {}, wall {}, cell crossings {}, stale {}, elastic by collapse protection {})\n",
-             st.events, st.pair_collisions, st.wall_collisions, st.cell_crossings, st.stale_events,
-             st.elastic_by_collapse_protection);
-  fmt::print("wall-clock {:.3f} s, {:.3g} events/s\n", wall_seconds, wall_seconds > 0 ? st.events / wall_seconds : 0.0);
-}
-
-void print_homogeneous_cooling(const roughgas::Scenario& scenario) {
-  const auto h = roughgas::kinetic_theory::BoxModel(scenario).homogeneous_cooling();
-  if (std::isfinite(h.ratio))
-    fmt::print(
-        "homogeneous cooling: T_r/T_t -> {:.4f}, tau = {:.4g} s, N_pp = {:.3f} ln(1 + t/tau), "
-        "N_wall = {:.3f} ln(1 + t/tau){}\n",
-        h.ratio, h.haff_time, h.pair_collision_coefficient, h.wall_collision_coefficient,
-        h.spin_freezes ? " (spins also freeze from large T_r/T_t: bistable)" : "");
-  else
-    fmt::print("homogeneous cooling: no finite T_r/T_t; {}\n",
-               h.spin_freezes ? "spins freeze (T_r/T_t grows without bound)" : "no fixed point found");
-}
-
 int run_command(const RunOptions& o) {
   const roughgas::Scenario scenario = roughgas::load_scenario(o.scenario, o.overrides);
+  const roughgas::compare::ModelRunner& runner = roughgas::compare::model_runner(roughgas::parse_model(o.model));
   const std::string out = o.output.empty() ? fmt::format("{}_{}.h5", scenario.name, o.model) : o.output;
   roughgas::h5md::Writer writer(out);  // fail early on an unwritable path, before a long run
-  const std::vector<std::string> ignored = o.model == "theory" ? roughgas::kinetic_theory::ignored_keys(scenario)
-                                           : o.model == "dem"  ? roughgas::dem::ignored_keys(scenario)
-                                                               : roughgas::edmd::ignored_keys(scenario);
+  const std::vector<std::string> ignored = runner.ignored_keys(scenario);
   if (!o.quiet && !ignored.empty())
     fmt::print(stderr, "roughgas: {} does not use: {}\n", o.model, fmt::join(ignored, ", "));
   const auto start = std::chrono::steady_clock::now();
-  roughgas::edmd::Statistics stats;
-  roughgas::dem::Output dem;
-  roughgas::Series series;
-  if (o.model == "theory") {
-    series = roughgas::kinetic_theory::run(roughgas::dem::with_dem_contact_face(scenario));
-  } else if (o.model == "dem") {
-    dem = roughgas::dem::run(scenario, o.realization, !o.quiet, o.checkpoint);
-    series = dem.series;
-  } else {
-    series = roughgas::edmd::run(scenario, o.realization, !o.quiet, &stats, o.checkpoint);
-  }
+  const roughgas::compare::ModelRun run = runner.run(scenario, {o.realization, !o.quiet, o.checkpoint});
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  roughgas::write_series(writer, series, scenario);
-  if (o.model == "dem") roughgas::dem::write_extras(writer, dem);
+  roughgas::write_series(writer, run.series, scenario);
+  if (run.write_extras) run.write_extras(writer);
   writer.write_string_attribute("/parameters", "model", o.model);
   writer.commit();
   if (!o.checkpoint.path.empty()) std::remove(o.checkpoint.path.c_str());  // the result supersedes it
   if (!o.quiet) {
     fmt::print("{} through {}: N = {}, {} s simulated\n", scenario.source, o.model, scenario.particles.count,
                scenario.run.duration);
-    print_series(series);
-    if (o.model == "theory") {
-      print_homogeneous_cooling(roughgas::dem::with_dem_contact_face(scenario));
-      fmt::print("wall-clock {:.3f} s\n", wall);
-    } else if (o.model == "dem") {
-      const auto& st = dem.statistics;
-      fmt::print(
-          "time step {:.3g} s ({:.3g} of the Hertz contact time {:.3g} s at {:.3g} m/s), {} steps, "
-          "contacts: pair {}, wall {}\n",
-          st.time_step, scenario.dem.time_step_safety, st.contact_time, st.design_impact_speed, st.steps,
-          st.pair_contacts, st.wall_contacts);
-      fmt::print("wall-clock {:.3f} s, {:.3g} particle-steps/s\n", wall,
-                 wall > 0 ? st.steps * double(scenario.particles.count) / wall : 0.0);
-    } else {
-      print_statistics(stats, wall);
-    }
+    print_series(run.series);
+    fmt::print("{}", run.statistics(wall));
     fmt::print("wrote {}\n", out);
   }
   return 0;
@@ -123,7 +79,7 @@ struct CompareOptions {
   std::vector<std::string> scenarios;
   std::string output = "out/compare";
   std::vector<std::string> overrides;
-  std::vector<std::string> models{"edmd", "dem", "theory"};
+  std::vector<std::string> models = roughgas::model_names();
   int realizations = 0;
   bool quiet = false;
 };
@@ -137,11 +93,13 @@ int compare_command(const CompareOptions& o) {
           std::filesystem::exists(local) ? local : fmt::format("{}/data/scenarios/{}.toml", ROUGHGAS_SOURCE_DIR, name));
     }
   const auto start = std::chrono::steady_clock::now();
+  std::vector<roughgas::Model> models;
+  for (const auto& name : o.models) models.push_back(roughgas::parse_model(name));
   std::vector<roughgas::compare::ScenarioComparison> results;
   for (const auto& f : files) {
     const roughgas::Scenario s = roughgas::load_scenario(f, o.overrides);
     const int r = o.realizations > 0 ? o.realizations : s.run.realizations;
-    results.push_back(roughgas::compare::compare_scenario(s, o.models, r, !o.quiet));
+    results.push_back(roughgas::compare::compare_scenario(s, models, r, !o.quiet));
   }
   roughgas::compare::write_report(results, o.output, ROUGHGAS_PYTHON);
   if (!o.quiet) {
@@ -169,7 +127,7 @@ int compare_command(const CompareOptions& o) {
 struct FitCommandOptions {
   std::string data;
   std::string config;
-  std::string model = "auto";
+  std::string model = kAutoModel;
   std::vector<std::string> fixes;
   std::vector<std::string> frees;
   std::vector<std::string> overrides;
@@ -191,7 +149,7 @@ int fit_command(const FitCommandOptions& o) {
   if (!o.config.empty()) config = roughgas::load_scenario(o.config, o.overrides);
   const roughgas::Scenario s = roughgas::fit::fit_scenario(data, config);
   roughgas::fit::FitOptions options;
-  options.model = o.model;
+  if (o.model != kAutoModel) options.model = roughgas::parse_model(o.model);
   options.progress = !o.quiet;
   options.max_effects = o.max_effects;
   options.candidates = o.candidates;
@@ -247,6 +205,7 @@ struct SynthesizeOptions {
   std::string scenario;
   std::vector<std::string> overrides;
   roughgas::compare::SyntheticOptions synthetic;
+  std::string model = roughgas::model_name(synthetic.model);
   std::string output;
   bool quiet = false;
 };
@@ -254,11 +213,13 @@ struct SynthesizeOptions {
 int synthesize_command(const SynthesizeOptions& o) {
   const roughgas::Scenario s = roughgas::load_scenario(o.scenario, o.overrides);
   if (o.output.empty()) throw roughgas::InputError("synthesize: -o FILE.csv is required");
+  roughgas::compare::SyntheticOptions options = o.synthetic;
+  options.model = roughgas::parse_model(o.model);
   const auto start = std::chrono::steady_clock::now();
-  const roughgas::compare::MeasuredData d = roughgas::compare::synthesize(s, o.synthetic);
+  const roughgas::compare::MeasuredData d = roughgas::compare::synthesize(s, options);
   roughgas::compare::write_measured_data(d, o.output);
   if (!o.quiet)
-    fmt::print("{} ensemble of {} realizations of {}, {} sample times: wrote {} ({:.1f} s)\n", o.synthetic.model,
+    fmt::print("{} ensemble of {} realizations of {}, {} sample times: wrote {} ({:.1f} s)\n", options.model,
                o.synthetic.realizations, s.source, d.time().size(), o.output,
                std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
   return 0;
@@ -277,7 +238,7 @@ int main(int argc, char** argv) {
   CLI::App* run_cmd = app.add_subcommand("run", "Run one scenario through one model and write H5MD output");
   run_cmd->add_option("scenario", run.scenario, "Scenario file (TOML, SI units)")->required()->check(CLI::ExistingFile);
   run_cmd->add_option("--model", run.model, "Model to run")
-      ->check(CLI::IsMember({"edmd", "theory", "dem"}))
+      ->check(CLI::IsMember(roughgas::model_names()))
       ->capture_default_str();
   run_cmd->add_option("-o,--output", run.output, "Output file (H5MD/HDF5); default <scenario>_<model>.h5");
   run_cmd->add_option("--set", run.overrides,
@@ -308,7 +269,7 @@ int main(int argc, char** argv) {
   compare_cmd->add_option("--set", cmp.overrides, "Override a scenario key in every scenario (repeatable)");
   compare_cmd->add_option("--models", cmp.models, "Models to run")
       ->delimiter(',')
-      ->check(CLI::IsMember({"edmd", "dem", "theory"}))
+      ->check(CLI::IsMember(roughgas::model_names()))
       ->capture_default_str();
   compare_cmd
       ->add_option("--realizations", cmp.realizations,
@@ -325,11 +286,13 @@ int main(int argc, char** argv) {
       ->add_option("--config", fitopt.config,
                    "Scenario giving the box, spheres and contact law (default: the data header)")
       ->check(CLI::ExistingFile);
+  std::vector<std::string> fit_models = roughgas::model_names();
+  fit_models.insert(fit_models.begin(), kAutoModel);
   fit_cmd
       ->add_option("--model", fitopt.model,
                    "Inner model of the fit; auto: the EDMD where it runs the declared law (up to 5000 spheres), "
                    "else the theory")
-      ->check(CLI::IsMember({"auto", "theory", "edmd", "dem"}))
+      ->check(CLI::IsMember(fit_models))
       ->capture_default_str();
   fit_cmd->add_option("--fix", fitopt.fixes, "Hold a parameter: --fix contact.normal_restitution=0.8 (repeatable)");
   fit_cmd->add_option(
@@ -360,8 +323,8 @@ int main(int argc, char** argv) {
                    "Scenario file (TOML, SI units); its [run] schedule gives the sample times")
       ->required()
       ->check(CLI::ExistingFile);
-  syn_cmd->add_option("--model", syn.synthetic.model, "Particle model")
-      ->check(CLI::IsMember({"dem", "edmd"}))
+  syn_cmd->add_option("--model", syn.model, "Particle model")
+      ->check(CLI::IsMember(roughgas::model_names(true)))
       ->capture_default_str();
   syn_cmd->add_option("--realizations", syn.synthetic.realizations, "Realizations averaged (at least 2)")
       ->check(CLI::Range(2, 100000))

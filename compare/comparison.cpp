@@ -12,26 +12,12 @@
 #include <limits>
 #include <thread>
 
+#include "compare/models.hpp"
 #include "core/error.hpp"
 #include "core/observables.hpp"
 #include "core/progress.hpp"
-#include "dem/engine.hpp"
-#include "edmd/engine.hpp"
-#include "dem/impact.hpp"
-#include "kinetic_theory/box_model.hpp"
 
 namespace roughgas::compare {
-
-namespace {
-
-Series run_one(const Scenario& s, const std::string& model, int realization) {
-  if (model == "theory") return kinetic_theory::run(dem::with_dem_contact_face(s));
-  if (model == "dem") return dem::run(s, static_cast<std::uint64_t>(realization)).series;
-  if (model == "edmd") return edmd::run(s, static_cast<std::uint64_t>(realization));
-  throw InputError(fmt::format("unknown model '{}': allowed edmd, dem, theory", model));
-}
-
-}  // namespace
 
 std::map<std::string, std::vector<double>> named_observables(const Series& s, const MeasuredData* data) {
   std::map<std::string, std::vector<double>> o;
@@ -96,9 +82,8 @@ double interpolate(const std::vector<double>& t, const std::vector<double>& y, d
   return (1 - w) * y[k - 1] + w * y[k];
 }
 
-ModelResult run_model(const Scenario& s, const std::string& model, int realizations, const MeasuredData* data,
-                      bool show_progress) {
-  const int count = model == "theory" ? 1 : realizations;  // the theory is deterministic
+ModelResult run_model(const Scenario& s, Model model, int realizations, const MeasuredData* data, bool show_progress) {
+  const int count = model_info(model).deterministic ? 1 : realizations;
   std::vector<Series> runs(static_cast<std::size_t>(count));
   std::atomic<int> next{0}, done{0};
   std::vector<std::string> errors(static_cast<std::size_t>(count));
@@ -106,7 +91,7 @@ ModelResult run_model(const Scenario& s, const std::string& model, int realizati
   auto worker = [&] {
     for (int k = next++; k < count; k = next++) {
       try {
-        runs[k] = run_one(s, model, k);
+        runs[k] = model_runner(model).run(s, {.realization = static_cast<std::uint64_t>(k), .checkpoint = {}}).series;
       } catch (const std::exception& e) {
         errors[k] = e.what();
       }
@@ -241,7 +226,7 @@ void compare_with_data(Summary& m, const Summary& data, const ModelResult& r, co
   if (n > 0) m.rms_relative_error = std::sqrt(sum / n);
 }
 
-ScenarioComparison compare_scenario(const Scenario& s, const std::vector<std::string>& models, int realizations,
+ScenarioComparison compare_scenario(const Scenario& s, const std::vector<Model>& models, int realizations,
                                     bool show_progress) {
   ScenarioComparison c;
   c.scenario = s;

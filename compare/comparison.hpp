@@ -7,6 +7,7 @@
 
 #include "compare/fit.hpp"
 #include "compare/measured_data.hpp"
+#include "core/model.hpp"
 #include "core/observables.hpp"
 #include "core/scenario.hpp"
 
@@ -16,7 +17,7 @@ namespace roughgas::compare {
 // Names: translational_energy, rotational_energy, their per-axis parts (..._x, _y, _z),
 // the observed parts when data are given (..._observed), collisions_particle, collisions_wall.
 struct ModelResult {
-  std::string model;
+  Model model{};
   int realizations = 1;
   std::vector<double> time;
   std::map<std::string, std::vector<double>> mean, standard_error;
@@ -27,7 +28,7 @@ struct ModelResult {
 
 // Runs `realizations` independent initial states (seeds derived from initial.seed), on all
 // cores, results in realization order so the ensemble is the same whatever the scheduling.
-ModelResult run_model(const Scenario& scenario, const std::string& model, int realizations, const MeasuredData* data,
+ModelResult run_model(const Scenario& scenario, Model model, int realizations, const MeasuredData* data,
                       bool show_progress);
 
 // The named observables of ModelResult for one run (the observed parts when data are given).
@@ -66,11 +67,11 @@ struct ScenarioComparison {
   Scenario scenario;
   std::optional<MeasuredData> data;
   std::vector<ModelResult> models;
-  std::map<std::string, Summary> summaries;  // by model
+  std::map<Model, Summary> summaries;
   std::optional<Summary> data_summary;
 };
 
-ScenarioComparison compare_scenario(const Scenario& scenario, const std::vector<std::string>& models, int realizations,
+ScenarioComparison compare_scenario(const Scenario& scenario, const std::vector<Model>& models, int realizations,
                                     bool show_progress);
 
 // Writes DIR/results.h5, DIR/summary.json, DIR/report.md, DIR/report.html and, through

@@ -79,14 +79,15 @@ std::string verdict(const ScenarioComparison& c) {
       for (double x : s.ratio_deviation) worst = std::max(worst, std::abs(x));
       p << fmt::format("; its E_R/E_T ({}) departs from the data's ({}) by up to {:.0f} %", ratios(s.ratio_rot_trans),
                        ratios(d.ratio_rot_trans), 100 * worst);
-      if (worst < best_rot_dev) best_rot_dev = worst, best_rot = m.model;
+      if (worst < best_rot_dev) best_rot_dev = worst, best_rot = model_name(m.model);
     }
     if (s.collision_ratio_deviation)
       p << fmt::format("; N_pp/N_wall = {:.2f} against {:.2f} ({})", s.collision_ratio, d.collision_ratio,
                        percent(*s.collision_ratio_deviation));
     if (s.rms_relative_error) p << fmt::format("; rms relative error of the energies {:.2f}", *s.rms_relative_error);
     p << ". ";
-    if (std::abs(*s.tau_deviation) < best_tau_dev) best_tau_dev = std::abs(*s.tau_deviation), best_tau = m.model;
+    if (std::abs(*s.tau_deviation) < best_tau_dev)
+      best_tau_dev = std::abs(*s.tau_deviation), best_tau = model_name(m.model);
   }
   if (!best_tau.empty())
     p << fmt::format("Closest in the translational cooling: {} ({}). ", best_tau, percent(best_tau_dev));
@@ -127,7 +128,7 @@ void write_results(const std::vector<ScenarioComparison>& comparisons, const fs:
     const std::string base = "/scenarios/" + c.scenario.name;
     out.write_string_attribute(base, "scenario_toml", c.scenario.resolved_toml);
     for (const auto& m : c.models) {
-      const std::string g = base + "/models/" + m.model;
+      const std::string g = base + "/models/" + model_name(m.model);
       out.write_double_attribute(g, "realizations", m.realizations);
       std::vector<std::int64_t> step(m.time.size());
       for (std::size_t k = 0; k < step.size(); ++k) step[k] = static_cast<std::int64_t>(k);  // sample index
@@ -179,8 +180,9 @@ void write_report(const std::vector<ScenarioComparison>& comparisons, const std:
   for (const auto& c : comparisons) {
     nlohmann::json& sc = summary["scenarios"][c.scenario.name];
     for (const auto& m : c.models) {
-      sc["models"][m.model] = to_json(c.summaries.at(m.model));
-      sc["models"][m.model]["realizations"] = m.realizations;
+      nlohmann::json& model = sc["models"][model_name(m.model)];
+      model = to_json(c.summaries.at(m.model));
+      model["realizations"] = m.realizations;
     }
     if (c.data_summary) {
       sc["data"] = to_json(*c.data_summary);

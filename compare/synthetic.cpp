@@ -1,6 +1,7 @@
 #include "compare/synthetic.hpp"
 
 #include <fmt/format.h>
+#include <fmt/ranges.h>
 
 #include <algorithm>
 #include <cmath>
@@ -25,8 +26,9 @@ MeasuredData measured_data_header(const Scenario& s, const std::string& source) 
 }
 
 MeasuredData synthesize(const Scenario& scenario, const SyntheticOptions& o) {
-  if (o.model != "dem" && o.model != "edmd")
-    throw InputError(fmt::format("synthesize: model '{}' is not a particle model; allowed dem, edmd", o.model));
+  if (!model_info(o.model).particle)
+    throw InputError(fmt::format("synthesize: model '{}' is not a particle model; allowed {}", o.model,
+                                 fmt::join(model_names(true), ", ")));
   if (o.realizations < 2)
     throw InputError(
         fmt::format("synthesize: realizations = {}; at least 2 are needed for the sigmas", o.realizations));

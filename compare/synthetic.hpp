@@ -7,12 +7,13 @@
 #include <string>
 
 #include "compare/measured_data.hpp"
+#include "core/model.hpp"
 #include "core/scenario.hpp"
 
 namespace roughgas::compare {
 
 struct SyntheticOptions {
-  std::string model = "dem";           // "dem" or "edmd"
+  Model model = Model::dem;            // a particle model
   int realizations = 8;                // averaged, as the drops of a campaign; at least 2 (the sigmas)
   double relative_error_floor = 0.01;  // sigma >= this fraction of the value (a measurement's resolution)
   // The components a camera sees (the measured-data header's observed_axes): "xz" for the two

@@ -7,6 +7,7 @@ add_library(roughgas_core
   h5md.cpp
   progress.cpp
   effects.cpp
+  model.cpp
   viscoelastic.cpp
   soft_tangential.cpp
   ${effect_sources}

@@ -17,9 +17,18 @@ const EffectInfo* find_effect(std::string_view name) {
   return nullptr;
 }
 
-bool has_face(const EffectInfo& e, const std::string& model) {
-  if (model == "theory") return true;  // every effect is built from its theory face first
-  return !(model == "dem" ? e.dem_face : e.edmd_face).empty();
+bool has_face(const EffectInfo& e, Model model) {
+  switch (model) {
+    case Model::theory:
+      return true;  // every effect is built from its theory face first
+    case Model::dem:
+      return !e.dem_face.empty();
+    case Model::edmd:
+      return !e.edmd_face.empty();
+  }
+  return false;
 }
+
+bool has_face(const EffectInfo& e, std::string_view model) { return has_face(e, parse_model(model)); }
 
 }  // namespace roughgas

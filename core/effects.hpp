@@ -19,6 +19,8 @@
 #include <string_view>
 #include <vector>
 
+#include "core/model.hpp"
+
 namespace roughgas {
 
 struct Scenario;
@@ -125,8 +127,10 @@ struct EffectSpec {
 };
 
 const std::vector<EffectInfo>& effect_library();
-// Whether `model` ("theory", "dem", "edmd") has a face of the effect.
-bool has_face(const EffectInfo& effect, const std::string& model);
+// Whether `model` has a face of the effect.
+bool has_face(const EffectInfo& effect, Model model);
+// The same for a model named by its scenario table, as the engines' ignored_keys name it.
+bool has_face(const EffectInfo& effect, std::string_view model);
 const EffectInfo* find_effect(std::string_view name);
 
 // One factory per file in core/effects/, declared from the registration list.

@@ -26,10 +26,10 @@ ClosureBias closure_bias(const FitResult& baseline, const MeasuredData& data) {
   constexpr int kRealizations = 16;
   ClosureBias b;
   b.knudsen_number = knudsen_number(baseline.scenario);
-  if (default_inner_model(baseline.scenario).first != "edmd") return b;
-  Scenario s = with_faces_of(baseline.scenario, "edmd");
+  if (default_inner_model(baseline.scenario).first != Model::edmd) return b;
+  Scenario s = with_faces_of(baseline.scenario, Model::edmd);
   s.run.realizations = std::max(kRealizations, s.run.realizations);
-  const Curves exact = ensemble_curves(s, data, "edmd").mean;
+  const Curves exact = ensemble_curves(s, data, Model::edmd).mean;
   const Curves theory = theory_curves(s, data);
   b.realizations = s.run.realizations;
   for (const auto& [name, th] : theory) {

@@ -19,7 +19,7 @@ Curves theory_curves(const Scenario& s, const MeasuredData& d) {
   return curves_at(named_observables(series, &d), series.time, d);
 }
 
-Ensemble ensemble_curves(const Scenario& s, const MeasuredData& d, const std::string& model) {
+Ensemble ensemble_curves(const Scenario& s, const MeasuredData& d, Model model) {
   Scenario sc = s;
   sc.run.duration = d.time().back();
   sc.run.spacing = SampleSpacing::linear;
@@ -52,7 +52,7 @@ Ensemble ensemble_curves(const Scenario& s, const MeasuredData& d, const std::st
 
 // The scenario without the effects `model` has no face for: a correction computed from it
 // leaves those effects to the theory alone.
-Scenario with_faces_of(const Scenario& s, const std::string& model) {
+Scenario with_faces_of(const Scenario& s, Model model) {
   Scenario out = s;
   std::erase_if(out.effects, [&](const EffectSpec& e) { return !has_face(*find_effect(e.name), model); });
   return out;
@@ -64,7 +64,7 @@ Scenario with_faces_of(const Scenario& s, const std::string& model) {
 // (Maxwellian closure, walls, finite N); ln c is smoothed by a least-squares polynomial in
 // ln(1 + t/t1), t1 the data's first time step, so the ensemble's noise does not enter the fit: a
 // cubic, or of higher degree where the cubic's bias exceeds the ensemble's noise (smoothing_polynomial).
-EnsembleCorrection correction(const Scenario& s, const MeasuredData& d, const std::string& model) {
+EnsembleCorrection correction(const Scenario& s, const MeasuredData& d, Model model) {
   const Scenario faced = with_faces_of(s, model);
   const Ensemble ensemble = ensemble_curves(faced, d, model);
   const Curves& particle = ensemble.mean;

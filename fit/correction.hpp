@@ -22,13 +22,13 @@ struct Ensemble {
   Eigen::MatrixXd noise_correlation;
   std::vector<double> noise_spread;
 };
-Ensemble ensemble_curves(const Scenario& s, const MeasuredData& d, const std::string& model);
+Ensemble ensemble_curves(const Scenario& s, const MeasuredData& d, Model model);
 
 // The scenario without the effects `model` has no face for.
-Scenario with_faces_of(const Scenario& s, const std::string& model);
+Scenario with_faces_of(const Scenario& s, Model model);
 
 // The correction c(t) = ensemble/theory at `s`, ln c smoothed (smoothing_polynomial).
-EnsembleCorrection correction(const Scenario& s, const MeasuredData& d, const std::string& model);
+EnsembleCorrection correction(const Scenario& s, const MeasuredData& d, Model model);
 
 // Where `s` lies along the secant's direction: 0 at its `from`, 1 at its `to`, kept in [-1, 2]
 // (beyond its two ensembles a linear ln c is a guess).

@@ -12,7 +12,7 @@
 
 namespace roughgas::fit {
 
-bool is_particle_model(const FitOptions& o) { return o.model == "edmd" || o.model == "dem"; }
+bool is_particle_model(const FitOptions& o) { return o.model && model_info(*o.model).particle; }
 
 namespace {
 
@@ -21,7 +21,7 @@ namespace {
 // surrogate keeps that whatever the flag says.
 Scenario for_inner_model(const Scenario& s, const FitOptions& o) {
   Scenario out = s;
-  if (o.model == "edmd") out.theory.dem_contact_face = false;
+  if (o.model == Model::edmd) out.theory.dem_contact_face = false;
   return out;
 }
 
@@ -33,7 +33,7 @@ constexpr int kDefaultEdmdRealizations = 16;
 std::pair<Scenario, FitOptions> prepared(const Scenario& declared, const FitOptions& given) {
   const FitOptions resolved = with_inner_model(declared, given);
   Scenario scenario = for_inner_model(declared, resolved);
-  if (given.model == "auto" && resolved.model == "edmd")
+  if (!given.model && resolved.model == Model::edmd)
     scenario.run.realizations = std::max(scenario.run.realizations, kDefaultEdmdRealizations);
   FitOptions options = holding_sticking_restitution(scenario, resolved);
   return {std::move(scenario), std::move(options)};
@@ -43,7 +43,7 @@ std::pair<Scenario, FitOptions> prepared(const Scenario& declared, const FitOpti
 
 FitOptions theory_of(const FitOptions& o) {
   FitOptions t = o;
-  t.model = "theory";
+  t.model = Model::theory;
   return t;
 }
 
@@ -68,12 +68,12 @@ FitOptions holding_sticking_restitution(const Scenario& s, const FitOptions& giv
     return o;
   }
   if (o.fixed.count(sticking)) throw InputError(fmt::format("--free {0} and --fix {0}: choose one", sticking));
-  if (o.model == "dem" || (o.model == "theory" && s.theory.dem_contact_face))
+  if (o.model == Model::dem || (o.model == Model::theory && s.theory.dem_contact_face))
     throw InputError(
         fmt::format("--free {}: the {} does not read Walton's beta_0 (the DEM's tangential spring has none, and "
                     "[theory] dem_contact_face puts its beta(chi) in place of Walton's rule); allowed with "
                     "--model edmd, or theory without dem_contact_face",
-                    sticking, o.model == "dem" ? "DEM" : "theory with dem_contact_face"));
+                    sticking, o.model == Model::dem ? "DEM" : "theory with dem_contact_face"));
   return o;
 }
 
@@ -86,25 +86,25 @@ Scenario second_contact_start(const Scenario& s, const FitOptions& options) {
   return other;
 }
 
-std::pair<std::string, std::string> default_inner_model(const Scenario& s) {
+std::pair<Model, std::string> default_inner_model(const Scenario& s) {
   if (s.theory.dem_contact_face)
-    return {"theory",
+    return {Model::theory,
             "the declared law is the DEM contact's beta(chi) ([theory] dem_contact_face), which the EDMD does "
             "not run; --model dem fits the DEM itself"};
   if (s.particles.count > kAutoEdmdParticles)
-    return {"theory",
+    return {Model::theory,
             fmt::format("{} spheres, more than the {} an EDMD ensemble fit runs by default; --model edmd fits "
                         "them anyway",
                         s.particles.count, kAutoEdmdParticles)};
-  return {"edmd", fmt::format("the exact hard-sphere model of the declared {} law at N = {}",
-                              s.contact.tangential == TangentialModel::coulomb ? "Coulomb (Walton)"
-                                                                               : "constant tangential restitution",
-                              s.particles.count)};
+  return {Model::edmd, fmt::format("the exact hard-sphere model of the declared {} law at N = {}",
+                                   s.contact.tangential == TangentialModel::coulomb ? "Coulomb (Walton)"
+                                                                                    : "constant tangential restitution",
+                                   s.particles.count)};
 }
 
 FitOptions with_inner_model(const Scenario& s, const FitOptions& given) {
   FitOptions o = given;
-  if (o.model == "auto") o.model = default_inner_model(s).first;
+  if (!o.model) o.model = default_inner_model(s).first;
   return o;
 }
 
@@ -360,7 +360,7 @@ Diagnosis diagnose(const Scenario& declared, const MeasuredData& data, const Fit
   const auto [scenario, options] = prepared(declared, given);
   Diagnosis d;
   d.model_choice =
-      given.model == "auto" ? "the default: " + default_inner_model(declared).second : "--model " + options.model;
+      given.model ? "--model " + model_name(*options.model) : "the default: " + default_inner_model(declared).second;
   if (is_particle_model(options))
     d.model_choice += fmt::format("; ensembles of {} realizations", scenario.run.realizations);
   d.declared_wall_restitution = scenario.wall.normal_restitution;

@@ -64,9 +64,9 @@ struct Diagnosis {
 // spheres). The Maxwellian theory is biased for the rotation in a near-Knudsen box (theory notes
 // section 7): as the inner model it finds drag on effect-free EDMD data. Returns the model and why.
 constexpr int kAutoEdmdParticles = 5000;
-std::pair<std::string, std::string> default_inner_model(const Scenario& s);
+std::pair<Model, std::string> default_inner_model(const Scenario& s);
 
-// The options with "auto" replaced by default_inner_model's choice.
+// The options with the inner model default_inner_model's choice where they name none.
 FitOptions with_inner_model(const Scenario& s, const FitOptions& given);
 
 bool is_particle_model(const FitOptions& o);
@@ -95,8 +95,8 @@ FitOptions holding_sticking_restitution(const Scenario& s, const FitOptions& giv
 // 0.062, where with the declared 0.08 it reaches 0.022).
 Scenario second_contact_start(const Scenario& s, const FitOptions& options);
 
-// The weighted least-squares fit of `effects` on top of the scenario's contact law. For
-// model "edmd" or "dem" the theory's fit is refined by output space mapping until the particle
+// The weighted least-squares fit of `effects` on top of the scenario's contact law. For a
+// particle model the theory's fit is refined by output space mapping until the particle
 // ensemble (run.realizations runs) itself fits.
 FitResult fit_effects(const Scenario& scenario, const MeasuredData& data, const std::vector<std::string>& effects,
                       const FitOptions& options);

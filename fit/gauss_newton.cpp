@@ -108,7 +108,7 @@ FitResult particle_gauss_newton(FitResult current, const MeasuredData& data, con
     if (options.progress) {
       std::string where;
       for (const auto& q : values) where += fmt::format(" {}={:.4g}", q.key, q.value);
-      fmt::print(stderr, "  {} Gauss-Newton [{}] ensemble {}: {} at{}, chi2/dof {:.2f} -> {:.2f}{}\n", options.model,
+      fmt::print(stderr, "  {} Gauss-Newton [{}] ensemble {}: {} at{}, chi2/dof {:.2f} -> {:.2f}{}\n", *options.model,
                  fmt::join(effects, ", "), ++used, what, where, current.chi2_per_dof, r ? r->chi2_per_dof : kInf,
                  r && r->chi2 < current.chi2 ? "" : " (worse)");
     }

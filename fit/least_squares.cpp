@@ -83,7 +83,7 @@ int residual_function(const gsl_vector* x, void* params, gsl_vector* f) {
 
 FitResult evaluate(const Problem& p, const std::vector<FittedParameter>& fitted) {
   FitResult r;
-  r.model = p.options.model;
+  r.model = p.options.model.value_or(Model::theory);  // options not yet resolved fit the theory alone
   r.fitted = fitted;
   r.scenario = p.base;
   apply(r.scenario, fitted, p.options);

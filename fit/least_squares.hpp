@@ -21,7 +21,7 @@ struct Verification {
 };
 
 struct FitResult {
-  std::string model;
+  Model model = Model::theory;
   std::vector<FittedParameter> fitted;
   double chi2 = 0.0;
   int points = 0;

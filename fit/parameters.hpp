@@ -15,6 +15,7 @@
 
 #include "compare/measured_data.hpp"
 #include "core/error.hpp"
+#include "core/model.hpp"
 #include "core/scenario.hpp"
 
 namespace roughgas::fit {
@@ -33,7 +34,7 @@ struct FittedParameter {
 };
 
 struct FitOptions {
-  std::string model = "auto";           // "theory", "edmd", "dem", or "auto" (default_inner_model)
+  std::optional<Model> model;           // the inner model; none: default_inner_model's choice
   std::map<std::string, double> fixed;  // --fix KEY=VALUE
   std::set<std::string> freed;          // --free KEY: a parameter held by default, fitted
   double significance_bic =

@@ -191,7 +191,7 @@ namespace {
 // diagnosis.json's content.
 nlohmann::json diagnosis_json(const Diagnosis& d) {
   nlohmann::json j;
-  j["baseline"] = {{"model", d.baseline.model},
+  j["baseline"] = {{"model", model_name(d.baseline.model)},
                    {"fitted", fitted_json(d.baseline)},
                    {"chi2_per_dof", d.baseline.chi2_per_dof},
                    {"rms_relative_error", d.baseline.rms_relative_error}};
@@ -240,7 +240,7 @@ std::string report_markdown(const Diagnosis& d, const MeasuredData& data) {
   md << "# roughgas fit: " << data.path << "\n\n";
   if (const std::string w = warnings_text(d); !w.empty()) md << "```\n" << w << "```\n\n";
   md << "Source: " << data.source << "\n\n";
-  md << "Model: " << d.baseline.model << " (" << d.model_choice
+  md << "Model: " << model_name(d.baseline.model) << " (" << d.model_choice
      << "). Free parameters fitted by weighted least squares (GSL multifit_nlinear)"
      << (d.baseline.verification.done
              ? "; the candidates and the reference they are ranked against by generalized least "

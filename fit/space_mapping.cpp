@@ -16,7 +16,7 @@ FitResult particle_fit_at(const Scenario& around, const std::vector<FittedParame
                           const FitOptions& options) {
   Scenario s = around;
   apply(s, values, options);
-  const EnsembleCorrection c = correction(s, data, options.model);
+  const EnsembleCorrection c = correction(s, data, *options.model);
   return evaluate(make_problem(s, data, options, &c), values);
 }
 
@@ -124,7 +124,7 @@ FitResult space_map(FitResult current, const ContactLaw& declared, const Measure
     if (options.progress) {
       std::string at;
       for (const auto& q : trial) at += fmt::format(" {}={:.4g}", q.key, q.value);
-      fmt::print(stderr, "  {} space mapping [{}] ensemble {} at{}\n", options.model, fmt::join(effects, ", "),
+      fmt::print(stderr, "  {} space mapping [{}] ensemble {} at{}\n", *options.model, fmt::join(effects, ", "),
                  ensembles + 1, at);
     }
     std::optional<FitResult> next = particle_trial(current.scenario, trial, data, options);  // rejected where none
@@ -135,7 +135,7 @@ FitResult space_map(FitResult current, const ContactLaw& declared, const Measure
       fmt::print(stderr,
                  "  {} space mapping [{}] ensemble {}: step {:.3g} of a proposal {:.2f} sigma away ({} {:.4g} -> "
                  "{:.4g}), chi2/dof {:.2f} -> {:.2f}{}\n",
-                 options.model, fmt::join(effects, ", "), ensembles + 1, length, moved, current.fitted[farthest].key,
+                 *options.model, fmt::join(effects, ", "), ensembles + 1, length, moved, current.fitted[farthest].key,
                  current.fitted[farthest].value, proposal->fitted[farthest].value, current.chi2_per_dof,
                  next ? next->chi2_per_dof : kInf, accepted ? "" : " (rejected)");
     if (accepted) {
@@ -161,7 +161,7 @@ FitResult space_map(FitResult current, const ContactLaw& declared, const Measure
           EnsembleCorrection::Secant{current.fitted, trial, log_ratio(next->correction, current.correction)};
       if (options.progress)
         fmt::print(stderr, "  {} space mapping [{}]: the correction takes the secant through this trial\n",
-                   options.model, fmt::join(effects, ", "));
+                   *options.model, fmt::join(effects, ", "));
       proposal.reset();
       length = std::min(length, 1.0) / 2;
     } else {
@@ -207,7 +207,7 @@ FitResult refine(const FitResult& start, const ContactLaw& declared, const Measu
     }
     if (options.progress)
       fmt::print(stderr, "  {} space mapping [{}]: chi2/dof {:.2f} at the surrogate's optimum, {:.2f} at the {}\n",
-                 options.model, fmt::join(effects, ", "), starts.front().at.chi2_per_dof,
+                 *options.model, fmt::join(effects, ", "), starts.front().at.chi2_per_dof,
                  other ? other->chi2_per_dof : kInf, a.label);
     if (other) starts.push_back({std::move(*other), a.held_first});
   }
@@ -216,7 +216,7 @@ FitResult refine(const FitResult& start, const ContactLaw& declared, const Measu
   MappingEnd kept = MappingEnd::stuck;  // how the kept result's space mapping ended
   for (std::size_t k = 0; k < starts.size(); ++k) {
     if (k > 0 && options.progress)
-      fmt::print(stderr, "  {} space mapping [{}]: stuck; from the next start, chi2/dof {:.2f}\n", options.model,
+      fmt::print(stderr, "  {} space mapping [{}]: stuck; from the next start, chi2/dof {:.2f}\n", *options.model,
                  fmt::join(effects, ", "), starts[k].at.chi2_per_dof);
     FitResult r = std::move(starts[k].at);
     const std::vector<std::string>& held = starts[k].held_first;
@@ -232,7 +232,7 @@ FitResult refine(const FitResult& start, const ContactLaw& declared, const Measu
       r = space_map(std::move(r), declared, data, effects, holding, first);
       if (options.progress)
         fmt::print(stderr, "  {} space mapping [{}]: with {} held, chi2/dof {:.2f}; every parameter freed\n",
-                   options.model, fmt::join(effects, ", "), fmt::join(held, ", "), r.chi2_per_dof);
+                   *options.model, fmt::join(effects, ", "), fmt::join(held, ", "), r.chi2_per_dof);
     }
     MappingEnd end = MappingEnd::stuck;
     r = space_map(std::move(r), declared, data, effects, options, end);
@@ -250,12 +250,12 @@ FitResult refine(const FitResult& start, const ContactLaw& declared, const Measu
   // short always goes on: the baseline and the candidates are then refined alike (a drawn
   // effect-free control selected rolling resistance where the baseline had stopped short at
   // chi2/dof 1.99 and the candidate went on from 2.24, seed 11594132085133571087).
-  const bool cheap_ensembles = options.model == "edmd";
+  const bool cheap_ensembles = options.model == Model::edmd;
   if (kept == MappingEnd::stuck ||
       (kept == MappingEnd::short_of_it && (cheap_ensembles || current->chi2_per_dof > kPoorFit))) {
     if (options.progress)
       fmt::print(stderr, "  {} space mapping [{}]: {}; Gauss-Newton on the particle model from chi2/dof {:.2f}\n",
-                 options.model, fmt::join(effects, ", "),
+                 *options.model, fmt::join(effects, ", "),
                  kept == MappingEnd::stuck ? "stuck from every start" : "stopped short of convergence",
                  current->chi2_per_dof);
     current = particle_gauss_newton(std::move(*current), data, effects, options);

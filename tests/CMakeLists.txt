@@ -14,12 +14,13 @@ roughgas_test(test_core
   core/test_collision_rules.cpp
   core/test_scenario.cpp
   core/test_h5md.cpp
-  core/test_effect_registry.cpp)
+  core/test_effect_registry.cpp
+  core/test_model_registry.cpp)
 roughgas_test(test_kinetic_theory
   kinetic_theory/test_homogeneous_cooling.cpp
   kinetic_theory/test_impact_averages.cpp
   kinetic_theory/test_box_model.cpp)
-roughgas_test(test_compare compare/test_measured_data.cpp compare/test_fit_and_summary.cpp)
+roughgas_test(test_compare compare/test_measured_data.cpp compare/test_fit_and_summary.cpp compare/test_models.cpp)
 roughgas_test(test_fit fit/test_diagnosis.cpp)
 roughgas_test(test_dem dem/test_contacts.cpp dem/test_dem_vs_edmd.cpp dem/test_dem_vs_theory.cpp dem/test_impact.cpp)
 roughgas_test(test_theory_vs_edmd kinetic_theory/test_theory_vs_edmd.cpp)

@@ -102,7 +102,6 @@ TEST(Summary, HandComputedCase) {
   EXPECT_NEAR(data.collisions_wall_coefficient, 1.5, 1e-9);
 
   ModelResult model;
-  model.model = "synthetic";
   for (int k = 0; k <= 90; ++k) {
     const double x = 0.05 * k;
     model.time.push_back(x);
@@ -133,14 +132,14 @@ TEST(Summary, HandComputedCase) {
 
 TEST(Report, SummaryJsonHasTheContractKeys) {
   const Scenario s = load_scenario(std::string(ROUGHGAS_SOURCE_DIR) + "/data/scenarios/drop57.toml");
-  const ScenarioComparison c = compare_scenario(s, {"theory", "edmd"}, 2, false);
+  const ScenarioComparison c = compare_scenario(s, {Model::theory, Model::edmd}, 2, false);
   const std::string dir = ROUGHGAS_BINARY_DIR "/tests/report_test";
   write_report({c}, dir, "/usr/bin/python3");
   std::ifstream in(dir + "/summary.json");
   const nlohmann::json j = nlohmann::json::parse(in);
   const auto& sc = j.at("scenarios").at("drop57");
-  for (const char* model : {"theory", "edmd"}) {
-    const auto& m = sc.at("models").at(model);
+  for (const Model model : {Model::theory, Model::edmd}) {
+    const auto& m = sc.at("models").at(model_name(model));
     for (const char* key : {"tau", "tau_sigma", "ratio_rot_trans", "collision_ratio"})
       EXPECT_TRUE(m.contains(key)) << key;
     EXPECT_DOUBLE_EQ(m.at("tau").get<double>(), c.summaries.at(model).haff.tau);

@@ -132,7 +132,7 @@ TEST(MeasuredData, SynthesizedEnsembleReadsBackAndIsTheEnsembleMean) {
       std::string(ROUGHGAS_SOURCE_DIR) + "/data/scenarios/hidden_effect.toml",
       {"run.duration=1.0", "run.samples=5", "effects.velocity_dependent_restitution.dissipation_time=2e-4"});
   SyntheticOptions o;
-  o.model = "edmd";
+  o.model = Model::edmd;
   o.realizations = 2;
   const MeasuredData d = synthesize(s, o);
   const std::string path = std::string(ROUGHGAS_BINARY_DIR) + "/synthetic_roundtrip.csv";

@@ -26,7 +26,7 @@ namespace {
 // These tests check the fit's statistics on data of the theory itself.
 FitOptions theory_fit() {
   FitOptions o;
-  o.model = "theory";
+  o.model = Model::theory;
   return o;
 }
 
@@ -136,7 +136,7 @@ TEST(Diagnosis, SecondContactStartMovesTheStickingRestitutionOnlyWhereItIsFitted
   Scenario coulomb = load_scenario(std::string(ROUGHGAS_SOURCE_DIR) + "/data/scenarios/hidden_effect.toml");
   ASSERT_EQ(coulomb.contact.tangential, TangentialModel::coulomb);
   FitOptions edmd;
-  edmd.model = "edmd";
+  edmd.model = Model::edmd;
   const Scenario other = second_contact_start(coulomb, edmd);
   EXPECT_EQ(other.contact.normal_restitution, 0.95);      // from the declared 0.8
   EXPECT_EQ(other.contact.friction_coefficient, 0.15);    // from 0.5
@@ -147,7 +147,7 @@ TEST(Diagnosis, SecondContactStartMovesTheStickingRestitutionOnlyWhereItIsFitted
   EXPECT_EQ(second_contact_start(coulomb, freed).contact.tangential_restitution, -0.3);
   EXPECT_FALSE(holding_sticking_restitution(coulomb, freed).fixed.count("contact.tangential_restitution"));
   FitOptions dem = freed;
-  dem.model = "dem";
+  dem.model = Model::dem;
   EXPECT_THROW(holding_sticking_restitution(coulomb, dem), InputError);
   Scenario faced = coulomb;
   faced.theory.dem_contact_face = true;
@@ -329,11 +329,11 @@ TEST(Diagnosis, ParticleModelFitRecoversTheGeneratingParameters) {
   const std::string config = std::string(ROUGHGAS_SOURCE_DIR) + "/data/scenarios/hidden_effect.toml";
   const Scenario truth = load_scenario(config, {"initial.seed=31", "run.realizations=16"});
   SyntheticOptions so;
-  so.model = "edmd";
+  so.model = Model::edmd;
   so.realizations = 16;
   const MeasuredData data = synthesize(truth, so);
   FitOptions o;
-  o.model = "edmd";
+  o.model = Model::edmd;
   Scenario start = fit_scenario(data, load_scenario(config, {"run.realizations=16"}));
   start.contact.normal_restitution = 0.9;  // away from the truth (0.8, 0.5)
   start.contact.friction_coefficient = 0.2;
@@ -461,14 +461,14 @@ TEST(Diagnosis, AFitIsBetterOnlyWhereChi2AndErrorAreNotWorse) {
 // theory where the law is the DEM contact's or the gas too large.
 TEST(Diagnosis, TheDefaultInnerModelIsTheEdmdWhereItRunsTheLaw) {
   Scenario s = box_scenario();
-  EXPECT_EQ(default_inner_model(s).first, "edmd");
-  EXPECT_EQ(with_inner_model(s, FitOptions{}).model, "edmd");
-  EXPECT_EQ(with_inner_model(s, theory_fit()).model, "theory");
+  EXPECT_EQ(default_inner_model(s).first, Model::edmd);
+  EXPECT_EQ(with_inner_model(s, FitOptions{}).model, Model::edmd);
+  EXPECT_EQ(with_inner_model(s, theory_fit()).model, Model::theory);
   s.particles.count = kAutoEdmdParticles + 1;
-  EXPECT_EQ(default_inner_model(s).first, "theory");
+  EXPECT_EQ(default_inner_model(s).first, Model::theory);
   s = box_scenario();
   s.theory.dem_contact_face = true;
-  EXPECT_EQ(default_inner_model(s).first, "theory");
+  EXPECT_EQ(default_inner_model(s).first, Model::theory);
 }
 
 // Two sinks the energies cannot tell apart: theory data with rolling resistance (0.05) fit as well
@@ -518,7 +518,7 @@ TEST(EffectLibrary, EveryDefaultCandidateHasSomethingToFit) {
 
 TEST(EffectLibrary, CandidatesStartAtTheirEffectsFitStart) {
   Scenario s = load_scenario(std::string(ROUGHGAS_SOURCE_DIR) + "/data/scenarios/hidden_effect.toml");
-  const MeasuredData data = synthesize(s, {"edmd", 2, 0.01, "xyz"});
+  const MeasuredData data = synthesize(s, {Model::edmd, 2, 0.01, "xyz"});
   const Scenario jitter = with_candidate(s, "residual_acceleration", data, nullptr, Estimator::weighted);
   EXPECT_EQ((*jitter.effect("residual_acceleration"))["correlation_time"], 0.01);  // white jitter, not a steady field
   const Scenario walls = with_candidate(s, "wall_dissipation", data, nullptr, Estimator::weighted);

@@ -42,7 +42,7 @@ struct HiddenCase {
   // The particle model of the data and of the fit's ensembles, and the ensembles' size (by
   // default four times the data's, twice for 16 realizations: their noise then adds a quarter (a
   // half) of the data's variance to the comparison).
-  std::string model = "dem";
+  Model model = Model::dem;
   int fit_realizations = 32;
 };
 
@@ -93,7 +93,7 @@ TEST_P(HiddenEffect, FitSelectsItAndHalvesTheError) {
   // more as mu grows where the DEM's contact (sticking at beta = -0.28) couples it less, so the
   // corrected theory's proposals swung between mu = 5 and mu = 0.3 (docs/user/fit.md "Hidden-effect test").
   // The EDMD's collision rule is that Walton rule itself.
-  if (c.model == "dem") fit_overrides.push_back("theory.dem_contact_face=true");
+  if (c.model == Model::dem) fit_overrides.push_back("theory.dem_contact_face=true");
   const Diagnosis d = diagnose(fit_scenario(data, load_scenario(config, fit_overrides)), data, o);
   std::string table;
   for (std::size_t i = 0; i < d.candidates.size(); ++i)
@@ -153,7 +153,7 @@ INSTANTIATE_TEST_SUITE_P(
                    105,
                    256,
                    {"run.duration=12", "run.samples=49"},
-                   "edmd",
+                   Model::edmd,
                    1024},
         // Walls smoother and more elastic than the spheres: friction mu_w = 0.5 / (1 + 16 f). Found
         // because the walls' candidate starts where its grid puts it (a start inset from the
@@ -190,11 +190,11 @@ TEST(UnofferedEffect, IsAnUnexplainedResidualNotAWrongEffect) {
   truth_settings.push_back("effects.air_drag_quadratic.air_density=600");
   const Scenario truth = load_scenario(config, truth_settings);
   SyntheticOptions so;
-  so.model = "dem";
+  so.model = Model::dem;
   so.realizations = truth.run.realizations;
   const MeasuredData data = synthesize(truth, so);
   FitOptions o;
-  o.model = "dem";
+  o.model = Model::dem;
   o.candidates = {"velocity_dependent_restitution", "wall_dissipation", "residual_acceleration"};
   o.max_effects = 1;  // the first that lowers the BIC must already be found partial
   o.progress = std::getenv("ROUGHGAS_HIDDEN_PROGRESS") != nullptr;
@@ -263,7 +263,7 @@ TEST_P(DrawnControls, TheDefaultFitSelectsNothing) {
   truth_settings.push_back(fmt::format("initial.seed={}", seed % 1000000007));
   declared_settings.push_back("run.realizations=32");
   SyntheticOptions so;
-  so.model = "edmd";
+  so.model = Model::edmd;
   so.realizations = c.data_realizations;
   so.observed_axes = c.observed_axes;
   const MeasuredData data = synthesize(load_scenario(config, truth_settings), so);
@@ -279,7 +279,7 @@ TEST_P(DrawnControls, TheDefaultFitSelectsNothing) {
       d.baseline.model, d.baseline.bic, d.baseline.chi2_per_dof, d.baseline.verification.chi2_per_dof,
       d.baseline.rms_relative_error, fmt::join(d.selected_effects, ", "), table, warnings_text(d));
   std::printf("%s", report.c_str());
-  EXPECT_EQ(d.baseline.model, "edmd");
+  EXPECT_EQ(d.baseline.model, Model::edmd);
   EXPECT_TRUE(d.selected_effects.empty()) << report;
 }
 
