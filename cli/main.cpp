@@ -14,6 +14,7 @@
 
 #include "compare/comparison.hpp"
 #include "compare/models.hpp"
+#include "compare/observables.hpp"
 #include "compare/synthetic.hpp"
 #include "core/error.hpp"
 #include "core/h5md.hpp"
@@ -37,8 +38,19 @@ struct RunOptions {
   roughgas::CheckpointOptions checkpoint;
 };
 
+// An observable's column heading: its symbol and, unless it is a count, its unit.
+std::string heading(roughgas::compare::Observable id) {
+  const roughgas::compare::ObservableInfo& o = roughgas::compare::observable(id);
+  return o.unit == "1" ? o.symbol : o.symbol + "/" + o.unit;
+}
+
 void print_series(const roughgas::Series& s) {
-  fmt::print("{:>10} {:>14} {:>14} {:>8} {:>10} {:>10}\n", "time/s", "E_T/J", "E_R/J", "E_R/E_T", "N_pp", "N_wall");
+  using roughgas::compare::Observable;
+  const std::string ratio = roughgas::compare::observable(Observable::rotational_energy).symbol + "/" +
+                            roughgas::compare::observable(Observable::translational_energy).symbol;
+  fmt::print("{:>10} {:>14} {:>14} {:>8} {:>10} {:>10}\n", "time/s", heading(Observable::translational_energy),
+             heading(Observable::rotational_energy), ratio, heading(Observable::collisions_particle),
+             heading(Observable::collisions_wall));
   const std::size_t n = s.time.size();
   const std::size_t rows = std::min<std::size_t>(n, 8);
   for (std::size_t r = 0; r < rows; ++r) {

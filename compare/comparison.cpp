@@ -13,6 +13,7 @@
 #include <thread>
 
 #include "compare/models.hpp"
+#include "compare/observables.hpp"
 #include "core/error.hpp"
 #include "core/observables.hpp"
 #include "core/progress.hpp"
@@ -21,27 +22,19 @@ namespace roughgas::compare {
 
 std::map<std::string, std::vector<double>> named_observables(const Series& s, const MeasuredData* data) {
   std::map<std::string, std::vector<double>> o;
-  o["translational_energy"] = s.translational_energy;
-  o["rotational_energy"] = s.rotational_energy;
-  o["collisions_particle"] = s.collisions_particle;
-  o["collisions_wall"] = s.collisions_wall;
-  for (int a = 0; a < 3; ++a) {
-    auto& t = o[std::string("translational_energy_") + "xyz"[a]];
-    auto& r = o[std::string("rotational_energy_") + "xyz"[a]];
-    for (std::size_t i = 0; i < s.time.size(); ++i) {
-      t.push_back(s.translational_energy_components[i][a]);
-      r.push_back(s.rotational_energy_components[i][a]);
+  for (const ObservableInfo& ob : observable_library()) {
+    o[ob.name] = s.*ob.total;
+    if (!ob.components) continue;
+    for (int a = 0; a < 3; ++a) {
+      auto& part = o[ob.component_name(a)];
+      for (const Eigen::Vector3d& c : s.*ob.components) part.push_back(c[a]);
     }
-  }
-  if (data) {
-    // The models' energies in the components the experiment observed.
-    for (auto [name, axes] : {std::pair{std::string("translational_energy"), data->translational_axes()},
-                              {std::string("rotational_energy"), data->rotational_axes()}}) {
-      std::vector<double> sum(s.time.size(), 0.0);
-      for (int a : axes)
-        for (std::size_t i = 0; i < sum.size(); ++i) sum[i] += o[name + "_" + "xyz"[a]][i];
-      o[name + "_observed"] = sum;
-    }
+    if (!data) continue;
+    // The model's energy in the components the experiment observed.
+    std::vector<double> sum(s.time.size(), 0.0);
+    for (int a : (data->*ob.observed_axes)())
+      for (std::size_t i = 0; i < sum.size(); ++i) sum[i] += o[ob.component_name(a)][i];
+    o[ob.observed_name()] = sum;
   }
   return o;
 }
@@ -185,24 +178,26 @@ std::pair<double, double> window(const Scenario& s, const MeasuredData* data) {
 
 Summary summarize_model(const ModelResult& r, const Scenario& s, const MeasuredData* data) {
   const auto [a, b] = window(s, data);
-  const std::string suffix = data ? "_observed" : "";
+  auto key = [&](Observable id) { return data ? observable(id).observed_name() : observable(id).name; };
   // A deterministic model has no ensemble error: fit it unweighted.
-  const std::vector<double>& se = r.standard_error.at("translational_energy" + suffix);
+  const std::vector<double>& se = r.standard_error.at(key(Observable::translational_energy));
   const bool weighted = r.realizations > 1 && *std::min_element(se.begin() + 1, se.end()) > 0;
-  return summarize(r.time, r.mean.at("translational_energy" + suffix), weighted ? se : std::vector<double>{},
-                   r.mean.at("rotational_energy" + suffix), r.mean.at("collisions_particle"),
-                   r.mean.at("collisions_wall"), s.compare.ratio_times, a, b);
+  return summarize(r.time, r.mean.at(key(Observable::translational_energy)), weighted ? se : std::vector<double>{},
+                   r.mean.at(key(Observable::rotational_energy)), r.mean.at(key(Observable::collisions_particle)),
+                   r.mean.at(key(Observable::collisions_wall)), s.compare.ratio_times, a, b);
 }
 
 Summary summarize_data(const MeasuredData& d, const Scenario& s) {
   const auto [a, b] = window(s, &d);
   const std::vector<double> none;
   auto column = [&](const std::string& name) -> const std::vector<double>& { return d.has(name) ? d[name] : none; };
-  if (!d.has("translational_energy"))
-    throw InputError(fmt::format("{}: the comparison needs the column 'translational_energy'", d.path));
-  return summarize(d.time(), d["translational_energy"], column("translational_energy_sigma"),
-                   column("rotational_energy"), column("collisions_particle"), column("collisions_wall"),
-                   s.compare.ratio_times, a, b);
+  const ObservableInfo& translational = observable(Observable::translational_energy);
+  if (!d.has(translational.name))
+    throw InputError(fmt::format("{}: the comparison needs the column '{}'", d.path, translational.name));
+  return summarize(d.time(), d[translational.name], column(translational.sigma_column()),
+                   column(observable(Observable::rotational_energy).name),
+                   column(observable(Observable::collisions_particle).name),
+                   column(observable(Observable::collisions_wall).name), s.compare.ratio_times, a, b);
 }
 
 void compare_with_data(Summary& m, const Summary& data, const ModelResult& r, const MeasuredData& d) {
@@ -213,12 +208,12 @@ void compare_with_data(Summary& m, const Summary& data, const ModelResult& r, co
     m.ratio_deviation.push_back(m.ratio_rot_trans[k] / data.ratio_rot_trans[k] - 1.0);
   double sum = 0.0;
   int n = 0;
-  for (const char* name : {"translational_energy", "rotational_energy"}) {
-    if (!d.has(name)) continue;
-    const auto& model = r.mean.at(std::string(name) + "_observed");
+  for (const ObservableInfo& ob : observable_library()) {
+    if (!ob.components || !d.has(ob.name)) continue;  // the energies
+    const auto& model = r.mean.at(ob.observed_name());
     for (std::size_t i = 0; i < d.time().size(); ++i) {
       if (d.time()[i] > r.time.back()) continue;
-      const double x = interpolate_loglog(r.time, model, d.time()[i]) / d[name][i] - 1.0;
+      const double x = interpolate_loglog(r.time, model, d.time()[i]) / d[ob.name][i] - 1.0;
       sum += x * x;
       ++n;
     }

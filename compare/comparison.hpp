@@ -13,9 +13,9 @@
 
 namespace roughgas::compare {
 
-// Ensemble means and standard errors of a model's observables on the scenario's sample times.
-// Names: translational_energy, rotational_energy, their per-axis parts (..._x, _y, _z),
-// the observed parts when data are given (..._observed), collisions_particle, collisions_wall.
+// Ensemble means and standard errors of a model's observables on the scenario's sample times,
+// by the names of compare/observables.hpp: each observable, an energy's per-axis parts
+// (component_name) and, when data are given, its observed part (observed_name).
 struct ModelResult {
   Model model{};
   int realizations = 1;

@@ -13,18 +13,21 @@
 #include "core/error.hpp"
 #include "core/h5md.hpp"
 #include "compare/comparison.hpp"
+#include "compare/observables.hpp"
 
 namespace roughgas::compare {
 
-const std::vector<std::string> kMeasuredColumns = {"time",
-                                                   "translational_energy",
-                                                   "translational_energy_sigma",
-                                                   "rotational_energy",
-                                                   "rotational_energy_sigma",
-                                                   "collisions_particle",
-                                                   "collisions_particle_sigma",
-                                                   "collisions_wall",
-                                                   "collisions_wall_sigma"};
+const std::vector<std::string>& measured_columns() {
+  static const std::vector<std::string> columns = [] {
+    std::vector<std::string> out = {"time"};
+    for (const ObservableInfo& o : observable_library()) {
+      out.push_back(o.name);
+      out.push_back(o.sigma_column());
+    }
+    return out;
+  }();
+  return columns;
+}
 
 namespace {
 
@@ -121,9 +124,9 @@ void check_values(const MeasuredData& d, const std::string& path, LineOf line_of
                                      sigma ? "a positive uncertainty" : "a value >= 0"));
     }
   }
-  for (const char* base : {"translational_energy", "rotational_energy", "collisions_particle", "collisions_wall"})
-    if (d.has(std::string(base) + "_sigma") && !d.has(base))
-      throw InputError(fmt::format("{}: column '{}_sigma' without the column '{}'", path, base, base));
+  for (const ObservableInfo& o : observable_library())
+    if (d.has(o.sigma_column()) && !d.has(o.name))
+      throw InputError(fmt::format("{}: column '{}_sigma' without the column '{}'", path, o.name, o.name));
 }
 
 MeasuredData read_csv(const std::string& path) {
@@ -162,9 +165,9 @@ MeasuredData read_csv(const std::string& path) {
       interpret_header(d, path);
       names = cells;
       for (const auto& n : names) {
-        if (std::find(kMeasuredColumns.begin(), kMeasuredColumns.end(), n) == kMeasuredColumns.end())
+        if (std::find(measured_columns().begin(), measured_columns().end(), n) == measured_columns().end())
           throw InputError(fmt::format("{}:{}: unknown column '{}'; allowed columns: {}", path, number, n,
-                                       fmt::format("{}", fmt::join(kMeasuredColumns, ", "))));
+                                       fmt::format("{}", fmt::join(measured_columns(), ", "))));
         if (d.columns.count(n)) throw InputError(fmt::format("{}:{}: column '{}' appears twice", path, number, n));
         d.columns[n];
       }
@@ -213,7 +216,7 @@ MeasuredData read_hdf5(const std::string& path) {
   if (version != "roughgas measured-data v1")
     throw InputError(fmt::format("{}: expected the root attribute format = 'roughgas measured-data v1'", path));
   interpret_header(d, path);
-  for (const auto& name : kMeasuredColumns)
+  for (const auto& name : measured_columns())
     if (h5md::has_object(path, "/" + name)) d.columns[name] = h5md::read_double_dataset(path, "/" + name);
   if (!d.has("time")) throw InputError(fmt::format("{}: no dataset '/time' (s), the one required column", path));
   for (const auto& [name, values] : d.columns)
@@ -256,7 +259,7 @@ void write_measured_data(const MeasuredData& d, const std::string& path) {
   if (!d.observed_axes.empty()) out << "# observed_axes: " << d.observed_axes << "\n";
   out << "# source: " << d.source << "\n";
   std::vector<std::string> present;
-  for (const auto& c : kMeasuredColumns)
+  for (const auto& c : measured_columns())
     if (d.has(c)) present.push_back(c);
   out << fmt::format("{}\n", fmt::join(present, ","));
   for (std::size_t i = 0; i < d.time().size(); ++i) {

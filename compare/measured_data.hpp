@@ -1,10 +1,10 @@
 #pragma once
 // Measured data a user brings from an experiment, in a documented format (README: "Measured
 // data"): CSV with `# key: value` header lines, first line `# roughgas measured-data v1`, then the
-// columns time, translational_energy[_sigma], rotational_energy[_sigma], collisions_particle,
-// collisions_wall (energies in J per particle over the observed degrees of freedom, collisions
-// cumulative per particle; any column but time may be absent). The same columns and header keys
-// are accepted as an HDF5 file (datasets at the root, header keys as string attributes).
+// columns of measured_columns(): time and each observable of compare/observables.hpp with its
+// sigma (energies in J per particle over the observed degrees of freedom, collisions cumulative
+// per particle; any column but time may be absent). The same columns and header keys are
+// accepted as an HDF5 file (datasets at the root, header keys as string attributes).
 #include <Eigen/Core>
 #include <map>
 #include <string>
@@ -35,9 +35,10 @@ struct MeasuredData {
 MeasuredData read_measured_data(const std::string& path);
 
 // Writes `data` as CSV in the same format (header keys, then the present columns in the order
-// of kMeasuredColumns), through a temporary file and a rename.
+// of measured_columns()), through a temporary file and a rename.
 void write_measured_data(const MeasuredData& data, const std::string& path);
 
-extern const std::vector<std::string> kMeasuredColumns;
+// time, then each observable and its sigma column.
+const std::vector<std::string>& measured_columns();
 
 }  // namespace roughgas::compare

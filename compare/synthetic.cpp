@@ -7,6 +7,7 @@
 #include <cmath>
 
 #include "compare/comparison.hpp"
+#include "compare/observables.hpp"
 #include "core/error.hpp"
 
 namespace roughgas::compare {
@@ -49,20 +50,14 @@ MeasuredData synthesize(const Scenario& scenario, const SyntheticOptions& o) {
   d.observed_translational_dof = d.observed_rotational_dof = static_cast<int>(o.observed_axes.size());
   const ModelResult r = run_model(s, o.model, o.realizations, &d, false);
   d.columns["time"] = r.time;
-  // The counts' sigmas are floored also by one collision of the ensemble (1/(N R) per particle):
-  // at t = 0 there is none.
-  const double one_collision = 1.0 / (static_cast<double>(s.particles.count) * o.realizations);
-  for (const auto& [name, absolute_floor] : {std::pair{"translational_energy", 0.0},
-                                             {"rotational_energy", 0.0},
-                                             {"collisions_particle", one_collision},
-                                             {"collisions_wall", one_collision}}) {
-    const bool energy = std::string(name).ends_with("_energy");  // in the observed components
-    const auto& mean = r.mean.at(energy ? std::string(name) + "_observed" : std::string(name));
-    const auto& se = r.standard_error.at(energy ? std::string(name) + "_observed" : std::string(name));
-    auto& sigma = d.columns[std::string(name) + "_sigma"];
+  for (const ObservableInfo& ob : observable_library()) {
+    const auto& mean = r.mean.at(ob.observed_name());
+    const auto& se = r.standard_error.at(ob.observed_name());
+    const double absolute_floor = ob.synthetic_floor(s.particles.count, o.realizations);
+    auto& sigma = d.columns[ob.sigma_column()];
     for (std::size_t i = 0; i < mean.size(); ++i)
       sigma.push_back(std::max({se[i], o.relative_error_floor * mean[i], absolute_floor}));
-    d.columns[name] = mean;
+    d.columns[ob.name] = mean;
   }
   return d;
 }

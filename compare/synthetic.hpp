@@ -25,9 +25,9 @@ struct SyntheticOptions {
 MeasuredData measured_data_header(const Scenario& scenario, const std::string& source);
 
 // Sample times from the scenario's [run] schedule; the seed is initial.seed (realization k uses
-// the seed derived from it and k, as everywhere). Columns: time, translational_energy(_sigma),
-// rotational_energy(_sigma) over the observed axes, collisions_particle, collisions_wall; sigma
-// the standard error of the ensemble mean, floored.
+// the seed derived from it and k, as everywhere). Columns: time and every observable of
+// compare/observables.hpp with its sigma, the energies over the observed axes; sigma the standard
+// error of the ensemble mean, floored (ObservableInfo::synthetic_floor).
 MeasuredData synthesize(const Scenario& scenario, const SyntheticOptions& options);
 
 }  // namespace roughgas::compare

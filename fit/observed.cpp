@@ -4,30 +4,24 @@
 #include <cmath>
 
 #include "compare/comparison.hpp"
+#include "compare/observables.hpp"
 
 namespace roughgas::fit {
 
 using compare::interpolate;
+using compare::observable_library;
+using compare::observable_named;
+using compare::ObservableInfo;
 
 std::vector<Observed> observables(const MeasuredData& d) {
   std::vector<Observed> out;
-  for (const char* name : {"translational_energy", "rotational_energy"}) {
-    if (!d.has(name)) continue;
-    Observed o{name, d[name], {}};
-    const std::string s = std::string(name) + "_sigma";
-    o.sigma = d.has(s) ? d[s] : std::vector<double>(o.value.size(), 0.0);
-    if (!d.has(s))  // no sigma column: 5 % of the value
-      for (std::size_t i = 0; i < o.value.size(); ++i) o.sigma[i] = 0.05 * o.value[i];
-    out.push_back(std::move(o));
-  }
-  for (const char* name : {"collisions_particle", "collisions_wall"}) {
-    if (!d.has(name)) continue;
-    Observed o{name, d[name], {}};
-    const std::string s = std::string(name) + "_sigma";
-    if (d.has(s)) {
-      o.sigma = d[s];
-    } else {  // counts per particle over N particles: Poisson, sigma = sqrt((count + 1)/N)
-      for (double v : o.value) o.sigma.push_back(std::sqrt((v + 1.0) / d.particles));
+  for (const ObservableInfo& ob : observable_library()) {
+    if (!d.has(ob.name)) continue;
+    Observed o{ob.name, d[ob.name], {}};
+    if (d.has(ob.sigma_column())) {
+      o.sigma = d[ob.sigma_column()];
+    } else {
+      for (double v : o.value) o.sigma.push_back(ob.default_sigma(v, d.particles));
     }
     out.push_back(std::move(o));
   }
@@ -52,7 +46,8 @@ std::vector<Observed> weighted_observables(const MeasuredData& d, const Ensemble
   const double realizations = std::max(1, c->realizations);
   std::size_t k = 0;
   for (auto& o : out) {
-    const bool own_sigma = o.name.rfind("collisions_", 0) == 0 && d.has(o.name + "_sigma");
+    const ObservableInfo& ob = observable_named(o.name);
+    const bool own_sigma = ob.cumulative && d.has(ob.sigma_column());
     for (double& sigma : o.sigma) {
       const double s = c->noise_spread.at(k++);
       if (own_sigma) sigma = std::sqrt(sigma * sigma + s * s / realizations);
@@ -66,11 +61,8 @@ std::vector<Observed> weighted_observables(const MeasuredData& d, const Ensemble
 Curves curves_at(const std::map<std::string, std::vector<double>>& o, const std::vector<double>& time,
                  const MeasuredData& d) {
   Curves out;
-  for (auto [name, source] : {std::pair{"translational_energy", "translational_energy_observed"},
-                              {"rotational_energy", "rotational_energy_observed"},
-                              {"collisions_particle", "collisions_particle"},
-                              {"collisions_wall", "collisions_wall"}})
-    for (double t : d.time()) out[name].push_back(interpolate(time, o.at(source), t));
+  for (const ObservableInfo& ob : observable_library())
+    for (double t : d.time()) out[ob.name].push_back(interpolate(time, o.at(ob.observed_name()), t));
   return out;
 }
 

@@ -14,8 +14,9 @@ struct Observed {
   std::vector<double> value, sigma;
 };
 
-// The data's energies and collision counts with their sigmas: the file's, else 5 % of an energy
-// and Poisson for a count per particle over N particles, sqrt((count + 1)/N).
+// The data's observables (compare/observables.hpp) with their sigmas: the file's, else the
+// observable's default_sigma (5 % of an energy, Poisson sqrt((count + 1)/N) for a count per
+// particle over N particles).
 std::vector<Observed> observables(const MeasuredData& d);
 
 // The sigmas of the weighted chi2 against a particle model's prediction (a count the file gives a

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <filesystem>
 
+#include "compare/observables.hpp"
 #include "core/effects.hpp"
 
 namespace roughgas::fit {
@@ -116,8 +117,10 @@ namespace {
 // data do not measure one).
 std::pair<double, double> first_energies_3d(const MeasuredData& d) {
   const double nan = std::numeric_limits<double>::quiet_NaN();
-  return {d.has("translational_energy") ? d["translational_energy"].front() * 3.0 / d.observed_translational_dof : nan,
-          d.has("rotational_energy") ? d["rotational_energy"].front() * 3.0 / d.observed_rotational_dof : nan};
+  const std::string& translational = compare::observable(compare::Observable::translational_energy).name;
+  const std::string& rotational = compare::observable(compare::Observable::rotational_energy).name;
+  return {d.has(translational) ? d[translational].front() * 3.0 / d.observed_translational_dof : nan,
+          d.has(rotational) ? d[rotational].front() * 3.0 / d.observed_rotational_dof : nan};
 }
 
 }  // namespace

@@ -51,7 +51,7 @@ TEST(MeasuredData, ShippedReconstructionsParse) {
     EXPECT_EQ(d.observed_translational_dof, 2);
     EXPECT_EQ(d.translational_axes(), (std::vector<int>{0, 2}));
     EXPECT_NE(d.source.find("RECONSTRUCTED"), std::string::npos);
-    for (const auto& c : kMeasuredColumns)  // the reconstruction gives no sigma for its counts
+    for (const auto& c : measured_columns())  // the reconstruction gives no sigma for its counts
       EXPECT_EQ(d.has(c), c.find("collisions_") != 0 || c.find("_sigma") == std::string::npos) << c;
     // The reconstruction is the paper's fit: N_pp/N_wall = 3.65/2.15.
     EXPECT_NEAR(d["collisions_particle"].back() / d["collisions_wall"].back(), 3.65 / 2.15, 1e-3);

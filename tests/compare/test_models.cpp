@@ -7,7 +7,7 @@
 
 #include "compare/comparison.hpp"
 #include "compare/models.hpp"
-
+#include "compare/observables.hpp"
 #include "core/scenario.hpp"
 
 using namespace roughgas;
@@ -36,8 +36,12 @@ TEST(ModelRunners, EveryModelRunsThroughCompare) {
     EXPECT_EQ(r.model, models[k]);
     EXPECT_EQ(r.realizations, model_info(models[k]).deterministic ? 1 : 2) << model_name(r.model);
     EXPECT_EQ(r.time.size(), 6u) << model_name(r.model);
-    EXPECT_FALSE(r.mean.empty()) << model_name(r.model);
-    for (const auto& [name, mean] : r.mean) EXPECT_EQ(mean.size(), r.time.size()) << model_name(r.model) << " " << name;
+    for (const ObservableInfo& o : observable_library())
+      for (const std::string& name : {o.name, o.observed_name()}) {
+        ASSERT_TRUE(r.mean.count(name)) << model_name(r.model) << " " << name;
+        EXPECT_EQ(r.mean.at(name).size(), r.time.size()) << model_name(r.model) << " " << name;
+        EXPECT_GT(r.mean.at(name).front() + r.mean.at(name).back(), 0.0) << model_name(r.model) << " " << name;
+      }
     EXPECT_TRUE(c.summaries.count(r.model)) << model_name(r.model);
   }
 }
