@@ -7,12 +7,13 @@
 #include <string>
 
 #include "compare/measured_data.hpp"
+#include "core/model.hpp"
 #include "core/scenario.hpp"
 
 namespace roughgas::compare {
 
 struct SyntheticOptions {
-  std::string model = "dem";           // "dem" or "edmd"
+  Model model = Model::dem;            // a particle model
   int realizations = 8;                // averaged, as the drops of a campaign; at least 2 (the sigmas)
   double relative_error_floor = 0.01;  // sigma >= this fraction of the value (a measurement's resolution)
   // The components a camera sees (the measured-data header's observed_axes): "xz" for the two
@@ -24,9 +25,9 @@ struct SyntheticOptions {
 MeasuredData measured_data_header(const Scenario& scenario, const std::string& source);
 
 // Sample times from the scenario's [run] schedule; the seed is initial.seed (realization k uses
-// the seed derived from it and k, as everywhere). Columns: time, translational_energy(_sigma),
-// rotational_energy(_sigma) over the observed axes, collisions_particle, collisions_wall; sigma
-// the standard error of the ensemble mean, floored.
+// the seed derived from it and k, as everywhere). Columns: time and every observable of
+// compare/observables.hpp with its sigma, the energies over the observed axes; sigma the standard
+// error of the ensemble mean, floored (ObservableInfo::synthetic_floor).
 MeasuredData synthesize(const Scenario& scenario, const SyntheticOptions& options);
 
 }  // namespace roughgas::compare

@@ -16,6 +16,7 @@ add_library(roughgas_core
   h5md.cpp
   progress.cpp
   effects.cpp
+  model.cpp
   viscoelastic.cpp
   hertz.cpp
   soft_tangential.cpp

@@ -25,9 +25,16 @@ EffectParameter& parameter(EffectInfo& effect, std::string_view name) {
   throw std::out_of_range("effect " + effect.name + " has no parameter " + std::string(name));
 }
 
-bool has_face(const EffectInfo& e, const std::string& model) {
-  if (model == "theory") return true;  // every effect is built from its theory face first
-  return !(model == "dem" ? e.dem_face : e.edmd_face).empty();
+bool has_face(const EffectInfo& e, Model model) {
+  switch (model) {
+    case Model::theory:
+      return true;  // every effect is built from its theory face first
+    case Model::dem:
+      return !e.dem_face.empty();
+    case Model::edmd:
+      return !e.edmd_face.empty();
+  }
+  return false;
 }
 
 }  // namespace roughgas

@@ -19,6 +19,8 @@
 #include <string_view>
 #include <vector>
 
+#include "core/model.hpp"
+
 namespace roughgas {
 
 struct Scenario;
@@ -150,8 +152,8 @@ struct EffectSpec {
 const std::vector<EffectInfo>& effect_library();
 // The parameter called `name` of `effect` (std::out_of_range if it has none).
 EffectParameter& parameter(EffectInfo& effect, std::string_view name);
-// Whether `model` ("theory", "dem", "edmd") has a face of the effect.
-bool has_face(const EffectInfo& effect, const std::string& model);
+// Whether `model` has a face of the effect.
+bool has_face(const EffectInfo& effect, Model model);
 const EffectInfo* find_effect(std::string_view name);
 
 // One factory per file in core/effects/, declared from the registration list.

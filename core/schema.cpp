@@ -357,7 +357,8 @@ Table output_table() {
 }
 
 Table edmd_table() {
-  Field collapse = number("edmd", "collapse_time", "s", non_negative(), kEdmd,
+  const std::string edmd = model_name(Model::edmd);  // the model's own table
+  Field collapse = number(edmd, "collapse_time", "s", non_negative(), kEdmd,
                           "TC-model time (Luding & McNamara 1998); default: the Hertz contact time of [contact]",
                           [](Scenario& s) -> double& { return s.edmd.collapse_time; });
   collapse.doc.default_value = "derived";
@@ -365,11 +366,12 @@ Table edmd_table() {
   collapse.write = [](toml::table& t, const Scenario& s) {
     if (s.edmd.collapse_time >= 0.0) t.insert_or_assign("collapse_time", s.edmd.collapse_time);
   };
-  return {"edmd", {std::move(collapse)}};
+  return {edmd, {std::move(collapse)}};
 }
 
 Table dem_table() {
-  Field sensors{{"dem.sensor_particles", "array of integers", "", "[]", "[0, particles.count - 1] each", kDem, false,
+  const std::string dem = model_name(Model::dem);  // the model's own table
+  Field sensors{{dem + ".sensor_particles", "array of integers", "", "[]", "[0, particles.count - 1] each", kDem, false,
                  "particles carrying an embedded IMU (acceleration and spin in the body frame)"},
                 "sensor_particles"};
   sensors.read = [](const Section& t, Scenario& s) {
@@ -389,15 +391,15 @@ Table dem_table() {
     for (int i : s.dem.sensor_particles) a.push_back(static_cast<std::int64_t>(i));
     t.insert_or_assign("sensor_particles", std::move(a));
   };
-  return {"dem",
-          {number("dem", "time_step_safety", "1", Range{0.0, 0.5, true, false}, kDem,
+  return {dem,
+          {number(dem, "time_step_safety", "1", Range{0.0, 0.5, true, false}, kDem,
                   "time step over the Hertz contact time at the largest impact speed",
                   [](Scenario& s) -> double& { return s.dem.time_step_safety; }),
-           number("dem", "max_impact_speed", "m/s", non_negative(), kDem,
+           number(dem, "max_impact_speed", "m/s", non_negative(), kDem,
                   "largest impact speed the time step resolves; 0: twice the fastest contact point at t = 0",
                   [](Scenario& s) -> double& { return s.dem.max_impact_speed; }),
            std::move(sensors),
-           number("dem", "sensor_rate", "Hz", positive(), kDem, "IMU sample rate",
+           number(dem, "sensor_rate", "Hz", positive(), kDem, "IMU sample rate",
                   [](Scenario& s) -> double& { return s.dem.sensor_rate; })}};
 }
 
@@ -429,14 +431,15 @@ Table compare_table() {
 }
 
 Table theory_table() {
-  return {"theory",
-          {boolean("theory", "box_corrections", kTheory,
+  const std::string theory = model_name(Model::theory);  // the model's own table
+  return {theory,
+          {boolean(theory, "box_corrections", kTheory,
                    "finite-box corrections of the collision rates (excluded volume at the walls, contact density)",
                    [](Scenario& s) -> bool& { return s.theory.box_corrections; }),
-           number("theory", "relative_tolerance", "1", Range{0.0, 1e-2, true, false}, kTheory,
+           number(theory, "relative_tolerance", "1", Range{0.0, 1e-2, true, false}, kTheory,
                   "error control of the ODE integration (GSL odeiv2)",
                   [](Scenario& s) -> double& { return s.theory.relative_tolerance; }),
-           boolean("theory", "dem_contact_face", kTheory,
+           boolean(theory, "dem_contact_face", kTheory,
                    "coulomb laws with the DEM contact's measured beta(chi) in place of Walton's beta_0",
                    [](Scenario& s) -> bool& { return s.theory.dem_contact_face; })}};
 }
@@ -606,9 +609,9 @@ namespace {
 
 std::string models_text(const UsedBy& u) {
   std::vector<std::string> m;
-  if (u.theory) m.push_back("theory");
-  if (u.edmd) m.push_back("edmd");
-  if (u.dem) m.push_back("dem");
+  if (u.theory) m.push_back(model_name(Model::theory));
+  if (u.edmd) m.push_back(model_name(Model::edmd));
+  if (u.dem) m.push_back(model_name(Model::dem));
   return m.empty() ? "none" : fmt::format("{}", fmt::join(m, ", "));
 }
 

@@ -53,7 +53,7 @@ double FreeFlight::first_passage(double x0, double v0, double g, double target, 
     if (f_lo * direction > 0.0) continue;  // already beyond the target on this side
     double hi = std::isfinite(hi_limit) ? hi_limit : lo + 1.0 / drag_rate;
     while (!std::isfinite(hi_limit) && offset(hi) * direction < 0.0) hi = lo + 2.0 * (hi - lo);
-    if (offset(hi) * direction < 0.0) continue;  // the piece ends short of the target
+    if (offset(hi) * direction < 0.0) continue;       // the piece ends short of the target
     for (int k = 0; k < 200 && hi - lo > 0.0; ++k) {  // bisection to the last bit
       const double m = 0.5 * (lo + hi);
       if (m <= lo || m >= hi) break;

@@ -13,8 +13,8 @@
 namespace roughgas::edmd {
 
 struct FreeFlight {
-  double drag_rate = 0.0;       // gamma, 1/s
-  double spin_drag_rate = 0.0;  // gamma_r, 1/s
+  double drag_rate = 0.0;                           // gamma, 1/s
+  double spin_drag_rate = 0.0;                      // gamma_r, 1/s
   Eigen::Vector3d field = Eigen::Vector3d::Zero();  // g, m/s^2
 
   static constexpr double kInf = std::numeric_limits<double>::infinity();
