@@ -30,7 +30,8 @@ roughgas_test(test_theory_vs_edmd kinetic_theory/test_theory_vs_edmd.cpp)
 roughgas_test(test_edmd
   edmd/test_calendar_queue.cpp
   edmd/test_engine.cpp
-  edmd/test_homogeneous_cooling.cpp)
+  edmd/test_homogeneous_cooling.cpp
+  edmd/test_effect_faces.cpp)
 
 # The CLI as users meet it: exit codes, messages, and the H5MD file read by h5py.
 add_test(NAME cli.edmd_drop57

@@ -1,0 +1,201 @@
+// The EDMD's faces of the effects: the free flight under drag and a field against its closed form,
+// energy bookkeeping, no missed collision, and the angular impulses against rolling and twisting
+// against the DEM's torques integrated over a binary impact.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <numbers>
+
+#include "core/collision_rules.hpp"
+#include "core/hertz.hpp"
+#include "core/initial_state.hpp"
+#include "dem/engine.hpp"
+#include "edmd/engine.hpp"
+#include "edmd/free_flight.hpp"
+#include "tests/test_support.hpp"
+
+using namespace roughgas;
+using roughgas::testing::periodic_gas;
+using roughgas::testing::scenario_from;
+
+namespace {
+
+edmd::FreeFlight flight(double gamma, double gamma_r, const Eigen::Vector3d& g) {
+  edmd::FreeFlight f;
+  f.drag_rate = gamma;
+  f.spin_drag_rate = gamma_r;
+  f.field = g;
+  return f;
+}
+
+// m dv/dt = -m gamma v + m g: v = g/gamma + (v0 - g/gamma) e^{-gamma t}, x by its integral.
+TEST(FreeFlight, MatchesTheClosedFormOfDragAndField) {
+  const Eigen::Vector3d x0(0.1, 0.2, 0.3), v0(0.5, -0.4, 0.2), w0(3.0, -1.0, 2.0), g(0.0, 0.3, -2.0);
+  const double gamma = 0.7, gamma_r = 1.9;
+  const edmd::FreeFlight f = flight(gamma, gamma_r, g);
+  for (double t : {1e-7, 1e-3, 0.3, 2.0, 20.0}) {
+    const Eigen::Vector3d terminal = g / gamma;
+    const Eigen::Vector3d v = terminal + (v0 - terminal) * std::exp(-gamma * t);
+    const Eigen::Vector3d x = x0 + terminal * t + (v0 - terminal) * (1.0 - std::exp(-gamma * t)) / gamma;
+    EXPECT_LT((f.velocity(v0, t) - v).norm(), 1e-13 * (1.0 + v.norm())) << t;
+    EXPECT_LT((f.position(x0, v0, t) - x).norm(), 1e-12 * (1.0 + x.norm())) << t;
+    EXPECT_LT((f.spin(w0, t) - w0 * std::exp(-gamma_r * t)).norm(), 1e-14 * w0.norm()) << t;
+  }
+  // Without drag: the parabola.
+  const edmd::FreeFlight p = flight(0.0, 0.0, g);
+  EXPECT_LT((p.position(x0, v0, 0.8) - (x0 + v0 * 0.8 + 0.5 * g * 0.64)).norm(), 1e-15);
+  // s(t) of the pair motion and its inverse.
+  EXPECT_NEAR(f.time_at_reach(f.reach(1.3)), 1.3, 1e-13);
+  EXPECT_EQ(f.time_at_reach(1.0 / gamma), edmd::FreeFlight::kInf);  // the drag stops a pair short
+}
+
+// The first passage is a root of the trajectory, crossed in its direction, and no earlier
+// crossing in that direction exists (checked on a fine grid).
+TEST(FreeFlight, FirstPassageIsTheEarliestCrossing) {
+  for (const double gamma : {0.0, 0.5}) {
+    const edmd::FreeFlight f = flight(gamma, 0.0, Eigen::Vector3d(0, 0, -9.81));
+    for (const double v0 : {2.0, 0.3, -0.5}) {
+      for (const int direction : {-1, 1}) {
+        const double target = direction > 0 ? 0.15 : 0.0, x0 = 0.05;
+        const double t = f.first_passage(x0, v0, -9.81, target, direction);
+        auto x = [&](double s) { return f.position(Eigen::Vector3d(0, 0, x0), Eigen::Vector3d(0, 0, v0), s).z(); };
+        auto v = [&](double s) { return f.velocity(Eigen::Vector3d(0, 0, v0), s).z(); };
+        double earliest = edmd::FreeFlight::kInf;
+        for (double s = 0.0; s < 5.0; s += 1e-5)
+          if ((x(s) - target) * direction < 0.0 && (x(s + 1e-5) - target) * direction >= 0.0) {
+            earliest = s;
+            break;
+          }
+        SCOPED_TRACE(::testing::Message() << "gamma " << gamma << " v0 " << v0 << " direction " << direction);
+        if (!std::isfinite(earliest)) {
+          EXPECT_EQ(t, edmd::FreeFlight::kInf);
+          continue;
+        }
+        EXPECT_NEAR(t, earliest, 2e-5);
+        EXPECT_NEAR(x(t), target, 1e-12);
+        EXPECT_GT(v(t) * direction, 0.0);
+      }
+    }
+  }
+}
+
+// Energy bookkeeping: a lone sphere in a periodic box loses exactly e^{-2t/tau_d} and
+// e^{-2t/tau_r} of its energies to a Stokes drag.
+TEST(EdmdFaces, StokesDragDecaysALoneSphereExactly) {
+  Scenario s = scenario_from(periodic_gas(1, 0.001, 0.8, 0.4, 1.0, 1.0), {"effects.air_drag_linear.viscosity=1e-3"});
+  const double r = s.particles.radius();
+  const double gamma = 6 * std::numbers::pi * 1e-3 * r / s.particles.mass;
+  const double gamma_r = 8 * std::numbers::pi * 1e-3 * r * r * r / s.particles.moment_of_inertia;
+  edmd::Simulation sim(s, initial_state(s, 3));
+  const double e_t = sim.translational_energy(), e_r = sim.rotational_energy();
+  for (double t : {0.1, 0.5, 2.0}) {
+    sim.run(t);
+    EXPECT_NEAR(sim.translational_energy() / e_t, std::exp(-2 * gamma * t), 1e-12);
+    EXPECT_NEAR(sim.rotational_energy() / e_r, std::exp(-2 * gamma_r * t), 1e-12);
+  }
+}
+
+// Elastic smooth spheres in a steady field in a walled box: kinetic plus potential energy
+// m g z is conserved, and no sphere overlaps another or a wall (no missed collision).
+TEST(EdmdFaces, ASteadyFieldConservesMechanicalEnergyWithElasticContacts) {
+  const Scenario s = scenario_from(R"(
+[box]
+size = [0.30, 0.30, 0.40]
+)" + roughgas::testing::rubber_spheres(200) +
+                                   R"([contact]
+normal_restitution = 1.0
+tangential_restitution = -1.0
+[initial]
+translational_energy = 1e-3
+rotational_energy = 0.0
+[run]
+duration = 1.0
+[effects.residual_acceleration]
+acceleration = 2.0
+)");
+  edmd::Simulation sim(s, initial_state(s, 7));
+  auto mechanical = [&] {
+    double potential = 0.0;
+    for (const auto& x : sim.state().position) potential += s.particles.mass * 2.0 * x.z();
+    return sim.translational_energy() + potential;
+  };
+  const double e0 = mechanical();
+  for (double t = 0.01; t <= 1.0; t += 0.01) {
+    sim.run(t);
+    ASSERT_GT(sim.min_gap(), -1e-9) << "overlap at t = " << t;
+  }
+  EXPECT_GT(sim.statistics().wall_collisions, 1000u);
+  EXPECT_NEAR(mechanical() / e0, 1.0, 1e-9);
+}
+
+// Drag, a jittering field and spin resistance at once: every sampled state is free of overlaps
+// (a missed collision would leave spheres inside each other or a wall).
+TEST(EdmdFaces, NoCollisionIsMissedUnderDragJitterAndSpinResistance) {
+  const Scenario s = load_scenario(std::string(ROUGHGAS_SOURCE_DIR) + "/data/scenarios/drop57.toml",
+                                   {"effects.air_drag_linear.viscosity=2e-4", "effects.residual_acceleration.acceleration=1.0",
+                                    "effects.residual_acceleration.correlation_time=0.05",
+                                    "effects.rolling_resistance.coefficient=0.1", "effects.torsional_friction.coefficient=0.5"});
+  edmd::Simulation sim(s, initial_state(s, 11), 5);
+  for (double t = 0.002; t <= 3.0; t += 0.002) {
+    sim.run(t);
+    ASSERT_GT(sim.min_gap(), -1e-9 * s.particles.diameter) << "overlap at t = " << t;
+  }
+  EXPECT_GT(sim.statistics().pair_collisions + sim.statistics().wall_collisions, 400u);
+}
+
+// Two spheres meeting head-on with opposite spins: their contact points do not slide, so the
+// change of their relative spin is the rolling (spins normal to the line of centres) or twisting
+// (spins along it) resistance alone. The DEM integrates its torque over the contact; the EDMD's
+// impulse is that integral in closed form.
+struct SpinCase {
+  const char* name;
+  bool twisting;
+  double coefficient;
+  double tolerance;  // relative
+};
+
+class SpinResistanceImpact : public ::testing::TestWithParam<SpinCase> {};
+
+TEST_P(SpinResistanceImpact, DemTorqueIntegratesToTheEdmdImpulse) {
+  const SpinCase c = GetParam();
+  Scenario s = load_scenario(std::string(ROUGHGAS_SOURCE_DIR) + "/data/scenarios/drop57.toml",
+                             {"contact.normal_restitution=0.9", "dem.max_impact_speed=0.5"});
+  const std::string key = c.twisting ? "twisting_friction" : "rolling_friction";
+  s.contact.coefficients.at(key) = c.coefficient;
+  const double d = s.particles.diameter, r = 0.5 * d, m = s.particles.mass, inertia = s.particles.moment_of_inertia;
+  const double v = 0.3, spin = c.twisting ? 40.0 : 4.0;  // rad/s
+  const Eigen::Vector3d axis = c.twisting ? Eigen::Vector3d::UnitX() : Eigen::Vector3d::UnitZ();
+  s.box.boundary = Boundary::periodic;
+  s.box.size = Eigen::Vector3d::Constant(6 * d);
+  s.particles.count = 2;
+  ParticleState st;
+  st.position = {Eigen::Vector3d(3 * d + d / 2 + 1e-9, 3 * d, 3 * d), Eigen::Vector3d(3 * d - d / 2, 3 * d, 3 * d)};
+  st.velocity = {Eigen::Vector3d(-v / 2, 0, 0), Eigen::Vector3d(v / 2, 0, 0)};
+  st.angular_velocity = {spin * axis, -spin * axis};
+  dem::Simulation sim(s, st, 1);
+  while (sim.time() < 20 * sim.statistics().contact_time) sim.run(sim.time() + sim.time_step());
+  const ParticleState p = sim.state();
+  const double dem_change = (p.angular_velocity[0] - p.angular_velocity[1]).dot(axis) - 2 * spin;
+
+  const Eigen::Vector3d n = Eigen::Vector3d::UnitX();
+  const double e_star = effective_modulus(s.contact.youngs_modulus, s.contact.poisson_ratio, s.contact.youngs_modulus,
+                                          s.contact.poisson_ratio);
+  const double j_n = 0.5 * m * (1.0 + 0.9) * v;
+  SpinResistance law;
+  (c.twisting ? law.twisting_friction : law.rolling_friction) = c.coefficient;
+  const Eigen::Vector3d l = spin_resistance_impulse(2 * spin * axis, n, j_n, 0.5 * r,
+                                                    hertz_max_overlap(0.5 * m, 0.5 * r, e_star, v), 0.5 * inertia, law);
+  const double edmd_change = 2.0 * l.dot(axis) / inertia;
+  ASSERT_LT(dem_change, 0.0);
+  ASSERT_GT(-dem_change, 1e-3 * 2 * spin);  // the torque did something
+  // The rolling impulse is the integral of the load itself; the twisting one takes the elastic
+  // Hertz pulse for the damped one (e = 0.9), which the DEM's overlap falls short of by 2-3 %.
+  EXPECT_NEAR(edmd_change / dem_change, 1.0, c.tolerance) << "DEM " << dem_change << " EDMD " << edmd_change;
+}
+
+INSTANTIATE_TEST_SUITE_P(BinaryImpacts, SpinResistanceImpact,
+                         ::testing::Values(SpinCase{"rolling", false, 0.05, 0.005}, SpinCase{"twisting", true, 0.5, 0.04},
+                                           SpinCase{"rolling_stopped", false, 2.0, 1e-3}),
+                         [](const auto& info) { return std::string(info.param.name); });
+
+}  // namespace
