@@ -47,3 +47,10 @@ target_compile_definitions(test_hidden_effect PRIVATE ROUGHGAS_SOURCE_DIR="${PRO
 # A case runs 2-10 min alone and up to twice that beside another on 2 cores: the limit guards
 # against a hang, not against a slow machine.
 gtest_discover_tests(test_hidden_effect DISCOVERY_TIMEOUT 60 NO_PRETTY_VALUES PROPERTIES TIMEOUT 1800 LABELS hidden_effect)
+
+# Each effect's EDMD face against its DEM face: ensembles of the drop57 box (label effect_faces,
+# about a minute per case on one core).
+add_executable(test_effect_faces_vs_edmd dem/test_effect_faces_vs_edmd.cpp)
+target_link_libraries(test_effect_faces_vs_edmd PRIVATE roughgas_fit GTest::gtest GTest::gtest_main)
+target_compile_definitions(test_effect_faces_vs_edmd PRIVATE ROUGHGAS_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+gtest_discover_tests(test_effect_faces_vs_edmd DISCOVERY_TIMEOUT 60 NO_PRETTY_VALUES PROPERTIES TIMEOUT 1200 LABELS effect_faces)

@@ -131,10 +131,11 @@ acceleration = 2.0
 // Drag, a jittering field and spin resistance at once: every sampled state is free of overlaps
 // (a missed collision would leave spheres inside each other or a wall).
 TEST(EdmdFaces, NoCollisionIsMissedUnderDragJitterAndSpinResistance) {
-  const Scenario s = load_scenario(std::string(ROUGHGAS_SOURCE_DIR) + "/data/scenarios/drop57.toml",
-                                   {"effects.air_drag_linear.viscosity=2e-4", "effects.residual_acceleration.acceleration=1.0",
-                                    "effects.residual_acceleration.correlation_time=0.05",
-                                    "effects.rolling_resistance.coefficient=0.1", "effects.torsional_friction.coefficient=0.5"});
+  const Scenario s =
+      load_scenario(std::string(ROUGHGAS_SOURCE_DIR) + "/data/scenarios/drop57.toml",
+                    {"effects.air_drag_linear.viscosity=2e-4", "effects.residual_acceleration.acceleration=1.0",
+                     "effects.residual_acceleration.correlation_time=0.05",
+                     "effects.rolling_resistance.coefficient=0.1", "effects.torsional_friction.coefficient=0.5"});
   edmd::Simulation sim(s, initial_state(s, 11), 5);
   for (double t = 0.002; t <= 3.0; t += 0.002) {
     sim.run(t);
@@ -194,7 +195,8 @@ TEST_P(SpinResistanceImpact, DemTorqueIntegratesToTheEdmdImpulse) {
 }
 
 INSTANTIATE_TEST_SUITE_P(BinaryImpacts, SpinResistanceImpact,
-                         ::testing::Values(SpinCase{"rolling", false, 0.05, 0.005}, SpinCase{"twisting", true, 0.5, 0.04},
+                         ::testing::Values(SpinCase{"rolling", false, 0.05, 0.005},
+                                           SpinCase{"twisting", true, 0.5, 0.04},
                                            SpinCase{"rolling_stopped", false, 2.0, 1e-3}),
                          [](const auto& info) { return std::string(info.param.name); });
 
