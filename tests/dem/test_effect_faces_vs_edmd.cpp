@@ -23,11 +23,17 @@ struct FaceCase {
 class EffectFace : public ::testing::TestWithParam<FaceCase> {};
 
 TEST_P(EffectFace, EdmdMatchesTheDemWithinTheEnsembleErrors) {
-  std::vector<std::string> overrides = {"contact.friction_coefficient=0", "contact.tangential=\"constant\"",
-                                        "contact.tangential_restitution=-1", "wall.friction_coefficient=0",
-                                        "wall.tangential=\"constant\"", "wall.tangential_restitution=-1",
-                                        "run.duration=6", "run.samples=13", "run.spacing=\"linear\"",
-                                        "output.histogram_times=[]", "output.snapshots=0"};
+  std::vector<std::string> overrides = {"contact.friction_coefficient=0",
+                                        "contact.tangential=\"constant\"",
+                                        "contact.tangential_restitution=-1",
+                                        "wall.friction_coefficient=0",
+                                        "wall.tangential=\"constant\"",
+                                        "wall.tangential_restitution=-1",
+                                        "run.duration=6",
+                                        "run.samples=13",
+                                        "run.spacing=\"linear\"",
+                                        "output.histogram_times=[]",
+                                        "output.snapshots=0"};
   for (const auto& o : GetParam().overrides) overrides.push_back(o);
   const Scenario s = load_scenario(std::string(ROUGHGAS_SOURCE_DIR) + "/data/scenarios/drop57.toml", overrides);
   const compare::ModelResult dem = compare::run_model(s, Model::dem, 8, nullptr, false);
@@ -40,8 +46,9 @@ TEST_P(EffectFace, EdmdMatchesTheDemWithinTheEnsembleErrors) {
     for (std::size_t k = 2; k < a.size(); k += 2) {
       // 3 standard errors, and 1e-3 of the value for the DEM's time stepping where an energy
       // has no noise (the spins of smooth spheres under a drag decay alike in every run).
-      EXPECT_LT(std::abs(b[k] - a[k]), 3.0 * std::hypot(sa[k], sb[k]) + 1e-3 * std::abs(a[k])) << observable << " at t = " << dem.time[k] << " s: DEM " << a[k] << " +- " << sa[k]
-                                  << ", EDMD " << b[k] << " +- " << sb[k];
+      EXPECT_LT(std::abs(b[k] - a[k]), 3.0 * std::hypot(sa[k], sb[k]) + 1e-3 * std::abs(a[k]))
+          << observable << " at t = " << dem.time[k] << " s: DEM " << a[k] << " +- " << sa[k] << ", EDMD " << b[k]
+          << " +- " << sb[k];
     }
   }
 }
