@@ -101,11 +101,12 @@ struct DemSettings {
 // the free flight between collisions and impulses added to the collision rule.
 struct EdmdSettings {
   double drag_rate = 0.0, spin_drag_rate = 0.0;  // Stokes drag: dv/dt = -drag_rate v, dw/dt = -spin_drag_rate w, 1/s
-  bool container_jitter = false;                 // a uniform field on every sphere, as DemSettings:
-  double jitter_rms = 0.0;                       //   rms acceleration, m/s^2
-  double jitter_time = 0.0;                      //   correlation time, s (inf: steady along -z)
-  double rolling_friction = 0.0;                 // mu_r of the angular impulse against relative rolling
-  double twisting_friction = 0.0;                // mu of the angular impulse against relative twisting
+  double quadratic_drag = 0.0, quadratic_spin_drag = 0.0;  // Newton drag: dv/dt = -k |v| v (1/m), dw/dt = -k_r |w| w
+  bool container_jitter = false;                           // a uniform field on every sphere, as DemSettings:
+  double jitter_rms = 0.0;                                 //   rms acceleration, m/s^2
+  double jitter_time = 0.0;                                //   correlation time, s (inf: steady along -z)
+  double rolling_friction = 0.0;                           // mu_r of the angular impulse against relative rolling
+  double twisting_friction = 0.0;                          // mu of the angular impulse against relative twisting
 };
 
 struct EffectInfo {

@@ -46,6 +46,12 @@ Simulation::Simulation(const Scenario& s, std::uint64_t seed)
     if (const auto setup = find_effect(e.name)->edmd_setup) setup(e, s, faces);
   flight_.drag_rate = faces.drag_rate;
   flight_.spin_drag_rate = faces.spin_drag_rate;
+  flight_.quadratic_drag = faces.quadratic_drag;
+  flight_.quadratic_spin_drag = faces.quadratic_spin_drag;
+  if (faces.quadratic_drag > 0.0 && faces.container_jitter)
+    throw InputError(
+        "edmd: a Newton drag (effects.air_drag_quadratic) beside a residual field (effects.residual_acceleration) "
+        "has no exact free flight; allowed: one of the two, or --model dem");
   spin_resistance_ = {faces.rolling_friction, faces.twisting_friction};
   pair_modulus_ = effective_modulus(s.contact.youngs_modulus, s.contact.poisson_ratio, s.contact.youngs_modulus,
                                     s.contact.poisson_ratio);
@@ -178,10 +184,15 @@ void Simulation::cell_remove(std::int32_t i) {
 
 // Earliest t with |r_a(t) - r_b(t) - image| = sigma while approaching. Both records are first
 // brought to the later of their two clocks, so the answer depends only on the two records.
-double Simulation::pair_time(const Particle& a, const Particle& b, const Eigen::Vector3d& image) const {
+double Simulation::pair_time(const Particle& a, const Particle& b, const Eigen::Vector3d& image, double horizon) const {
   const double t_ref = std::max(a.time, b.time);
   const Eigen::Vector3d dr = flight_.position(a.position, a.velocity, t_ref - a.time) -
                              (flight_.position(b.position, b.velocity, t_ref - b.time) + image);
+  if (!flight_.pairs_straight()) {
+    const double t = flight_.pair_approach(dr, flight_.velocity(a.velocity, t_ref - a.time),
+                                           flight_.velocity(b.velocity, t_ref - b.time), diameter_, horizon - t_ref);
+    return t_ref + t;
+  }
   const Eigen::Vector3d dv =
       flight_.velocity(a.velocity, t_ref - a.time) - flight_.velocity(b.velocity, t_ref - b.time);
   const double approach = dr.dot(dv);
@@ -190,7 +201,7 @@ double Simulation::pair_time(const Particle& a, const Particle& b, const Eigen::
   if (c <= 0.0) return t_ref;  // touching within rounding and approaching: collide at once
   const double discriminant = approach * approach - dv.squaredNorm() * c;
   if (discriminant < 0.0) return kInf;
-  // The root without cancellation, in s(t) (core of free_flight.hpp: t itself in straight flight).
+  // The root without cancellation, in s(t) (edmd/free_flight.hpp: t itself in straight flight).
   return t_ref + flight_.time_at_reach(c / (-approach + std::sqrt(discriminant)));
 }
 
@@ -226,7 +237,10 @@ void Simulation::scan_cells(std::int32_t i, const Eigen::Vector3i& lo, const Eig
           if (j == i) continue;
           // Always the lower index first: the same pair gives the same bits whoever predicts it,
           // which keeps a resumed run identical to an uninterrupted one.
-          const double t = i < j ? pair_time(p, particles_[j], image) : pair_time(particles_[j], p, -image);
+          // A Newton drag's search ends at i's next event: nothing later is needed now.
+          const double horizon = std::min(best.time, crossing_[i].time);
+          const double t =
+              i < j ? pair_time(p, particles_[j], image, horizon) : pair_time(particles_[j], p, -image, horizon);
           if (t < best.time) best = Event{t, j, particles_[j].collisions};
         }
       }
@@ -249,8 +263,8 @@ Simulation::Event Simulation::wall_event(const Particle& p) const {
     // A field may turn a sphere back: both walls of the axis.
     for (int up = 0; up < 2; ++up) {
       const double target = up ? box_[a] - r : r;
-      const double t = p.time + flight_.first_passage(p.position[a], v, flight_.field[a], target, up ? 1 : -1,
-                                                      std::max(0.0, now_ - p.time));
+      const double t = p.time + flight_.first_passage(p.position[a], v, p.velocity.norm(), flight_.field[a], target,
+                                                      up ? 1 : -1, std::max(0.0, now_ - p.time));
       if (t < e.time) e = Event{t, -1 - (2 * a + up), 0};
     }
   }
@@ -266,9 +280,10 @@ Simulation::Crossing Simulation::crossing_event(const Particle& p) const {
       if (flight_.straight() && (v == 0.0 || up != (v > 0))) continue;       // only the face ahead
       if (!periodic_ && (up ? c[a] == cells_[a] - 1 : c[a] == 0)) continue;  // a wall comes first
       const double face = up ? (c[a] + 1 == cells_[a] ? box_[a] : (c[a] + 1) * cell_size_[a]) : c[a] * cell_size_[a];
-      const double t = flight_.straight() ? p.time + (face - p.position[a]) / v
-                                          : p.time + flight_.first_passage(p.position[a], v, flight_.field[a], face,
-                                                                           up ? 1 : -1, std::max(0.0, now_ - p.time));
+      const double t = flight_.straight()
+                           ? p.time + (face - p.position[a]) / v
+                           : p.time + flight_.first_passage(p.position[a], v, p.velocity.norm(), flight_.field[a], face,
+                                                            up ? 1 : -1, std::max(0.0, now_ - p.time));
       if (t < x.time) x = Crossing{t, 2 * a + up};
     }
   }
@@ -281,15 +296,17 @@ void Simulation::schedule(std::int32_t i) {
 
 void Simulation::predict(std::int32_t i) {
   Event best = wall_event(particles_[i]);
+  crossing_[i] = crossing_event(particles_[i]);
   scan_cells(i, Eigen::Vector3i::Constant(-1), Eigen::Vector3i::Constant(1), best);
   candidate_[i] = best;
-  crossing_[i] = crossing_event(particles_[i]);
   schedule(i);
 }
 
 // After entering a new cell only the layer of cells beyond it is new; the old candidate stays
-// valid because the trajectory did not change.
+// valid because the trajectory did not change. A Newton drag's pairs are searched only up to
+// the sphere's next event (its curved pair motion has no closed form): every neighbour anew.
 void Simulation::predict_after_crossing(std::int32_t i, int axis, int direction) {
+  if (!flight_.pairs_straight()) return predict(i);
   Eigen::Vector3i lo = Eigen::Vector3i::Constant(-1), hi = Eigen::Vector3i::Constant(1);
   lo[axis] = hi[axis] = direction;
   scan_cells(i, lo, hi, candidate_[i]);

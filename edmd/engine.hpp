@@ -102,7 +102,8 @@ class Simulation {
   void cell_insert(std::int32_t i, std::int32_t cell);
   void cell_remove(std::int32_t i);
 
-  double pair_time(const Particle& a, const Particle& b, const Eigen::Vector3d& image) const;
+  // The pair's next collision; a search that is not closed form stops at `horizon`.
+  double pair_time(const Particle& a, const Particle& b, const Eigen::Vector3d& image, double horizon) const;
   // Scans the cells at offsets lo..hi (per axis, relative to i's cell) for the earliest pair event.
   void scan_cells(std::int32_t i, const Eigen::Vector3i& lo, const Eigen::Vector3i& hi, Event& best) const;
   Event wall_event(const Particle& p) const;

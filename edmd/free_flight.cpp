@@ -1,6 +1,7 @@
 #include "edmd/free_flight.hpp"
 
 #include <algorithm>
+#include <cmath>
 
 namespace roughgas::edmd {
 
@@ -19,14 +20,18 @@ std::pair<double, double> quadratic_roots(double a, double b, double c) {
 
 }  // namespace
 
-double FreeFlight::first_passage(double x0, double v0, double g, double target, int direction, double after) const {
+double FreeFlight::first_passage(double x0, double v0, double speed, double g, double target, int direction,
+                                 double after) const {
   const double c = x0 - target;
   if (g == 0.0) {
     // Straight in s: one crossing, in the direction of v0.
     if (v0 == 0.0 || (v0 > 0) != (direction > 0)) return kInf;
-    return time_at_reach(-c / v0);
+    if (quadratic_drag == 0.0) return time_at_reach(-c / v0);
+    // ln(1 + k u0 s)/k = d |v0|/v0 along the axis: s = expm1(k d u0/v0)/(k u0).
+    const double distance = -c * speed / v0;
+    return time_at_reach(std::expm1(quadratic_drag * distance) / (quadratic_drag * speed));
   }
-  auto speed = [&](double t) { return v0 * std::exp(-drag_rate * t) + g * reach(t); };
+  auto rate = [&](double t) { return v0 * std::exp(-drag_rate * t) + g * reach(t); };
   auto offset = [&](double t) { return c + v0 * reach(t) + g * field_reach(t); };
   if (drag_rate == 0.0) {
     // c + v0 t + g t^2/2 = 0: the earliest root crossed in `direction` (a root at t ~ 0 where the
@@ -48,7 +53,7 @@ double FreeFlight::first_passage(double x0, double v0, double g, double target, 
     const double hi_limit = piece == 0 ? t_turn : kInf;
     if (lo >= hi_limit) continue;  // the piece ended before `after`
     const double mid = std::isfinite(hi_limit) ? 0.5 * (lo + hi_limit) : lo + 1.0 / drag_rate;
-    if (speed(mid) * direction <= 0.0) continue;  // this piece moves away from the target
+    if (rate(mid) * direction <= 0.0) continue;  // this piece moves away from the target
     const double f_lo = offset(lo);
     if (f_lo * direction > 0.0) continue;  // already beyond the target on this side
     double hi = std::isfinite(hi_limit) ? hi_limit : lo + 1.0 / drag_rate;
@@ -60,6 +65,27 @@ double FreeFlight::first_passage(double x0, double v0, double g, double target, 
       (offset(m) * direction < 0.0 ? lo : hi) = m;
     }
     return hi;
+  }
+  return kInf;
+}
+
+double FreeFlight::pair_approach(const Eigen::Vector3d& dr0, const Eigen::Vector3d& va, const Eigen::Vector3d& vb,
+                                 double sigma, double horizon) const {
+  const double tolerance = 1e-10 * sigma;
+  const double ua = va.norm(), ub = vb.norm();
+  double t = 0.0;
+  for (int step = 0; step < 1000000 && t <= horizon; ++step) {
+    const Eigen::Vector3d dr = dr0 + va * newton_reach(ua, t) - vb * newton_reach(ub, t);
+    const Eigen::Vector3d wa = velocity(va, t), wb = velocity(vb, t);
+    const double bound = std::max({wa.norm(), wb.norm(), (wa - wb).norm()});
+    if (bound == 0.0) return kInf;
+    const double gap = dr.norm() - sigma;
+    if (gap <= tolerance) {
+      if (dr.dot(wa - wb) < 0.0) return t;  // touching and approaching
+      t += tolerance / bound;               // touching and parting: step past the contact
+    } else {
+      t += gap / bound;
+    }
   }
   return kInf;
 }

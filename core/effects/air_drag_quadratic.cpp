@@ -31,6 +31,16 @@ TemperatureRates theory(const EffectSpec& spec, const TheoryState& s) {
           -k * rho * c_m * std::pow(r, 5) * std::pow(s.rotational_temperature / p.moment_of_inertia, 1.5)};
 }
 
+// The same force and torque per mass and moment of inertia, for the EDMD's exact free flight
+// |v|(t) = |v0|/(1 + k |v0| t).
+void edmd_setup(const EffectSpec& spec, const Scenario& s, EdmdSettings& edmd) {
+  const double r = s.particles.radius();
+  edmd.quadratic_drag +=
+      0.5 * spec["air_density"] * spec["drag_coefficient"] * std::numbers::pi * r * r / s.particles.mass;
+  edmd.quadratic_spin_drag +=
+      0.5 * spec["air_density"] * spec["moment_coefficient"] * std::pow(r, 5) / s.particles.moment_of_inertia;
+}
+
 // F = -(1/2) rho C_D pi R^2 |v| v, M = -(1/2) rho C_M R^5 |w| w on every sphere.
 void dem_setup(const EffectSpec& spec, const Scenario& s, DemSettings& dem) {
   const double r = s.particles.radius();
@@ -63,8 +73,9 @@ EffectInfo air_drag_quadratic_effect() {
       "dT_t/dt -= (8 sqrt2/(3 sqrt pi)) rho C_D pi R^2 (T_t/m)^{3/2}; dT_r/dt -= the same with C_D pi R^2 -> C_M "
       "R^5, m -> I",
       "body force -(rho C_D pi R^2/2)|v| v and torque -(rho C_M R^5/2)|w| w",
-      ""};
+      "exact free flight |v0|/(1 + k |v0| t) along v0; pair contacts by conservative advancement"};
   info.dem_setup = dem_setup;
+  info.edmd_setup = edmd_setup;
   return info;
 }
 

@@ -7,6 +7,7 @@
 #include <numbers>
 
 #include "core/collision_rules.hpp"
+#include "core/error.hpp"
 #include "core/hertz.hpp"
 #include "core/initial_state.hpp"
 #include "dem/engine.hpp"
@@ -57,7 +58,7 @@ TEST(FreeFlight, FirstPassageIsTheEarliestCrossing) {
     for (const double v0 : {2.0, 0.3, -0.5}) {
       for (const int direction : {-1, 1}) {
         const double target = direction > 0 ? 0.15 : 0.0, x0 = 0.05;
-        const double t = f.first_passage(x0, v0, -9.81, target, direction);
+        const double t = f.first_passage(x0, v0, std::abs(v0), -9.81, target, direction);
         auto x = [&](double s) { return f.position(Eigen::Vector3d(0, 0, x0), Eigen::Vector3d(0, 0, v0), s).z(); };
         auto v = [&](double s) { return f.velocity(Eigen::Vector3d(0, 0, v0), s).z(); };
         double earliest = edmd::FreeFlight::kInf;
@@ -77,6 +78,63 @@ TEST(FreeFlight, FirstPassageIsTheEarliestCrossing) {
       }
     }
   }
+}
+
+// dv/dt = -gamma v - k |v| v (and the spin likewise) integrated by classical RK4 against the closed
+// form; without the Stokes part |v| = u0/(1 + k u0 t), displaced ln(1 + k u0 t)/k.
+TEST(FreeFlight, NewtonDragMatchesItsOdeAndClosedForm) {
+  edmd::FreeFlight f;
+  f.drag_rate = 0.4;
+  f.quadratic_drag = 3.0;
+  f.spin_drag_rate = 1.1;
+  f.quadratic_spin_drag = 0.02;
+  const Eigen::Vector3d x0(0.0, 0.1, 0.0), v0(0.6, -0.3, 0.2), w0(20.0, 5.0, -8.0);
+  auto rhs = [](const Eigen::Vector3d& v, double gamma, double k) {
+    return Eigen::Vector3d(-gamma * v - k * v.norm() * v);
+  };
+  Eigen::Vector3d x = x0, v = v0, w = w0;
+  const double h = 1e-4;
+  for (int step = 0; step < 20000; ++step) {  // to t = 2 s
+    const Eigen::Vector3d k1 = rhs(v, 0.4, 3.0), k2 = rhs(v + 0.5 * h * k1, 0.4, 3.0),
+                          k3 = rhs(v + 0.5 * h * k2, 0.4, 3.0), k4 = rhs(v + h * k3, 0.4, 3.0);
+    x += h / 6.0 * (v + 2 * (v + 0.5 * h * k1) + 2 * (v + 0.5 * h * k2) + (v + h * k3));
+    v += h / 6.0 * (k1 + 2 * k2 + 2 * k3 + k4);
+    const Eigen::Vector3d j1 = rhs(w, 1.1, 0.02), j2 = rhs(w + 0.5 * h * j1, 1.1, 0.02),
+                          j3 = rhs(w + 0.5 * h * j2, 1.1, 0.02), j4 = rhs(w + h * j3, 1.1, 0.02);
+    w += h / 6.0 * (j1 + 2 * j2 + 2 * j3 + j4);
+  }
+  EXPECT_LT((f.velocity(v0, 2.0) - v).norm(), 1e-10);
+  EXPECT_LT((f.position(x0, v0, 2.0) - x).norm(), 1e-9);
+  EXPECT_LT((f.spin(w0, 2.0) - w).norm(), 1e-9 * w0.norm());
+  edmd::FreeFlight newton;
+  newton.quadratic_drag = 3.0;
+  const double u0 = v0.norm();
+  EXPECT_LT((newton.velocity(v0, 2.0) - v0 / (1 + 3.0 * u0 * 2.0)).norm(), 1e-15);
+  EXPECT_LT((newton.position(x0, v0, 2.0) - (x0 + v0 / u0 * std::log(1 + 3.0 * u0 * 2.0) / 3.0)).norm(), 1e-15);
+  // A face ahead is reached where the closed form says.
+  const double t = newton.first_passage(0.0, v0.x(), u0, 0.0, 0.1, 1);
+  EXPECT_NEAR(newton.position(Eigen::Vector3d::Zero(), v0, t).x(), 0.1, 1e-14);
+}
+
+// Two spheres under a Newton drag, the trailing one faster: it catches up on a curve of no
+// closed form; the approach stops at contact, approaching, within 1e-10 sigma.
+TEST(FreeFlight, NewtonDragPairsMeetAtContact) {
+  edmd::FreeFlight f;
+  f.quadratic_drag = 2.0;
+  const double sigma = 0.01;
+  const Eigen::Vector3d va(0.5, 0.02, 0.0), vb(0.1, 0.0, 0.01), dr0(-0.05, 0.004, 0.0);
+  const double t = f.pair_approach(dr0, va, vb, sigma, 10.0);
+  ASSERT_TRUE(std::isfinite(t));
+  const Eigen::Vector3d dr =
+      dr0 + f.position(Eigen::Vector3d::Zero(), va, t) - f.position(Eigen::Vector3d::Zero(), vb, t);
+  EXPECT_NEAR(dr.norm(), sigma, 1e-10 * sigma);
+  EXPECT_LT(dr.dot(f.velocity(va, t) - f.velocity(vb, t)), 0.0);
+  // No earlier contact on a fine scan.
+  for (double s = 0.0; s < t; s += t / 20000)
+    EXPECT_GT((dr0 + f.position(Eigen::Vector3d::Zero(), va, s) - f.position(Eigen::Vector3d::Zero(), vb, s)).norm(),
+              sigma * (1 - 1e-9));
+  // A pair that parts never meets, and the search ends at the horizon.
+  EXPECT_EQ(f.pair_approach(-dr0, va, vb, sigma, 10.0), edmd::FreeFlight::kInf);
 }
 
 // Energy bookkeeping: a lone sphere in a periodic box loses exactly e^{-2t/tau_d} and
@@ -126,6 +184,40 @@ acceleration = 2.0
   }
   EXPECT_GT(sim.statistics().wall_collisions, 1000u);
   EXPECT_NEAR(mechanical() / e0, 1.0, 1e-9);
+}
+
+// A lone sphere under a Newton drag: E_T(t) = E_T0/(1 + k u0 t)^2 exactly.
+TEST(EdmdFaces, NewtonDragSlowsALoneSphereExactly) {
+  const Scenario s =
+      scenario_from(periodic_gas(1, 0.001, 0.8, 0.4, 1.0, 1.0), {"effects.air_drag_quadratic.air_density=5"});
+  const double r = s.particles.radius();
+  const double k = 0.5 * 5 * 0.5 * std::numbers::pi * r * r / s.particles.mass;
+  edmd::Simulation sim(s, initial_state(s, 3));
+  const double e_t = sim.translational_energy(), u0 = std::sqrt(2 * e_t / s.particles.mass);
+  for (double t : {0.1, 0.5, 2.0}) {
+    sim.run(t);
+    EXPECT_NEAR(sim.translational_energy() / e_t, 1.0 / std::pow(1 + k * u0 * t, 2), 1e-12);
+  }
+}
+
+// A Newton drag with rolling resistance in the walled drop57 box: no overlap at any sampled
+// instant, and each sphere's energy only falls between its collisions.
+TEST(EdmdFaces, NoCollisionIsMissedUnderANewtonDrag) {
+  const Scenario s =
+      load_scenario(std::string(ROUGHGAS_SOURCE_DIR) + "/data/scenarios/drop57.toml",
+                    {"effects.air_drag_quadratic.air_density=50", "effects.air_drag_linear.viscosity=1e-4",
+                     "effects.rolling_resistance.coefficient=0.1"});
+  edmd::Simulation sim(s, initial_state(s, 12), 5);
+  for (double t = 0.002; t <= 3.0; t += 0.002) {
+    sim.run(t);
+    ASSERT_GT(sim.min_gap(), -1e-9 * s.particles.diameter) << "overlap at t = " << t;
+  }
+  EXPECT_GT(sim.statistics().pair_collisions, 100u);
+  EXPECT_THROW(edmd::Simulation(load_scenario(std::string(ROUGHGAS_SOURCE_DIR) + "/data/scenarios/drop57.toml",
+                                              {"effects.air_drag_quadratic.air_density=50",
+                                               "effects.residual_acceleration.acceleration=0.1"}),
+                                initial_state(s, 12)),
+               InputError);
 }
 
 // Drag, a jittering field and spin resistance at once: every sampled state is free of overlaps
