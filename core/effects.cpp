@@ -1,5 +1,7 @@
 #include "core/effects.hpp"
 
+#include "core/scenario.hpp"
+
 #include <stdexcept>
 
 namespace roughgas {
@@ -35,6 +37,20 @@ bool has_face(const EffectInfo& e, Model model) {
       return !e.edmd_face.empty();
   }
   return false;
+}
+
+EdmdSettings edmd_settings(const Scenario& scenario) {
+  EdmdSettings out;
+  for (const auto& e : scenario.effects)
+    if (const auto setup = find_effect(e.name)->edmd_setup) setup(e, scenario, out);
+  return out;
+}
+
+// A Newton drag has an exact flight only without a field (edmd/free_flight.hpp).
+std::string edmd_conflict(const EdmdSettings& s) {
+  if (s.quadratic_drag > 0.0 && s.container_jitter)
+    return "a Newton drag beside a residual field has no exact free flight in the EDMD";
+  return {};
 }
 
 }  // namespace roughgas

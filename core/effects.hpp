@@ -162,6 +162,10 @@ const EffectInfo* find_effect(std::string_view name);
 #include "core/effects/registry.hpp"
 #undef ROUGHGAS_EFFECT
 
+// Every switched-on effect's EDMD face, and why the EDMD cannot run them together (empty: it can).
+EdmdSettings edmd_settings(const Scenario& scenario);
+std::string edmd_conflict(const EdmdSettings& settings);
+
 struct ContactLaw;
 // The sphere-wall law of a scenario: [wall], or the walls' own values of wall_dissipation
 // (Walton at the wall). Every model reads the walls through this.

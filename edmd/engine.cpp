@@ -1,6 +1,7 @@
 #include "edmd/engine.hpp"
 
 #include <fmt/format.h>
+#include <fmt/ranges.h>
 
 #include <algorithm>
 #include <optional>
@@ -41,17 +42,14 @@ Simulation::Simulation(const Scenario& s, std::uint64_t seed)
   const ViscoelasticScales scales = viscoelastic_scales(s);
   pair_delta_scale_ = scales.pair;
   wall_delta_scale_ = scales.wall;
-  EdmdSettings faces;
-  for (const auto& e : s.effects)
-    if (const auto setup = find_effect(e.name)->edmd_setup) setup(e, s, faces);
+  const EdmdSettings faces = edmd_settings(s);
+  if (const std::string why = edmd_conflict(faces); !why.empty())
+    throw InputError(fmt::format("edmd: {} ({}); allowed: one of the two, or --model dem", why,
+                                 fmt::join(given_keys_matching(s, {"effects"}), ", ")));
   flight_.drag_rate = faces.drag_rate;
   flight_.spin_drag_rate = faces.spin_drag_rate;
   flight_.quadratic_drag = faces.quadratic_drag;
   flight_.quadratic_spin_drag = faces.quadratic_spin_drag;
-  if (faces.quadratic_drag > 0.0 && faces.container_jitter)
-    throw InputError(
-        "edmd: a Newton drag (effects.air_drag_quadratic) beside a residual field (effects.residual_acceleration) "
-        "has no exact free flight; allowed: one of the two, or --model dem");
   spin_resistance_ = {faces.rolling_friction, faces.twisting_friction};
   pair_modulus_ = effective_modulus(s.contact.youngs_modulus, s.contact.poisson_ratio, s.contact.youngs_modulus,
                                     s.contact.poisson_ratio);

@@ -50,11 +50,13 @@ Ensemble ensemble_curves(const Scenario& s, const MeasuredData& d, Model model) 
   return e;
 }
 
-// The scenario without the effects `model` has no face for: a correction computed from it
-// leaves those effects to the theory alone.
+// The scenario without the effects `model` has no face for, or cannot run beside the others (the
+// EDMD's conflicts: the last switched on goes): a correction computed from it leaves those
+// effects to the theory alone.
 Scenario with_faces_of(const Scenario& s, Model model) {
   Scenario out = s;
   std::erase_if(out.effects, [&](const EffectSpec& e) { return !has_face(*find_effect(e.name), model); });
+  while (model == Model::edmd && !edmd_conflict(edmd_settings(out)).empty()) out.effects.pop_back();
   return out;
 }
 

@@ -10,6 +10,7 @@
 #include <random>
 
 #include "fit/candidates.hpp"
+#include "fit/correction.hpp"
 #include "fit/gauss_newton.hpp"
 #include "fit/report.hpp"
 #include "compare/synthetic.hpp"
@@ -526,4 +527,18 @@ TEST(EffectLibrary, CandidatesStartAtTheirEffectsFitStart) {
   EXPECT_EQ((*walls.effect("wall_dissipation"))["tangential_restitution"], s.contact.tangential_restitution);
   EXPECT_FALSE(walls_follow_contact(walls));
   EXPECT_TRUE(walls_follow_contact(s));
+}
+
+// The EDMD runs no Newton drag beside a residual field: the particle correction of such a
+// candidate pair leaves the last switched on to the theory, as it does an effect without a face.
+TEST(Diagnosis, AnEffectTheEdmdCannotAddIsLeftToTheTheory) {
+  const Scenario s =
+      load_scenario(std::string(ROUGHGAS_SOURCE_DIR) + "/data/scenarios/drop57.toml",
+                    {"effects.air_drag_quadratic.air_density=10", "effects.clustering.density_variance=0.1",
+                     "effects.residual_acceleration.acceleration=0.1"});
+  ASSERT_FALSE(edmd_conflict(edmd_settings(s)).empty());
+  const Scenario faced = fit::with_faces_of(s, Model::edmd);
+  ASSERT_EQ(faced.effects.size(), 1u);
+  EXPECT_NE(faced.effect("air_drag_quadratic"), nullptr);
+  EXPECT_EQ(fit::with_faces_of(s, Model::dem).effects.size(), 2u);  // the DEM runs both; clustering has no face
 }
