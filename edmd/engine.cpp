@@ -39,6 +39,8 @@ Simulation::Simulation(const Scenario& s, std::uint64_t seed)
                        ? s.edmd.collapse_time
                        : pair_contact_time(s.particles, s.contact,
                                            std::sqrt(4.0 * s.initial.translational_energy / s.particles.mass));
+  pair_scratch_ = contact_;
+  wall_scratch_ = wall_law_;
   const ViscoelasticScales scales = viscoelastic_scales(s);
   pair_delta_scale_ = scales.pair;
   wall_delta_scale_ = scales.wall;
@@ -50,6 +52,8 @@ Simulation::Simulation(const Scenario& s, std::uint64_t seed)
   flight_.spin_drag_rate = faces.spin_drag_rate;
   flight_.quadratic_drag = faces.quadratic_drag;
   flight_.quadratic_spin_drag = faces.quadratic_spin_drag;
+  straight_ =
+      flight_.straight() && faces.spin_drag_rate == 0.0 && faces.quadratic_spin_drag == 0.0 && !faces.container_jitter;
   spin_resistance_ = {faces.rolling_friction, faces.twisting_friction};
   pair_modulus_ = effective_modulus(s.contact.youngs_modulus, s.contact.poisson_ratio, s.contact.youngs_modulus,
                                     s.contact.poisson_ratio);
@@ -183,23 +187,37 @@ void Simulation::cell_remove(std::int32_t i) {
 // Earliest t with |r_a(t) - r_b(t) - image| = sigma while approaching. Both records are first
 // brought to the later of their two clocks, so the answer depends only on the two records.
 double Simulation::pair_time(const Particle& a, const Particle& b, const Eigen::Vector3d& image, double horizon) const {
+  if (!straight_) return flight_pair_time(a, b, image, horizon);
   const double t_ref = std::max(a.time, b.time);
-  const Eigen::Vector3d dr = flight_.position(a.position, a.velocity, t_ref - a.time) -
-                             (flight_.position(b.position, b.velocity, t_ref - b.time) + image);
-  if (!flight_.pairs_straight()) {
-    const double t = flight_.pair_approach(dr, flight_.velocity(a.velocity, t_ref - a.time),
-                                           flight_.velocity(b.velocity, t_ref - b.time), diameter_, horizon - t_ref);
-    return t_ref + t;
-  }
-  const Eigen::Vector3d dv =
-      flight_.velocity(a.velocity, t_ref - a.time) - flight_.velocity(b.velocity, t_ref - b.time);
+  const Eigen::Vector3d dr =
+      (a.position + a.velocity * (t_ref - a.time)) - (b.position + b.velocity * (t_ref - b.time) + image);
+  const Eigen::Vector3d dv = a.velocity - b.velocity;
   const double approach = dr.dot(dv);
   if (approach >= 0.0) return kInf;
   const double c = dr.squaredNorm() - diameter2_;
   if (c <= 0.0) return t_ref;  // touching within rounding and approaching: collide at once
   const double discriminant = approach * approach - dv.squaredNorm() * c;
   if (discriminant < 0.0) return kInf;
-  // The root without cancellation, in s(t) (edmd/free_flight.hpp: t itself in straight flight).
+  return t_ref + c / (-approach + std::sqrt(discriminant));  // the root without cancellation
+}
+
+// The same under the effects' free flight: straight in s(t) (edmd/free_flight.hpp), or a Newton
+// drag's curve searched up to `horizon`.
+double Simulation::flight_pair_time(const Particle& a, const Particle& b, const Eigen::Vector3d& image,
+                                    double horizon) const {
+  const double t_ref = std::max(a.time, b.time);
+  const Eigen::Vector3d dr = flight_.position(a.position, a.velocity, t_ref - a.time) -
+                             (flight_.position(b.position, b.velocity, t_ref - b.time) + image);
+  const Eigen::Vector3d va = flight_.velocity(a.velocity, t_ref - a.time);
+  const Eigen::Vector3d vb = flight_.velocity(b.velocity, t_ref - b.time);
+  if (!flight_.pairs_straight()) return t_ref + flight_.pair_approach(dr, va, vb, diameter_, horizon - t_ref);
+  const Eigen::Vector3d dv = va - vb;
+  const double approach = dr.dot(dv);
+  if (approach >= 0.0) return kInf;
+  const double c = dr.squaredNorm() - diameter2_;
+  if (c <= 0.0) return t_ref;
+  const double discriminant = approach * approach - dv.squaredNorm() * c;
+  if (discriminant < 0.0) return kInf;
   return t_ref + flight_.time_at_reach(c / (-approach + std::sqrt(discriminant)));
 }
 
@@ -236,7 +254,7 @@ void Simulation::scan_cells(std::int32_t i, const Eigen::Vector3i& lo, const Eig
           // Always the lower index first: the same pair gives the same bits whoever predicts it,
           // which keeps a resumed run identical to an uninterrupted one.
           // A Newton drag's search ends at i's next event: nothing later is needed now.
-          const double horizon = std::min(best.time, crossing_[i].time);
+          const double horizon = straight_ ? kInf : std::min(best.time, crossing_[i].time);
           const double t =
               i < j ? pair_time(p, particles_[j], image, horizon) : pair_time(particles_[j], p, -image, horizon);
           if (t < best.time) best = Event{t, j, particles_[j].collisions};
@@ -249,42 +267,61 @@ void Simulation::scan_cells(std::int32_t i, const Eigen::Vector3i& lo, const Eig
 Simulation::Event Simulation::wall_event(const Particle& p) const {
   Event e{kInf, kCrossing, 0};
   if (periodic_) return e;
+  if (!straight_) return flight_wall_event(p);
   const double r = species_.radius();
   for (int a = 0; a < 3; ++a) {
     const double v = p.velocity[a];
-    if (flight_.straight()) {
-      if (v == 0.0) continue;
-      const double t = p.time + (v < 0 ? (r - p.position[a]) : (box_[a] - r - p.position[a])) / v;
-      if (t < e.time) e = Event{t, -1 - (2 * a + (v > 0)), 0};
-      continue;
-    }
-    // A field may turn a sphere back: both walls of the axis.
-    for (int up = 0; up < 2; ++up) {
-      const double target = up ? box_[a] - r : r;
-      const double t = p.time + flight_.first_passage(p.position[a], v, p.velocity.norm(), flight_.field[a], target,
-                                                      up ? 1 : -1, std::max(0.0, now_ - p.time));
-      if (t < e.time) e = Event{t, -1 - (2 * a + up), 0};
-    }
+    if (v == 0.0) continue;
+    const double t = p.time + (v < 0 ? (r - p.position[a]) : (box_[a] - r - p.position[a])) / v;
+    if (t < e.time) e = Event{t, -1 - (2 * a + (v > 0)), 0};
   }
   return e;
 }
 
+// Under the effects' flight a field may turn a sphere back: both walls of each axis, searched from now.
+Simulation::Event Simulation::flight_wall_event(const Particle& p) const {
+  Event e{kInf, kCrossing, 0};
+  const double r = species_.radius(), after = std::max(0.0, now_ - p.time), speed = p.velocity.norm();
+  for (int a = 0; a < 3; ++a)
+    for (int up = 0; up < 2; ++up) {
+      const double target = up ? box_[a] - r : r;
+      const double t = p.time + flight_.first_passage(p.position[a], p.velocity[a], speed, flight_.field[a], target,
+                                                      up ? 1 : -1, after);
+      if (t < e.time) e = Event{t, -1 - (2 * a + up), 0};
+    }
+  return e;
+}
+
 Simulation::Crossing Simulation::crossing_event(const Particle& p) const {
+  if (!straight_) return flight_crossing_event(p);
   Crossing x{kInf, 0};
   const Eigen::Vector3i c = cell_coords(p.cell);
   for (int a = 0; a < 3; ++a) {
     const double v = p.velocity[a];
+    if (v == 0.0) continue;
+    const bool up = v > 0;
+    if (!periodic_ && (up ? c[a] == cells_[a] - 1 : c[a] == 0)) continue;  // a wall comes first
+    const double face = up ? (c[a] + 1 == cells_[a] ? box_[a] : (c[a] + 1) * cell_size_[a]) : c[a] * cell_size_[a];
+    const double t = p.time + (face - p.position[a]) / v;
+    if (t < x.time) x = Crossing{t, 2 * a + up};
+  }
+  return x;
+}
+
+// Under the effects' flight: both faces of each axis, searched from now (a field brings a sphere
+// back through a face it crossed since its record's time).
+Simulation::Crossing Simulation::flight_crossing_event(const Particle& p) const {
+  Crossing x{kInf, 0};
+  const Eigen::Vector3i c = cell_coords(p.cell);
+  const double after = std::max(0.0, now_ - p.time), speed = p.velocity.norm();
+  for (int a = 0; a < 3; ++a)
     for (const bool up : {false, true}) {
-      if (flight_.straight() && (v == 0.0 || up != (v > 0))) continue;       // only the face ahead
       if (!periodic_ && (up ? c[a] == cells_[a] - 1 : c[a] == 0)) continue;  // a wall comes first
       const double face = up ? (c[a] + 1 == cells_[a] ? box_[a] : (c[a] + 1) * cell_size_[a]) : c[a] * cell_size_[a];
-      const double t = flight_.straight()
-                           ? p.time + (face - p.position[a]) / v
-                           : p.time + flight_.first_passage(p.position[a], v, p.velocity.norm(), flight_.field[a], face,
-                                                            up ? 1 : -1, std::max(0.0, now_ - p.time));
+      const double t = p.time + flight_.first_passage(p.position[a], p.velocity[a], speed, flight_.field[a], face,
+                                                      up ? 1 : -1, after);
       if (t < x.time) x = Crossing{t, 2 * a + up};
     }
-  }
   return x;
 }
 
@@ -315,23 +352,24 @@ void Simulation::predict_after_crossing(std::int32_t i, int axis, int direction)
 void Simulation::advance_particle(std::int32_t i) {
   Particle& p = particles_[i];
   const double dt = now_ - p.time;
-  if (flight_.straight()) {
+  if (straight_) {
     p.position += p.velocity * dt;
   } else {
     p.position = flight_.position(p.position, p.velocity, dt);
     p.velocity = flight_.velocity(p.velocity, dt);
+    angular_velocity_[i] = flight_.spin(angular_velocity_[i], dt);
   }
-  angular_velocity_[i] = flight_.spin(angular_velocity_[i], dt);
   p.time = now_;
 }
 
 // The contact law of one collision: the scenario's, with the viscoelastic restitution at this
-// impact speed when [effects.velocity_dependent_restitution] is on.
-ContactLaw Simulation::law_at(const ContactLaw& law, double impact_speed, double delta_scale) const {
+// impact speed when [effects.velocity_dependent_restitution] is on (written into `scratch`, a
+// copy of `law` made once: a law holds maps, which no collision should allocate).
+const ContactLaw& Simulation::law_at(const ContactLaw& law, ContactLaw& scratch, double impact_speed,
+                                     double delta_scale) const {
   if (delta_scale <= 0.0) return law;
-  ContactLaw out = law;
-  out.normal_restitution = viscoelastic_restitution_at_scale(impact_speed, delta_scale);
-  return out;
+  scratch.normal_restitution = viscoelastic_restitution_at_scale(impact_speed, delta_scale);
+  return scratch;
 }
 
 void Simulation::process_pair(std::int32_t i, std::int32_t j, Recorder* recorder) {
@@ -347,9 +385,9 @@ void Simulation::process_pair(std::int32_t i, std::int32_t j, Recorder* recorder
   const bool protect = now_ - last_collision_[i] < collapse_time_ || now_ - last_collision_[j] < collapse_time_;
   static const ContactLaw elastic = elastic_smooth_law();
   const BodyInertia inertia = body_inertia(species_);
-  PairCollision out =
-      collide_pair({a.velocity, angular_velocity_[i]}, {b.velocity, angular_velocity_[j]}, n, inertia, inertia,
-                   protect ? elastic : law_at(contact_, -(a.velocity - b.velocity).dot(n), pair_delta_scale_));
+  PairCollision out = collide_pair(
+      {a.velocity, angular_velocity_[i]}, {b.velocity, angular_velocity_[j]}, n, inertia, inertia,
+      protect ? elastic : law_at(contact_, pair_scratch_, -(a.velocity - b.velocity).dot(n), pair_delta_scale_));
   if (spin_resistance_.active() && !protect) {
     // The normal impulse on i, m (v_i' - v_i).n, at the Hertz overlap of this impact speed.
     const double m = species_.mass, r = species_.radius();
@@ -386,8 +424,9 @@ void Simulation::process_wall(std::int32_t i, int wall, Recorder* recorder) {
   n[axis] = (wall % 2 == 1) ? -1.0 : 1.0;  // from the wall into the box
   const bool protect = now_ - last_collision_[i] < collapse_time_;
   static const ContactLaw elastic = elastic_smooth_law();
-  WallCollision out = collide_wall({p.velocity, angular_velocity_[i]}, n, body_inertia(species_),
-                                   protect ? elastic : law_at(wall_law_, -p.velocity.dot(n), wall_delta_scale_));
+  WallCollision out =
+      collide_wall({p.velocity, angular_velocity_[i]}, n, body_inertia(species_),
+                   protect ? elastic : law_at(wall_law_, wall_scratch_, -p.velocity.dot(n), wall_delta_scale_));
   if (spin_resistance_.active() && !protect) {
     const double m = species_.mass, r = species_.radius();
     const double j_n = m * (out.body.velocity - p.velocity).dot(n);

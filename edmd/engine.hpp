@@ -104,15 +104,18 @@ class Simulation {
 
   // The pair's next collision; a search that is not closed form stops at `horizon`.
   double pair_time(const Particle& a, const Particle& b, const Eigen::Vector3d& image, double horizon) const;
+  double flight_pair_time(const Particle& a, const Particle& b, const Eigen::Vector3d& image, double horizon) const;
   // Scans the cells at offsets lo..hi (per axis, relative to i's cell) for the earliest pair event.
   void scan_cells(std::int32_t i, const Eigen::Vector3i& lo, const Eigen::Vector3i& hi, Event& best) const;
   Event wall_event(const Particle& p) const;
   Crossing crossing_event(const Particle& p) const;
+  Event flight_wall_event(const Particle& p) const;  // the same two under the effects' free flight
+  Crossing flight_crossing_event(const Particle& p) const;
   void predict(std::int32_t i);
   void predict_after_crossing(std::int32_t i, int axis, int direction);
   void schedule(std::int32_t i);
 
-  ContactLaw law_at(const ContactLaw& law, double impact_speed, double delta_scale) const;
+  const ContactLaw& law_at(const ContactLaw& law, ContactLaw& scratch, double impact_speed, double delta_scale) const;
   void process_pair(std::int32_t i, std::int32_t j, Recorder* recorder);
   void process_wall(std::int32_t i, int wall, Recorder* recorder);
   void process_crossing(std::int32_t i);
@@ -124,6 +127,7 @@ class Simulation {
 
   ParticleSpec species_;
   ContactLaw contact_, wall_law_;
+  ContactLaw pair_scratch_, wall_scratch_;  // law_at's copies, written per viscoelastic collision
   // [effects.velocity_dependent_restitution]: e = eps(g_n) per collision (Schwager & Poeschel
   // 1998), with the dissipation time A and the kappa of each contact type; A = 0 when off.
   double pair_delta_scale_ = 0.0, wall_delta_scale_ = 0.0;  // viscoelastic A kappa^{2/5}; 0: constant e
@@ -131,6 +135,7 @@ class Simulation {
   // against rolling and twisting (with each contact type's E* for the Hertz overlap), and the
   // jitter, an Ornstein-Uhlenbeck field held constant over steps of field_step_.
   FreeFlight flight_;
+  bool straight_ = true;  // no effect acts on the flight: straight lines, constant spins (the hot path)
   SpinResistance spin_resistance_;
   double pair_modulus_ = 0.0, wall_modulus_ = 0.0;
   double jitter_rms_ = 0.0, jitter_time_ = 0.0, field_step_ = FreeFlight::kInf;
