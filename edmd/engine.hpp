@@ -161,7 +161,7 @@ class Simulation {
 };
 
 // Scenario keys the hard-sphere engine does not use (soft-sphere sub-models, other models'
-// tables, effects without an EDMD form yet).
+// tables, effects and effect parameters it has no face for), from the scenario schema.
 std::vector<std::string> ignored_keys(const Scenario& scenario);
 
 // Checkpointing of a long run: every `interval` seconds of wall-clock the state and the
