@@ -20,6 +20,11 @@ inline double hertz_contact_time(double effective_mass, double effective_radius,
                   0.2);
 }
 
+// K = (4/3) E* sqrt(R*) of the Hertz force F = K delta^{3/2} (theory notes §4).
+inline double hertz_force_constant(double effective_mod, double effective_radius) {
+  return 4.0 / 3.0 * effective_mod * std::sqrt(effective_radius);
+}
+
 // delta_max = (15 m* v^2 / (16 E* sqrt(R*)))^{2/5}, the deepest overlap of an elastic head-on
 // impact at speed v (Landau & Lifshitz §9).
 inline double hertz_max_overlap(double effective_mass, double effective_radius, double effective_mod,

@@ -591,11 +591,14 @@ std::vector<std::string> keys_unused_by(const Scenario& s, bool UsedBy::*model) 
   return given_keys_matching(s, unused);
 }
 
+std::pair<std::string, std::string> effect_key(const std::string& key) {
+  if (key.rfind("effects.", 0) != 0) return {};
+  const auto dot = key.find('.', 8);
+  return {key.substr(8, dot - 8), dot == std::string::npos ? std::string() : key.substr(dot + 1)};
+}
+
 double& fit_parameter(Scenario& s, const std::string& key) {
-  if (key.rfind("effects.", 0) == 0) {
-    const auto dot = key.find('.', 8);
-    const std::string name = key.substr(8, dot == std::string::npos ? std::string::npos : dot - 8);
-    const std::string param = dot == std::string::npos ? "" : key.substr(dot + 1);
+  if (const auto [name, param] = effect_key(key); !name.empty()) {
     for (auto& e : s.effects)
       if (e.name == name)
         if (auto it = e.parameters.find(param); it != e.parameters.end()) return it->second;

@@ -6,6 +6,7 @@
 // sub-models (core/contact/) and the effects (core/effects/) contribute their own keys.
 #include <string>
 #include <string_view>
+#include <utility>
 #include <vector>
 
 #include "core/scenario.hpp"
@@ -28,6 +29,9 @@ const std::vector<ScenarioKey>& scenario_keys();
 
 // The keys `s` was given that `model` does not read (UsedBy::theory, ::edmd or ::dem).
 std::vector<std::string> keys_unused_by(const Scenario& s, bool UsedBy::*model);
+
+// "effects.NAME.PARAM" -> {NAME, PARAM}; empty names for any other key.
+std::pair<std::string, std::string> effect_key(const std::string& key);
 
 // The number a fit parameter is stored in. Throws InputError naming the keys the fit may free
 // when `key` is not one of them, or names a parameter of an effect the scenario does not switch on.

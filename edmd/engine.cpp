@@ -186,19 +186,28 @@ void Simulation::cell_remove(std::int32_t i) {
 
 // Earliest t with |r_a(t) - r_b(t) - image| = sigma while approaching. Both records are first
 // brought to the later of their two clocks, so the answer depends only on the two records.
+namespace {
+
+// The s >= 0 at which dr + dv s first touches at |dr + dv s| = sigma while approaching: 0 for a
+// pair touching within rounding, inf for none; the root without cancellation.
+inline double contact_reach(const Eigen::Vector3d& dr, const Eigen::Vector3d& dv, double sigma2) {
+  const double approach = dr.dot(dv);
+  if (approach >= 0.0) return kInf;
+  const double c = dr.squaredNorm() - sigma2;
+  if (c <= 0.0) return 0.0;
+  const double discriminant = approach * approach - dv.squaredNorm() * c;
+  if (discriminant < 0.0) return kInf;
+  return c / (-approach + std::sqrt(discriminant));
+}
+
+}  // namespace
+
 double Simulation::pair_time(const Particle& a, const Particle& b, const Eigen::Vector3d& image, double horizon) const {
   if (!straight_) return flight_pair_time(a, b, image, horizon);
   const double t_ref = std::max(a.time, b.time);
   const Eigen::Vector3d dr =
       (a.position + a.velocity * (t_ref - a.time)) - (b.position + b.velocity * (t_ref - b.time) + image);
-  const Eigen::Vector3d dv = a.velocity - b.velocity;
-  const double approach = dr.dot(dv);
-  if (approach >= 0.0) return kInf;
-  const double c = dr.squaredNorm() - diameter2_;
-  if (c <= 0.0) return t_ref;  // touching within rounding and approaching: collide at once
-  const double discriminant = approach * approach - dv.squaredNorm() * c;
-  if (discriminant < 0.0) return kInf;
-  return t_ref + c / (-approach + std::sqrt(discriminant));  // the root without cancellation
+  return t_ref + contact_reach(dr, a.velocity - b.velocity, diameter2_);
 }
 
 // The same under the effects' free flight: straight in s(t) (edmd/free_flight.hpp), or a Newton
@@ -211,14 +220,7 @@ double Simulation::flight_pair_time(const Particle& a, const Particle& b, const 
   const Eigen::Vector3d va = flight_.velocity(a.velocity, t_ref - a.time);
   const Eigen::Vector3d vb = flight_.velocity(b.velocity, t_ref - b.time);
   if (!flight_.pairs_straight()) return t_ref + flight_.pair_approach(dr, va, vb, diameter_, horizon - t_ref);
-  const Eigen::Vector3d dv = va - vb;
-  const double approach = dr.dot(dv);
-  if (approach >= 0.0) return kInf;
-  const double c = dr.squaredNorm() - diameter2_;
-  if (c <= 0.0) return t_ref;
-  const double discriminant = approach * approach - dv.squaredNorm() * c;
-  if (discriminant < 0.0) return kInf;
-  return t_ref + flight_.time_at_reach(c / (-approach + std::sqrt(discriminant)));
+  return t_ref + flight_.time_at_reach(contact_reach(dr, va - vb, diameter2_));
 }
 
 void Simulation::scan_cells(std::int32_t i, const Eigen::Vector3i& lo, const Eigen::Vector3i& hi, Event& best) const {
@@ -577,13 +579,14 @@ ParticleState Simulation::state() const {
 
 double Simulation::translational_energy() const {
   double sum = 0.0;
-  for (const Eigen::Vector3d& v : state().velocity) sum += v.squaredNorm();
+  for (const Particle& p : particles_) sum += flight_.velocity(p.velocity, now_ - p.time).squaredNorm();
   return 0.5 * species_.mass * sum;
 }
 
 double Simulation::rotational_energy() const {
   double sum = 0.0;
-  for (const Eigen::Vector3d& w : state().angular_velocity) sum += w.squaredNorm();
+  for (std::size_t i = 0; i < particles_.size(); ++i)
+    sum += flight_.spin(angular_velocity_[i], now_ - particles_[i].time).squaredNorm();
   return 0.5 * species_.moment_of_inertia * sum;
 }
 

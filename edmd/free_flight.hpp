@@ -30,8 +30,9 @@ struct FreeFlight {
   // Whether a pair's relative motion is a straight line in s(t) (no Newton drag).
   bool pairs_straight() const { return quadratic_drag == 0.0; }
 
-  // s(t): the displacement of a unit initial velocity.
-  double reach(double t) const { return drag_rate > 0.0 ? -std::expm1(-drag_rate * t) / drag_rate : t; }
+  // (1 - e^{-rate t})/rate: the displacement of a unit initial velocity, the rotation of a unit spin.
+  static double reach_at(double rate, double t) { return rate > 0.0 ? -std::expm1(-rate * t) / rate : t; }
+  double reach(double t) const { return reach_at(drag_rate, t); }
   // h(t): the displacement of a unit field from rest; its series where t - s(t) would cancel.
   double field_reach(double t) const {
     const double x = drag_rate * t;
@@ -57,8 +58,7 @@ struct FreeFlight {
   }
   Eigen::Vector3d spin(const Eigen::Vector3d& w0, double t) const {
     if (spin_drag_rate == 0.0 && quadratic_spin_drag == 0.0) return w0;
-    const double s_r = spin_drag_rate > 0.0 ? -std::expm1(-spin_drag_rate * t) / spin_drag_rate : t;
-    return w0 * (std::exp(-spin_drag_rate * t) / (1.0 + quadratic_spin_drag * w0.norm() * s_r));
+    return w0 * (std::exp(-spin_drag_rate * t) / (1.0 + quadratic_spin_drag * w0.norm() * reach_at(spin_drag_rate, t)));
   }
   // The t at which s(t) = s (inf if the drag stops the motion first: s >= 1/gamma).
   double time_at_reach(double s) const {

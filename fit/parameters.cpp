@@ -8,13 +8,6 @@
 
 namespace roughgas::fit {
 
-// "effects.NAME.PARAM" -> {NAME, PARAM}; empty names for any other key.
-std::pair<std::string, std::string> effect_key(const std::string& key) {
-  if (key.rfind("effects.", 0) != 0) return {};
-  const auto dot = key.find('.', 8);
-  return {key.substr(8, dot - 8), dot == std::string::npos ? std::string() : key.substr(dot + 1)};
-}
-
 void set_key(Scenario& s, const std::string& key, double v) { fit_parameter(s, key) = v; }
 
 bool walls_follow_contact(const Scenario& s) {

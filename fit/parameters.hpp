@@ -45,9 +45,6 @@ struct FitOptions {
   bool progress = false;                // one line per stage on stderr
 };
 
-// "effects.NAME.PARAM" -> {NAME, PARAM}; empty names for any other key.
-std::pair<std::string, std::string> effect_key(const std::string& key);
-
 void set_key(Scenario& s, const std::string& key, double v);
 
 // Whether the walls are of the spheres' material (no wall_dissipation effect).

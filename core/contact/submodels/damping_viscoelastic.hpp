@@ -5,6 +5,7 @@
 #include <cmath>
 
 #include "core/contact/submodel.hpp"
+#include "core/hertz.hpp"
 #include "core/viscoelastic.hpp"
 
 namespace roughgas::contact {
@@ -32,7 +33,7 @@ struct DampingViscoelastic {
       const double kappa = viscoelastic_kappa(s.effective_modulus, s.effective_radius, s.effective_mass);
       a = viscoelastic_delta_for(s.normal_restitution) / (std::pow(kappa, 0.4) * std::pow(s.reference_speed, 0.2));
     }
-    return {a, 4.0 / 3.0 * s.effective_modulus * std::sqrt(s.effective_radius)};
+    return {a, hertz_force_constant(s.effective_modulus, s.effective_radius)};
   }
   template <class Normal>
   double force(const Normal&, double delta, double approach_rate) const {

@@ -17,7 +17,7 @@ struct NormalHertz {
 
   double hertz_constant;  // K, N/m^{3/2}
 
-  static NormalHertz make(const Setup& s) { return {4.0 / 3.0 * s.effective_modulus * std::sqrt(s.effective_radius)}; }
+  static NormalHertz make(const Setup& s) { return {hertz_force_constant(s.effective_modulus, s.effective_radius)}; }
   double force(double delta) const { return hertz_constant * delta * std::sqrt(delta); }
   double stiffness(double delta) const { return 1.5 * hertz_constant * std::sqrt(delta); }  // dF/d delta
   double energy(double delta) const { return 0.4 * hertz_constant * std::pow(delta, 2.5); }
