@@ -51,8 +51,9 @@ struct EffectParameter {
   FitRole fit = FitRole::held;
   // Where a candidate starts the parameter in place of its default (NaN: the default).
   double fit_start = std::numeric_limits<double>::quiet_NaN();
-  // Values of a second free parameter scanned beside the strength (a start at a bound has no
-  // gradient through the fit's bounded maps).
+  // Values scanned beside the strength, every combination with those of the other parameters: of
+  // a free parameter, whose start at a bound has no gradient through the fit's bounded maps, or of
+  // a held one, whose values are hypotheses the fit chooses between (a steady field or jitter).
   std::vector<double> start_scan = {};
   // The fitted value against what is known of it, one line of report.md (null: nothing to say).
   std::string (*plausibility)(double value, const EffectSpec& spec, const Scenario& scenario) = nullptr;
@@ -82,6 +83,13 @@ struct TemperatureRates {
   // inhomogeneous density the effect makes, and extra wall hits per particle per s.
   double pair_collision_enhancement = 0.0;
   double wall_collisions = 0.0;
+  // Relative increase of the wall hits and with them of every wall term (a density raised at some
+  // walls), beside `wall_collisions`, which counts hits whose energy the effect's own terms carry.
+  double wall_collision_enhancement = 0.0;
+  // Energy the gas stores with its translational temperature beyond the kinetic 3/2 (a potential
+  // energy U(T_t) in a field), dU/dT_t per particle: every translational rate is shared with it,
+  // dT_t/dt = (sum of the rates)/(1 + (2/3) dU/dT_t).
+  double translational_heat_capacity = 0.0;
 };
 
 // What effects set in the DEM, filled by their faces and read once at set-up by dem/engine.cpp.

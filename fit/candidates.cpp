@@ -9,9 +9,9 @@ namespace roughgas::fit {
 
 // The scenario with a candidate effect switched on at a starting point worth fitting from: the
 // best of the effect's start grid, or of a log-spaced scan of its strength (its first free
-// parameter) over the allowed range beside the values its start_scan gives a second one, the
-// rest at their fit starts. Without it a default far off (1e-6 g for the residual acceleration,
-// whose rates go as a^2) leaves the solver where the gradient vanishes.
+// parameter) over the allowed range beside every combination of the values the other parameters'
+// start_scan give, the rest at their fit starts. Without it a default far off (1e-6 g for the
+// residual acceleration, whose rates go as a^2) leaves the solver where the gradient vanishes.
 Scenario with_candidate(const Scenario& current, const std::string& name, const MeasuredData& d,
                         const EnsembleCorrection* correction, Estimator estimator) {
   Scenario s = current;
@@ -37,32 +37,40 @@ Scenario with_candidate(const Scenario& current, const std::string& name, const 
     return s;
   }
   const EffectParameter* strength = nullptr;
-  const EffectParameter* scanned = nullptr;  // a second parameter scanned beside the strength
-  for (const auto& par : info.parameters) {
+  for (const auto& par : info.parameters)
     if (!strength && par.fit != FitRole::held) strength = &par;
-    if (!scanned && !par.start_scan.empty()) scanned = &par;
-  }
   if (!strength) return s;
-  const std::vector<double> shares = scanned ? scanned->start_scan : std::vector<double>{};
+  // Every combination of the scanned values, in the order of the parameters (the last fastest).
+  std::vector<std::map<std::string, double>> combinations = {{}};
+  for (const auto& par : info.parameters) {
+    if (par.start_scan.empty()) continue;
+    std::vector<std::map<std::string, double>> longer;
+    for (const auto& c : combinations)
+      for (double v : par.start_scan) {
+        longer.push_back(c);
+        longer.back()[par.name] = v;
+      }
+    combinations = std::move(longer);
+  }
   const double top = std::isinf(strength->maximum) ? 1e6 * strength->default_value : strength->maximum;
-  double best = chi2_of(s, d, correction, estimator), best_value = strength->default_value,
-         best_share = shares.empty() ? 0.0 : shares[0];
-  for (std::size_t j = 0; j < std::max<std::size_t>(shares.size(), 1); ++j) {
-    if (!shares.empty()) s.effects.back().parameters[scanned->name] = shares[j];
+  double best = chi2_of(s, d, correction, estimator);
+  std::map<std::string, double> best_point = combinations.front();  // where the default strength wins
+  best_point[strength->name] = strength->default_value;
+  for (const auto& c : combinations) {
+    set(c);
     for (int k = 0; k <= 16; ++k) {
       const double v = top * std::pow(10.0, -0.5 * k);
       if (v <= strength->minimum) break;
       s.effects.back().parameters[strength->name] = v;
-      const double c = chi2_of(s, d, correction, estimator);
-      if (c < best) {
-        best = c;
-        best_value = v;
-        if (!shares.empty()) best_share = shares[j];
+      const double chi2 = chi2_of(s, d, correction, estimator);
+      if (chi2 < best) {
+        best = chi2;
+        best_point = c;
+        best_point[strength->name] = v;
       }
     }
   }
-  s.effects.back().parameters[strength->name] = best_value;
-  if (!shares.empty()) s.effects.back().parameters[scanned->name] = best_share;
+  set(best_point);
   return s;
 }
 

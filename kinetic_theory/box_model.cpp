@@ -126,10 +126,11 @@ Derivatives BoxModel::derivatives(double t_t, double t_r, const std::array<doubl
   t_t = std::max(t_t, 0.0);
   t_r = std::max(t_r, 0.0);
   const ParticleSpec& p = scenario_.particles;
-  const double nu = wall_collision_frequency(t_t);
+  double nu = wall_collision_frequency(t_t);
   double omega = pair_collision_frequency(t_t);
   Derivatives d{0.0, 0.0, omega, nu};
   if (t_t == 0.0) return d;
+  double heat_capacity = 0.0;  // TemperatureRates::translational_heat_capacity
   if (!additive_.empty()) {
     // Effects see the restitution at the thermal normal impact speed sqrt(pi T/m) (pair) for
     // the laws that carry e as a prefactor, and the homogeneous gas's collision frequencies.
@@ -142,17 +143,21 @@ Derivatives BoxModel::derivatives(double t_t, double t_r, const std::array<doubl
                             restitution_at(wall_law_, wall_delta_scale_, thermal / std::sqrt(2.0)),
                             &scenario_,
                             bulk};
-    double enhancement = 0.0;
+    double enhancement = 0.0, wall_enhancement = 0.0;
     for (const EffectSpec* e : additive_) {
       const TemperatureRates r = find_effect(e->name)->theory_rates(*e, state);
       d.translational_temperature += r.translational;
       d.rotational_temperature += r.rotational;
       for (int i = 0; i < 3; ++i) d.bulk_energy[i] += r.bulk_energy[i];
       enhancement += r.pair_collision_enhancement;
+      wall_enhancement += r.wall_collision_enhancement;
       d.wall_collisions += r.wall_collisions;
+      heat_capacity += r.translational_heat_capacity;
     }
     omega *= 1.0 + enhancement;
     d.pair_collisions = omega;
+    d.wall_collisions += nu * wall_enhancement;
+    nu *= 1.0 + wall_enhancement;
   }
   // Per particle dE/dt = (omega/2) <dE>_pair (two partners share a collision) and
   // nu_w <dE>_wall; dT = (2/3) dE.
@@ -164,6 +169,7 @@ Derivatives BoxModel::derivatives(double t_t, double t_r, const std::array<doubl
     d.translational_temperature += 2.0 / 3.0 * nu * wall.translational;
     d.rotational_temperature += 2.0 / 3.0 * nu * wall.rotational;
   }
+  d.translational_temperature /= 1.0 + 2.0 / 3.0 * heat_capacity;  // (3/2 + dU/dT_t) dT_t/dt = (3/2) sum
   return d;
 }
 

@@ -47,6 +47,12 @@ target_compile_definitions(test_hidden_effect PRIVATE ROUGHGAS_SOURCE_DIR="${PRO
 # A case runs 2-10 min alone and up to twice that beside another on 2 cores: the limit guards
 # against a hang, not against a slow machine.
 gtest_discover_tests(test_hidden_effect DISCOVERY_TIMEOUT 60 NO_PRETTY_VALUES PROPERTIES TIMEOUT 1800 LABELS hidden_effect)
+# Drawn cases of the default fit on EDMD data: controls and hidden effects, fresh seeds at run
+# time (ROUGHGAS_CONTROLS and ROUGHGAS_DRAWS cases; scripts/drawn-cases runs a large draw).
+add_executable(test_drawn_cases fit/test_drawn_cases.cpp)
+target_link_libraries(test_drawn_cases PRIVATE roughgas_fit GTest::gtest GTest::gtest_main)
+target_compile_definitions(test_drawn_cases PRIVATE ROUGHGAS_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+gtest_discover_tests(test_drawn_cases DISCOVERY_TIMEOUT 60 NO_PRETTY_VALUES PROPERTIES TIMEOUT 1800 LABELS hidden_effect)
 
 # Each effect's EDMD face against its DEM face: ensembles of the drop57 box (label effect_faces,
 # about a minute per case on one core).

@@ -52,6 +52,30 @@ double absolute_cube(double u) {
          (u * u + 2.0) * std::sqrt(2.0 / std::numbers::pi) * std::exp(-0.5 * u * u);
 }
 
+// A steady field a along -z: the gas settles into an isothermal atmosphere, n(z) ~ e^{-z/l} with
+// l = T_t/(m a), over the height h its centres reach, followed quasi-statically as it cools. Its
+// potential energy per particle, U = T_t [1 - lambda/(e^lambda - 1)] with lambda = h/l, is
+// released into the translation as T_t falls: dU/dT_t = 1 - (lambda/2)^2/sinh^2(lambda/2) (0 for a
+// uniform gas, 1 for spheres hopping on the floor). The density contrast raises the pair
+// collisions by <n^2>/<n>^2 - 1 = (lambda/2) coth(lambda/2) - 1 and the hits on floor and ceiling,
+// n(0) + n(h) against 2 <n>, by the same factor; the side walls see the mean density. A layer is
+// at least a diameter thick, so there l + sigma takes the place of l (the hopping monolayer's
+// density, not a collapse). Derived here (the barometric distribution, Landau & Lifshitz,
+// Statistical Physics §38).
+TemperatureRates settling(double a, const TheoryState& s) {
+  const Scenario& scenario = *s.scenario;
+  const Eigen::Vector3d reach = scenario.box.size.array() - scenario.particles.diameter;
+  const double l = s.translational_temperature / (scenario.particles.mass * a);
+  const double half = 0.5 * reach[2] / l, layer = 0.5 * reach[2] / (l + scenario.particles.diameter);
+  TemperatureRates out;
+  if (!(half > 1e-6)) return out;
+  const double contrast = layer / std::tanh(layer) - 1.0;
+  out.translational_heat_capacity = half > 350.0 ? 1.0 : 1.0 - std::pow(half / std::sinh(half), 2);
+  out.pair_collision_enhancement = contrast;
+  out.wall_collision_enhancement = 2.0 * reach.x() * reach.y() / accessible_area(scenario) * contrast;
+  return out;
+}
+
 TemperatureRates theory(const EffectSpec& spec, const TheoryState& s) {
   if (s.wall_collision_frequency <= 0.0 || s.translational_temperature <= 0.0) return {};  // periodic: a Galilean boost
   const double a = spec["acceleration"], t_j = spec["correlation_time"];
@@ -65,7 +89,7 @@ TemperatureRates theory(const EffectSpec& spec, const TheoryState& s) {
   const double q = scenario.particles.reduced_inertia();
   const double beta = wall_contact_law(scenario).tangential_restitution;
   const double eta = (1.0 + beta) * q / (1.0 + q);
-  TemperatureRates out;
+  TemperatureRates out = std::isinf(t_j) ? settling(a, s) : TemperatureRates{};
   for (int i = 0; i < 3; ++i) {
     const double share = reach.prod() / reach[i] / area;  // A_i/A
     const double walls = std::sqrt(2.0 * std::numbers::pi) * share * s.wall_collision_frequency;
@@ -100,6 +124,11 @@ TemperatureRates theory(const EffectSpec& spec, const TheoryState& s) {
 
 std::string plausible_acceleration(double a, const EffectSpec& spec, const Scenario& s) {
   const double t_j = spec["correlation_time"];
+  if (std::isinf(t_j))
+    return fmt::format(
+        "{:.3g} g (drop towers about 1e-6 g, parabolic flights up to 1e-2 g), steady: a potential energy m a h of "
+        "{:.3g} J per sphere over the box's height",
+        a / 9.81, s.particles.mass * a * (s.box.size[2] - s.particles.diameter));
   return fmt::format(
       "{:.3g} g (drop towers about 1e-6 g, parabolic flights up to 1e-2 g) at a correlation time of {:.3g} s: "
       "a jitter power m a^2 t_j of {:.3g} W per sphere",
@@ -137,13 +166,14 @@ EffectInfo residual_acceleration_effect() {
         std::numeric_limits<double>::quiet_NaN(),
         {},
         plausible_acceleration},
-       // The library's default is a steady field, which a confined gas only settles in (no
-       // heating, nothing to fit). Jitter faster than the wall relaxation (1/gamma_i, about
-       // 0.3 s here) and the samples heats by its low-frequency power m a^2 t_j alone, so a
-       // fit's candidate is white jitter of 0.01 s and the fitted acceleration measures that
-       // power (report: "power").
+       // Two hypotheses the fit's candidate scans: a steady field (the library's default), in
+       // which a confined gas settles, and white jitter of 0.01 s. Jitter faster than the wall
+       // relaxation (1/gamma_i, about 0.3 s here) and the samples heats by its low-frequency
+       // power m a^2 t_j alone, so there the fitted acceleration measures that power (report:
+       // "power").
        {"correlation_time", "s", std::numeric_limits<double>::infinity(), 1e-9, std::numeric_limits<double>::infinity(),
-        "correlation time of the jitter (inf: a constant acceleration)", FitRole::held, 0.01},
+        "correlation time of the jitter (inf: a constant acceleration)", FitRole::held, 0.01,
+        {0.01, std::numeric_limits<double>::infinity()}},
        // A dimensionless share the data may put anywhere in [0, 1]: scanned beside the strength.
        {"stream_dissipation",
         "1",
@@ -157,9 +187,9 @@ EffectInfo residual_acceleration_effect() {
         {0.0, 0.4, 0.8}}},
       theory,
       "centre-of-mass flow E_i as a state: dE_i/dt = (m a^2/3) t_j/(1 + g_i t_j + (pi c t_j/L_i)^2) - (wall "
-      "relaxation of a "
-      "drifting Maxwellian, any Mach number); heat: what the walls do not dissipate, less stream_dissipation; "
-      "observed E_T = 3 T_t/2 + sum E_i",
+      "relaxation of a drifting Maxwellian, any Mach number); heat: what the walls do not dissipate, less "
+      "stream_dissipation; observed E_T = 3 T_t/2 + sum E_i; a steady field: the isothermal atmosphere's "
+      "potential energy released as it cools, collisions raised by its density contrast",
       "uniform body force m a(t) (steady along -z, or an Ornstein-Uhlenbeck jitter)",
       "exact parabolic free flight in a(t), held over steps of t_j/10 of the Ornstein-Uhlenbeck jitter"};
   info.dem_setup = dem_setup;

@@ -14,7 +14,6 @@
 #include <fmt/format.h>
 #include <fmt/ranges.h>
 #include <functional>
-#include <random>
 #include <string>
 #include <utility>
 #include <vector>
@@ -210,81 +209,5 @@ TEST(UnofferedEffect, IsAnUnexplainedResidualNotAWrongEffect) {
   ASSERT_TRUE(d.unexplained.has_value()) << report;
   EXPECT_GT(d.unexplained->chi2_per_dof, kUnexplainedChi2) << report;
 }
-
-// Effect-free controls drawn at run time, as a user's files would come: exact hard spheres
-// (EDMD) of a constant tangential restitution or Walton's friction, beta in [-0.2, 0.4], e in
-// [0.7, 0.9], walls of the spheres' material, N = 57 or 88, 2 (x and z, as one camera) or 3
-// observed components, 3-10 s sampled every 0.25 s, 16-32 realizations; the scenario declares
-// the true law and the fit runs as `roughgas fit --data FILE --config SCENARIO` does (the default
-// inner model). No effect may be selected. Each case draws a fresh seed, printed with the draw;
-// ROUGHGAS_CONTROL_SEED replays one, ROUGHGAS_CONTROLS sets how many cases there are (default 4).
-struct DrawnControl {
-  std::uint64_t seed;
-  std::vector<std::string> law, schedule;  // scenario overrides: the declared law, the record
-  int data_realizations;
-  std::string observed_axes;
-  std::string text;
-};
-
-DrawnControl draw_control(std::uint64_t seed) {
-  std::mt19937_64 rng(seed);
-  const auto uniform = [&](double a, double b) { return std::uniform_real_distribution<double>(a, b)(rng); };
-  const auto pick = [&](int n) { return std::uniform_int_distribution<int>(0, n - 1)(rng); };
-  DrawnControl c{seed, {}, {}, 16 + pick(17), pick(2) == 0 ? "xz" : "xyz", {}};
-  const bool walton = pick(2) == 0;
-  const double e = uniform(0.7, 0.9), beta = uniform(-0.2, 0.4), mu = uniform(0.1, 0.8);
-  for (const char* table : {"contact", "wall"}) {
-    c.law.push_back(fmt::format("{}.normal_restitution={:.6g}", table, e));
-    c.law.push_back(fmt::format("{}.tangential=\"{}\"", table, walton ? "coulomb" : "constant"));
-    c.law.push_back(fmt::format("{}.tangential_restitution={:.6g}", table, beta));
-    if (walton) c.law.push_back(fmt::format("{}.friction_coefficient={:.6g}", table, mu));
-  }
-  c.law.push_back(fmt::format("particles.count={}", pick(2) == 0 ? 57 : 88));
-  c.law.push_back(fmt::format("initial.rotational_energy={:.6g}", 0.94e-3 * uniform(0.1, 0.7)));
-  const int intervals = 12 + pick(29);  // 3-10 s at 0.25 s
-  c.schedule = {fmt::format("run.duration={}", 0.25 * intervals), fmt::format("run.samples={}", intervals + 1)};
-  c.text = fmt::format("control seed {}: {}; {}; {} realizations, observed {}", seed, fmt::join(c.law, " "),
-                       fmt::join(c.schedule, " "), c.data_realizations, c.observed_axes);
-  return c;
-}
-
-class DrawnControls : public ::testing::TestWithParam<int> {};
-
-TEST_P(DrawnControls, TheDefaultFitSelectsNothing) {
-  const char* replay = std::getenv("ROUGHGAS_CONTROL_SEED");
-  const std::uint64_t seed =
-      replay ? std::stoull(replay) : (std::uint64_t{std::random_device{}()} << 32) ^ std::random_device{}();
-  const DrawnControl c = draw_control(seed);
-  std::printf("%s\n", c.text.c_str());
-  const std::string config = std::string(ROUGHGAS_SOURCE_DIR) + "/data/scenarios/hidden_effect.toml";
-  std::vector<std::string> truth_settings = c.law;
-  truth_settings.insert(truth_settings.end(), c.schedule.begin(), c.schedule.end());
-  std::vector<std::string> declared_settings = truth_settings;
-  truth_settings.push_back(fmt::format("initial.seed={}", seed % 1000000007));
-  declared_settings.push_back("run.realizations=32");
-  SyntheticOptions so;
-  so.model = Model::edmd;
-  so.realizations = c.data_realizations;
-  so.observed_axes = c.observed_axes;
-  const MeasuredData data = synthesize(load_scenario(config, truth_settings), so);
-  FitOptions o;  // the default inner model
-  o.progress = std::getenv("ROUGHGAS_HIDDEN_PROGRESS") != nullptr;
-  const Diagnosis d = diagnose(fit_scenario(data, load_scenario(config, declared_settings)), data, o);
-  std::string table;
-  for (std::size_t i = 0; i < d.candidates.size(); ++i)
-    table += fmt::format("  {} BIC {:.1f} rms {:.3f}\n", d.candidate_effects[i], d.candidates[i].bic,
-                         d.candidates[i].rms_relative_error);
-  const std::string report = fmt::format(
-      "{}\nmodel {}: baseline BIC {:.1f} chi2/dof {:.2f} (fresh {:.2f}) rms {:.3f}; selected [{}]\n{}{}", c.text,
-      d.baseline.model, d.baseline.bic, d.baseline.chi2_per_dof, d.baseline.verification.chi2_per_dof,
-      d.baseline.rms_relative_error, fmt::join(d.selected_effects, ", "), table, warnings_text(d));
-  std::printf("%s", report.c_str());
-  EXPECT_EQ(d.baseline.model, Model::edmd);
-  EXPECT_TRUE(d.selected_effects.empty()) << report;
-}
-
-int control_count() { return static_cast<int>(env_number("ROUGHGAS_CONTROLS", 4)); }
-
-INSTANTIATE_TEST_SUITE_P(Drawn, DrawnControls, ::testing::Range(0, control_count()));
 
 }  // namespace

@@ -4,7 +4,9 @@
 
 #include <cmath>
 #include <cstdio>
+#include <fmt/format.h>
 
+#include "core/effects.hpp"
 #include "edmd/engine.hpp"
 #include "kinetic_theory/box_model.hpp"
 #include "tests/test_support.hpp"
@@ -117,3 +119,87 @@ TEST_P(TheoryVsEdmdBox, CollisionRatioAndHaffTime) {
 
 INSTANTIATE_TEST_SUITE_P(DropTower, TheoryVsEdmdBox, ::testing::Values("drop57", "drop88"),
                          [](const ::testing::TestParamInfo<const char*>& info) { return std::string(info.param); });
+
+// Elastic smooth spheres of the drop57 box in a steady field settle into the isothermal atmosphere
+// of the residual acceleration's theory face: their temperature is the one at which kinetic plus
+// potential energy, U(T) = the integral of the face's dU/dT_t, equals the uniform start's (energy
+// conservation), and their pair and wall hits are raised by its density contrast. 16 EDMD runs,
+// 30 s, averaged over the last 20 s; the field gives lambda = m a h/T near 1 and 3. The face is
+// the dilute atmosphere: at lambda = 3 the floor's packing fraction reaches 0.15, where the
+// excluded volume (Carnahan-Starling Z = 1.7) flattens the EDMD's profile (fitted slope of ln n
+// -5.5/m against the dilute -7.7/m), so the bounds there are wider. Without the heat capacity the
+// temperature would miss by 30 %, without the contrast the pair hits by 23 %.
+struct Atmosphere {
+  double acceleration;  // m/s^2
+  double tolerance;     // relative, on T and on each rate of hits
+};
+
+class SettledAtmosphere : public ::testing::TestWithParam<Atmosphere> {};
+
+TEST_P(SettledAtmosphere, TemperatureAndCollisionsMatchTheBarometricFace) {
+  const double a = GetParam().acceleration, tolerance = GetParam().tolerance;
+  const std::vector<std::string> elastic = {"contact.normal_restitution=1", "contact.tangential=\"constant\"",
+                                            "contact.tangential_restitution=-1", "wall.normal_restitution=1",
+                                            "wall.tangential=\"constant\"", "wall.tangential_restitution=-1",
+                                            "initial.rotational_energy=0", "run.duration=30", "run.samples=31"};
+  std::vector<std::string> field = elastic;
+  field.push_back(fmt::format("effects.residual_acceleration.acceleration={}", a));
+  const std::string config = std::string(ROUGHGAS_SOURCE_DIR) + "/data/scenarios/hidden_effect.toml";
+  const Scenario s = load_scenario(config, field);
+  const int realizations = 16, from = 10;
+  double e_t = 0.0, pairs = 0.0, walls = 0.0;
+  for (int k = 0; k < realizations; ++k) {
+    const Series r = edmd::run(s, k);
+    for (std::size_t i = from; i < r.time.size(); ++i) e_t += r.translational_energy[i];
+    pairs += r.collisions_particle.back() - r.collisions_particle[from];
+    walls += r.collisions_wall.back() - r.collisions_wall[from];
+  }
+  const double span = s.run.duration - from;
+  e_t /= realizations * (s.run.samples - from);
+  pairs /= realizations * span;
+  walls /= realizations * span;
+  const double t_edmd = 2.0 / 3.0 * e_t;
+  // The face at temperature T (a theory of the same spheres without the field gives the base rates).
+  const kinetic_theory::BoxModel without(load_scenario(config, elastic));
+  const EffectSpec& spec = *s.effect("residual_acceleration");
+  auto face = [&](double t) {
+    const TheoryState state{t, 0.0, without.pair_collision_frequency(t), without.wall_collision_frequency(t), 1.0, 1.0,
+                            &s};
+    return find_effect("residual_acceleration")->theory_rates(spec, state);
+  };
+  auto potential = [&](double t) {  // U(T) = int_0^T dU/dT' dT' (Simpson)
+    const int n = 2000;
+    double sum = 0.0;
+    for (int i = 0; i <= n; ++i) {
+      const double w = (i == 0 || i == n) ? 1.0 : (i % 2 ? 4.0 : 2.0);
+      sum += w * face(std::max(t * i / n, 1e-12 * t)).translational_heat_capacity;
+    }
+    return sum * t / (3.0 * n);
+  };
+  const double height = s.box.size.z() - s.particles.diameter;
+  const double t0 = 2.0 / 3.0 * s.initial.translational_energy;
+  const double start = 1.5 * t0 + 0.5 * s.particles.mass * a * height;  // uniform: U = m a h/2
+  double lo = 0.1 * t0, hi = 2.0 * t0;
+  for (int it = 0; it < 100; ++it) {
+    const double m = 0.5 * (lo + hi);
+    (1.5 * m + potential(m) > start ? hi : lo) = m;
+  }
+  const double t_face = 0.5 * (lo + hi);
+  const TemperatureRates r = face(t_edmd);
+  const double pairs_face = without.pair_collision_frequency(t_edmd) * (1.0 + r.pair_collision_enhancement);
+  const double walls_face = without.wall_collision_frequency(t_edmd) * (1.0 + r.wall_collision_enhancement);
+  std::printf(
+      "a = %.3g m/s^2 (lambda %.2f): T EDMD %.4g J, face %.4g J (%+.2f%%); pair hits EDMD %.3f/s, face %.3f/s "
+      "(%+.1f%%, uniform %.3f/s); wall hits EDMD %.3f/s, face %.3f/s (%+.1f%%, uniform %.3f/s)\n",
+      a, s.particles.mass * a * height / t_edmd, t_edmd, t_face, 100 * (t_edmd / t_face - 1), pairs, pairs_face,
+      100 * (pairs / pairs_face - 1), without.pair_collision_frequency(t_edmd), walls, walls_face,
+      100 * (walls / walls_face - 1), without.wall_collision_frequency(t_edmd));
+  EXPECT_NEAR(t_edmd / t_face, 1.0, tolerance);
+  EXPECT_NEAR(pairs / pairs_face, 1.0, tolerance);
+  EXPECT_NEAR(walls / walls_face, 1.0, tolerance);
+}
+
+INSTANTIATE_TEST_SUITE_P(SteadyField, SettledAtmosphere, ::testing::Values(Atmosphere{0.08, 0.05}, Atmosphere{0.3, 0.08}),
+                         [](const ::testing::TestParamInfo<Atmosphere>& info) {
+                           return info.param.acceleration < 0.1 ? std::string("weak") : std::string("strong");
+                         });

@@ -1,0 +1,271 @@
+// Drawn cases of `roughgas fit`, as a user's files would come (docs/user/fit.md "Drawn cases"):
+// exact hard spheres (EDMD) of a constant tangential restitution or Walton's friction, beta in
+// [-0.2, 0.4], e in [0.7, 0.9], walls of the spheres' material, N = 57 or 88, 2 (x and z, as one
+// camera) or 3 observed components, 3-10 s sampled every 0.25 s, 16-32 realizations; the
+// scenario declares the true law and the fit runs as `roughgas fit --data FILE --config SCENARIO`
+// does (the default inner model). Each case draws a fresh seed at run time, printed with the draw.
+//
+// Controls hide nothing: no effect may be selected. The other cases hide one effect, or two at
+// once, of those the fit is offered by default, at a strength drawn above its detection threshold:
+// the effect's change of the observables against its effect-free twin (the same scenario and
+// seeds without it), in units of the data's sigma, is at least the threshold of hideable(). The
+// fit must select exactly the hidden effects.
+//
+// ROUGHGAS_CONTROLS and ROUGHGAS_DRAWS set how many controls and effect cases run (default 4 and
+// 4: the CI's small draw; scripts/drawn-cases runs a large one); ROUGHGAS_DRAW_SEED replays one
+// case (with the index it was drawn at, --gtest_filter='Drawn/DrawnCases.*/K'). Every case prints
+// one line "drawn: ..." that scripts/drawn-cases tallies.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdlib>
+#include <fmt/format.h>
+#include <fmt/ranges.h>
+#include <functional>
+#include <limits>
+#include <random>
+#include <string>
+#include <vector>
+
+#include "compare/synthetic.hpp"
+#include "fit/report.hpp"
+
+using namespace roughgas;
+using namespace roughgas::compare;
+using namespace roughgas::fit;
+
+namespace {
+
+const std::string kConfig = std::string(ROUGHGAS_SOURCE_DIR) + "/data/scenarios/hidden_effect.toml";
+
+double env_number(const char* name, double fallback) {
+  const char* v = std::getenv(name);
+  return v ? std::stod(v) : fallback;
+}
+
+// The drawn spheres' law, as the hidden effects' settings may need it.
+struct Law {
+  bool walton;
+  double e, beta, mu;
+};
+
+// An effect a case may hide: its settings at a strength s in [1, 4] (drawn log-uniformly), and its
+// detection threshold, the smallest twin change (above) at which the fit finds it.
+struct Hideable {
+  std::string effect;
+  double threshold;
+  std::function<std::vector<std::string>(double s, const Law& law)> settings;
+};
+
+std::vector<std::string> effect_keys(const std::string& effect, const std::vector<std::pair<std::string, double>>& kv) {
+  std::vector<std::string> out;
+  for (const auto& [key, value] : kv) out.push_back(fmt::format("effects.{}.{}={:.6g}", effect, key, value));
+  return out;
+}
+
+const std::vector<Hideable>& hideable() {
+  static const std::vector<Hideable> effects = {
+      {"air_drag_linear", 3.0,
+       [](double s, const Law&) { return effect_keys("air_drag_linear", {{"viscosity", 5e-4 * s}}); }},
+      {"air_drag_quadratic", 3.0,
+       [](double s, const Law&) { return effect_keys("air_drag_quadratic", {{"air_density", 50.0 * s}}); }},
+      {"rolling_resistance", 6.0,
+       [](double s, const Law&) { return effect_keys("rolling_resistance", {{"coefficient", 0.025 * s}}); }},
+      // Viscoelastic spheres within the window where e(g) still falls with g (docs/user/fit.md
+      // "Viscoelastic spheres: a window"): 1.5e-4 .. 6e-4 s.
+      {"velocity_dependent_restitution", 3.0,
+       [](double s, const Law&) {
+         return effect_keys("velocity_dependent_restitution", {{"dissipation_time", 1.5e-4 * s}});
+       }},
+      // Walls more elastic and smoother than the spheres: e_w from e toward 0.97, mu_w from mu toward 0.
+      {"wall_dissipation", 6.0,
+       [](double s, const Law& law) {
+         const double d = s / 4.0;
+         return effect_keys("wall_dissipation", {{"normal_restitution", law.e + (0.97 - law.e) * d},
+                                                 {"tangential_restitution", law.beta},
+                                                 {"friction_coefficient", (law.walton ? law.mu : 0.5) * (1 - 0.9 * d)}});
+       }},
+      // g-jitter of a parabolic flight: rms 0.15 s m/s^2 (up to 0.06 g), correlation time 0.05 s.
+      {"residual_acceleration", 3.0,
+       [](double s, const Law&) {
+         return effect_keys("residual_acceleration", {{"acceleration", 0.15 * s}, {"correlation_time", 0.05}});
+       }},
+      // A steady residual field of 1e-3 s g along -z, in which the gas settles.
+      {"residual_acceleration", 3.0,
+       [](double s, const Law&) {
+         return effect_keys("residual_acceleration",
+                            {{"acceleration", 9.81e-3 * s}, {"correlation_time", std::numeric_limits<double>::infinity()}});
+       }},
+  };
+  return effects;
+}
+
+struct DrawnCase {
+  std::uint64_t seed = 0;
+  Law law{};
+  std::vector<std::string> truth;  // scenario overrides: the declared law and the record
+  int data_realizations = 0;
+  std::string observed_axes;
+  std::vector<std::string> hidden;           // the hidden effects' names
+  std::vector<std::string> hidden_settings;  // their overrides
+  std::vector<double> twin_change;           // each effect's, alone
+  std::string text;
+};
+
+// The law, the record and the camera of a case.
+DrawnCase draw_law(std::uint64_t seed, std::mt19937_64& rng) {
+  const auto uniform = [&](double a, double b) { return std::uniform_real_distribution<double>(a, b)(rng); };
+  const auto pick = [&](int n) { return std::uniform_int_distribution<int>(0, n - 1)(rng); };
+  DrawnCase c;
+  c.seed = seed;
+  c.data_realizations = 16 + pick(17);
+  c.observed_axes = pick(2) == 0 ? "xz" : "xyz";
+  c.law = {pick(2) == 0, uniform(0.7, 0.9), uniform(-0.2, 0.4), uniform(0.1, 0.8)};
+  for (const char* table : {"contact", "wall"}) {
+    c.truth.push_back(fmt::format("{}.normal_restitution={:.6g}", table, c.law.e));
+    c.truth.push_back(fmt::format("{}.tangential=\"{}\"", table, c.law.walton ? "coulomb" : "constant"));
+    c.truth.push_back(fmt::format("{}.tangential_restitution={:.6g}", table, c.law.beta));
+    if (c.law.walton) c.truth.push_back(fmt::format("{}.friction_coefficient={:.6g}", table, c.law.mu));
+  }
+  c.truth.push_back(fmt::format("particles.count={}", pick(2) == 0 ? 57 : 88));
+  c.truth.push_back(fmt::format("initial.rotational_energy={:.6g}", 0.94e-3 * uniform(0.1, 0.7)));
+  const int intervals = 12 + pick(29);  // 3-10 s at 0.25 s
+  c.truth.push_back(fmt::format("run.duration={}", 0.25 * intervals));
+  c.truth.push_back(fmt::format("run.samples={}", intervals + 1));
+  return c;
+}
+
+std::vector<std::string> joined(std::vector<std::string> a, const std::vector<std::string>& b) {
+  a.insert(a.end(), b.begin(), b.end());
+  return a;
+}
+
+MeasuredData ensemble(const std::vector<std::string>& settings, int realizations, double floor,
+                      const std::string& axes) {
+  SyntheticOptions so;
+  so.model = Model::edmd;
+  so.realizations = realizations;
+  so.relative_error_floor = floor;
+  so.observed_axes = axes;
+  return synthesize(load_scenario(kConfig, settings), so);
+}
+
+// The change an effect makes to the observables against its effect-free twin, in units of the
+// data's sigma: sqrt(mean over the points after t = 0 of (Delta/sigma)^2), Delta the difference of
+// two ensembles of 8 times the data's realizations from the same seeds (other than the data's),
+// with their own noise (their squared standard errors) taken out.
+double twin_change(const DrawnCase& c, const std::vector<std::string>& effect) {
+  const int big = 8 * c.data_realizations;
+  const std::vector<std::string> base = joined(c.truth, {fmt::format("initial.seed={}", c.seed % 1000000007 + 1)});
+  const MeasuredData with = ensemble(joined(base, effect), big, 0.0, c.observed_axes);
+  const MeasuredData twin = ensemble(base, big, 0.0, c.observed_axes);
+  const MeasuredData data = ensemble(joined(base, effect), c.data_realizations, 0.01, c.observed_axes);
+  double sum = 0.0;
+  int points = 0;
+  for (const auto& [name, column] : with.columns) {
+    if (name == "time" || name.ends_with("_sigma")) continue;
+    const auto& se_with = with[name + "_sigma"];
+    const auto& se_twin = twin[name + "_sigma"];
+    const auto& sigma = data[name + "_sigma"];
+    for (std::size_t i = 1; i < column.size(); ++i, ++points) {
+      const double delta = column[i] - twin[name][i];
+      sum += (delta * delta - se_with[i] * se_with[i] - se_twin[i] * se_twin[i]) / (sigma[i] * sigma[i]);
+    }
+  }
+  return std::sqrt(std::max(sum / points, 0.0));
+}
+
+// A case hiding `count` distinct effects, each at a strength whose twin change is above its
+// threshold (strengths redrawn until it is; a law where one cannot reach it is drawn again).
+DrawnCase draw_case(std::uint64_t seed, int count) {
+  std::mt19937_64 rng(seed);
+  const auto& pool = hideable();
+  for (;;) {
+    DrawnCase c = draw_law(seed, rng);
+    std::vector<std::size_t> order(pool.size());
+    for (std::size_t k = 0; k < order.size(); ++k) order[k] = k;
+    std::shuffle(order.begin(), order.end(), rng);
+    bool reached = true;
+    for (std::size_t k = 0; c.hidden.size() < static_cast<std::size_t>(count) && reached; ++k) {
+      const Hideable& h = pool[order[k]];
+      if (std::find(c.hidden.begin(), c.hidden.end(), h.effect) != c.hidden.end()) continue;  // another form of one
+      reached = false;
+      for (int attempt = 0; attempt < 6 && !reached; ++attempt) {
+        const double s = std::pow(4.0, std::uniform_real_distribution<double>(0.0, 1.0)(rng));
+        const std::vector<std::string> settings = h.settings(s, c.law);
+        const double change = twin_change(c, settings);
+        if (std::getenv("ROUGHGAS_HIDDEN_PROGRESS"))
+          std::fprintf(stderr, "  %s at %s: twin change %.2f (threshold %.1f)\n", h.effect.c_str(),
+                       fmt::format("{}", fmt::join(settings, " ")).c_str(), change, h.threshold);
+        if (change < h.threshold) continue;
+        reached = true;
+        c.hidden.push_back(h.effect);
+        c.hidden_settings = joined(c.hidden_settings, settings);
+        c.twin_change.push_back(change);
+      }
+    }
+    if (!reached) continue;
+    std::vector<std::string> hidden_text;
+    for (std::size_t k = 0; k < c.hidden.size(); ++k)
+      hidden_text.push_back(fmt::format("{} (twin change {:.2f})", c.hidden[k], c.twin_change[k]));
+    c.text = fmt::format("case seed {}: hides [{}]; {}; {}; {} realizations, observed {}", seed,
+                         fmt::join(hidden_text, ", "), fmt::join(c.hidden_settings, " "), fmt::join(c.truth, " "),
+                         c.data_realizations, c.observed_axes);
+    return c;
+  }
+}
+
+std::uint64_t fresh_seed() {
+  const char* replay = std::getenv("ROUGHGAS_DRAW_SEED");
+  return replay ? std::stoull(replay) : (std::uint64_t{std::random_device{}()} << 32) ^ std::random_device{}();
+}
+
+// Synthesizes the case's data, fits it as `roughgas fit` does by default and prints the verdict.
+Diagnosis fitted(const DrawnCase& c, const char* kind) {
+  std::printf("%s\n", c.text.c_str());
+  const std::vector<std::string> truth =
+      joined(joined(c.truth, c.hidden_settings), {fmt::format("initial.seed={}", c.seed % 1000000007)});
+  const MeasuredData data = ensemble(truth, c.data_realizations, 0.01, c.observed_axes);
+  FitOptions o;  // the default inner model
+  o.progress = std::getenv("ROUGHGAS_HIDDEN_PROGRESS") != nullptr;
+  const Diagnosis d = diagnose(fit_scenario(data, load_scenario(kConfig, joined(c.truth, {"run.realizations=32"}))),
+                               data, o);
+  std::vector<std::string> hidden = c.hidden, selected = d.selected_effects;
+  std::sort(hidden.begin(), hidden.end());
+  std::sort(selected.begin(), selected.end());
+  std::string table;
+  for (std::size_t i = 0; i < d.candidates.size(); ++i)
+    table += fmt::format("  {} BIC {:.1f} rms {:.3f}\n", d.candidate_effects[i], d.candidates[i].bic,
+                         d.candidates[i].rms_relative_error);
+  std::printf("drawn: kind=%s seed=%llu hidden=[%s] twin_change=[%s] selected=[%s] verdict=%s rms %.3f -> %.3f\n",
+              kind, static_cast<unsigned long long>(c.seed), fmt::format("{}", fmt::join(c.hidden, ",")).c_str(),
+              fmt::format("{:.2f}", fmt::join(c.twin_change, ",")).c_str(),
+              fmt::format("{}", fmt::join(d.selected_effects, ",")).c_str(), hidden == selected ? "correct" : "wrong",
+              d.baseline.rms_relative_error, d.final_fit.rms_relative_error);
+  std::printf("%s", fmt::format("model {}: baseline BIC {:.1f} chi2/dof {:.2f}; final chi2/dof {:.2f}\n{}{}",
+                                 d.baseline.model, d.baseline.bic, d.baseline.chi2_per_dof, d.final_fit.chi2_per_dof,
+                                 table, warnings_text(d))
+                         .c_str());
+  EXPECT_EQ(d.baseline.model, Model::edmd);
+  EXPECT_EQ(selected, hidden) << c.text;
+  return d;
+}
+
+class DrawnControls : public ::testing::TestWithParam<int> {};
+
+TEST_P(DrawnControls, TheDefaultFitSelectsNothing) { fitted(draw_case(fresh_seed(), 0), "control"); }
+
+INSTANTIATE_TEST_SUITE_P(Drawn, DrawnControls, ::testing::Range(0, static_cast<int>(env_number("ROUGHGAS_CONTROLS", 4))));
+
+// Every third case hides a pair of effects, the others one.
+class DrawnCases : public ::testing::TestWithParam<int> {};
+
+TEST_P(DrawnCases, TheDefaultFitSelectsTheHiddenEffects) {
+  const int count = GetParam() % 3 == 2 ? 2 : 1;
+  fitted(draw_case(fresh_seed(), count), count == 1 ? "single" : "pair");
+}
+
+INSTANTIATE_TEST_SUITE_P(Drawn, DrawnCases, ::testing::Range(0, static_cast<int>(env_number("ROUGHGAS_DRAWS", 4))));
+
+}  // namespace
