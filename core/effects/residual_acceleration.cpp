@@ -171,8 +171,14 @@ EffectInfo residual_acceleration_effect() {
        // relaxation (1/gamma_i, about 0.3 s here) and the samples heats by its low-frequency
        // power m a^2 t_j alone, so there the fitted acceleration measures that power (report:
        // "power").
-       {"correlation_time", "s", std::numeric_limits<double>::infinity(), 1e-9, std::numeric_limits<double>::infinity(),
-        "correlation time of the jitter (inf: a constant acceleration)", FitRole::held, 0.01,
+       {"correlation_time",
+        "s",
+        std::numeric_limits<double>::infinity(),
+        1e-9,
+        std::numeric_limits<double>::infinity(),
+        "correlation time of the jitter (inf: a constant acceleration)",
+        FitRole::held,
+        0.01,
         {0.01, std::numeric_limits<double>::infinity()}},
        // A dimensionless share the data may put anywhere in [0, 1]: scanned beside the strength.
        {"stream_dissipation",

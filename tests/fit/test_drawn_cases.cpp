@@ -67,11 +67,17 @@ std::vector<std::string> effect_keys(const std::string& effect, const std::vecto
 const std::vector<Hideable>& hideable() {
   static const std::vector<Hideable> effects = {
       {"air_drag_linear", 3.0,
-       [](double s, const Law&) { return effect_keys("air_drag_linear", {{"viscosity", 5e-4 * s}}); }},
+       [](double s, const Law&) {
+         return effect_keys("air_drag_linear", {{"viscosity", 5e-4 * s}});
+       }},
       {"air_drag_quadratic", 3.0,
-       [](double s, const Law&) { return effect_keys("air_drag_quadratic", {{"air_density", 50.0 * s}}); }},
+       [](double s, const Law&) {
+         return effect_keys("air_drag_quadratic", {{"air_density", 50.0 * s}});
+       }},
       {"rolling_resistance", 6.0,
-       [](double s, const Law&) { return effect_keys("rolling_resistance", {{"coefficient", 0.025 * s}}); }},
+       [](double s, const Law&) {
+         return effect_keys("rolling_resistance", {{"coefficient", 0.025 * s}});
+       }},
       // Viscoelastic spheres within the window where e(g) still falls with g (docs/user/fit.md
       // "Viscoelastic spheres: a window"): 1.5e-4 .. 6e-4 s.
       {"velocity_dependent_restitution", 3.0,
@@ -82,9 +88,10 @@ const std::vector<Hideable>& hideable() {
       {"wall_dissipation", 6.0,
        [](double s, const Law& law) {
          const double d = s / 4.0;
-         return effect_keys("wall_dissipation", {{"normal_restitution", law.e + (0.97 - law.e) * d},
-                                                 {"tangential_restitution", law.beta},
-                                                 {"friction_coefficient", (law.walton ? law.mu : 0.5) * (1 - 0.9 * d)}});
+         return effect_keys("wall_dissipation",
+                            {{"normal_restitution", law.e + (0.97 - law.e) * d},
+                             {"tangential_restitution", law.beta},
+                             {"friction_coefficient", (law.walton ? law.mu : 0.5) * (1 - 0.9 * d)}});
        }},
       // g-jitter of a parabolic flight: rms 0.15 s m/s^2 (up to 0.06 g), correlation time 0.05 s.
       {"residual_acceleration", 3.0,
@@ -94,8 +101,8 @@ const std::vector<Hideable>& hideable() {
       // A steady residual field of 1e-3 s g along -z, in which the gas settles.
       {"residual_acceleration", 3.0,
        [](double s, const Law&) {
-         return effect_keys("residual_acceleration",
-                            {{"acceleration", 9.81e-3 * s}, {"correlation_time", std::numeric_limits<double>::infinity()}});
+         return effect_keys("residual_acceleration", {{"acceleration", 9.81e-3 * s},
+                                                      {"correlation_time", std::numeric_limits<double>::infinity()}});
        }},
   };
   return effects;
@@ -229,8 +236,8 @@ Diagnosis fitted(const DrawnCase& c, const char* kind) {
   const MeasuredData data = ensemble(truth, c.data_realizations, 0.01, c.observed_axes);
   FitOptions o;  // the default inner model
   o.progress = std::getenv("ROUGHGAS_HIDDEN_PROGRESS") != nullptr;
-  const Diagnosis d = diagnose(fit_scenario(data, load_scenario(kConfig, joined(c.truth, {"run.realizations=32"}))),
-                               data, o);
+  const Diagnosis d =
+      diagnose(fit_scenario(data, load_scenario(kConfig, joined(c.truth, {"run.realizations=32"}))), data, o);
   std::vector<std::string> hidden = c.hidden, selected = d.selected_effects;
   std::sort(hidden.begin(), hidden.end());
   std::sort(selected.begin(), selected.end());
@@ -238,15 +245,15 @@ Diagnosis fitted(const DrawnCase& c, const char* kind) {
   for (std::size_t i = 0; i < d.candidates.size(); ++i)
     table += fmt::format("  {} BIC {:.1f} rms {:.3f}\n", d.candidate_effects[i], d.candidates[i].bic,
                          d.candidates[i].rms_relative_error);
-  std::printf("drawn: kind=%s seed=%llu hidden=[%s] twin_change=[%s] selected=[%s] verdict=%s rms %.3f -> %.3f\n",
-              kind, static_cast<unsigned long long>(c.seed), fmt::format("{}", fmt::join(c.hidden, ",")).c_str(),
+  std::printf("drawn: kind=%s seed=%llu hidden=[%s] twin_change=[%s] selected=[%s] verdict=%s rms %.3f -> %.3f\n", kind,
+              static_cast<unsigned long long>(c.seed), fmt::format("{}", fmt::join(c.hidden, ",")).c_str(),
               fmt::format("{:.2f}", fmt::join(c.twin_change, ",")).c_str(),
               fmt::format("{}", fmt::join(d.selected_effects, ",")).c_str(), hidden == selected ? "correct" : "wrong",
               d.baseline.rms_relative_error, d.final_fit.rms_relative_error);
-  std::printf("%s", fmt::format("model {}: baseline BIC {:.1f} chi2/dof {:.2f}; final chi2/dof {:.2f}\n{}{}",
-                                 d.baseline.model, d.baseline.bic, d.baseline.chi2_per_dof, d.final_fit.chi2_per_dof,
-                                 table, warnings_text(d))
-                         .c_str());
+  std::printf(
+      "%s", fmt::format("model {}: baseline BIC {:.1f} chi2/dof {:.2f}; final chi2/dof {:.2f}\n{}{}", d.baseline.model,
+                        d.baseline.bic, d.baseline.chi2_per_dof, d.final_fit.chi2_per_dof, table, warnings_text(d))
+                .c_str());
   EXPECT_EQ(d.baseline.model, Model::edmd);
   EXPECT_EQ(selected, hidden) << c.text;
   return d;
@@ -256,7 +263,8 @@ class DrawnControls : public ::testing::TestWithParam<int> {};
 
 TEST_P(DrawnControls, TheDefaultFitSelectsNothing) { fitted(draw_case(fresh_seed(), 0), "control"); }
 
-INSTANTIATE_TEST_SUITE_P(Drawn, DrawnControls, ::testing::Range(0, static_cast<int>(env_number("ROUGHGAS_CONTROLS", 4))));
+INSTANTIATE_TEST_SUITE_P(Drawn, DrawnControls,
+                         ::testing::Range(0, static_cast<int>(env_number("ROUGHGAS_CONTROLS", 4))));
 
 // Every third case hides a pair of effects, the others one.
 class DrawnCases : public ::testing::TestWithParam<int> {};

@@ -138,10 +138,15 @@ class SettledAtmosphere : public ::testing::TestWithParam<Atmosphere> {};
 
 TEST_P(SettledAtmosphere, TemperatureAndCollisionsMatchTheBarometricFace) {
   const double a = GetParam().acceleration, tolerance = GetParam().tolerance;
-  const std::vector<std::string> elastic = {"contact.normal_restitution=1", "contact.tangential=\"constant\"",
-                                            "contact.tangential_restitution=-1", "wall.normal_restitution=1",
-                                            "wall.tangential=\"constant\"", "wall.tangential_restitution=-1",
-                                            "initial.rotational_energy=0", "run.duration=30", "run.samples=31"};
+  const std::vector<std::string> elastic = {"contact.normal_restitution=1",
+                                            "contact.tangential=\"constant\"",
+                                            "contact.tangential_restitution=-1",
+                                            "wall.normal_restitution=1",
+                                            "wall.tangential=\"constant\"",
+                                            "wall.tangential_restitution=-1",
+                                            "initial.rotational_energy=0",
+                                            "run.duration=30",
+                                            "run.samples=31"};
   std::vector<std::string> field = elastic;
   field.push_back(fmt::format("effects.residual_acceleration.acceleration={}", a));
   const std::string config = std::string(ROUGHGAS_SOURCE_DIR) + "/data/scenarios/hidden_effect.toml";
@@ -163,8 +168,8 @@ TEST_P(SettledAtmosphere, TemperatureAndCollisionsMatchTheBarometricFace) {
   const kinetic_theory::BoxModel without(load_scenario(config, elastic));
   const EffectSpec& spec = *s.effect("residual_acceleration");
   auto face = [&](double t) {
-    const TheoryState state{t, 0.0, without.pair_collision_frequency(t), without.wall_collision_frequency(t), 1.0, 1.0,
-                            &s};
+    const TheoryState state{t,   0.0, without.pair_collision_frequency(t), without.wall_collision_frequency(t), 1.0,
+                            1.0, &s};
     return find_effect("residual_acceleration")->theory_rates(spec, state);
   };
   auto potential = [&](double t) {  // U(T) = int_0^T dU/dT' dT' (Simpson)
@@ -199,7 +204,8 @@ TEST_P(SettledAtmosphere, TemperatureAndCollisionsMatchTheBarometricFace) {
   EXPECT_NEAR(walls / walls_face, 1.0, tolerance);
 }
 
-INSTANTIATE_TEST_SUITE_P(SteadyField, SettledAtmosphere, ::testing::Values(Atmosphere{0.08, 0.05}, Atmosphere{0.3, 0.08}),
+INSTANTIATE_TEST_SUITE_P(SteadyField, SettledAtmosphere,
+                         ::testing::Values(Atmosphere{0.08, 0.05}, Atmosphere{0.3, 0.08}),
                          [](const ::testing::TestParamInfo<Atmosphere>& info) {
                            return info.param.acceleration < 0.1 ? std::string("weak") : std::string("strong");
                          });
