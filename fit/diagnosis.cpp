@@ -130,6 +130,19 @@ RejectedEffect rejection(const std::string& effect, const FitResult& with, const
 
 }  // namespace
 
+Separation separation(const FitResult& a, const FitResult& b, double threshold) {
+  Separation out;
+  for (const auto& [observable, za] : a.residual) {
+    const std::vector<double>& zb = b.residual.at(observable);
+    double sum = 0.0;
+    for (std::size_t i = 0; i < za.size(); ++i) sum += (za[i] - zb[i]) * (za[i] - zb[i]);
+    out.chi2 += sum;
+    if (sum > out.observable_chi2) out.observable_chi2 = sum, out.observable = observable;
+  }
+  out.more_data = out.chi2 > 0.0 ? std::max(1.0, threshold / out.chi2) : std::numeric_limits<double>::infinity();
+  return out;
+}
+
 bool fits_better(const FitResult& with, const FitResult& without) {
   const auto [w, wo] = judged(with, without);
   return w.chi2_per_dof < wo.chi2_per_dof && w.rms <= wo.rms;
@@ -158,7 +171,10 @@ std::vector<std::string> candidate_effects(const FitOptions& options) {
 }
 
 // The baseline: the theory from the declared contact law and from a second start (e and mu trade
-// off), the better refined into a particle-model fit where the inner model is one.
+// off), the better refined into a particle-model fit where the inner model is one, from the
+// declared values themselves too where their ensemble fits better than the theory's optimum's
+// (an effect-free drawn control: from the theory's optimum the mapping ended at e = 0.907 against
+// the true 0.874, a fresh ensemble at chi2/dof 2.62, and Newton drag made up the difference).
 FitResult baseline_fit(const Scenario& scenario, const MeasuredData& data, const FitOptions& options) {
   const FitOptions theory = theory_of(options);
   FitResult start = fit_surrogate(scenario, data, {}, theory, nullptr);
@@ -166,7 +182,8 @@ FitResult baseline_fit(const Scenario& scenario, const MeasuredData& data, const
     FitResult second = fit_surrogate(second_contact_start(scenario, options), data, {}, theory, nullptr);
     if (second.chi2 < start.chi2) start = std::move(second);
   }
-  return is_particle_model(options) ? refine(start, scenario.contact, data, {}, options) : start;
+  if (!is_particle_model(options)) return start;
+  return refine(start, scenario.contact, data, {}, options, {{baseline_parameters(scenario, options), "declared values"}});
 }
 
 // A round's candidates ranked against the model without them.
@@ -224,6 +241,8 @@ Ranking rank_candidates(const Search& s, const std::vector<std::string>& candida
       out.tie.effects.push_back(name);
       out.tie.bic.push_back(r.bic);
       out.tie.rms_relative_error.push_back(r.rms_relative_error);
+      out.tie.separations.push_back(separation(*best, r, s.options.significance_bic));
+      out.tie.separations.back().effect = name;
     }
   return out;
 }
@@ -322,11 +341,14 @@ void backward_elimination(Search& s, Diagnosis& d) {
     // Degenerate on these data: the effects kept explain what this one did.
     std::vector<std::string> tied = without;
     tied.push_back(name);
+    Separation apart = separation(s.current, reduced, s.options.significance_bic);
+    apart.effect = name;
     d.ties.push_back({std::move(tied),
                       {reduced.bic, s.current.bic},
                       {reduced.rms_relative_error, s.current.rms_relative_error},
                       s.current.bic,
-                      "elimination"});
+                      "elimination",
+                      {std::move(apart)}});
     s.chosen = without;
     std::erase(d.selected_effects, name);
     s.current = s.particles ? refine(reduced, s.scenario.contact, s.data, s.chosen, s.options) : reduced;

@@ -24,12 +24,29 @@ namespace roughgas::fit {
 // with effects[i] added, the first the one selected. Or in backward "elimination": the last of
 // `effects` was selected but the others explain what it did; bic = {without it, with it}, and
 // reference_bic the model with it.
+// What would tell two tied fits apart: sum over the points of ((a - b)/sigma)^2, the chi2 one
+// fit would lose against data the other describes, overall and in the observable where it is
+// largest. It grows in proportion to the data's realizations, so `more_data` (the selection
+// threshold over `chi2`, where that is above 1) is how many times the realizations it would take
+// to tell them apart at the same record.
+struct Separation {
+  std::string effect;  // the tied effect, against the tie's first
+  double chi2 = 0.0;
+  std::string observable;
+  double observable_chi2 = 0.0;
+  double more_data = 1.0;
+};
+
 struct Tie {
   std::vector<std::string> effects;
   std::vector<double> bic, rms_relative_error;
   double reference_bic = 0.0;
   std::string where;
+  std::vector<Separation> separations;  // the first effect's fit against each other's
 };
+
+// The separation of fits `a` and `b` of the same data (their residuals' difference).
+Separation separation(const FitResult& a, const FitResult& b, double threshold);
 
 // An effect the BIC would have selected but that leaves the fit worse by the measure the user
 // reads (FitResult::verification for particle models, the fit itself for the theory).

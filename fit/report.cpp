@@ -89,11 +89,21 @@ std::string plausibility(const Diagnosis& d) {
 nlohmann::json ties_json(const Diagnosis& d) {
   nlohmann::json j = nlohmann::json::array();
   for (const Tie& t : d.ties)
+  {
+    nlohmann::json apart = nlohmann::json::array();
+    for (const Separation& p : t.separations)
+      apart.push_back({{"effect", p.effect},
+                       {"chi2", p.chi2},
+                       {"observable", p.observable},
+                       {"observable_chi2", p.observable_chi2},
+                       {"more_data", p.more_data}});
     j.push_back({{"effects", t.effects},
                  {"bic", t.bic},
                  {"rms_relative_error", t.rms_relative_error},
                  {"reference_bic", t.reference_bic},
-                 {"where", t.where}});
+                 {"where", t.where},
+                 {"separations", apart}});
+  }
   return j;
 }
 
@@ -160,6 +170,14 @@ std::string warnings_text(const Diagnosis& d) {
           "with it); the data cannot tell them apart\n",
           t.effects.back(), fmt::join(std::vector<std::string>(t.effects.begin(), t.effects.end() - 1), ", "), t.bic[0],
           t.bic[1]);
+    for (const Separation& p : t.separations)
+      out << fmt::format(
+          "  {} against {}: their fits differ by chi2 {:.1f} over the data's sigmas, most in {} ({:.1f}); {}\n",
+          t.effects.front(), p.effect, p.chi2, p.observable, p.observable_chi2,
+          p.more_data > 1.0
+              ? fmt::format("about {:.1f} times the realizations would tell them apart", p.more_data)
+              : std::string("more than the selection threshold, yet they fit the data alike: where they part, "
+                            "the data lie between them"));
   }
   for (const RejectedEffect& r : d.rejected)
     out << fmt::format(

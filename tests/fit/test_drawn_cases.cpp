@@ -251,8 +251,11 @@ Diagnosis fitted(const DrawnCase& c, const char* kind) {
               fmt::format("{}", fmt::join(d.selected_effects, ",")).c_str(), hidden == selected ? "correct" : "wrong",
               d.baseline.rms_relative_error, d.final_fit.rms_relative_error);
   std::printf(
-      "%s", fmt::format("model {}: baseline BIC {:.1f} chi2/dof {:.2f}; final chi2/dof {:.2f}\n{}{}", d.baseline.model,
-                        d.baseline.bic, d.baseline.chi2_per_dof, d.final_fit.chi2_per_dof, table, warnings_text(d))
+      "%s", fmt::format("model {}: baseline BIC {:.1f} chi2/dof {:.2f} (fresh {:.2f}); final chi2/dof {:.2f} (fresh "
+                        "{:.2f})\n{}{}",
+                        d.baseline.model, d.baseline.bic, d.baseline.chi2_per_dof,
+                        d.baseline.verification.chi2_per_dof, d.final_fit.chi2_per_dof,
+                        d.final_fit.verification.chi2_per_dof, table, warnings_text(d))
                 .c_str());
   EXPECT_EQ(d.baseline.model, Model::edmd);
   EXPECT_EQ(selected, hidden) << c.text;
