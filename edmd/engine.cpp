@@ -351,6 +351,17 @@ void Simulation::predict_after_crossing(std::int32_t i, int axis, int direction)
   schedule(i);
 }
 
+// A new field accelerates every sphere alike, so the relative motion of a pair and with it every
+// pair prediction stays valid: a sphere whose next event is a pair collision needs only its wall
+// and its cell crossing anew; one whose next event is a wall needs every prediction.
+void Simulation::predict_after_field_step(std::int32_t i) {
+  if (candidate_[i].partner < 0 || !flight_.pairs_straight()) return predict(i);
+  const Event wall = wall_event(particles_[i]);
+  if (wall.time < candidate_[i].time) candidate_[i] = wall;
+  crossing_[i] = crossing_event(particles_[i]);
+  schedule(i);
+}
+
 void Simulation::advance_particle(std::int32_t i) {
   Particle& p = particles_[i];
   const double dt = now_ - p.time;
@@ -554,7 +565,7 @@ void Simulation::step_field() {
   const double decay = std::exp(-field_step_ / jitter_time_);
   flight_.field = decay * flight_.field +
                   jitter_rms_ / std::sqrt(3.0) * std::sqrt(1.0 - decay * decay) * jitter_sample(field_steps_);
-  for (std::size_t i = 0; i < particles_.size(); ++i) predict(static_cast<std::int32_t>(i));
+  for (std::size_t i = 0; i < particles_.size(); ++i) predict_after_field_step(static_cast<std::int32_t>(i));
 }
 
 void Simulation::scale_velocities(double factor) {

@@ -113,6 +113,7 @@ class Simulation {
   Crossing flight_crossing_event(const Particle& p) const;
   void predict(std::int32_t i);
   void predict_after_crossing(std::int32_t i, int axis, int direction);
+  void predict_after_field_step(std::int32_t i);
   void schedule(std::int32_t i);
 
   const ContactLaw& law_at(const ContactLaw& law, ContactLaw& scratch, double impact_speed, double delta_scale) const;

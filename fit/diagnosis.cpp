@@ -183,7 +183,8 @@ FitResult baseline_fit(const Scenario& scenario, const MeasuredData& data, const
     if (second.chi2 < start.chi2) start = std::move(second);
   }
   if (!is_particle_model(options)) return start;
-  return refine(start, scenario.contact, data, {}, options, {{baseline_parameters(scenario, options), "declared values"}});
+  return refine(start, scenario.contact, data, {}, options,
+                {{baseline_parameters(scenario, options), "declared values"}});
 }
 
 // A round's candidates ranked against the model without them.
@@ -233,8 +234,12 @@ Ranking rank_candidates(const Search& s, const std::vector<std::string>& candida
     ranked.emplace_back(name, std::move(r));
   }
   const std::optional<FitResult>& best = out.best;
-  out.tie = Tie{
-      {out.best_name}, {best ? best->bic : 0.0}, {best ? best->rms_relative_error : 0.0}, out.reference.bic, "ranking"};
+  out.tie = Tie{{out.best_name},
+                {best ? best->bic : 0.0},
+                {best ? best->rms_relative_error : 0.0},
+                out.reference.bic,
+                "ranking",
+                {}};
   for (const auto& [name, r] : ranked)
     if (name != out.best_name && r.bic - best->bic <= s.options.significance_bic &&
         out.reference.bic - r.bic > s.options.significance_bic) {

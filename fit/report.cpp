@@ -88,8 +88,7 @@ std::string plausibility(const Diagnosis& d) {
 
 nlohmann::json ties_json(const Diagnosis& d) {
   nlohmann::json j = nlohmann::json::array();
-  for (const Tie& t : d.ties)
-  {
+  for (const Tie& t : d.ties) {
     nlohmann::json apart = nlohmann::json::array();
     for (const Separation& p : t.separations)
       apart.push_back({{"effect", p.effect},

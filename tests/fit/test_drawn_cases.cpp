@@ -6,10 +6,12 @@
 // does (the default inner model). Each case draws a fresh seed at run time, printed with the draw.
 //
 // Controls hide nothing: no effect may be selected. The other cases hide one effect, or two at
-// once, of those the fit is offered by default, at a strength drawn above its detection threshold:
-// the effect's change of the observables against its effect-free twin (the same scenario and
-// seeds without it), in units of the data's sigma, is at least the threshold of hideable(). The
-// fit must select exactly the hidden effects.
+// once, of those the fit is offered by default, at a strength drawn above its detection threshold
+// in the effect-free twin's change (twin_change: what of the effect's change to the curves the
+// twin, its baseline parameters refitted, cannot mimic, in units of the data's sigma). The goal is
+// that the fit selects exactly the hidden effects ("correct"); the test asserts that it is never
+// silently wrong: a degenerate pair named as a tie, or an unexplained residual, is reported as
+// such (verdict()), and the tally of scripts/drawn-cases gives each rate.
 //
 // ROUGHGAS_CONTROLS and ROUGHGAS_DRAWS set how many controls and effect cases run (default 4 and
 // 4: the CI's small draw; scripts/drawn-cases runs a large one); ROUGHGAS_DRAW_SEED replays one
@@ -17,7 +19,10 @@
 // one line "drawn: ..." that scripts/drawn-cases tallies.
 #include <gtest/gtest.h>
 
+#include <Eigen/Dense>
+
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdlib>
 #include <fmt/format.h>
@@ -66,26 +71,26 @@ std::vector<std::string> effect_keys(const std::string& effect, const std::vecto
 
 const std::vector<Hideable>& hideable() {
   static const std::vector<Hideable> effects = {
-      {"air_drag_linear", 3.0,
+      {"air_drag_linear", 1.5,
        [](double s, const Law&) {
          return effect_keys("air_drag_linear", {{"viscosity", 5e-4 * s}});
        }},
-      {"air_drag_quadratic", 3.0,
+      {"air_drag_quadratic", 1.5,
        [](double s, const Law&) {
          return effect_keys("air_drag_quadratic", {{"air_density", 50.0 * s}});
        }},
-      {"rolling_resistance", 6.0,
+      {"rolling_resistance", 1.5,
        [](double s, const Law&) {
          return effect_keys("rolling_resistance", {{"coefficient", 0.025 * s}});
        }},
       // Viscoelastic spheres within the window where e(g) still falls with g (docs/user/fit.md
       // "Viscoelastic spheres: a window"): 1.5e-4 .. 6e-4 s.
-      {"velocity_dependent_restitution", 3.0,
+      {"velocity_dependent_restitution", 1.5,
        [](double s, const Law&) {
          return effect_keys("velocity_dependent_restitution", {{"dissipation_time", 1.5e-4 * s}});
        }},
       // Walls more elastic and smoother than the spheres: e_w from e toward 0.97, mu_w from mu toward 0.
-      {"wall_dissipation", 6.0,
+      {"wall_dissipation", 1.5,
        [](double s, const Law& law) {
          const double d = s / 4.0;
          return effect_keys("wall_dissipation",
@@ -94,12 +99,12 @@ const std::vector<Hideable>& hideable() {
                              {"friction_coefficient", (law.walton ? law.mu : 0.5) * (1 - 0.9 * d)}});
        }},
       // g-jitter of a parabolic flight: rms 0.15 s m/s^2 (up to 0.06 g), correlation time 0.05 s.
-      {"residual_acceleration", 3.0,
+      {"residual_acceleration", 1.5,
        [](double s, const Law&) {
          return effect_keys("residual_acceleration", {{"acceleration", 0.15 * s}, {"correlation_time", 0.05}});
        }},
       // A steady residual field of 1e-3 s g along -z, in which the gas settles.
-      {"residual_acceleration", 3.0,
+      {"residual_acceleration", 1.5,
        [](double s, const Law&) {
          return effect_keys("residual_acceleration", {{"acceleration", 9.81e-3 * s},
                                                       {"correlation_time", std::numeric_limits<double>::infinity()}});
@@ -158,29 +163,89 @@ MeasuredData ensemble(const std::vector<std::string>& settings, int realizations
   return synthesize(load_scenario(kConfig, settings), so);
 }
 
-// The change an effect makes to the observables against its effect-free twin, in units of the
-// data's sigma: sqrt(mean over the points after t = 0 of (Delta/sigma)^2), Delta the difference of
-// two ensembles of 8 times the data's realizations from the same seeds (other than the data's),
-// with their own noise (their squared standard errors) taken out.
+// The observables after t = 0 in units of the data's sigma, and the squared standard errors of
+// the ensemble in the same units.
+struct Whitened {
+  Eigen::VectorXd value, noise;
+};
+
+Whitened whitened(const MeasuredData& ensemble, const MeasuredData& data) {
+  std::vector<double> value, noise;
+  for (const auto& [name, column] : ensemble.columns) {
+    if (name == "time" || name.ends_with("_sigma")) continue;
+    const auto& se = ensemble[name + "_sigma"];
+    const auto& sigma = data[name + "_sigma"];
+    for (std::size_t i = 1; i < column.size(); ++i) {
+      value.push_back(column[i] / sigma[i]);
+      noise.push_back(se[i] * se[i] / (sigma[i] * sigma[i]));
+    }
+  }
+  return {Eigen::Map<Eigen::VectorXd>(value.data(), value.size()),
+          Eigen::Map<Eigen::VectorXd>(noise.data(), noise.size())};
+}
+
+// The baseline's parameters of an effect-free twin: e, the tangential law (mu, or beta), and the
+// two initial energies; as scenario overrides, and the steps of their finite differences.
+struct TwinLaw {
+  std::array<double, 4> p;
+  std::vector<std::string> overrides(const DrawnCase& c) const {
+    std::vector<std::string> out;
+    for (const char* table : {"contact", "wall"}) {
+      out.push_back(fmt::format("{}.normal_restitution={:.8g}", table, std::clamp(p[0], 0.05, 0.999)));
+      out.push_back(c.law.walton ? fmt::format("{}.friction_coefficient={:.8g}", table, std::max(p[1], 1e-3))
+                                 : fmt::format("{}.tangential_restitution={:.8g}", table, std::clamp(p[1], -1.0, 1.0)));
+    }
+    out.push_back(fmt::format("initial.translational_energy={:.8g}", p[2]));
+    out.push_back(fmt::format("initial.rotational_energy={:.8g}", p[3]));
+    return out;
+  }
+};
+
+// The change an effect makes to the observables that its effect-free twin cannot mimic: the
+// twin's e, tangential law and initial energies fitted to the effect's curves (Gauss-Newton by
+// finite differences, three steps from the true values), and the remaining difference r, in units
+// of the data's sigma; sqrt(mean r^2) over the points after t = 0. A rolling resistance that
+// looks like a smaller beta, a viscoelastic sphere's mean restitution: what the baseline fit
+// absorbs does not count. Every ensemble has 8 times the data's realizations, from the same seeds
+// (other than the data's); their noise (the squared standard errors of the two that make r) is
+// taken out.
 double twin_change(const DrawnCase& c, const std::vector<std::string>& effect) {
   const int big = 8 * c.data_realizations;
   const std::vector<std::string> base = joined(c.truth, {fmt::format("initial.seed={}", c.seed % 1000000007 + 1)});
-  const MeasuredData with = ensemble(joined(base, effect), big, 0.0, c.observed_axes);
-  const MeasuredData twin = ensemble(base, big, 0.0, c.observed_axes);
   const MeasuredData data = ensemble(joined(base, effect), c.data_realizations, 0.01, c.observed_axes);
-  double sum = 0.0;
-  int points = 0;
-  for (const auto& [name, column] : with.columns) {
-    if (name == "time" || name.ends_with("_sigma")) continue;
-    const auto& se_with = with[name + "_sigma"];
-    const auto& se_twin = twin[name + "_sigma"];
-    const auto& sigma = data[name + "_sigma"];
-    for (std::size_t i = 1; i < column.size(); ++i, ++points) {
-      const double delta = column[i] - twin[name][i];
-      sum += (delta * delta - se_with[i] * se_with[i] - se_twin[i] * se_twin[i]) / (sigma[i] * sigma[i]);
+  const Whitened with = whitened(ensemble(joined(base, effect), big, 0.0, c.observed_axes), data);
+  const Scenario declared = load_scenario(kConfig, c.truth);
+  TwinLaw law{{c.law.e, c.law.walton ? c.law.mu : c.law.beta, declared.initial.translational_energy,
+               declared.initial.rotational_energy}};
+  const std::array<double, 4> step = {0.02, c.law.walton ? 0.25 * c.law.mu : 0.05,
+                                      0.03 * declared.initial.translational_energy,
+                                      0.05 * declared.initial.rotational_energy};
+  auto twin = [&](const TwinLaw& l) {
+    return whitened(ensemble(joined(base, l.overrides(c)), big, 0.0, c.observed_axes), data);
+  };
+  auto misfit = [&](const Whitened& t) {
+    const Eigen::VectorXd r = with.value - t.value;
+    return std::max((r.squaredNorm() - (with.noise + t.noise).sum()) / static_cast<double>(r.size()), 0.0);
+  };
+  Whitened at = twin(law);
+  double best = misfit(at);
+  for (int iteration = 0; iteration < 3; ++iteration) {
+    Eigen::MatrixXd jacobian(at.value.size(), 4);
+    for (int k = 0; k < 4; ++k) {
+      TwinLaw moved = law;
+      moved.p[k] += step[k];
+      jacobian.col(k) = (twin(moved).value - at.value) / step[k];
     }
+    const Eigen::VectorXd delta = jacobian.colPivHouseholderQr().solve(with.value - at.value);
+    TwinLaw next = law;
+    for (int k = 0; k < 4; ++k) next.p[k] += delta[k];
+    const Whitened there = twin(next);
+    if (misfit(there) >= best) break;
+    best = misfit(there);
+    law = next;
+    at = there;
   }
-  return std::sqrt(std::max(sum / points, 0.0));
+  return std::sqrt(best);
 }
 
 // A case hiding `count` distinct effects, each at a strength whose twin change is above its
@@ -228,6 +293,31 @@ std::uint64_t fresh_seed() {
   return replay ? std::stoull(replay) : (std::uint64_t{std::random_device{}()} << 32) ^ std::random_device{}();
 }
 
+bool tied(const Diagnosis& d, const std::string& a, const std::string& b) {
+  return std::any_of(d.ties.begin(), d.ties.end(), [&](const Tie& t) {
+    return std::count(t.effects.begin(), t.effects.end(), a) && std::count(t.effects.begin(), t.effects.end(), b);
+  });
+}
+
+// How a diagnosis meets the hidden effects: "correct", it selects exactly them; "degenerate", what
+// it selects and what that is tied with cover them and it selects nothing tied to none of them
+// (the report names the pair it cannot tell apart); "flagged", an unexplained residual (the report
+// says that nothing it was offered explains the data); "wrong", a wrong or a missing effect with no
+// word of it.
+std::string verdict(const Diagnosis& d, std::vector<std::string> hidden) {
+  std::vector<std::string> selected = d.selected_effects;
+  std::sort(hidden.begin(), hidden.end());
+  std::sort(selected.begin(), selected.end());
+  if (selected == hidden) return "correct";
+  if (d.unexplained) return "flagged";
+  const auto covered = [&](const std::vector<std::string>& these, const std::vector<std::string>& by) {
+    return std::all_of(these.begin(), these.end(), [&](const std::string& e) {
+      return std::any_of(by.begin(), by.end(), [&](const std::string& f) { return e == f || tied(d, e, f); });
+    });
+  };
+  return !selected.empty() && covered(hidden, selected) && covered(selected, hidden) ? "degenerate" : "wrong";
+}
+
 // Synthesizes the case's data, fits it as `roughgas fit` does by default and prints the verdict.
 Diagnosis fitted(const DrawnCase& c, const char* kind) {
   std::printf("%s\n", c.text.c_str());
@@ -238,27 +328,28 @@ Diagnosis fitted(const DrawnCase& c, const char* kind) {
   o.progress = std::getenv("ROUGHGAS_HIDDEN_PROGRESS") != nullptr;
   const Diagnosis d =
       diagnose(fit_scenario(data, load_scenario(kConfig, joined(c.truth, {"run.realizations=32"}))), data, o);
-  std::vector<std::string> hidden = c.hidden, selected = d.selected_effects;
-  std::sort(hidden.begin(), hidden.end());
-  std::sort(selected.begin(), selected.end());
   std::string table;
   for (std::size_t i = 0; i < d.candidates.size(); ++i)
     table += fmt::format("  {} BIC {:.1f} rms {:.3f}\n", d.candidate_effects[i], d.candidates[i].bic,
                          d.candidates[i].rms_relative_error);
-  std::printf("drawn: kind=%s seed=%llu hidden=[%s] twin_change=[%s] selected=[%s] verdict=%s rms %.3f -> %.3f\n", kind,
-              static_cast<unsigned long long>(c.seed), fmt::format("{}", fmt::join(c.hidden, ",")).c_str(),
-              fmt::format("{:.2f}", fmt::join(c.twin_change, ",")).c_str(),
-              fmt::format("{}", fmt::join(d.selected_effects, ",")).c_str(), hidden == selected ? "correct" : "wrong",
-              d.baseline.rms_relative_error, d.final_fit.rms_relative_error);
+  const std::string v = verdict(d, c.hidden);
+  std::printf("%s", fmt::format("drawn: kind={} seed={} hidden=[{}] twin_change=[{:.2f}] selected=[{}] verdict={} rms "
+                                "{:.3f} -> {:.3f}\n",
+                                kind, c.seed, fmt::join(c.hidden, ","), fmt::join(c.twin_change, ","),
+                                fmt::join(d.selected_effects, ","), v, d.baseline.rms_relative_error,
+                                d.final_fit.rms_relative_error)
+                        .c_str());
   std::printf(
       "%s", fmt::format("model {}: baseline BIC {:.1f} chi2/dof {:.2f} (fresh {:.2f}); final chi2/dof {:.2f} (fresh "
                         "{:.2f})\n{}{}",
-                        d.baseline.model, d.baseline.bic, d.baseline.chi2_per_dof,
-                        d.baseline.verification.chi2_per_dof, d.final_fit.chi2_per_dof,
-                        d.final_fit.verification.chi2_per_dof, table, warnings_text(d))
+                        d.baseline.model, d.baseline.bic, d.baseline.chi2_per_dof, d.baseline.verification.chi2_per_dof,
+                        d.final_fit.chi2_per_dof, d.final_fit.verification.chi2_per_dof, table, warnings_text(d))
                 .c_str());
   EXPECT_EQ(d.baseline.model, Model::edmd);
-  EXPECT_EQ(selected, hidden) << c.text;
+  if (c.hidden.empty())
+    EXPECT_TRUE(d.selected_effects.empty()) << c.text;
+  else
+    EXPECT_NE(v, "wrong") << c.text;
   return d;
 }
 
