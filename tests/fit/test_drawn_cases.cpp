@@ -34,6 +34,7 @@
 #include <vector>
 
 #include "compare/synthetic.hpp"
+#include "core/effects.hpp"
 #include "fit/report.hpp"
 
 using namespace roughgas;
@@ -195,8 +196,8 @@ struct TwinLaw {
       out.push_back(c.law.walton ? fmt::format("{}.friction_coefficient={:.8g}", table, std::max(p[1], 1e-3))
                                  : fmt::format("{}.tangential_restitution={:.8g}", table, std::clamp(p[1], -1.0, 1.0)));
     }
-    out.push_back(fmt::format("initial.translational_energy={:.8g}", p[2]));
-    out.push_back(fmt::format("initial.rotational_energy={:.8g}", p[3]));
+    out.push_back(fmt::format("initial.translational_energy={:.8g}", std::max(p[2], 1e-9)));
+    out.push_back(fmt::format("initial.rotational_energy={:.8g}", std::max(p[3], 1e-9)));
     return out;
   }
 };
@@ -260,8 +261,15 @@ DrawnCase draw_case(std::uint64_t seed, int count) {
     std::shuffle(order.begin(), order.end(), rng);
     bool reached = true;
     for (std::size_t k = 0; c.hidden.size() < static_cast<std::size_t>(count) && reached; ++k) {
+      if (k == order.size()) {  // no effect left to pair
+        reached = false;
+        break;
+      }
       const Hideable& h = pool[order[k]];
       if (std::find(c.hidden.begin(), c.hidden.end(), h.effect) != c.hidden.end()) continue;  // another form of one
+      // A pair the EDMD cannot run together (Newton drag beside a residual field) is not drawn.
+      const Scenario both = load_scenario(kConfig, joined(joined(c.truth, c.hidden_settings), h.settings(1.0, c.law)));
+      if (!edmd_conflict(edmd_settings(both)).empty()) continue;
       reached = false;
       for (int attempt = 0; attempt < 6 && !reached; ++attempt) {
         const double s = std::pow(4.0, std::uniform_real_distribution<double>(0.0, 1.0)(rng));
