@@ -204,12 +204,11 @@ struct TwinLaw {
 
 // The change an effect makes to the observables that its effect-free twin cannot mimic: the
 // twin's e, tangential law and initial energies fitted to the effect's curves (Gauss-Newton by
-// finite differences, three steps from the true values), and the remaining difference r, in units
-// of the data's sigma; sqrt(mean r^2) over the points after t = 0. A rolling resistance that
-// looks like a smaller beta, a viscoelastic sphere's mean restitution: what the baseline fit
-// absorbs does not count. Every ensemble has 8 times the data's realizations, from the same seeds
-// (other than the data's); their noise (the squared standard errors of the two that make r) is
-// taken out.
+// finite differences, four steps from the true values, each halved until it helps), and the remaining difference r, in
+// units of the data's sigma; sqrt(mean r^2) over the points after t = 0. A rolling resistance that looks like a smaller
+// beta, a viscoelastic sphere's mean restitution: what the baseline fit absorbs does not count. Every ensemble has 8
+// times the data's realizations, from the same seeds (other than the data's); their noise (the squared standard errors
+// of the two that make r) is taken out.
 double twin_change(const DrawnCase& c, const std::vector<std::string>& effect) {
   const int big = 8 * c.data_realizations;
   const std::vector<std::string> base = joined(c.truth, {fmt::format("initial.seed={}", c.seed % 1000000007 + 1)});
@@ -230,7 +229,7 @@ double twin_change(const DrawnCase& c, const std::vector<std::string>& effect) {
   };
   Whitened at = twin(law);
   double best = misfit(at);
-  for (int iteration = 0; iteration < 3; ++iteration) {
+  for (int iteration = 0; iteration < 4; ++iteration) {
     Eigen::MatrixXd jacobian(at.value.size(), 4);
     for (int k = 0; k < 4; ++k) {
       TwinLaw moved = law;
@@ -238,13 +237,18 @@ double twin_change(const DrawnCase& c, const std::vector<std::string>& effect) {
       jacobian.col(k) = (twin(moved).value - at.value) / step[k];
     }
     const Eigen::VectorXd delta = jacobian.colPivHouseholderQr().solve(with.value - at.value);
-    TwinLaw next = law;
-    for (int k = 0; k < 4; ++k) next.p[k] += delta[k];
-    const Whitened there = twin(next);
-    if (misfit(there) >= best) break;
-    best = misfit(there);
-    law = next;
-    at = there;
+    bool improved = false;
+    for (double length = 1.0; length >= 0.125 && !improved; length /= 2) {  // the step halved until it helps
+      TwinLaw next = law;
+      for (int k = 0; k < 4; ++k) next.p[k] += length * delta[k];
+      const Whitened there = twin(next);
+      if (misfit(there) >= best) continue;
+      best = misfit(there);
+      law = next;
+      at = there;
+      improved = true;
+    }
+    if (!improved) break;
   }
   return std::sqrt(best);
 }
