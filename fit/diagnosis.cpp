@@ -193,6 +193,8 @@ struct Ranking {
   std::optional<FitResult> best;
   std::string best_name;
   Tie tie;  // the candidates as good as the best within the threshold, each significant on its own
+  std::optional<FitResult> second;  // the next best, and its effect
+  std::string second_name;
 };
 
 // For a particle model the candidates are fitted on the current correction (each effect by its
@@ -228,8 +230,11 @@ Ranking rank_candidates(const Search& s, const std::vector<std::string>& candida
       d.candidate_effects.push_back(name);
     }
     if (!out.best || r.bic < out.best->bic) {
-      out.best = r;
-      out.best_name = name;
+      out.second = std::exchange(out.best, r);
+      out.second_name = std::exchange(out.best_name, name);
+    } else if (!out.second || r.bic < out.second->bic) {
+      out.second = r;
+      out.second_name = name;
     }
     ranked.emplace_back(name, std::move(r));
   }
@@ -297,6 +302,39 @@ bool refined_winner_significant(const Search& s, Ranking& r) {
          strength_significant(*r.best, r.best_name, s.data, s.options);
 }
 
+// A winner whose refinement leaves a poor fit (chi2/dof above kUnexplainedChi2) was ranked on the
+// correction of a model far from the data, where the theory's faces of two sinks can swap places:
+// the runner-up is refined too and kept where it is significant and fits better (Newton drag
+// hidden in drawn EDMD data, baseline at chi2/dof 143: rolling resistance ranked first by 53 in
+// BIC and refined to 11.7, an unexplained residual). A tie naming both then names the kept first.
+Ranking better_refined_runner_up(const Search& s, Ranking r) {
+  if (!r.second || r.best->chi2_per_dof <= kUnexplainedChi2) return r;
+  Ranking other = r;
+  other.best = std::move(other.second);
+  other.best_name = other.second_name;
+  if (s.options.progress)
+    fmt::print(stderr, "  {} refined to chi2/dof {:.2f}: the runner-up {} refined too\n", r.best_name,
+               r.best->chi2_per_dof, other.best_name);
+  if (!refined_winner_significant(s, other) || !fits_better(*other.best, *r.best)) return r;
+  // The tie as the pair of the two (their separation is symmetric), or none where they were not tied.
+  Tie& t = other.tie;
+  const auto it = std::find(t.effects.begin(), t.effects.end(), other.best_name);
+  if (it == t.effects.end()) {
+    t = Tie{{other.best_name}, {t.bic[0]}, {t.rms_relative_error[0]}, t.reference_bic, t.where, {}};
+    return other;
+  }
+  const auto k = static_cast<std::size_t>(it - t.effects.begin());
+  Separation apart = t.separations[k - 1];
+  apart.effect = r.best_name;
+  t = Tie{{other.best_name, r.best_name},
+          {t.bic[k], t.bic[0]},
+          {t.rms_relative_error[k], t.rms_relative_error[0]},
+          t.reference_bic,
+          t.where,
+          {apart}};
+  return other;
+}
+
 // One round of forward selection; whether an effect was added and the residual still has
 // structure (the search goes on).
 bool selection_round(Search& s, const std::vector<std::string>& candidates, int round, Diagnosis& d) {
@@ -306,6 +344,7 @@ bool selection_round(Search& s, const std::vector<std::string>& candidates, int 
       !strength_significant(*r.best, r.best_name, s.data, s.options))
     return false;
   if (s.particles && !refined_winner_significant(s, r)) return false;
+  if (s.particles) r = better_refined_runner_up(s, std::move(r));
   // Never what leaves the fit worse than the model without it: the BIC of a particle model is
   // judged on a shared correction, and what the user reads is a fresh ensemble (viscoelastic
   // spheres selected beside a hidden rolling resistance took chi2/dof 0.49 -> 0.88).

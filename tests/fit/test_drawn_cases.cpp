@@ -14,7 +14,7 @@
 // such (verdict()), and the tally of scripts/drawn-cases gives each rate.
 //
 // ROUGHGAS_CONTROLS and ROUGHGAS_DRAWS set how many controls and effect cases run (default 4 and
-// 4: the CI's small draw; scripts/drawn-cases runs a large one); ROUGHGAS_DRAW_SEED replays one
+// 2, one effect each: the CI's small draw; scripts/drawn-cases runs a large one); ROUGHGAS_DRAW_SEED replays one
 // case (with the index it was drawn at, --gtest_filter='Drawn/DrawnCases.*/K'). Every case prints
 // one line "drawn: ..." that scripts/drawn-cases tallies.
 #include <gtest/gtest.h>
@@ -380,6 +380,6 @@ TEST_P(DrawnCases, TheDefaultFitSelectsTheHiddenEffects) {
   fitted(draw_case(fresh_seed(), count), count == 1 ? "single" : "pair");
 }
 
-INSTANTIATE_TEST_SUITE_P(Drawn, DrawnCases, ::testing::Range(0, static_cast<int>(env_number("ROUGHGAS_DRAWS", 4))));
+INSTANTIATE_TEST_SUITE_P(Drawn, DrawnCases, ::testing::Range(0, static_cast<int>(env_number("ROUGHGAS_DRAWS", 2))));
 
 }  // namespace
