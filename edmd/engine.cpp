@@ -66,9 +66,10 @@ Simulation::Simulation(const Scenario& s, std::uint64_t seed)
     if (std::isinf(jitter_time_)) {
       flight_.field = Eigen::Vector3d(0.0, 0.0, -jitter_rms_);  // a steady residual field along -z (the drop axis)
     } else {
-      // Steps of a tenth of the correlation time: the held field's zero-frequency power, which
-      // heats a confined gas, is the continuous process's to (1 + (step/t_j)^2/12).
-      field_step_ = 0.1 * jitter_time_;
+      // Steps of a quarter of the correlation time: the held field's zero-frequency power, which
+      // heats a confined gas, is the continuous process's times coth(h/2t_j) h/2t_j = 1 + (h/t_j)^2/12
+      // (the sum of the sampled autocorrelation e^(-|n|h/t_j) over lags), 0.5 % above it.
+      field_step_ = 0.25 * jitter_time_;
       flight_.field = jitter_rms_ / std::sqrt(3.0) * jitter_sample(0);
     }
   }

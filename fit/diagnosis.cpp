@@ -213,6 +213,8 @@ Ranking rank_candidates(const Search& s, const std::vector<std::string>& candida
                   : s.current,
               std::nullopt,
               {},
+              {},
+              std::nullopt,
               {}};
   std::vector<std::pair<std::string, FitResult>> ranked;
   for (const auto& name : candidates) {
@@ -308,13 +310,13 @@ bool refined_winner_significant(const Search& s, Ranking& r) {
 // hidden in drawn EDMD data, baseline at chi2/dof 143: rolling resistance ranked first by 53 in
 // BIC and refined to 11.7, an unexplained residual). A tie naming both then names the kept first.
 Ranking better_refined_runner_up(const Search& s, Ranking r) {
-  if (!r.second || r.best->chi2_per_dof <= kUnexplainedChi2) return r;
+  if (!r.second || verified_chi2_per_dof(*r.best) <= kUnexplainedChi2) return r;
   Ranking other = r;
   other.best = std::move(other.second);
   other.best_name = other.second_name;
   if (s.options.progress)
     fmt::print(stderr, "  {} refined to chi2/dof {:.2f}: the runner-up {} refined too\n", r.best_name,
-               r.best->chi2_per_dof, other.best_name);
+               verified_chi2_per_dof(*r.best), other.best_name);
   if (!refined_winner_significant(s, other) || !fits_better(*other.best, *r.best)) return r;
   // The tie as the pair of the two (their separation is symmetric), or none where they were not tied.
   Tie& t = other.tie;

@@ -37,6 +37,15 @@ struct FitResult {
   Verification verification;                              // particle models
 };
 
+// A particle-model fit's chi2/dof for the verdict that nothing explains the data: the mean of its
+// own ensemble's and the fresh one's. The own ensemble's is low where the fitted parameters took up
+// its seeds' noise (a drawn walls-of-their-own case: 2.26, and 6.02 on fresh seeds at the same
+// parameters); the fresh one's alone carries a whole ensemble's correlated noise (correct drawn
+// fits at 0.40 read 3.12 there). The theory's is its own.
+inline double verified_chi2_per_dof(const FitResult& r) {
+  return r.verification.done ? 0.5 * (r.chi2_per_dof + r.verification.chi2_per_dof) : r.chi2_per_dof;
+}
+
 // What a fit minimizes: the weighted chi2 z.z, or the generalized one z^T S^{-1} z (Aitken's
 // estimator), the BIC's own measure, where a particle model's noise correlation is known.
 enum class Estimator { weighted, generalized };

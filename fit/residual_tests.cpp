@@ -58,8 +58,8 @@ ResidualStructure structure_of(const std::string& name, const std::vector<double
 }
 
 std::optional<UnexplainedResidual> unexplained_residual(const FitResult& r, const MeasuredData& data) {
-  if (!(r.chi2_per_dof > kUnexplainedChi2)) return std::nullopt;
-  UnexplainedResidual u{r.chi2_per_dof, {}};
+  if (!(verified_chi2_per_dof(r) > kUnexplainedChi2)) return std::nullopt;
+  UnexplainedResidual u{verified_chi2_per_dof(r), {}};
   const std::vector<double>& time = data.time();
   for (const ResidualStructure& s : r.structure) {
     if (!s.systematic) continue;

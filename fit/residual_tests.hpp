@@ -37,12 +37,12 @@ struct ObservableExcess {
   int window_points = 0;
 };
 struct UnexplainedResidual {
-  double chi2_per_dof = 0.0;  // of the final fit
+  double chi2_per_dof = 0.0;  // of the final fit (verified_chi2_per_dof)
   std::vector<ObservableExcess> observables;
 };
 
 // The final fit's systematic residual, where it has one (a residual test fails) at chi2/dof above
-// kUnexplainedChi2: nothing in the library explains the data.
+// kUnexplainedChi2 (verified_chi2_per_dof): nothing in the library explains the data.
 constexpr double kUnexplainedChi2 = 3.0;
 std::optional<UnexplainedResidual> unexplained_residual(const FitResult& r, const MeasuredData& data);
 

@@ -197,7 +197,7 @@ EffectInfo residual_acceleration_effect() {
       "stream_dissipation; observed E_T = 3 T_t/2 + sum E_i; a steady field: the isothermal atmosphere's "
       "potential energy released as it cools, collisions raised by its density contrast",
       "uniform body force m a(t) (steady along -z, or an Ornstein-Uhlenbeck jitter)",
-      "exact parabolic free flight in a(t), held over steps of t_j/10 of the Ornstein-Uhlenbeck jitter"};
+      "exact parabolic free flight in a(t), held over steps of t_j/4 of the Ornstein-Uhlenbeck jitter"};
   info.dem_setup = dem_setup;
   info.edmd_setup = edmd_setup;
   // A closure of the theory's flow states: the particle models resolve the streaming layer.

@@ -5,13 +5,12 @@
 // scenario declares the true law and the fit runs as `roughgas fit --data FILE --config SCENARIO`
 // does (the default inner model). Each case draws a fresh seed at run time, printed with the draw.
 //
-// Controls hide nothing: no effect may be selected. The other cases hide one effect, or two at
-// once, of those the fit is offered by default, at a strength drawn above its detection threshold
-// in the effect-free twin's change (twin_change: what of the effect's change to the curves the
-// twin, its baseline parameters refitted, cannot mimic, in units of the data's sigma). The goal is
-// that the fit selects exactly the hidden effects ("correct"); the test asserts that it is never
-// silently wrong: a degenerate pair named as a tie, or an unexplained residual, is reported as
-// such (verdict()), and the tally of scripts/drawn-cases gives each rate.
+// Controls hide nothing: no effect may be selected, nor an unexplained residual reported. The other cases hide one
+// effect, or two at once, of those the fit is offered by default, at a strength drawn above its detection threshold in
+// the effect-free twin's change (twin_change: what of the effect's change to the curves the twin, its baseline
+// parameters refitted, cannot mimic, in units of the data's sigma). The goal is that the fit selects exactly the hidden
+// effects ("correct"); the test asserts that it is never silently wrong: a degenerate pair named as a tie, or an
+// unexplained residual, is reported as such (verdict()), and the tally of scripts/drawn-cases gives each rate.
 //
 // ROUGHGAS_CONTROLS and ROUGHGAS_DRAWS set how many controls and effect cases run (default 4 and
 // 2, one effect each: the CI's small draw; scripts/drawn-cases runs a large one); ROUGHGAS_DRAW_SEED replays one
@@ -311,16 +310,16 @@ bool tied(const Diagnosis& d, const std::string& a, const std::string& b) {
   });
 }
 
-// How a diagnosis meets the hidden effects: "correct", it selects exactly them; "degenerate", what
-// it selects and what that is tied with cover them and it selects nothing tied to none of them
-// (the report names the pair it cannot tell apart); "flagged", an unexplained residual (the report
-// says that nothing it was offered explains the data); "wrong", a wrong or a missing effect with no
-// word of it.
+// How a diagnosis meets the hidden effects: "correct", it selects exactly them (on a control,
+// nothing, and it finds nothing unexplained); "degenerate", what it selects and what that is tied
+// with cover them and it selects nothing tied to none of them (the report names the pair it cannot
+// tell apart); "flagged", an unexplained residual (the report says that nothing it was offered
+// explains the data); "wrong", a wrong or a missing effect with no word of it.
 std::string verdict(const Diagnosis& d, std::vector<std::string> hidden) {
   std::vector<std::string> selected = d.selected_effects;
   std::sort(hidden.begin(), hidden.end());
   std::sort(selected.begin(), selected.end());
-  if (selected == hidden) return "correct";
+  if (selected == hidden && !(hidden.empty() && d.unexplained)) return "correct";
   if (d.unexplained) return "flagged";
   const auto covered = [&](const std::vector<std::string>& these, const std::vector<std::string>& by) {
     return std::all_of(these.begin(), these.end(), [&](const std::string& e) {
@@ -359,7 +358,7 @@ Diagnosis fitted(const DrawnCase& c, const char* kind) {
                 .c_str());
   EXPECT_EQ(d.baseline.model, Model::edmd);
   if (c.hidden.empty())
-    EXPECT_TRUE(d.selected_effects.empty()) << c.text;
+    EXPECT_EQ(v, "correct") << c.text;
   else
     EXPECT_NE(v, "wrong") << c.text;
   return d;
