@@ -23,6 +23,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <cstdio>
 #include <cstdlib>
 #include <fmt/format.h>
 #include <fmt/ranges.h>
@@ -332,6 +333,7 @@ std::string verdict(const Diagnosis& d, std::vector<std::string> hidden) {
 // Synthesizes the case's data, fits it as `roughgas fit` does by default and prints the verdict.
 Diagnosis fitted(const DrawnCase& c, const char* kind) {
   std::printf("%s\n", c.text.c_str());
+  std::fflush(stdout);  // a case that runs long is named in the log while it runs
   const std::vector<std::string> truth =
       joined(joined(c.truth, c.hidden_settings), {fmt::format("initial.seed={}", c.seed % 1000000007)});
   const MeasuredData data = ensemble(truth, c.data_realizations, 0.01, c.observed_axes);
