@@ -10,6 +10,7 @@ endforeach()
 file(CONFIGURE OUTPUT ${PROJECT_BINARY_DIR}/generated/core/contact/all_submodels.hpp CONTENT "${submodel_includes}")
 add_library(roughgas_core
   scenario.cpp
+  drive.cpp
   schema.cpp
   initial_state.cpp
   observables.cpp

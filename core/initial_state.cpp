@@ -8,6 +8,7 @@
 #include <random>
 
 #include "core/cell_grid.hpp"
+#include "core/drive.hpp"
 #include "core/error.hpp"
 
 namespace roughgas {
@@ -35,6 +36,12 @@ Region centre_region(const Scenario& s) {
   const double margin = r.periodic ? 0.0 : s.particles.radius();
   r.lo = Eigen::Vector3d::Constant(margin);
   r.hi = s.box.size - Eigen::Vector3d::Constant(margin);
+  // Driven walls stand where their motion has them at t = 0 (core/drive.hpp).
+  const std::array<WallMotion, 6> walls = wall_motions(s);
+  for (int a = 0; a < 3; ++a) {
+    r.lo[a] += walls[2 * a].displacement(0.0);
+    r.hi[a] += walls[2 * a + 1].displacement(0.0);
+  }
   return r;
 }
 

@@ -3,6 +3,7 @@
 // parsed from TOML (SI units throughout) and validated. Every model consumes this struct.
 #include <Eigen/Core>
 #include <cstdint>
+#include <limits>
 #include <map>
 #include <memory>
 #include <string>
@@ -103,6 +104,17 @@ struct TheorySpec {
   bool dem_contact_face = false;
 };
 
+// [drive]: walls oscillating along their normals (the wall kinematics: core/drive.hpp).
+struct DriveSpec {
+  std::vector<int> walls;          // driven walls, 2 axis + (1 for the far side): "x-" 0, "x+" 1, ..., "z+" 5
+  double amplitude = 0.0;          // m
+  double frequency = 0.0;          // Hz
+  std::vector<double> phase{0.0};  // rad: one for every driven wall, or one per wall of `walls`
+  double start = 0.0;              // s
+  double end = std::numeric_limits<double>::infinity();  // s
+  bool active() const { return !walls.empty(); }
+};
+
 struct EdmdSpec {
   double collapse_time = -1.0;  // s; TC-model time (Luding & McNamara 1998); < 0: Hertz contact time of [contact]
 };
@@ -122,6 +134,7 @@ struct Scenario {
   DemSpec dem;
   DataSpec data;
   CompareSpec compare;
+  DriveSpec drive;
   std::vector<EffectSpec> effects;
   std::vector<std::string> given_keys;  // dotted keys present in the file or set by --set  // switched on by
                                         // [effects.NAME] tables, parameters resolved

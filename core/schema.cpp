@@ -9,6 +9,7 @@
 #include <utility>
 
 #include "core/contact/composition.hpp"
+#include "core/drive.hpp"
 #include "core/error.hpp"
 #include "core/scenario_reader.hpp"
 
@@ -444,6 +445,107 @@ Table theory_table() {
                    [](Scenario& s) -> bool& { return s.theory.dem_contact_face; })}};
 }
 
+// [drive]: which walls, and their common oscillation (core/drive.hpp).
+Field drive_walls_field() {
+  Field f{{"drive.walls", "array of strings", "", "[]", join_quoted(Keys(kWallNames.begin(), kWallNames.end()), '"'),
+           kParticleModels, false, "the driven walls: x-, x+ (at x = 0 and x = box.size[0]), y-, y+, z-, z+"},
+          "walls"};
+  f.read = [](const Section& t, Scenario& s) {
+    const toml::node* n = t.get("walls");
+    if (!n) return;
+    const auto* a = n->as_array();
+    if (!a) t.wrong_type("walls", *n, "an array of wall names");
+    for (std::size_t k = 0; k < a->size(); ++k) {
+      const auto* name = (*a)[k].as_string();
+      const auto it = name ? std::find(kWallNames.begin(), kWallNames.end(), name->get()) : kWallNames.end();
+      if (it == kWallNames.end())
+        t.ctx->fail("drive.walls", &(*a)[k],
+                    fmt::format("drive.walls[{}] = {} is not a wall: expected one of {}", k, render((*a)[k]),
+                                join_quoted(Keys(kWallNames.begin(), kWallNames.end()), '"')));
+      const int wall = static_cast<int>(it - kWallNames.begin());
+      if (std::find(s.drive.walls.begin(), s.drive.walls.end(), wall) != s.drive.walls.end())
+        t.ctx->fail("drive.walls", &(*a)[k], fmt::format("drive.walls names {} twice", render((*a)[k])));
+      s.drive.walls.push_back(wall);
+    }
+  };
+  f.write = [](toml::table& t, const Scenario& s) {
+    toml::array a;
+    for (int w : s.drive.walls) a.push_back(std::string(kWallNames[static_cast<std::size_t>(w)]));
+    t.insert_or_assign("walls", std::move(a));
+  };
+  return f;
+}
+
+// A number for every driven wall, or an array of one per wall of drive.walls.
+Field drive_phase_field() {
+  Field f{
+      {"drive.phase", "number or array of numbers", "rad", "0", "any number; an array: one per wall of drive.walls",
+       kParticleModels, false, "phase phi of u(t) = A sin(2 pi f (t - start) + phi): one for every wall, or one each"},
+      "phase"};
+  f.read = [](const Section& t, Scenario& s) {
+    const toml::node* n = t.get("phase");
+    if (!n) return;
+    if (n->is_array()) {
+      s.drive.phase = *t.numbers("phase", Range{}, 0, "a number, or an array of numbers (rad)");
+      if (s.drive.phase.size() != s.drive.walls.size())
+        t.ctx->fail("drive.phase", n,
+                    fmt::format("drive.phase = {} has {} elements: expected one per wall of drive.walls ({})",
+                                render(*n), s.drive.phase.size(), s.drive.walls.size()));
+    } else {
+      s.drive.phase = {*t.number("phase", Range{})};
+    }
+  };
+  f.write = [](toml::table& t, const Scenario& s) {
+    if (s.drive.phase.size() == 1) return t.insert_or_assign("phase", s.drive.phase[0]), void();
+    toml::array a;
+    for (double x : s.drive.phase) a.push_back(x);
+    t.insert_or_assign("phase", std::move(a));
+  };
+  return f;
+}
+
+Table drive_table() {
+  Table t{"drive",
+          {drive_walls_field(),
+           number("drive", "amplitude", "m", non_negative(), kParticleModels, "amplitude A of the walls' oscillation",
+                  [](Scenario& s) -> double& { return s.drive.amplitude; }),
+           number("drive", "frequency", "Hz", non_negative(), kParticleModels, "frequency f of the walls' oscillation",
+                  [](Scenario& s) -> double& { return s.drive.frequency; }),
+           drive_phase_field(),
+           number("drive", "start", "s", non_negative(), kParticleModels, "time the drive starts",
+                  [](Scenario& s) -> double& { return s.drive.start; }),
+           number("drive", "end", "s", positive(), kParticleModels,
+                  "time the drive stops (the walls stand where it leaves them); inf: never",
+                  [](Scenario& s) -> double& { return s.drive.end; })}};
+  t.after = [](const Section& sec, Scenario& s) {
+    const DriveSpec& d = s.drive;
+    if (!d.active()) return;
+    if (s.box.boundary == Boundary::periodic)
+      sec.ctx->fail("drive.walls", sec.get("walls"), "drive.walls needs walls: box.boundary is \"periodic\"");
+    for (const auto* key : {"amplitude", "frequency"})
+      if ((key[0] == 'a' ? d.amplitude : d.frequency) <= 0.0)
+        sec.ctx->fail(sec.dotted(key), sec.get(key),
+                      fmt::format("drive.{} = {} with drive.walls given: allowed > 0", key,
+                                  fmt_number(key[0] == 'a' ? d.amplitude : d.frequency)));
+    if (!(d.end > d.start))
+      sec.ctx->fail(
+          "drive.end", sec.get("end"),
+          fmt::format("drive.end = {} must come after drive.start = {}", fmt_number(d.end), fmt_number(d.start)));
+    // The two walls of an axis, both driven towards each other, must leave the spheres room.
+    for (int axis = 0; axis < 3; ++axis) {
+      const auto driven = std::count_if(d.walls.begin(), d.walls.end(), [&](int w) { return w / 2 == axis; });
+      const double room = 0.5 * (s.box.size[axis] - s.particles.diameter);
+      if (static_cast<double>(driven) * d.amplitude >= room)
+        sec.ctx->fail("drive.amplitude", sec.get("amplitude"),
+                      fmt::format("drive.amplitude = {} m on {} wall(s) of axis {} would close the box: allowed "
+                                  "< {} m there (half of box.size[{}] - particles.diameter, over the walls driven)",
+                                  fmt_number(d.amplitude), driven, "xyz"[axis], fmt_number(room / driven), axis));
+    }
+  };
+  t.written_when_empty = false;
+  return t;
+}
+
 Table described(Table t, std::string description) {
   t.description = std::move(description);
   return t;
@@ -470,6 +572,10 @@ const std::vector<Table>& tables() {
     t.push_back(described(output_table(),
                           "What the particle models write beside the sampled observables "
                           "(docs/user/outputs.md)."));
+    t.push_back(described(drive_table(),
+                          "Walls driven along their normals, each at u(t) = A sin(2 pi f (t - start) + phi) over "
+                          "[start, end] and at rest where the drive leaves it before and after (the particle "
+                          "models)."));
     t.push_back(described(edmd_table(), "Settings of the event-driven hard-sphere model."));
     t.push_back(described(dem_table(), "Settings of the soft-sphere model: its time step and its embedded sensors."));
     t.push_back(described(data_table(),

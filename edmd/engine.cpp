@@ -60,6 +60,8 @@ Simulation::Simulation(const Scenario& s, std::uint64_t seed)
   wall_modulus_ =
       effective_modulus(s.contact.youngs_modulus, s.contact.poisson_ratio, s.wall.youngs_modulus, s.wall.poisson_ratio);
   seed_ = seed;
+  wall_motion_ = wall_motions(s);
+  driven_ = s.drive.active();
   if (faces.container_jitter) {
     jitter_rms_ = faces.jitter_rms;
     jitter_time_ = faces.jitter_time;
@@ -92,7 +94,8 @@ Simulation::Simulation(const Scenario& s, const ParticleState& init, std::uint64
     for (int a = 0; a < 3; ++a) {
       if (periodic_) {
         p.position[a] -= box_[a] * std::floor(p.position[a] / box_[a]);
-      } else if (p.position[a] < species_.radius() || p.position[a] > box_[a] - species_.radius()) {
+      } else if (p.position[a] < wall_position(2 * a, 0.0) + species_.radius() ||
+                 p.position[a] > wall_position(2 * a + 1, 0.0) - species_.radius()) {
         throw InputError(
             fmt::format("initial state: particle {} at ({:.6g}, {:.6g}, {:.6g}) m crosses a wall of box.size = "
                         "[{}, {}, {}]: centres must lie at least one radius ({} m) inside",
@@ -267,9 +270,10 @@ void Simulation::scan_cells(std::int32_t i, const Eigen::Vector3i& lo, const Eig
   }
 }
 
-Simulation::Event Simulation::wall_event(const Particle& p) const {
+Simulation::Event Simulation::wall_event(const Particle& p, double horizon) const {
   Event e{kInf, kCrossing, 0};
   if (periodic_) return e;
+  if (driven_) return driven_wall_event(p, horizon);
   if (!straight_) return flight_wall_event(p);
   const double r = species_.radius();
   for (int a = 0; a < 3; ++a) {
@@ -285,14 +289,112 @@ Simulation::Event Simulation::wall_event(const Particle& p) const {
 Simulation::Event Simulation::flight_wall_event(const Particle& p) const {
   Event e{kInf, kCrossing, 0};
   const double r = species_.radius(), after = std::max(0.0, now_ - p.time), speed = p.velocity.norm();
+  const double horizon = next_field_step() - p.time;
   for (int a = 0; a < 3; ++a)
     for (int up = 0; up < 2; ++up) {
       const double target = up ? box_[a] - r : r;
       const double t = p.time + flight_.first_passage(p.position[a], p.velocity[a], speed, flight_.field[a], target,
-                                                      up ? 1 : -1, after);
+                                                      up ? 1 : -1, after, horizon);
       if (t < e.time) e = Event{t, -1 - (2 * a + up), 0};
     }
   return e;
+}
+
+double Simulation::wall_position(int wall, double t) const {
+  return (wall % 2 == 1 ? box_[wall / 2] : 0.0) + wall_motion_[static_cast<std::size_t>(wall)].displacement(t);
+}
+
+double Simulation::standing_wall_time(const Particle& p, int wall, double offset, double from) const {
+  const int a = wall / 2;
+  const bool up = wall % 2 == 1;
+  const double target = up ? box_[a] + offset - species_.radius() : offset + species_.radius();
+  if (straight_) {
+    const double v = p.velocity[a];
+    return v == 0.0 || (v > 0) != up ? kInf : p.time + (target - p.position[a]) / v;
+  }
+  return p.time + flight_.first_passage(p.position[a], p.velocity[a], p.velocity.norm(), flight_.field[a], target,
+                                        up ? 1 : -1, std::max(0.0, from - p.time), next_field_step() - p.time);
+}
+
+// The walls at rest in closed form first; each driven wall is then searched only up to the
+// earliest event so far (or the horizon), and where its search stops short of that, the event
+// becomes a kRecheck at the point it reached: nothing can happen before it.
+Simulation::Event Simulation::driven_wall_event(const Particle& p, double horizon) const {
+  Event e{kInf, kCrossing, 0};
+  const double from = std::max(now_, p.time);
+  for (int w = 0; w < 6; ++w)
+    if (!wall_motion_[static_cast<std::size_t>(w)].moves())
+      if (const double t = standing_wall_time(p, w, 0.0, from); t < e.time) e = Event{t, -1 - w, 0};
+  for (int w = 0; w < 6; ++w) {
+    if (!wall_motion_[static_cast<std::size_t>(w)].moves()) continue;
+    const WallSearch r = driven_wall_time(p, w, from, std::min(e.time, horizon));
+    if (r.time < e.time) e = Event{r.time, r.contact ? -1 - w : kRecheck, 0};
+  }
+  return e;
+}
+
+// A driven wall stands at u(start) before the drive and at u(end) after it (closed forms), and
+// oscillates in between (oscillating_wall_search).
+Simulation::WallSearch Simulation::driven_wall_time(const Particle& p, int wall, double from, double until) const {
+  const WallMotion& m = wall_motion_[static_cast<std::size_t>(wall)];
+  double t = from;
+  if (t < m.start) {
+    if (const double hit = standing_wall_time(p, wall, m.displacement(m.start), t); hit <= m.start) return {hit, true};
+    t = m.start;
+  }
+  if (t < m.end) {
+    if (t > until) return {t, false};
+    const double stop = std::min(until, m.end);
+    const WallSearch r = oscillating_wall_search(p, wall, t, stop);
+    if (r.contact || r.time < stop || !std::isfinite(r.time) || stop < m.end) return r;
+    t = m.end;
+  }
+  return {standing_wall_time(p, wall, m.displacement(m.end), t), true};
+}
+
+// The gap g(t) = s (x(t) - X_w(t)) - r (s = +1 at the near wall, -1 at the far one) has
+// |g''| <= K, the wall's A w^2 plus the sphere's own bound, so g >= g0 + g0' h - K h^2/2: a step to
+// the root of that bound cannot pass a contact, and the steps close in on one from outside
+// (quadratically at a simple root). Where the gap is not closing, a step is at least sqrt(2 tol/K),
+// which cannot sink the sphere deeper than the contact tolerance tol. Derived here (a Lipschitz
+// bound on g').
+Simulation::WallSearch Simulation::oscillating_wall_search(const Particle& p, int wall, double from,
+                                                           double until) const {
+  constexpr int kMaxSteps = 64;  // then a kRecheck where the search stands
+  const WallMotion& m = wall_motion_[static_cast<std::size_t>(wall)];
+  const int a = wall / 2;
+  const double s = wall % 2 == 1 ? -1.0 : 1.0, rest = wall % 2 == 1 ? box_[a] : 0.0, r = species_.radius();
+  const double own = flight_acceleration_bound(p), bound = m.max_acceleration() + own;
+  const double tolerance = 1e-12 * diameter_, least_step = std::sqrt(2.0 * tolerance / bound);
+  const auto axis_state = [&](double t) {
+    const double dt = t - p.time;
+    return straight_ ? std::pair{p.position[a] + p.velocity[a] * dt, p.velocity[a]}
+                     : std::pair{flight_.position(p.position, p.velocity, dt)[a], flight_.velocity(p.velocity, dt)[a]};
+  };
+  double t = from;
+  // From outside the wall's reach, straight to its edge (the wall standing at its deepest).
+  if (s * (axis_state(t).first - rest) - r > m.amplitude) t = standing_wall_time(p, wall, s * m.amplitude, from);
+  for (int k = 0; k < kMaxSteps; ++k) {
+    if (t > until) return {std::isfinite(t) ? until : kInf, false};
+    const auto [x, v] = axis_state(t);
+    const double gap = s * (x - rest - m.displacement(t)) - r;
+    const double rate = s * (v - m.velocity(t));
+    if (gap <= tolerance && rate < 0.0) return {t, true};
+    // Beyond the wall's reach and leaving it, with nothing to turn it back: never.
+    if (gap > 2.0 * m.amplitude && s * v >= 0.0 && (straight_ || s * flight_.field[a] >= 0.0)) return {kInf, false};
+    const double g = std::max(gap, 0.0), step = (rate + std::sqrt(rate * rate + 2.0 * bound * g)) / bound;
+    t += rate >= 0.0 ? std::max(step, least_step) : step;
+  }
+  return {std::min(t, until), false};
+}
+
+// Straight flight: 0. Under a field g and drags the speed stays below max(|v0|, |g|/gamma) (v(t)
+// is a weighted mean of v0 and g/gamma, edmd/free_flight.hpp), so |x''| <= |g| + gamma v + k v^2.
+double Simulation::flight_acceleration_bound(const Particle& p) const {
+  if (straight_) return 0.0;
+  const double g = flight_.field.norm();
+  const double v = std::max(p.velocity.norm(), flight_.drag_rate > 0.0 ? g / flight_.drag_rate : 0.0);
+  return g + flight_.drag_rate * v + flight_.quadratic_drag * v * v;
 }
 
 Simulation::Crossing Simulation::crossing_event(const Particle& p) const {
@@ -317,12 +419,13 @@ Simulation::Crossing Simulation::flight_crossing_event(const Particle& p) const 
   Crossing x{kInf, 0};
   const Eigen::Vector3i c = cell_coords(p.cell);
   const double after = std::max(0.0, now_ - p.time), speed = p.velocity.norm();
+  const double horizon = next_field_step() - p.time;
   for (int a = 0; a < 3; ++a)
     for (const bool up : {false, true}) {
       if (!periodic_ && (up ? c[a] == cells_[a] - 1 : c[a] == 0)) continue;  // a wall comes first
       const double face = up ? (c[a] + 1 == cells_[a] ? box_[a] : (c[a] + 1) * cell_size_[a]) : c[a] * cell_size_[a];
       const double t = p.time + flight_.first_passage(p.position[a], p.velocity[a], speed, flight_.field[a], face,
-                                                      up ? 1 : -1, after);
+                                                      up ? 1 : -1, after, horizon);
       if (t < x.time) x = Crossing{t, 2 * a + up};
     }
   return x;
@@ -333,8 +436,8 @@ void Simulation::schedule(std::int32_t i) {
 }
 
 void Simulation::predict(std::int32_t i) {
-  Event best = wall_event(particles_[i]);
   crossing_[i] = crossing_event(particles_[i]);
+  Event best = wall_event(particles_[i], crossing_[i].time);
   scan_cells(i, Eigen::Vector3i::Constant(-1), Eigen::Vector3i::Constant(1), best);
   candidate_[i] = best;
   schedule(i);
@@ -344,7 +447,7 @@ void Simulation::predict(std::int32_t i) {
 // valid because the trajectory did not change. A Newton drag's pairs are searched only up to
 // the sphere's next event (its curved pair motion has no closed form): every neighbour anew.
 void Simulation::predict_after_crossing(std::int32_t i, int axis, int direction) {
-  if (!flight_.pairs_straight()) return predict(i);
+  if (!flight_.pairs_straight() || candidate_[i].partner == kRecheck) return predict(i);
   Eigen::Vector3i lo = Eigen::Vector3i::Constant(-1), hi = Eigen::Vector3i::Constant(1);
   lo[axis] = hi[axis] = direction;
   scan_cells(i, lo, hi, candidate_[i]);
@@ -357,9 +460,9 @@ void Simulation::predict_after_crossing(std::int32_t i, int axis, int direction)
 // and its cell crossing anew; one whose next event is a wall needs every prediction.
 void Simulation::predict_after_field_step(std::int32_t i) {
   if (candidate_[i].partner < 0 || !flight_.pairs_straight()) return predict(i);
-  const Event wall = wall_event(particles_[i]);
-  if (wall.time < candidate_[i].time) candidate_[i] = wall;
   crossing_[i] = crossing_event(particles_[i]);
+  const Event wall = wall_event(particles_[i], std::min(crossing_[i].time, candidate_[i].time));
+  if (wall.time < candidate_[i].time) candidate_[i] = wall;
   schedule(i);
 }
 
@@ -427,29 +530,35 @@ void Simulation::process_pair(std::int32_t i, std::int32_t j, Recorder* recorder
   predict(j);
 }
 
+// A driven wall's collision is the rule in the wall's frame (moving at u along its axis); the
+// impulse J then does the work J.u on the sphere (Statistics::drive_work).
 void Simulation::process_wall(std::int32_t i, int wall, Recorder* recorder) {
   advance_particle(i);
   Particle& p = particles_[i];
   const int axis = wall / 2;
-  assert(std::abs((wall % 2 == 1 ? box_[axis] - p.position[axis] : p.position[axis]) - species_.radius()) <
-             1e-6 * diameter_ &&
+  assert(std::abs((wall % 2 == 1 ? wall_position(wall, now_) - p.position[axis]
+                                 : p.position[axis] - wall_position(wall, now_)) -
+                  species_.radius()) < 1e-6 * diameter_ &&
          "a sphere hitting a wall must touch it");
-  Eigen::Vector3d n = Eigen::Vector3d::Zero();
+  Eigen::Vector3d n = Eigen::Vector3d::Zero(), wall_velocity = Eigen::Vector3d::Zero();
   n[axis] = (wall % 2 == 1) ? -1.0 : 1.0;  // from the wall into the box
+  wall_velocity[axis] = wall_motion_[static_cast<std::size_t>(wall)].velocity(now_);
+  const Eigen::Vector3d relative = p.velocity - wall_velocity;
   const bool protect = now_ - last_collision_[i] < collapse_time_;
   static const ContactLaw elastic = elastic_smooth_law();
   WallCollision out =
-      collide_wall({p.velocity, angular_velocity_[i]}, n, body_inertia(species_),
-                   protect ? elastic : law_at(wall_law_, wall_scratch_, -p.velocity.dot(n), wall_delta_scale_));
+      collide_wall({relative, angular_velocity_[i]}, n, body_inertia(species_),
+                   protect ? elastic : law_at(wall_law_, wall_scratch_, -relative.dot(n), wall_delta_scale_));
   if (spin_resistance_.active() && !protect) {
     const double m = species_.mass, r = species_.radius();
-    const double j_n = m * (out.body.velocity - p.velocity).dot(n);
+    const double j_n = m * (out.body.velocity - relative).dot(n);
     const Eigen::Vector3d l = spin_resistance_impulse(out.body.angular_velocity, n, j_n, r,
-                                                      hertz_max_overlap(m, r, wall_modulus_, -p.velocity.dot(n)),
+                                                      hertz_max_overlap(m, r, wall_modulus_, -relative.dot(n)),
                                                       species_.moment_of_inertia, spin_resistance_);
     out.body.angular_velocity += l / species_.moment_of_inertia;
   }
-  p.velocity = out.body.velocity;
+  stats_.drive_work += species_.mass * (out.body.velocity - relative).dot(wall_velocity);
+  p.velocity = out.body.velocity + wall_velocity;
   angular_velocity_[i] = out.body.angular_velocity;
   ++p.collisions;
   last_collision_[i] = now_;
@@ -502,7 +611,7 @@ bool Simulation::run(double end_time, Recorder* recorder, Progress* progress, st
     const std::int32_t i = queue_.pop_min();
     const double t_event = i >= 0 ? queue_.key(i) : kInf;
     // The jitter's field changes between events: the gas is brought to the step, predicted anew.
-    const double t_field = static_cast<double>(field_steps_ + 1) * field_step_;
+    const double t_field = next_field_step();
     if (t_field < t_event && t_field <= end_time) {
       if (i >= 0) queue_.insert(i, t_event);
       while (recorder && !recorder->done() && recorder->next_time() <= t_field)
@@ -533,6 +642,8 @@ bool Simulation::run(double end_time, Recorder* recorder, Progress* progress, st
       } else {
         process_pair(i, e.partner, recorder);
       }
+    } else if (e.partner == kRecheck) {
+      predict(i);
     } else {
       process_wall(i, -1 - e.partner, recorder);
     }
@@ -611,7 +722,8 @@ double Simulation::min_gap() const {
   for (std::size_t i = 0; i < n; ++i) {
     if (!periodic_)
       for (int a = 0; a < 3; ++a)
-        gap = std::min({gap, x[i][a] - species_.radius(), box_[a] - species_.radius() - x[i][a]});
+        gap = std::min({gap, x[i][a] - wall_position(2 * a, now_) - species_.radius(),
+                        wall_position(2 * a + 1, now_) - species_.radius() - x[i][a]});
     for_each_neighbour_cell(cell_coords(particles_[i].cell), cells_, periodic_, [&](int cell) {
       for (std::int32_t j = cell_head_[cell]; j >= 0; j = cell_next_[j]) {
         if (static_cast<std::size_t>(j) <= i) continue;
@@ -689,6 +801,7 @@ void Simulation::write_checkpoint(h5md::Writer& out) const {
                                               static_cast<std::int64_t>(stats_.cell_crossings),
                                               static_cast<std::int64_t>(stats_.stale_events),
                                               static_cast<std::int64_t>(stats_.elastic_by_collapse_protection)});
+  out.write_dataset(g + "drive_work", std::vector<double>{stats_.drive_work});
 }
 
 Simulation Simulation::from_checkpoint(const Scenario& s, const std::string& file) {
@@ -741,15 +854,19 @@ Simulation Simulation::from_checkpoint(const Scenario& s, const std::string& fil
     sim.candidate_[i] =
         Event{event_time[i], static_cast<std::int32_t>(partner[i]), static_cast<std::uint32_t>(partner_collisions[i])};
     sim.crossing_[i] = Crossing{crossing_time[i], static_cast<std::int32_t>(crossing_code[i])};
-    if (partner[i] >= static_cast<double>(n) || partner[i] < kCrossing)
+    if (partner[i] >= static_cast<double>(n) || partner[i] < kRecheck)
       throw InputError(
           fmt::format("checkpoint '{}' is corrupt: particle {} has event partner {}", file, i, partner[i]));
     if (p.cell < 0 || p.cell >= sim.cells_.prod())
       throw InputError(fmt::format("checkpoint '{}' is corrupt: particle {} in cell {}", file, i, p.cell));
   }
-  sim.stats_ = {static_cast<std::uint64_t>(stats[0]), static_cast<std::uint64_t>(stats[1]),
-                static_cast<std::uint64_t>(stats[2]), static_cast<std::uint64_t>(stats[3]),
-                static_cast<std::uint64_t>(stats[4]), static_cast<std::uint64_t>(stats[5])};
+  sim.stats_ = {static_cast<std::uint64_t>(stats[0]),
+                static_cast<std::uint64_t>(stats[1]),
+                static_cast<std::uint64_t>(stats[2]),
+                static_cast<std::uint64_t>(stats[3]),
+                static_cast<std::uint64_t>(stats[4]),
+                static_cast<std::uint64_t>(stats[5]),
+                h5md::read_double_dataset(file, g + "drive_work").at(0)};
   sim.start(&key);
   return sim;
 }

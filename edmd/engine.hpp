@@ -7,6 +7,7 @@
 // crossings as events, and lazy invalidation: an event stores its partner's collision counter
 // and is discarded on pop when the partner has collided since.
 #include <Eigen/Core>
+#include <array>
 #include <cstdint>
 #include <string>
 #include <vector>
@@ -16,6 +17,7 @@
 #include "core/observables.hpp"
 #include "core/scenario.hpp"
 #include "core/collision_rules.hpp"
+#include "core/drive.hpp"
 #include "edmd/calendar_queue.hpp"
 #include "edmd/free_flight.hpp"
 
@@ -35,6 +37,7 @@ struct Statistics {
   std::uint64_t cell_crossings = 0;
   std::uint64_t stale_events = 0;
   std::uint64_t elastic_by_collapse_protection = 0;
+  double drive_work = 0.0;  // J: done on the spheres by the driven walls ([drive])
 };
 
 class Simulation {
@@ -73,6 +76,8 @@ class Simulation {
 
  private:
   static constexpr std::int32_t kCrossing = -7;  // partner codes -1..-6 are the six walls
+  // A driven wall's search stopped short of a contact at the event's time: predicted anew there.
+  static constexpr std::int32_t kRecheck = -8;
 
   struct alignas(64) Particle {
     Eigen::Vector3d position;  // at time `time`
@@ -107,7 +112,20 @@ class Simulation {
   double flight_pair_time(const Particle& a, const Particle& b, const Eigen::Vector3d& image, double horizon) const;
   // Scans the cells at offsets lo..hi (per axis, relative to i's cell) for the earliest pair event.
   void scan_cells(std::int32_t i, const Eigen::Vector3i& lo, const Eigen::Vector3i& hi, Event& best) const;
-  Event wall_event(const Particle& p) const;
+  // The earliest wall event; a driven wall is searched up to `horizon` (the sphere's next cell
+  // crossing), beyond which the event is a kRecheck.
+  Event wall_event(const Particle& p, double horizon) const;
+  struct WallSearch {
+    double time;   // of the contact, or where the search stopped (inf: never)
+    bool contact;  // false: no contact before `time`
+  };
+  double wall_position(int wall, double t) const;  // the wall's coordinate along its axis at t
+  // When p reaches `wall` standing at its rest position + offset, from `from` on (inf: never).
+  double standing_wall_time(const Particle& p, int wall, double offset, double from) const;
+  Event driven_wall_event(const Particle& p, double horizon) const;
+  WallSearch driven_wall_time(const Particle& p, int wall, double from, double until) const;
+  WallSearch oscillating_wall_search(const Particle& p, int wall, double from, double until) const;
+  double flight_acceleration_bound(const Particle& p) const;  // |x''| of p's free flight, m/s^2
   Crossing crossing_event(const Particle& p) const;
   Event flight_wall_event(const Particle& p) const;  // the same two under the effects' free flight
   Crossing flight_crossing_event(const Particle& p) const;
@@ -122,6 +140,9 @@ class Simulation {
   void process_crossing(std::int32_t i);
   // The jitter's next piecewise-constant field: every record is brought to now and predicted anew.
   void step_field();
+  // When the jitter's field next changes (inf without one): every prediction is made anew then,
+  // so a wall or cell face beyond it needs no search.
+  double next_field_step() const { return static_cast<double>(field_steps_ + 1) * field_step_; }
   Eigen::Vector3d jitter_sample(std::uint64_t step) const;  // N(0, 1) per axis, from (seed, step) alone
   void advance_particle(std::int32_t i);
   void sample(double t, Recorder& recorder);
@@ -141,6 +162,9 @@ class Simulation {
   double pair_modulus_ = 0.0, wall_modulus_ = 0.0;
   double jitter_rms_ = 0.0, jitter_time_ = 0.0, field_step_ = FreeFlight::kInf;
   std::uint64_t seed_ = 0, field_steps_ = 0;
+  // [drive]: each wall's motion along its normal (at rest where not driven).
+  std::array<WallMotion, 6> wall_motion_{};
+  bool driven_ = false;
   bool periodic_;
   Eigen::Vector3d box_;
   double diameter_, diameter2_;

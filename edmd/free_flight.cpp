@@ -21,7 +21,7 @@ std::pair<double, double> quadratic_roots(double a, double b, double c) {
 }  // namespace
 
 double FreeFlight::first_passage(double x0, double v0, double speed, double g, double target, int direction,
-                                 double after) const {
+                                 double after, double horizon) const {
   const double c = x0 - target;
   if (g == 0.0) {
     // Straight in s: one crossing, in the direction of v0.
@@ -49,7 +49,7 @@ double FreeFlight::first_passage(double x0, double v0, double speed, double g, d
   const double starts[2] = {after, std::max(t_turn, after)};
   for (int piece = 0; piece < 2; ++piece) {
     double lo = starts[piece];
-    if (!std::isfinite(lo)) break;
+    if (!std::isfinite(lo) || lo >= horizon) break;
     const double hi_limit = piece == 0 ? t_turn : kInf;
     if (lo >= hi_limit) continue;  // the piece ended before `after`
     const double mid = std::isfinite(hi_limit) ? 0.5 * (lo + hi_limit) : lo + 1.0 / drag_rate;
@@ -57,12 +57,26 @@ double FreeFlight::first_passage(double x0, double v0, double speed, double g, d
     const double f_lo = offset(lo);
     if (f_lo * direction > 0.0) continue;  // already beyond the target on this side
     double hi = std::isfinite(hi_limit) ? hi_limit : lo + 1.0 / drag_rate;
-    while (!std::isfinite(hi_limit) && offset(hi) * direction < 0.0) hi = lo + 2.0 * (hi - lo);
-    if (offset(hi) * direction < 0.0) continue;       // the piece ends short of the target
-    for (int k = 0; k < 200 && hi - lo > 0.0; ++k) {  // bisection to the last bit
+    while (!std::isfinite(hi_limit) && offset(hi) * direction < 0.0 && hi < horizon) hi = lo + 2.0 * (hi - lo);
+    if (hi > horizon && offset(horizon) * direction < 0.0) return kInf;  // not before the horizon
+    if (offset(hi) * direction < 0.0) continue;                          // the piece ends short of the target
+    // Newton's steps inside the bracket (bisection where one would leave it), each point closing
+    // the bracket from its side, to the last bit: the offset is monotone on the piece. Newton
+    // nears the root from one side; a step of one ulp past it closes the other.
+    const double d_lo = rate(lo) * direction, linear = lo - f_lo * direction / d_lo;  // the first Newton step
+    double x = d_lo > 0.0 && linear > lo && linear < hi ? linear : 0.5 * (lo + hi);
+    for (int k = 0; k < 200; ++k) {
+      const double f = offset(x) * direction;
+      (f < 0.0 ? lo : hi) = x;
       const double m = 0.5 * (lo + hi);
       if (m <= lo || m >= hi) break;
-      (offset(m) * direction < 0.0 ? lo : hi) = m;
+      const double d = rate(x) * direction;
+      double next = d > 0.0 ? x - f / d : m;
+      if (!(next > lo && next < hi))
+        next = m;
+      else if (next == x)
+        next = std::nextafter(x, f < 0.0 ? hi : lo);
+      x = next;
     }
     return hi;
   }

@@ -70,9 +70,10 @@ struct FreeFlight {
   // Earliest t >= after at which the coordinate x0 + v0 s(t) + g h(t) reaches `target` moving in
   // `direction` (+1 upward, -1 downward), or inf: a wall or a cell face ahead. A field may bring a
   // sphere back through a face it crossed since its record's time, hence `after`. `speed` is
-  // |v0| of the whole velocity, which a Newton drag slows by.
-  double first_passage(double x0, double v0, double speed, double g, double target, int direction,
-                       double after = 0.0) const;
+  // |v0| of the whole velocity, which a Newton drag slows by. Under a drag a passage after
+  // `horizon` is inf: a caller that predicts anew by then (the jitter's next step) needs no more.
+  double first_passage(double x0, double v0, double speed, double g, double target, int direction, double after = 0.0,
+                       double horizon = kInf) const;
 
   // Earliest t in [0, horizon] at which spheres at dr0 (1 - 2) with velocities va, vb come to a
   // distance sigma approaching, under a Newton drag, or inf. Conservative advancement: the

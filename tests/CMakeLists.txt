@@ -17,7 +17,8 @@ roughgas_test(test_core
   core/test_effect_registry.cpp
   core/test_schema.cpp
   core/test_contact_submodels.cpp
-  core/test_model_registry.cpp)
+  core/test_model_registry.cpp
+  core/test_drive.cpp)
 roughgas_test(test_kinetic_theory
   kinetic_theory/test_homogeneous_cooling.cpp
   kinetic_theory/test_impact_averages.cpp
@@ -31,7 +32,8 @@ roughgas_test(test_edmd
   edmd/test_calendar_queue.cpp
   edmd/test_engine.cpp
   edmd/test_homogeneous_cooling.cpp
-  edmd/test_effect_faces.cpp)
+  edmd/test_effect_faces.cpp
+  edmd/test_driven_walls.cpp)
 
 # The CLI as users meet it: exit codes, messages, and the H5MD file read by h5py.
 add_test(NAME cli.edmd_drop57
