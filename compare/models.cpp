@@ -15,12 +15,18 @@ namespace roughgas::compare {
 
 namespace {
 
+// The driven walls' work ([drive]), where they did any.
+std::string drive_work(double work) {
+  return work != 0.0 ? fmt::format("work of the driven walls on all spheres {:.4g} J\n", work) : "";
+}
+
 std::string edmd_statistics(const edmd::Statistics& st, double wall_seconds) {
   return fmt::format(
       "events {} (pair {}, wall {}, cell crossings {}, stale {}, elastic by collapse protection {})\n"
-      "wall-clock {:.3f} s, {:.3g} events/s\n",
+      "{}wall-clock {:.3f} s, {:.3g} events/s\n",
       st.events, st.pair_collisions, st.wall_collisions, st.cell_crossings, st.stale_events,
-      st.elastic_by_collapse_protection, wall_seconds, wall_seconds > 0 ? st.events / wall_seconds : 0.0);
+      st.elastic_by_collapse_protection, drive_work(st.drive_work), wall_seconds,
+      wall_seconds > 0 ? st.events / wall_seconds : 0.0);
 }
 
 ModelRun run_edmd(const Scenario& s, const RunRequest& request) {
@@ -35,9 +41,9 @@ std::string dem_statistics(const dem::Statistics& st, double time_step_safety, i
   return fmt::format(
       "time step {:.3g} s ({:.3g} of the Hertz contact time {:.3g} s at {:.3g} m/s), {} steps, "
       "contacts: pair {}, wall {}\n"
-      "wall-clock {:.3f} s, {:.3g} particle-steps/s\n",
+      "{}wall-clock {:.3f} s, {:.3g} particle-steps/s\n",
       st.time_step, time_step_safety, st.contact_time, st.design_impact_speed, st.steps, st.pair_contacts,
-      st.wall_contacts, wall, wall > 0 ? st.steps * double(particles) / wall : 0.0);
+      st.wall_contacts, drive_work(st.drive_work), wall, wall > 0 ? st.steps * double(particles) / wall : 0.0);
 }
 
 ModelRun run_dem(const Scenario& s, const RunRequest& request) {

@@ -73,6 +73,7 @@ Simulation::Simulation(const Scenario& s, const ParticleState& init, std::uint64
   contact_force_.assign(n, Eigen::Vector3d::Zero());
 
   const double r = species_.radius(), m = species_.mass, inertia = species_.moment_of_inertia;
+  wall_motion_ = wall_motions(s);
   stats_.design_impact_speed = design_impact_speed(s, init);
   const double reference = std::sqrt(4.0 * s.initial.translational_energy / m);  // rms relative speed
 
@@ -148,20 +149,27 @@ void Simulation::pair_contact(int i, int j, const Eigen::Vector3d& dr) {
   elastic_energy_ += f.elastic_energy;
 }
 
+// A driven wall stands at its displacement u(t) and moves at u'(t) along its axis: the contact
+// sees the sphere's velocity relative to it, and the wall does the work F.u' dt.
 void Simulation::wall_contacts(int i) {
   const double r = species_.radius();
   for (int wall = 0; wall < 6; ++wall) {
     const int axis = wall / 2;
     const bool high = wall % 2 == 1;
-    const double gap = high ? box_[axis] - x_[i][axis] : x_[i][axis];
+    const WallMotion& motion = wall_motion_[static_cast<std::size_t>(wall)];
+    const double position = (high ? box_[axis] : 0.0) + motion.displacement(time_);
+    const double gap = high ? position - x_[i][axis] : x_[i][axis] - position;
     if (gap >= r) continue;
     ContactGeometry c;
     c.overlap = r - gap;
     c.normal = Eigen::Vector3d::Zero();
     c.normal[axis] = high ? -1.0 : 1.0;  // from the wall into the box
-    c.relative_velocity = v_[i] - r * w_[i].cross(c.normal);
+    Eigen::Vector3d wall_velocity = Eigen::Vector3d::Zero();
+    wall_velocity[axis] = motion.velocity(time_);
+    c.relative_velocity = v_[i] - wall_velocity - r * w_[i].cross(c.normal);
     c.relative_spin = w_[i];
     const ContactForce f = touch(x_.size() * x_.size() + 6ull * i + wall, wall_, c, stats_.wall_contacts);
+    stats_.drive_work += f.force.dot(wall_velocity) * dt_;
     force_[i] += f.force;
     contact_force_[i] += f.force;
     torque_[i] += -r * c.normal.cross(f.force) + f.torque;
@@ -378,8 +386,8 @@ void Simulation::write_checkpoint(h5md::Writer& out) const {
   out.write_dataset(g + "torque", flatten(torque_), {n, 3});
   out.write_dataset(g + "contact_force", flatten(contact_force_), {n, 3});
   out.write_dataset(g + "orientation", as_doubles(orientation_), {n, 4});
-  out.write_dataset(g + "scalars",
-                    std::vector<double>{time_, elastic_energy_, next_sensor_time_, field_.x(), field_.y(), field_.z()});
+  out.write_dataset(g + "scalars", std::vector<double>{time_, elastic_energy_, next_sensor_time_, field_.x(),
+                                                       field_.y(), field_.z(), stats_.drive_work});
   out.write_dataset(g + "counters",
                     std::vector<std::int64_t>{static_cast<std::int64_t>(step_), static_cast<std::int64_t>(stats_.steps),
                                               static_cast<std::int64_t>(stats_.pair_contacts),
@@ -427,7 +435,7 @@ Simulation Simulation::from_checkpoint(const Scenario& s, const std::string& fil
   const auto q = h5md::read_double_dataset(file, g + "orientation");
   const auto scalars = h5md::read_double_dataset(file, g + "scalars");
   const auto counters = h5md::read_double_dataset(file, g + "counters");
-  if (q.size() != 4 * n || scalars.size() != 6 || counters.size() != 4)
+  if (q.size() != 4 * n || scalars.size() != 7 || counters.size() != 4)
     throw InputError(
         fmt::format("checkpoint '{}' does not hold the DEM state of {} particles of scenario '{}'", file, n, s.name));
   for (std::size_t i = 0; i < n; ++i)
@@ -436,6 +444,7 @@ Simulation Simulation::from_checkpoint(const Scenario& s, const std::string& fil
   sim.elastic_energy_ = scalars[1];
   sim.next_sensor_time_ = scalars[2];
   sim.field_ = Eigen::Vector3d(scalars[3], scalars[4], scalars[5]);
+  sim.stats_.drive_work = scalars[6];
   sim.step_ = static_cast<std::uint64_t>(counters[0]);
   sim.stats_.steps = static_cast<std::uint64_t>(counters[1]);
   sim.stats_.pair_contacts = static_cast<std::uint64_t>(counters[2]);
@@ -482,7 +491,10 @@ double design_impact_speed(const Scenario& s, const ParticleState& initial) {
   double fastest = 0.0;
   for (std::size_t i = 0; i < initial.velocity.size(); ++i)
     fastest = std::max(fastest, initial.velocity[i].norm() + s.particles.radius() * initial.angular_velocity[i].norm());
-  return std::max(2.0 * fastest, 1e-6);
+  // Driven walls heat the gas to speeds of a few times their own.
+  double wall_speed = 0.0;
+  for (const WallMotion& w : wall_motions(s)) wall_speed = std::max(wall_speed, w.max_speed());
+  return std::max({2.0 * fastest, 4.0 * wall_speed, 1e-6});
 }
 
 Output run(const Scenario& scenario, std::uint64_t realization, bool show_progress,

@@ -6,6 +6,7 @@
 // separation, so the collision counts mean what they mean in EDMD.
 #include <Eigen/Core>
 #include <Eigen/Geometry>
+#include <array>
 #include <cstdint>
 #include <random>
 #include <string>
@@ -13,6 +14,7 @@
 #include <vector>
 
 #include "core/checkpoint.hpp"
+#include "core/drive.hpp"
 #include "core/initial_state.hpp"
 #include "core/observables.hpp"
 #include "core/scenario.hpp"
@@ -48,6 +50,7 @@ struct Statistics {
   double time_step = 0.0;            // s
   double contact_time = 0.0;         // Hertz contact duration at the design impact speed, s
   double design_impact_speed = 0.0;  // m/s
+  double drive_work = 0.0;           // J: done on the spheres by the driven walls ([drive])
 };
 
 struct Output {
@@ -114,6 +117,7 @@ class Simulation {
   ContactModel pair_, wall_;
   bool periodic_;
   Eigen::Vector3d box_;
+  std::array<WallMotion, 6> wall_motion_{};  // [drive]: each wall's motion along its normal
   double dt_;
   double time_ = 0.0;
   std::uint64_t step_ = 0;

@@ -26,7 +26,8 @@ roughgas_test(test_kinetic_theory
 roughgas_test(test_compare compare/test_measured_data.cpp compare/test_fit_and_summary.cpp compare/test_models.cpp
               compare/test_observables.cpp)
 roughgas_test(test_fit fit/test_diagnosis.cpp)
-roughgas_test(test_dem dem/test_contacts.cpp dem/test_dem_vs_edmd.cpp dem/test_dem_vs_theory.cpp dem/test_impact.cpp)
+roughgas_test(test_dem dem/test_contacts.cpp dem/test_dem_vs_edmd.cpp dem/test_dem_vs_theory.cpp dem/test_impact.cpp
+              dem/test_driven_walls.cpp)
 roughgas_test(test_theory_vs_edmd kinetic_theory/test_theory_vs_edmd.cpp)
 roughgas_test(test_edmd
   edmd/test_calendar_queue.cpp
