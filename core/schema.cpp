@@ -448,7 +448,7 @@ Table theory_table() {
 // [drive]: which walls, and their common oscillation (core/drive.hpp).
 Field drive_walls_field() {
   Field f{{"drive.walls", "array of strings", "", "[]", join_quoted(Keys(kWallNames.begin(), kWallNames.end()), '"'),
-           kParticleModels, false, "the driven walls: x-, x+ (at x = 0 and x = box.size[0]), y-, y+, z-, z+"},
+           kAll, false, "the driven walls: x-, x+ (at x = 0 and x = box.size[0]), y-, y+, z-, z+"},
           "walls"};
   f.read = [](const Section& t, Scenario& s) {
     const toml::node* n = t.get("walls");
@@ -478,10 +478,11 @@ Field drive_walls_field() {
 
 // A number for every driven wall, or an array of one per wall of drive.walls.
 Field drive_phase_field() {
-  Field f{
-      {"drive.phase", "number or array of numbers", "rad", "0", "any number; an array: one per wall of drive.walls",
-       kParticleModels, false, "phase phi of u(t) = A sin(2 pi f (t - start) + phi): one for every wall, or one each"},
-      "phase"};
+  Field f{{"drive.phase", "number or array of numbers", "rad", "0", "any number; an array: one per wall of drive.walls",
+           kParticleModels, false,
+           "phase phi of u(t) = A sin(2 pi f (t - start) + phi): one for every wall, or one each (the theory "
+           "averages over it)"},
+          "phase"};
   f.read = [](const Section& t, Scenario& s) {
     const toml::node* n = t.get("phase");
     if (!n) return;
@@ -507,14 +508,14 @@ Field drive_phase_field() {
 Table drive_table() {
   Table t{"drive",
           {drive_walls_field(),
-           number("drive", "amplitude", "m", non_negative(), kParticleModels, "amplitude A of the walls' oscillation",
+           number("drive", "amplitude", "m", non_negative(), kAll, "amplitude A of the walls' oscillation",
                   [](Scenario& s) -> double& { return s.drive.amplitude; }),
-           number("drive", "frequency", "Hz", non_negative(), kParticleModels, "frequency f of the walls' oscillation",
+           number("drive", "frequency", "Hz", non_negative(), kAll, "frequency f of the walls' oscillation",
                   [](Scenario& s) -> double& { return s.drive.frequency; }),
            drive_phase_field(),
-           number("drive", "start", "s", non_negative(), kParticleModels, "time the drive starts",
+           number("drive", "start", "s", non_negative(), kAll, "time the drive starts",
                   [](Scenario& s) -> double& { return s.drive.start; }),
-           number("drive", "end", "s", positive(), kParticleModels,
+           number("drive", "end", "s", positive(), kAll,
                   "time the drive stops (the walls stand where it leaves them); inf: never",
                   [](Scenario& s) -> double& { return s.drive.end; })}};
   t.after = [](const Section& sec, Scenario& s) {
@@ -574,8 +575,7 @@ const std::vector<Table>& tables() {
                           "(docs/user/outputs.md)."));
     t.push_back(described(drive_table(),
                           "Walls driven along their normals, each at u(t) = A sin(2 pi f (t - start) + phi) over "
-                          "[start, end] and at rest where the drive leaves it before and after (the particle "
-                          "models)."));
+                          "[start, end] and at rest where the drive leaves it before and after."));
     t.push_back(described(edmd_table(), "Settings of the event-driven hard-sphere model."));
     t.push_back(described(dem_table(), "Settings of the soft-sphere model: its time step and its embedded sensors."));
     t.push_back(described(data_table(),

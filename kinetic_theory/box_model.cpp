@@ -112,6 +112,28 @@ BoxModel::BoxModel(const Scenario& s) : scenario_(s), pair_law_(s.contact), wall
   wall_table_ = shared_table(p, true, wall_law_, wall_delta_scale_ > 0.0);
   for (const auto& e : s.effects)
     if (find_effect(e.name)->theory_rates) additive_.push_back(&e);
+  wall_motion_ = wall_motions(s);
+  const Eigen::Vector3d reach = s.box.size.array() - p.diameter;
+  for (int w = 0; w < 6 && walls; ++w) wall_share_[w] = reach.prod() / reach[w / 2] / area;
+}
+
+// A wall vibrating at u(t) = A sin(w t + phi), its amplitude small against the mean free path, meets
+// the gas at a phase uniform in time, each hit weighted by the relative speed v + u. A sphere of
+// normal speed v leaves at e_w v + (1 + e_w) u, so per hit <dE> = (m/2)[(e_w^2 - 1) v^2 +
+// (1 + e_w)(1 + 3 e_w) <u^2>] with <u^2> = (A w)^2/2: the first term is the resting wall's
+// dissipation (in the wall terms already), the second the drive's power, nu_w (A_w/A) per
+// particle and wall. Derived here (the small-amplitude limit of a vibrated wall, cf. Kumaran,
+// J. Fluid Mech. 364, 163 (1998)); valid while the gas is faster than the wall (v > A w).
+double BoxModel::drive_power(double time, double wall_collision_frequency, double wall_restitution) const {
+  double power = 0.0;
+  const double e = wall_restitution, m = scenario_.particles.mass;
+  for (int w = 0; w < 6; ++w) {
+    const WallMotion& motion = wall_motion_[w];
+    if (!motion.moves() || time < motion.start || time >= motion.end) continue;
+    power += wall_collision_frequency * wall_share_[w] * 0.5 * m * (1.0 + e) * (1.0 + 3.0 * e) * 0.5 *
+             motion.max_speed() * motion.max_speed();
+  }
+  return power;
 }
 
 double BoxModel::pair_collision_frequency(double t_t) const {
@@ -122,7 +144,7 @@ double BoxModel::wall_collision_frequency(double t_t) const {
   return wall_rate_ * std::sqrt(std::max(t_t, 0.0) / scenario_.particles.mass);
 }
 
-Derivatives BoxModel::derivatives(double t_t, double t_r, const std::array<double, 3>& bulk) const {
+Derivatives BoxModel::derivatives(double t_t, double t_r, const std::array<double, 3>& bulk, double time) const {
   t_t = std::max(t_t, 0.0);
   t_r = std::max(t_r, 0.0);
   const ParticleSpec& p = scenario_.particles;
@@ -131,18 +153,14 @@ Derivatives BoxModel::derivatives(double t_t, double t_r, const std::array<doubl
   Derivatives d{0.0, 0.0, omega, nu};
   if (t_t == 0.0) return d;
   double heat_capacity = 0.0;  // TemperatureRates::translational_heat_capacity
+  // Effects and the drive see the restitution at the thermal normal impact speed sqrt(pi T/m)
+  // (pair; a wall's 1/sqrt(2) of it) for the laws that carry e as a prefactor.
+  const double thermal = std::sqrt(std::numbers::pi * t_t / p.mass);
+  const double wall_restitution = restitution_at(wall_law_, wall_delta_scale_, thermal / std::sqrt(2.0));
   if (!additive_.empty()) {
-    // Effects see the restitution at the thermal normal impact speed sqrt(pi T/m) (pair) for
-    // the laws that carry e as a prefactor, and the homogeneous gas's collision frequencies.
-    const double thermal = std::sqrt(std::numbers::pi * t_t / p.mass);
-    const TheoryState state{t_t,
-                            t_r,
-                            omega,
-                            nu,
-                            restitution_at(pair_law_, pair_delta_scale_, thermal),
-                            restitution_at(wall_law_, wall_delta_scale_, thermal / std::sqrt(2.0)),
-                            &scenario_,
-                            bulk};
+    // The homogeneous gas's collision frequencies.
+    const TheoryState state{
+        t_t, t_r, omega, nu, restitution_at(pair_law_, pair_delta_scale_, thermal), wall_restitution, &scenario_, bulk};
     double enhancement = 0.0, wall_enhancement = 0.0;
     for (const EffectSpec* e : additive_) {
       const TemperatureRates r = find_effect(e->name)->theory_rates(*e, state);
@@ -168,6 +186,7 @@ Derivatives BoxModel::derivatives(double t_t, double t_r, const std::array<doubl
     const EnergyChange wall = impact_average(*wall_table_, wall_law_, wall_delta_scale_, t_t, t_r);
     d.translational_temperature += 2.0 / 3.0 * nu * wall.translational;
     d.rotational_temperature += 2.0 / 3.0 * nu * wall.rotational;
+    d.translational_temperature += 2.0 / 3.0 * drive_power(time, nu, wall_restitution);
   }
   d.translational_temperature /= 1.0 + 2.0 / 3.0 * heat_capacity;  // (3/2 + dU/dT_t) dT_t/dt = (3/2) sum
   return d;
@@ -280,9 +299,9 @@ HomogeneousCooling BoxModel::homogeneous_cooling() const {
 
 namespace {
 
-int rhs(double, const double y[], double dydt[], void* params) {
+int rhs(double t, const double y[], double dydt[], void* params) {
   const auto& model = *static_cast<const BoxModel*>(params);
-  const Derivatives d = model.derivatives(y[0], y[1], {y[4], y[5], y[6]});
+  const Derivatives d = model.derivatives(y[0], y[1], {y[4], y[5], y[6]}, t);
   dydt[0] = d.translational_temperature;
   dydt[1] = d.rotational_temperature;
   dydt[2] = d.pair_collisions;

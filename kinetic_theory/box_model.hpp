@@ -8,10 +8,12 @@
 // Enskog pair collision frequency and nu_w the effusion rate onto the walls (theory notes §1,
 // §5a, §7), each with the finite-box corrections of TheorySpec.
 #include <array>
+#include <limits>
 #include <memory>
 #include <vector>
 
 #include "core/observables.hpp"
+#include "core/drive.hpp"
 #include "core/scenario.hpp"
 #include "kinetic_theory/impact_averages.hpp"
 
@@ -47,9 +49,11 @@ class BoxModel {
  public:
   explicit BoxModel(const Scenario& scenario);
 
-  // bulk_energy: the centre-of-mass flow's kinetic energy by axis, J per particle.
+  // bulk_energy: the centre-of-mass flow's kinetic energy by axis, J per particle; time: where
+  // the driven walls are in their drive ([drive]; by default before it).
   Derivatives derivatives(double translational_temperature, double rotational_temperature,
-                          const std::array<double, 3>& bulk_energy = {}) const;
+                          const std::array<double, 3>& bulk_energy = {},
+                          double time = -std::numeric_limits<double>::infinity()) const;
   double pair_collision_frequency(double translational_temperature) const;
   double wall_collision_frequency(double translational_temperature) const;
 
@@ -66,6 +70,11 @@ class BoxModel {
   double pair_rate_ = 0.0;                                  // omega / sqrt(T_t/m)
   double wall_rate_ = 0.0;                                  // nu_w / sqrt(T_t/m)
   std::vector<const EffectSpec*> additive_;
+  // [drive]: each wall's motion and its share A_w/A of the walls' area.
+  std::array<WallMotion, 6> wall_motion_{};
+  std::array<double, 6> wall_share_{};
+  // The driven walls' power per particle at time t, J/s (drive_power in box_model.cpp).
+  double drive_power(double time, double wall_collision_frequency, double wall_restitution) const;
 
   // With a speed-independent restitution every impact average is T_t times a function of
   // theta = T_r/T_t alone (the rules are homogeneous of degree one in the velocities). For the

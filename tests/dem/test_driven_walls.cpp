@@ -16,18 +16,26 @@ using namespace roughgas;
 namespace {
 
 Scenario driven_drop57(const std::vector<std::string>& more) {
-  std::vector<std::string> o = {"drive.walls=[\"x-\", \"x+\"]", "drive.amplitude=0.005", "drive.frequency=20",
-                                "drive.phase=[0.0, 3.14159]", "drive.end=2.0", "run.duration=4.0",
-                                "output.histogram_times=[]", "output.collision_log=false",
-                                "contact.friction_coefficient=0.0", "contact.tangential_restitution=-1.0",
-                                "wall.friction_coefficient=0.0", "wall.tangential_restitution=-1.0"};
+  std::vector<std::string> o = {"drive.walls=[\"x-\", \"x+\"]",
+                                "drive.amplitude=0.005",
+                                "drive.frequency=20",
+                                "drive.phase=[0.0, 3.14159]",
+                                "drive.end=2.0",
+                                "run.duration=4.0",
+                                "output.histogram_times=[]",
+                                "output.collision_log=false",
+                                "contact.friction_coefficient=0.0",
+                                "contact.tangential_restitution=-1.0",
+                                "wall.friction_coefficient=0.0",
+                                "wall.tangential_restitution=-1.0"};
   o.insert(o.end(), more.begin(), more.end());
   return load_scenario(std::string(ROUGHGAS_SOURCE_DIR) + "/data/scenarios/drop57.toml", o);
 }
 
 // Elastic smooth spheres: E_kin + E_contact - E_0 = the walls' work, to the integrator's accuracy.
 TEST(DemDrivenWalls, TheWallsWorkIsTheGassEnergy) {
-  const Scenario s = driven_drop57({"contact.normal_restitution=1.0", "wall.normal_restitution=1.0", "run.duration=2.0"});
+  const Scenario s =
+      driven_drop57({"contact.normal_restitution=1.0", "wall.normal_restitution=1.0", "run.duration=2.0"});
   const ParticleState init = initial_state(s, 5);
   dem::Simulation sim(s, init, 5);
   const double e0 = sim.translational_energy() + sim.rotational_energy();
@@ -37,9 +45,9 @@ TEST(DemDrivenWalls, TheWallsWorkIsTheGassEnergy) {
   EXPECT_NEAR(gained / sim.statistics().drive_work, 1.0, 0.01);
 }
 
-// Smooth spheres of e = 0.8 and smooth walls of 0.9 (no tangential law to match): the same 8 initial states through both
-// models; E_T over the drive's second second and after 2 s of cooling agree within three standard
-// errors of the realizations' spread (the paired difference) and 5 %.
+// Smooth spheres of e = 0.8 and smooth walls of 0.9 (no tangential law to match): the same 8 initial states through
+// both models; E_T over the drive's second second and after 2 s of cooling agree within three standard errors of the
+// realizations' spread (the paired difference) and 5 %.
 TEST(DemDrivenWalls, MatchesTheEdmdThroughTheDriveAndTheCooling) {
   const Scenario s = driven_drop57({"dem.time_step_safety=0.04"});
   Scenario hard = s;
