@@ -35,4 +35,8 @@ struct WallMotion {
 // The six walls' motions ([drive]), at rest where not driven.
 std::array<WallMotion, 6> wall_motions(const Scenario& s);
 
+// The engines' time of the samples' t = 0 (run.origin: 0, or drive.end), and of the run's end.
+inline double time_origin(const Scenario& s) { return s.run.origin == TimeOrigin::drive_end ? s.drive.end : 0.0; }
+inline double run_end_time(const Scenario& s) { return time_origin(s) + s.run.duration; }
+
 }  // namespace roughgas

@@ -1,8 +1,11 @@
 #include "core/observables.hpp"
 
+#include "core/drive.hpp"
+
 #include <algorithm>
 #include <cmath>
 
+#include "core/drive.hpp"
 #include "core/h5md.hpp"
 
 namespace roughgas {
@@ -97,6 +100,7 @@ Recorder::Recorder(const Scenario& s)
     : times_(sample_times(s.run)),
       snapshot_due_(times_.size(), 0),
       histogram_due_(times_.size(), 0),
+      origin_(time_origin(s)),
       mass_(s.particles.mass),
       moment_of_inertia_(s.particles.moment_of_inertia),
       histogram_bins_(s.output.histogram_bins),
@@ -111,6 +115,24 @@ Recorder::Recorder(const Scenario& s)
                                      [th](double a, double b) { return std::abs(a - th) < std::abs(b - th); });
     histogram_due_[it - times_.begin()] = 1;
   }
+  for (double& t : times_) t += origin_;  // the engines' clock
+}
+
+Series Recorder::take() {
+  Series s = std::move(series_);
+  if (origin_ == 0.0) return s;
+  const double pp = s.collisions_particle.empty() ? 0.0 : s.collisions_particle.front();
+  const double wall = s.collisions_wall.empty() ? 0.0 : s.collisions_wall.front();
+  for (std::size_t k = 0; k < s.time.size(); ++k) {
+    s.time[k] -= origin_;
+    s.collisions_particle[k] -= pp;
+    s.collisions_wall[k] -= wall;
+  }
+  for (Histogram& h : s.histograms) h.time -= origin_;
+  for (Snapshot& snap : s.snapshots) snap.time -= origin_;
+  std::erase_if(s.collision_log, [&](const CollisionRecord& c) { return c.time < origin_; });
+  for (CollisionRecord& c : s.collision_log) c.time -= origin_;
+  return s;
 }
 
 bool Recorder::wants_positions() const { return !done() && snapshot_due_[next_]; }

@@ -91,13 +91,16 @@ class Recorder {
   const Series& series() const { return series_; }
   // Continues a run from a checkpoint: the samples already taken, the schedule unchanged.
   void resume(Series recorded);
-  Series take() { return std::move(series_); }
+  // The series with t = 0 at run.origin: times shifted, collision counts from that sample on,
+  // the collision log from then on.
+  Series take();
 
  private:
   std::vector<double> times_;
   std::vector<char> snapshot_due_;
   std::vector<char> histogram_due_;
   std::size_t next_ = 0;
+  double origin_;  // the engines' time of t = 0 (time_origin)
   double mass_, moment_of_inertia_;
   int histogram_bins_;
   bool log_collisions_;

@@ -21,6 +21,9 @@ enum class Boundary { walls, periodic };
 enum class TangentialModel { constant, coulomb };
 enum class SampleSpacing { log, linear };
 enum class InitialPositions { random, lattice };
+// Where the samples' t = 0 lies: the run's start, or the end of the drive ([drive]), where the
+// drop tower's cooling and its measurements begin.
+enum class TimeOrigin { start, drive_end };
 
 struct BoxSpec {
   Eigen::Vector3d size{0.30, 0.30, 0.40};  // m, edge lengths along x, y, z
@@ -68,6 +71,7 @@ struct RunSpec {
   SampleSpacing spacing = SampleSpacing::log;
   double first_sample = 0.0;  // s; first nonzero time of a log schedule, 0 = duration * 1e-3
   int realizations = 1;
+  TimeOrigin origin = TimeOrigin::start;  // the samples run over [origin, origin + duration]
 };
 
 struct OutputSpec {

@@ -324,18 +324,23 @@ Table run_table() {
   first.read = [](const Section& t, Scenario& s) {
     if (const auto x = t.number("first_sample", Range{0.0, s.run.duration, false, true})) s.run.first_sample = *x;
   };
-  return {"run",
-          {number(
-               "run", "duration", "s", positive(), kAll, "simulated time",
-               [](Scenario& s) -> double& { return s.run.duration; }, Need::required),
-           integer<int>("run", "samples", 2, kIntMax, kAll, "sample times, t = 0 included",
-                        [](Scenario& s) -> int& { return s.run.samples; }),
-           choice<SampleSpacing>("run", "spacing", {{"log", SampleSpacing::log}, {"linear", SampleSpacing::linear}},
-                                 kAll, "spacing of the sample times",
-                                 [](Scenario& s) -> SampleSpacing& { return s.run.spacing; }),
-           std::move(first),
-           integer<int>("run", "realizations", 1, kIntMax, kAll, "independent realizations (particle models)",
-                        [](Scenario& s) -> int& { return s.run.realizations; })}};
+  return {
+      "run",
+      {number(
+           "run", "duration", "s", positive(), kAll, "simulated time",
+           [](Scenario& s) -> double& { return s.run.duration; }, Need::required),
+       integer<int>("run", "samples", 2, kIntMax, kAll, "sample times, t = 0 included",
+                    [](Scenario& s) -> int& { return s.run.samples; }),
+       choice<SampleSpacing>("run", "spacing", {{"log", SampleSpacing::log}, {"linear", SampleSpacing::linear}}, kAll,
+                             "spacing of the sample times",
+                             [](Scenario& s) -> SampleSpacing& { return s.run.spacing; }),
+       std::move(first),
+       integer<int>("run", "realizations", 1, kIntMax, kAll, "independent realizations (particle models)",
+                    [](Scenario& s) -> int& { return s.run.realizations; }),
+       choice<TimeOrigin>("run", "origin", {{"start", TimeOrigin::start}, {"drive_end", TimeOrigin::drive_end}}, kAll,
+                          "the samples' t = 0: the run's start, or drive.end (the cooling after a drive, "
+                          "observed and counted from its start, as in the drop tower)",
+                          [](Scenario& s) -> TimeOrigin& { return s.run.origin; })}};
 }
 
 Table output_table() {
@@ -520,6 +525,9 @@ Table drive_table() {
                   [](Scenario& s) -> double& { return s.drive.end; })}};
   t.after = [](const Section& sec, Scenario& s) {
     const DriveSpec& d = s.drive;
+    if (s.run.origin == TimeOrigin::drive_end && !(d.active() && std::isfinite(d.end)))
+      sec.ctx->fail("run.origin", nullptr,
+                    "run.origin = \"drive_end\" needs a drive that ends: drive.walls and a finite drive.end");
     if (!d.active()) return;
     if (s.box.boundary == Boundary::periodic)
       sec.ctx->fail("drive.walls", sec.get("walls"), "drive.walls needs walls: box.boundary is \"periodic\"");

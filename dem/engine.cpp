@@ -509,17 +509,17 @@ Output run(const Scenario& scenario, std::uint64_t realization, bool show_progre
   } else {
     sim.emplace(scenario, initial_state(scenario, seed), seed);
   }
-  Progress progress(fmt::format("dem {}#{}", scenario.name, realization), scenario.run.duration, show_progress);
+  Progress progress(fmt::format("dem {}#{}", scenario.name, realization), run_end_time(scenario), show_progress);
   if (checkpoint.path.empty()) {
-    sim->run(scenario.run.duration, &recorder, &progress);
+    sim->run(run_end_time(scenario), &recorder, &progress);
   } else {
     // Slices of steps between looks at the clock.
     const double slice = sim->time_step() * static_cast<double>(std::max<std::uint64_t>(
                                                 1, checkpoint.work_per_slice / std::max(1, scenario.particles.count)));
     CheckpointWriter writer(checkpoint);
-    while (sim->time() + 0.5 * sim->time_step() < scenario.run.duration) {
-      sim->run(std::min(scenario.run.duration, sim->time() + slice), &recorder, &progress);
-      if (sim->time() + 0.5 * sim->time_step() >= scenario.run.duration)
+    while (sim->time() + 0.5 * sim->time_step() < run_end_time(scenario)) {
+      sim->run(std::min(run_end_time(scenario), sim->time() + slice), &recorder, &progress);
+      if (sim->time() + 0.5 * sim->time_step() >= run_end_time(scenario))
         break;  // done: the result supersedes a checkpoint
       writer.maybe_write(*sim, recorder, scenario);
     }

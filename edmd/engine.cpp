@@ -885,13 +885,13 @@ Series run(const Scenario& scenario, std::uint64_t realization, bool show_progre
     const std::uint64_t seed = realization_seed(scenario.initial.seed, realization);
     sim.emplace(scenario, initial_state(scenario, seed), seed ^ 0x6A09E667F3BCC909ULL);
   }
-  Progress progress(fmt::format("edmd {}#{}", scenario.name, realization), scenario.run.duration, show_progress);
+  Progress progress(fmt::format("edmd {}#{}", scenario.name, realization), run_end_time(scenario), show_progress);
   if (checkpoint.path.empty()) {
-    sim->run(scenario.run.duration, &recorder, &progress);
+    sim->run(run_end_time(scenario), &recorder, &progress);
   } else {
     // Slices of events between looks at the clock.
     CheckpointWriter writer(checkpoint);
-    while (!sim->run(scenario.run.duration, &recorder, &progress, checkpoint.work_per_slice))
+    while (!sim->run(run_end_time(scenario), &recorder, &progress, checkpoint.work_per_slice))
       writer.maybe_write(*sim, recorder, scenario);
   }
   if (statistics) *statistics = sim->statistics();

@@ -333,9 +333,11 @@ Series run(const Scenario& s, const std::vector<double>& times) {
   gsl_odeiv2_driver_set_nmax(driver, kMaxStepsPerSample);
   Series out;
   double t = 0.0;
+  const double origin = time_origin(s);  // run.origin: the samples from the end of the drive on
+  double counted[2] = {0.0, 0.0};        // the collisions before it
   for (std::size_t k = 0; k < times.size(); ++k) {
-    if (times[k] > t) {
-      const int status = gsl_odeiv2_driver_apply(driver, &t, times[k], y);
+    if (origin + times[k] > t) {
+      const int status = gsl_odeiv2_driver_apply(driver, &t, origin + times[k], y);
       if (status != GSL_SUCCESS) {
         gsl_odeiv2_driver_free(driver);
         throw InputError(fmt::format("kinetic theory: the ODE integration failed at t = {} s ({}) for '{}'", t,
@@ -351,8 +353,9 @@ Series run(const Scenario& s, const std::vector<double>& times) {
     out.rotational_energy.push_back(e_r);
     out.translational_energy_components.push_back(Eigen::Vector3d::Constant(0.5 * y[0]) + flow);
     out.rotational_energy_components.push_back(Eigen::Vector3d::Constant(e_r / 3.0));
-    out.collisions_particle.push_back(y[2]);
-    out.collisions_wall.push_back(y[3]);
+    if (k == 0) counted[0] = y[2], counted[1] = y[3];
+    out.collisions_particle.push_back(y[2] - counted[0]);
+    out.collisions_wall.push_back(y[3] - counted[1]);
     // The theory assumes Maxwellian velocities and spins: every Sonine coefficient is zero.
     out.sonine_a20.push_back(0.0);
     out.sonine_a02.push_back(0.0);

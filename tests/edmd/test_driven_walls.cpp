@@ -10,6 +10,7 @@
 
 #include "core/initial_state.hpp"
 #include "edmd/engine.hpp"
+#include "kinetic_theory/box_model.hpp"
 #include "tests/test_support.hpp"
 
 using namespace roughgas;
@@ -115,6 +116,40 @@ TEST(DrivenWalls, AResumedDrivenRunIsIdenticalToAnUninterruptedOne) {
   EXPECT_EQ(resumed.translational_energy, uninterrupted.translational_energy);
   EXPECT_EQ(resumed.rotational_energy, uninterrupted.rotational_energy);
   EXPECT_EQ(resumed_stats.drive_work, stats.drive_work);
+}
+
+}  // namespace
+
+namespace {
+
+// run.origin = "drive_end": the same run observed from the end of the drive, its collisions
+// counted from then on. The samples of a run observed from its start, on a grid through the end
+// of the drive, are the same from there on (EDMD: bit for bit where no collision falls between
+// the two grids' rounding; the theory to its integration tolerance).
+TEST(DrivenWalls, ACoolingAfterTheDriveIsObservedFromItsStart) {
+  const std::string drive = "walls = [\"z-\", \"z+\"]\namplitude = 0.004\nfrequency = 25\nend = 2.0\n";
+  const std::vector<std::string> rough = {"contact.normal_restitution=0.85", "contact.tangential_restitution=0.3",
+                                          "run.spacing=\"linear\""};
+  std::vector<std::string> from_start = rough, from_end = rough;
+  from_start.insert(from_start.end(), {"run.duration=4.0", "run.samples=41"});
+  from_end.insert(from_end.end(), {"run.duration=2.0", "run.samples=21", "run.origin=\"drive_end\""});
+  const Scenario whole = scenario_from(driven_scenario(80, drive), from_start);
+  const Scenario cooling = scenario_from(driven_scenario(80, drive), from_end);
+  for (const bool theory : {false, true}) {
+    SCOPED_TRACE(theory ? "theory" : "edmd");
+    const Series a = theory ? kinetic_theory::run(whole) : edmd::run(whole, 3);
+    const Series b = theory ? kinetic_theory::run(cooling) : edmd::run(cooling, 3);
+    ASSERT_EQ(b.time.size(), 21u);
+    EXPECT_EQ(b.time.front(), 0.0);
+    EXPECT_EQ(b.collisions_particle.front(), 0.0);
+    EXPECT_GT(a.translational_energy[20], 2.0 * a.translational_energy[0]);  // the drive heated the gas
+    const double tolerance = theory ? 1e-6 : 1e-12;
+    for (std::size_t k = 0; k < b.time.size(); ++k) {
+      EXPECT_NEAR(b.time[k], a.time[k + 20] - 2.0, 1e-12);
+      EXPECT_NEAR(b.translational_energy[k] / a.translational_energy[k + 20], 1.0, tolerance) << "sample " << k;
+      EXPECT_NEAR(b.collisions_wall[k], a.collisions_wall[k + 20] - a.collisions_wall[20], 1e-9) << "sample " << k;
+    }
+  }
 }
 
 }  // namespace
