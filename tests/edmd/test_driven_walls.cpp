@@ -153,3 +153,28 @@ TEST(DrivenWalls, ACoolingAfterTheDriveIsObservedFromItsStart) {
 }
 
 }  // namespace
+
+namespace {
+
+// data/scenarios/dropN_excited.toml: the drive's amplitude was chosen to give the measured E0
+// (translational, per particle) at the start of cooling; 32 EDMD realizations find it within
+// three standard errors and 10 %.
+TEST(DrivenWalls, TheExcitedDropTowerScenariosStartTheirCoolingAtTheMeasuredEnergy) {
+  for (const auto& [name, measured] : {std::pair{"drop57_excited", 0.94e-3}, std::pair{"drop88_excited", 0.67e-3}}) {
+    SCOPED_TRACE(name);
+    const Scenario s = load_scenario(std::string(ROUGHGAS_SOURCE_DIR) + "/data/scenarios/" + name + ".toml",
+                                     {"run.duration=0.1", "output.histogram_times=[]"});
+    const int realizations = 32;
+    double sum = 0, sum2 = 0;
+    for (int k = 0; k < realizations; ++k) {
+      const double e = edmd::run(s, k).translational_energy.front();
+      sum += e, sum2 += e * e;
+    }
+    const double mean = sum / realizations;
+    const double error = std::sqrt((sum2 / realizations - mean * mean) / (realizations - 1));
+    std::printf("%s: E_T at the start of cooling %.3g +- %.2g J (measured %.3g J)\n", name, mean, error, measured);
+    EXPECT_LT(std::abs(mean - measured), 3 * error + 0.1 * measured);
+  }
+}
+
+}  // namespace
