@@ -1,6 +1,7 @@
 // EDMD throughput: events per second and bytes per particle for N = 1e3..1e6 at packing
-// fractions 0.05 and 0.3, elastic smooth and e = 0.9 rough; and the wall-clock of the
-// drop57 scenario (10 s of cooling). Figures are printed, not asserted.
+// fractions 0.05 and 0.3, elastic smooth and e = 0.9 rough; a walled box with its walls at rest
+// and driven ([drive]: the cost of a moving wall per event); and the wall-clock of the drop57
+// scenario (10 s of cooling). Figures are printed, not asserted.
 #include <benchmark/benchmark.h>
 
 #include <cmath>
@@ -62,6 +63,40 @@ void BM_Periodic(benchmark::State& state) {
       static_cast<double>(sim.statistics().pair_collisions) / static_cast<double>(sim.statistics().events);
 }
 
+// N = 1000 rough spheres (e = 0.9) at phi = 0.05 in a walled box, its six walls at rest or each
+// vibrating at 2 mm and 40 Hz (wall speed 0.5 m/s, a third of the thermal speed), the gas held at
+// its initial energy as in BM_Periodic. ns_per_event compares the two in one run.
+void BM_Walls(benchmark::State& state) {
+  const bool driven = state.range(0) != 0;
+  Scenario s = periodic_box(1000, 0.05, true);
+  s.box.boundary = Boundary::walls;
+  if (driven) {
+    s.drive.walls = {0, 1, 2, 3, 4, 5};
+    s.drive.amplitude = 2e-3;
+    s.drive.frequency = 40.0;
+  }
+  edmd::Simulation sim(s, initial_state(s, 1));
+  constexpr double forever = std::numeric_limits<double>::infinity();
+  sim.run(forever, nullptr, nullptr, 5000);
+  const double energy0 = sim.translational_energy() + sim.rotational_energy();
+  const std::uint64_t chunk = 2000, total = 2000000;
+  std::uint64_t processed = 0;
+  for (auto _ : state) {
+    for (std::uint64_t done = 0; done < total; done += chunk) {
+      sim.run(forever, nullptr, nullptr, chunk);
+      state.PauseTiming();
+      sim.scale_velocities(std::sqrt(energy0 / (sim.translational_energy() + sim.rotational_energy())));
+      state.ResumeTiming();
+    }
+    processed += total;
+  }
+  state.counters["events_per_s"] = benchmark::Counter(static_cast<double>(processed), benchmark::Counter::kIsRate);
+  state.counters["ns_per_event"] = benchmark::Counter(static_cast<double>(processed) * 1e-9,
+                                                      benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
+  state.counters["wall_share"] =
+      static_cast<double>(sim.statistics().wall_collisions) / static_cast<double>(sim.statistics().events);
+}
+
 void BM_Drop57(benchmark::State& state) {
   const Scenario s = load_scenario(ROUGHGAS_SOURCE_DIR "/data/scenarios/drop57.toml");
   std::uint64_t events = 0;
@@ -86,5 +121,6 @@ BENCHMARK(BM_Periodic)
     ->ArgNames({"N", "phi_percent", "rough"})
     ->Unit(benchmark::kMillisecond)
     ->Iterations(1);
+BENCHMARK(BM_Walls)->ArgNames({"driven"})->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond)->Iterations(1);
 BENCHMARK(BM_Drop57)->Unit(benchmark::kMillisecond)->Iterations(3);
 BENCHMARK_MAIN();

@@ -149,15 +149,14 @@ void Simulation::pair_contact(int i, int j, const Eigen::Vector3d& dr) {
   elastic_energy_ += f.elastic_energy;
 }
 
-// A driven wall stands at its displacement u(t) and moves at u'(t) along its axis: the contact
-// sees the sphere's velocity relative to it, and the wall does the work F.u' dt.
+// A driven wall stands at its displacement u(t) and moves at u'(t) along its axis (place_walls):
+// the contact sees the sphere's velocity relative to it, and the wall does the work F.u' dt.
 void Simulation::wall_contacts(int i) {
   const double r = species_.radius();
   for (int wall = 0; wall < 6; ++wall) {
     const int axis = wall / 2;
     const bool high = wall % 2 == 1;
-    const WallMotion& motion = wall_motion_[static_cast<std::size_t>(wall)];
-    const double position = (high ? box_[axis] : 0.0) + motion.displacement(time_);
+    const double position = wall_position_[static_cast<std::size_t>(wall)];
     const double gap = high ? position - x_[i][axis] : x_[i][axis] - position;
     if (gap >= r) continue;
     ContactGeometry c;
@@ -165,7 +164,7 @@ void Simulation::wall_contacts(int i) {
     c.normal = Eigen::Vector3d::Zero();
     c.normal[axis] = high ? -1.0 : 1.0;  // from the wall into the box
     Eigen::Vector3d wall_velocity = Eigen::Vector3d::Zero();
-    wall_velocity[axis] = motion.velocity(time_);
+    wall_velocity[axis] = wall_velocity_[static_cast<std::size_t>(wall)];
     c.relative_velocity = v_[i] - wall_velocity - r * w_[i].cross(c.normal);
     c.relative_spin = w_[i];
     const ContactForce f = touch(x_.size() * x_.size() + 6ull * i + wall, wall_, c, stats_.wall_contacts);
@@ -196,8 +195,17 @@ void Simulation::body_forces() {
   }
 }
 
+void Simulation::place_walls() {
+  for (std::size_t w = 0; w < 6; ++w) {
+    const WallMotion& m = wall_motion_[w];
+    wall_position_[w] = (w % 2 == 1 ? box_[static_cast<int>(w / 2)] : 0.0) + (m.moves() ? m.displacement(time_) : 0.0);
+    wall_velocity_[w] = m.moves() ? m.velocity(time_) : 0.0;
+  }
+}
+
 void Simulation::compute_forces() {
   const int n = static_cast<int>(x_.size());
+  place_walls();
   std::fill(force_.begin(), force_.end(), Eigen::Vector3d::Zero());
   std::fill(torque_.begin(), torque_.end(), Eigen::Vector3d::Zero());
   std::fill(contact_force_.begin(), contact_force_.end(), Eigen::Vector3d::Zero());

@@ -107,6 +107,7 @@ class Simulation {
   ContactForce touch(std::uint64_t key, const ContactModel& model, const ContactGeometry& c, std::uint64_t& counter);
   void pair_contact(int i, int j, const Eigen::Vector3d& dr);
   void wall_contacts(int i);
+  void place_walls();  // the walls' positions and velocities at time_
   void body_forces();
   void end_stale_contacts();
   void end_contacts(bool all);
@@ -117,7 +118,8 @@ class Simulation {
   ContactModel pair_, wall_;
   bool periodic_;
   Eigen::Vector3d box_;
-  std::array<WallMotion, 6> wall_motion_{};  // [drive]: each wall's motion along its normal
+  std::array<WallMotion, 6> wall_motion_{};                  // [drive]: each wall's motion along its normal
+  std::array<double, 6> wall_position_{}, wall_velocity_{};  // at time_ (place_walls, once per step)
   double dt_;
   double time_ = 0.0;
   std::uint64_t step_ = 0;

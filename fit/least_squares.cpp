@@ -75,6 +75,9 @@ int residual_function(const gsl_vector* x, void* params, gsl_vector* f) {
     for (std::size_t i = 0; i < o.value.size(); ++i, ++k)
       z(k) = (pred[o.name][i] - o.value[i]) / (p.whitening ? p.data_sigma[static_cast<std::size_t>(k)] : o.sigma[i]);
   if (p.whitening) z = p.whitening->matrixL().solve(z);
+  // A prediction that is not a number is a point where the model cannot run (a drawn Newton
+  // drag's baseline at E_R0 = 1e-10 left every candidate's BIC NaN, which never ranks).
+  if (!z.allFinite()) z.setConstant(kUnrunnable);
   for (Eigen::Index i = 0; i < z.size(); ++i) gsl_vector_set(f, static_cast<std::size_t>(i), z(i));
   return GSL_SUCCESS;
 }
@@ -112,6 +115,8 @@ FitResult evaluate(const Problem& p, const std::vector<FittedParameter>& fitted)
   r.rms_relative_error = n_rel ? std::sqrt(sum_rel / n_rel) : 0.0;
   r.generalized_chi2 = generalized_chi2(z, sigma, p.correction);
   r.bic = r.generalized_chi2 + k * std::log(std::max(r.points, 2));
+  // A fit the model cannot evaluate ranks last, not nowhere (NaN compares false both ways).
+  if (!std::isfinite(r.chi2) || !std::isfinite(r.bic)) r.chi2 = r.chi2_per_dof = r.bic = kInf;
   return r;
 }
 
