@@ -35,6 +35,11 @@ struct WallMotion {
 // The six walls' motions ([drive]), at rest where not driven.
 std::array<WallMotion, 6> wall_motions(const Scenario& s);
 
+// Wall w's coordinate along its axis at t: its rest position in a box of edges `box`, displaced.
+inline double wall_coordinate(const Eigen::Vector3d& box, int wall, const WallMotion& m, double t) {
+  return (wall % 2 == 1 ? box[wall / 2] : 0.0) + (m.moves() ? m.displacement(t) : 0.0);
+}
+
 // The engines' time of the samples' t = 0 (run.origin: 0, or drive.end), and of the run's end.
 inline double time_origin(const Scenario& s) { return s.run.origin == TimeOrigin::drive_end ? s.drive.end : 0.0; }
 inline double run_end_time(const Scenario& s) { return time_origin(s) + s.run.duration; }

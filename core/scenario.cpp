@@ -203,6 +203,12 @@ double accessible_area(const Scenario& s) {
   return 2.0 * (a.x() * a.y() + a.y() * a.z() + a.z() * a.x());
 }
 
+double wall_area_share(const Scenario& s, int axis) {
+  if (s.box.boundary == Boundary::periodic) return 0.0;
+  const Eigen::Vector3d a = s.box.size.array() - s.particles.diameter;
+  return a.prod() / a[axis] / accessible_area(s);
+}
+
 double packing_fraction(const Scenario& s) {
   const double d = s.particles.diameter;
   return s.particles.count * (kPi / 6.0) * d * d * d / s.box.size.prod();

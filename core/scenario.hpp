@@ -165,6 +165,8 @@ std::vector<std::string> given_keys_matching(const Scenario& s, const std::vecto
 // Centres of spheres in a walled box reach [R, L - R] per axis; theory notes §7.
 double accessible_volume(const Scenario& s);
 double accessible_area(const Scenario& s);
+// A_i/A: one wall normal to axis i over all six walls' accessible area (0 in a periodic box).
+double wall_area_share(const Scenario& s, int axis);
 double packing_fraction(const Scenario& s);
 
 }  // namespace roughgas

@@ -452,10 +452,11 @@ Table theory_table() {
 
 // [drive]: which walls, and their common oscillation (core/drive.hpp).
 Field drive_walls_field() {
-  Field f{{"drive.walls", "array of strings", "", "[]", join_quoted(Keys(kWallNames.begin(), kWallNames.end()), '"'),
-           kAll, false, "the driven walls: x-, x+ (at x = 0 and x = box.size[0]), y-, y+, z-, z+"},
+  const std::string names = join_quoted(Keys(kWallNames.begin(), kWallNames.end()), '"');
+  Field f{{"drive.walls", "array of strings", "", "[]", names, kAll, false,
+           "the driven walls: x-, x+ (at x = 0 and x = box.size[0]), y-, y+, z-, z+"},
           "walls"};
-  f.read = [](const Section& t, Scenario& s) {
+  f.read = [names](const Section& t, Scenario& s) {
     const toml::node* n = t.get("walls");
     if (!n) return;
     const auto* a = n->as_array();
@@ -465,8 +466,7 @@ Field drive_walls_field() {
       const auto it = name ? std::find(kWallNames.begin(), kWallNames.end(), name->get()) : kWallNames.end();
       if (it == kWallNames.end())
         t.ctx->fail("drive.walls", &(*a)[k],
-                    fmt::format("drive.walls[{}] = {} is not a wall: expected one of {}", k, render((*a)[k]),
-                                join_quoted(Keys(kWallNames.begin(), kWallNames.end()), '"')));
+                    fmt::format("drive.walls[{}] = {} is not a wall: expected one of {}", k, render((*a)[k]), names));
       const int wall = static_cast<int>(it - kWallNames.begin());
       if (std::find(s.drive.walls.begin(), s.drive.walls.end(), wall) != s.drive.walls.end())
         t.ctx->fail("drive.walls", &(*a)[k], fmt::format("drive.walls names {} twice", render((*a)[k])));
@@ -531,11 +531,10 @@ Table drive_table() {
     if (!d.active()) return;
     if (s.box.boundary == Boundary::periodic)
       sec.ctx->fail("drive.walls", sec.get("walls"), "drive.walls needs walls: box.boundary is \"periodic\"");
-    for (const auto* key : {"amplitude", "frequency"})
-      if ((key[0] == 'a' ? d.amplitude : d.frequency) <= 0.0)
+    for (const auto& [key, value] : {std::pair{"amplitude", d.amplitude}, std::pair{"frequency", d.frequency}})
+      if (value <= 0.0)
         sec.ctx->fail(sec.dotted(key), sec.get(key),
-                      fmt::format("drive.{} = {} with drive.walls given: allowed > 0", key,
-                                  fmt_number(key[0] == 'a' ? d.amplitude : d.frequency)));
+                      fmt::format("drive.{} = {} with drive.walls given: allowed > 0", key, fmt_number(value)));
     if (!(d.end > d.start))
       sec.ctx->fail(
           "drive.end", sec.get("end"),

@@ -198,7 +198,7 @@ void Simulation::body_forces() {
 void Simulation::place_walls() {
   for (std::size_t w = 0; w < 6; ++w) {
     const WallMotion& m = wall_motion_[w];
-    wall_position_[w] = (w % 2 == 1 ? box_[static_cast<int>(w / 2)] : 0.0) + (m.moves() ? m.displacement(time_) : 0.0);
+    wall_position_[w] = wall_coordinate(box_, static_cast<int>(w), m, time_);
     wall_velocity_[w] = m.moves() ? m.velocity(time_) : 0.0;
   }
 }

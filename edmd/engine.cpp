@@ -301,7 +301,7 @@ Simulation::Event Simulation::flight_wall_event(const Particle& p) const {
 }
 
 double Simulation::wall_position(int wall, double t) const {
-  return (wall % 2 == 1 ? box_[wall / 2] : 0.0) + wall_motion_[static_cast<std::size_t>(wall)].displacement(t);
+  return wall_coordinate(box_, wall, wall_motion_[static_cast<std::size_t>(wall)], t);
 }
 
 double Simulation::standing_wall_time(const Particle& p, int wall, double offset, double from) const {

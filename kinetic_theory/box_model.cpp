@@ -113,8 +113,6 @@ BoxModel::BoxModel(const Scenario& s) : scenario_(s), pair_law_(s.contact), wall
   for (const auto& e : s.effects)
     if (find_effect(e.name)->theory_rates) additive_.push_back(&e);
   wall_motion_ = wall_motions(s);
-  const Eigen::Vector3d reach = s.box.size.array() - p.diameter;
-  for (int w = 0; w < 6 && walls; ++w) wall_share_[w] = reach.prod() / reach[w / 2] / area;
 }
 
 // A wall vibrating at u(t) = A sin(w t + phi), its amplitude small against the mean free path, meets
@@ -130,8 +128,8 @@ double BoxModel::drive_power(double time, double wall_collision_frequency, doubl
   for (int w = 0; w < 6; ++w) {
     const WallMotion& motion = wall_motion_[w];
     if (!motion.moves() || time < motion.start || time >= motion.end) continue;
-    power += wall_collision_frequency * wall_share_[w] * 0.5 * m * (1.0 + e) * (1.0 + 3.0 * e) * 0.5 *
-             motion.max_speed() * motion.max_speed();
+    power += wall_collision_frequency * wall_area_share(scenario_, w / 2) * 0.5 * m * (1.0 + e) * (1.0 + 3.0 * e) *
+             0.5 * motion.max_speed() * motion.max_speed();
   }
   return power;
 }

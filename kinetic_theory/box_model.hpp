@@ -70,9 +70,7 @@ class BoxModel {
   double pair_rate_ = 0.0;                                  // omega / sqrt(T_t/m)
   double wall_rate_ = 0.0;                                  // nu_w / sqrt(T_t/m)
   std::vector<const EffectSpec*> additive_;
-  // [drive]: each wall's motion and its share A_w/A of the walls' area.
-  std::array<WallMotion, 6> wall_motion_{};
-  std::array<double, 6> wall_share_{};
+  std::array<WallMotion, 6> wall_motion_{};  // [drive]: each wall's motion
   // The driven walls' power per particle at time t, J/s (drive_power in box_model.cpp).
   double drive_power(double time, double wall_collision_frequency, double wall_restitution) const;
 

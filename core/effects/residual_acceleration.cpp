@@ -52,12 +52,6 @@ double absolute_cube(double u) {
          (u * u + 2.0) * std::sqrt(2.0 / std::numbers::pi) * std::exp(-0.5 * u * u);
 }
 
-// A_i/A: the accessible area of one wall normal to axis i over all six walls'.
-double wall_share(const Scenario& s, int axis) {
-  const Eigen::Vector3d reach = s.box.size.array() - s.particles.diameter;  // where centres go
-  return reach.prod() / reach[axis] / accessible_area(s);
-}
-
 // A steady field a along -z: the gas settles into an isothermal atmosphere, n(z) ~ e^{-z/l} with
 // l = T_t/(m a), over the height h its centres reach, followed quasi-statically as it cools. Its
 // potential energy per particle, U = T_t [1 - lambda/(e^lambda - 1)] with lambda = h/l, is
@@ -78,7 +72,7 @@ TemperatureRates settling(double a, const TheoryState& s) {
   const double contrast = layer / std::tanh(layer) - 1.0;
   out.translational_heat_capacity = half > 350.0 ? 1.0 : 1.0 - std::pow(half / std::sinh(half), 2);
   out.pair_collision_enhancement = contrast;
-  out.wall_collision_enhancement = 2.0 * wall_share(scenario, 2) * contrast;
+  out.wall_collision_enhancement = 2.0 * wall_area_share(scenario, 2) * contrast;
   return out;
 }
 
@@ -95,7 +89,7 @@ TemperatureRates theory(const EffectSpec& spec, const TheoryState& s) {
   const double eta = (1.0 + beta) * q / (1.0 + q);
   TemperatureRates out = std::isinf(t_j) ? settling(a, s) : TemperatureRates{};
   for (int i = 0; i < 3; ++i) {
-    const double share = wall_share(scenario, i);
+    const double share = wall_area_share(scenario, i);  // A_i/A
     const double walls = std::sqrt(2.0 * std::numbers::pi) * share * s.wall_collision_frequency;
     const double linear_damping = 4.0 * (1.0 + e_w) * walls / std::sqrt(2.0 * std::numbers::pi);
     const double flow = std::max(s.bulk_energy[i], 0.0);
