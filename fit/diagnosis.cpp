@@ -308,7 +308,7 @@ bool refined_winner_significant(const Search& s, Ranking& r) {
 // correction of a model far from the data, where the theory's faces of two sinks can swap places:
 // the runner-up is refined too and kept where it is significant and fits better (Newton drag
 // hidden in drawn EDMD data, baseline at chi2/dof 143: rolling resistance ranked first by 53 in
-// BIC and refined to 11.7, an unexplained residual). A tie naming both then names the kept first.
+// BIC and refined to 11.7, an unexplained residual); the two are then reported as a tie.
 Ranking better_refined_runner_up(const Search& s, Ranking r) {
   if (!r.second || verified_chi2_per_dof(*r.best) <= kUnexplainedChi2) return r;
   Ranking other = r;
@@ -318,22 +318,17 @@ Ranking better_refined_runner_up(const Search& s, Ranking r) {
     fmt::print(stderr, "  {} refined to chi2/dof {:.2f}: the runner-up {} refined too\n", r.best_name,
                verified_chi2_per_dof(*r.best), other.best_name);
   if (!refined_winner_significant(s, other) || !fits_better(*other.best, *r.best)) return r;
-  // The tie as the pair of the two (their separation is symmetric), or none where they were not tied.
-  Tie& t = other.tie;
-  const auto it = std::find(t.effects.begin(), t.effects.end(), other.best_name);
-  if (it == t.effects.end()) {
-    t = Tie{{other.best_name}, {t.bic[0]}, {t.rms_relative_error[0]}, t.reference_bic, t.where, {}};
-    return other;
-  }
-  const auto k = static_cast<std::size_t>(it - t.effects.begin());
-  Separation apart = t.separations[k - 1];
+  // The two as a tie, the kept one first: the correction ranked the one and the particle model
+  // prefers the other, so these data do not settle them (a drawn rolling resistance ranked first
+  // by 48 in BIC and refined to a poor fit, Newton drag kept in its place, and no word of it).
+  Separation apart = separation(*other.best, *r.best, s.options.significance_bic);
   apart.effect = r.best_name;
-  t = Tie{{other.best_name, r.best_name},
-          {t.bic[k], t.bic[0]},
-          {t.rms_relative_error[k], t.rms_relative_error[0]},
-          t.reference_bic,
-          t.where,
-          {apart}};
+  other.tie = Tie{{other.best_name, r.best_name},
+                  {other.best->bic, r.best->bic},
+                  {other.best->rms_relative_error, r.best->rms_relative_error},
+                  r.tie.reference_bic,
+                  r.tie.where,
+                  {apart}};
   return other;
 }
 
