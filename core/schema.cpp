@@ -30,10 +30,10 @@ constexpr UsedBy kDem{false, false, true};
 struct Field {
   ScenarioKey doc;
   std::string leaf;  // the key inside its table
-  std::function<void(const Section&, Scenario&)> read;
-  std::function<void(toml::table&, const Scenario&)> write;
-  std::function<double&(Scenario&)> number;  // where a fit parameter is stored (null: not one)
-  Range range = {};                          // a number key's allowed values (the fit's --fix is held to it)
+  std::function<void(const Section&, Scenario&)> read = nullptr;
+  std::function<void(toml::table&, const Scenario&)> write = nullptr;
+  std::function<double&(Scenario&)> number = nullptr;  // where a fit parameter is stored (null: not one)
+  Range range = {};                                    // a number key's allowed values (the fit's --fix is held to it)
 };
 
 struct Table {
@@ -152,8 +152,6 @@ Field numbers(std::string table, std::string leaf, std::string unit, std::string
   };
   return f;
 }
-
-Range closed_range(double lo, double hi) { return closed(lo, hi); }
 
 Table box_table() {
   Field size{{"box.size", "array of 3 numbers", "m", "required", "> 0 each", kAll, false,
