@@ -17,6 +17,7 @@ add_library(roughgas_core
   stop.cpp
   observables.cpp
   h5md.cpp
+  checkpoint.cpp
   files.cpp
   progress.cpp
   effects.cpp

@@ -2,15 +2,19 @@
 // Checkpoint and resume of a particle run (EDMD, DEM): the state written at wall-clock
 // intervals beside the samples so far, atomically (h5md::Writer renames a finished file), and a
 // resumed run that continues bit for bit.
+#include <Eigen/Core>
 #include <chrono>
 #include <cstdint>
+#include <limits>
 #include <string>
+#include <vector>
 
 #include <fmt/format.h>
 
 #include "core/error.hpp"
 #include "core/h5md.hpp"
 #include "core/observables.hpp"
+#include "core/range.hpp"
 #include "core/scenario.hpp"
 
 namespace roughgas {
@@ -31,6 +35,45 @@ inline void require_same_scenario(const std::string& checkpoint, const Scenario&
                     "(with the --set overrides given); resume with the same ones",
                     checkpoint, scenario.source));
 }
+
+// A checkpoint's datasets under one group, read with the sizes and values an engine can continue
+// from. Any other is InputError "checkpoint 'FILE' is corrupt: DATASET[i] = VALUE: allowed ...",
+// so that no value of a damaged file reaches an engine as a NaN cell index or a negative count.
+class CheckpointReader {
+ public:
+  static constexpr std::size_t kAnyCount = std::numeric_limits<std::size_t>::max();
+  // Every integer up to this is a double: counts are written as int64 and read as doubles.
+  static constexpr std::int64_t kMaxExactInteger = std::int64_t{1} << 53;
+
+  // `group` ends with '/': "/checkpoint/edmd/".
+  CheckpointReader(std::string file, std::string group) : file_(std::move(file)), group_(std::move(group)) {}
+
+  // `count` numbers (kAnyCount: any number of them), each in `allowed`.
+  std::vector<double> numbers(const std::string& name, std::size_t count, const scenario_reader::Range& allowed) const {
+    return checked(name, count, allowed, false);
+  }
+  double number(const std::string& name, const scenario_reader::Range& allowed) const {
+    return numbers(name, 1, allowed)[0];
+  }
+  // `count` rows of three finite numbers.
+  std::vector<Eigen::Vector3d> vectors(const std::string& name, std::size_t count) const;
+  // `count` integers in [lo, hi], a range within T's and within kMaxExactInteger.
+  template <class T>
+  std::vector<T> integers(const std::string& name, std::size_t count, std::int64_t lo, std::int64_t hi) const {
+    const std::vector<double> v = checked(name, count, scenario_reader::closed(double(lo), double(hi)), true);
+    return std::vector<T>(v.begin(), v.end());
+  }
+  // Element `index` of dataset `name`, already read, held to `allowed`.
+  void check(const std::string& name, std::size_t index, double value, const scenario_reader::Range& allowed,
+             bool integer = false) const;
+  std::string string_attribute(const std::string& name) const;  // of the group
+  [[noreturn]] void corrupt(const std::string& what) const;
+
+ private:
+  std::vector<double> checked(const std::string& name, std::size_t count, const scenario_reader::Range& allowed,
+                              bool integer) const;
+  std::string file_, group_;
+};
 
 // Between slices of a run: the samples so far and the engine's state (Simulation::write_checkpoint)
 // to options.path once options.interval of wall-clock has passed since the last write.

@@ -451,6 +451,22 @@ H5::H5File open_for_reading(const std::string& file_path) {
   throw InputError("HDF5 file '" + file_path + "': '" + object + "' " + what);
 }
 
+// A dataset's elements are data only where the file stores them: an unwritten one holds the fill
+// value, and a small file could declare terabytes of them. Stored bytes expand at most 1032 times
+// through a filter (deflate's largest ratio: a 258-byte match in two bits), and not at all without one.
+void check_stored(const H5::DataSet& ds, const std::string& file_path, const std::string& path) {
+  constexpr hsize_t kLargestExpansion = 1032;
+  const H5::DSetCreatPropList dcpl = ds.getCreatePlist();
+  const hsize_t stored = ds.getStorageSize();
+  const hsize_t allowed = dcpl.getNfilters() > 0 ? kLargestExpansion * stored : stored;
+  const hsize_t elements = static_cast<hsize_t>(ds.getSpace().getSimpleExtentNpoints());
+  const hsize_t element_size = ds.getDataType().getSize();
+  if (elements > allowed / std::max<hsize_t>(element_size, 1))
+    malformed(file_path, path,
+              "declares " + std::to_string(elements) + " elements of " + std::to_string(element_size) +
+                  " bytes, more than the " + std::to_string(stored) + " bytes the file stores for it hold");
+}
+
 H5::DataSet open_numeric(const H5::H5File& f, const std::string& file_path, const std::string& path, bool integer,
                          std::vector<hsize_t>& dims) {
   if (!exists(f, path) || f.childObjType(path) != H5O_TYPE_DATASET)
@@ -459,6 +475,7 @@ H5::DataSet open_numeric(const H5::H5File& f, const std::string& file_path, cons
   H5T_class_t cls = ds.getTypeClass();
   if (cls != H5T_INTEGER && (integer || cls != H5T_FLOAT))
     malformed(file_path, path, integer ? "is not an integer dataset" : "is not a numeric dataset");
+  check_stored(ds, file_path, path);
   H5::DataSpace space = ds.getSpace();
   dims.assign(static_cast<std::size_t>(space.getSimpleExtentNdims()), 0);
   if (!dims.empty()) space.getSimpleExtentDims(dims.data());
@@ -514,6 +531,15 @@ std::vector<double> read_double_dataset(const std::string& file_path, const std:
     H5::DataSet ds = open_numeric(f, file_path, p, false, d);
     if (dims != nullptr) dims->assign(d.begin(), d.end());
     return read_all<double>(ds, H5::PredType::NATIVE_DOUBLE);
+  });
+}
+
+std::vector<std::int64_t> read_integer_dataset(const std::string& file_path, const std::string& path) {
+  H5::H5File f = open_for_reading(file_path);
+  std::string p = normalize(path);
+  return reading(file_path, p, [&] {
+    std::vector<hsize_t> d;
+    return read_all<std::int64_t>(open_numeric(f, file_path, p, true, d), H5::PredType::NATIVE_INT64);
   });
 }
 

@@ -73,6 +73,8 @@ struct Observable {
 Observable read_observable(const std::string& file_path, const std::string& name);
 std::vector<double> read_double_dataset(const std::string& file_path, const std::string& path,
                                         std::vector<std::size_t>* dims = nullptr);
+// An integer dataset (of any integer type) as int64; InputError for a floating-point one.
+std::vector<std::int64_t> read_integer_dataset(const std::string& file_path, const std::string& path);
 std::string read_string_attribute(const std::string& file_path, const std::string& object_path,
                                   const std::string& name);
 // Whether a group or dataset exists at an absolute path; throws InputError if the file cannot be read.

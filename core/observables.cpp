@@ -1,9 +1,13 @@
 #include "core/observables.hpp"
 
+#include <fmt/format.h>
+
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 #include "core/drive.hpp"
+#include "core/error.hpp"
 #include "core/h5md.hpp"
 #include "core/species.hpp"
 
@@ -266,38 +270,86 @@ void write_series(h5md::Writer& out, const Series& s, const Scenario& scenario) 
 
 namespace roughgas {
 
-void Recorder::resume(Series recorded) {
-  next_ = recorded.time.size();
+void Recorder::resume(Series recorded, const std::string& checkpoint) {
+  auto corrupt = [&](const std::string& what) {
+    throw InputError(fmt::format("checkpoint '{}' is corrupt: {}", checkpoint, what));
+  };
+  const Series& s = recorded;
+  const std::size_t k = s.time.size();
+  if (k > times_.size() || !std::equal(s.time.begin(), s.time.end(), times_.begin()))
+    corrupt(fmt::format("its {} sample times are not the first of the scenario's {}", k, times_.size()));
+  for (const std::size_t size :
+       {s.step.size(), s.translational_energy.size(), s.rotational_energy.size(),
+        s.translational_energy_components.size(), s.rotational_energy_components.size(), s.collisions_particle.size(),
+        s.collisions_wall.size(), s.sonine_a20.size(), s.sonine_a02.size(), s.sonine_a11.size(), s.drive_work.size(),
+        s.dissipated_energy.size()})
+    if (size != k) corrupt(fmt::format("an observable holds {} values for its {} samples", size, k));
+  const auto due = [&](const std::vector<char>& flags) {
+    return static_cast<std::size_t>(std::count(flags.begin(), flags.begin() + static_cast<std::ptrdiff_t>(k), 1));
+  };
+  const std::size_t bins = static_cast<std::size_t>(histogram_bins_);
+  if (s.histograms.size() != due(histogram_due_) ||
+      std::any_of(s.histograms.begin(), s.histograms.end(), [&](const Histogram& h) {
+        return h.velocity_density.size() != bins || h.angular_velocity_density.size() != bins;
+      }))
+    corrupt(fmt::format("its histograms are not the {} of {} bins due by its last sample", due(histogram_due_), bins));
+  const std::size_t n = mass_.size();
+  if (s.snapshots.size() != due(snapshot_due_) ||
+      std::any_of(s.snapshots.begin(), s.snapshots.end(),
+                  [&](const Snapshot& snap) { return snap.position.size() != n; }))
+    corrupt(fmt::format("its snapshots are not the {} of {} spheres due by its last sample", due(snapshot_due_), n));
+  if (s.collision_log_recorded != log_collisions_)
+    corrupt(fmt::format("its collision log is {} where output.collision_log = {}",
+                        s.collision_log_recorded ? "present" : "absent", log_collisions_));
+  const std::int64_t last = static_cast<std::int64_t>(n) - 1;
+  for (const CollisionRecord& c : s.collision_log)
+    if (c.first < 0 || c.first > last || c.second < -6 || c.second > last)
+      corrupt(fmt::format("a collision names partners {} and {}: allowed spheres 0 to {} and walls -1 to -6", c.first,
+                          c.second, last));
+  next_ = k;
   series_ = std::move(recorded);
 }
 
 Series read_series(const std::string& file) {
+  auto malformed = [&](const std::string& what) { throw InputError(fmt::format("HDF5 file '{}': {}", file, what)); };
   Series s;
   const h5md::Observable e_t = h5md::read_observable(file, "translational_energy");
+  const std::size_t n = e_t.time.size();
   s.time = e_t.time;
   s.step = e_t.step;
   s.translational_energy = e_t.value;
-  s.rotational_energy = h5md::read_observable(file, "rotational_energy").value;
-  const std::size_t n = s.time.size();
-  s.translational_energy_components =
-      unflatten(h5md::read_observable(file, "translational_energy_components").value, 0, n);
-  s.rotational_energy_components = unflatten(h5md::read_observable(file, "rotational_energy_components").value, 0, n);
-  s.collisions_particle = h5md::read_observable(file, "collisions_particle").value;
-  s.collisions_wall = h5md::read_observable(file, "collisions_wall").value;
+  // Another observable of the samples of translational_energy, `components` values each.
+  auto values = [&](const std::string& name, std::size_t components) {
+    const h5md::Observable o = h5md::read_observable(file, name);
+    if (o.time.size() != n || o.components != components)
+      malformed(fmt::format("observable '{}' holds {} samples of {} values, expected {} of {}", name, o.time.size(),
+                            o.components, n, components));
+    return o.value;
+  };
+  s.rotational_energy = values("rotational_energy", 1);
+  s.translational_energy_components = unflatten(values("translational_energy_components", 3), 0, n);
+  s.rotational_energy_components = unflatten(values("rotational_energy_components", 3), 0, n);
+  s.collisions_particle = values("collisions_particle", 1);
+  s.collisions_wall = values("collisions_wall", 1);
   if (h5md::has_object(file, "/observables/sonine_a20")) {
-    s.sonine_a20 = h5md::read_observable(file, "sonine_a20").value;
-    s.sonine_a02 = h5md::read_observable(file, "sonine_a02").value;
-    s.sonine_a11 = h5md::read_observable(file, "sonine_a11").value;
+    s.sonine_a20 = values("sonine_a20", 1);
+    s.sonine_a02 = values("sonine_a02", 1);
+    s.sonine_a11 = values("sonine_a11", 1);
   }
   if (h5md::has_object(file, "/observables/drive_work")) {
-    s.drive_work = h5md::read_observable(file, "drive_work").value;
-    s.dissipated_energy = h5md::read_observable(file, "dissipated_energy").value;
+    s.drive_work = values("drive_work", 1);
+    s.dissipated_energy = values("dissipated_energy", 1);
   }
   if (h5md::has_object(file, "/observables/velocity_histogram")) {
     const h5md::Observable v = h5md::read_observable(file, "velocity_histogram");
     const h5md::Observable w = h5md::read_observable(file, "angular_velocity_histogram");
     const std::vector<double> edges = h5md::read_double_dataset(file, "/observables/velocity_histogram/bin_edges");
     const std::size_t bins = v.components;
+    if (w.time.size() != v.time.size() || w.components != bins || edges.size() != bins + 1)
+      malformed(
+          fmt::format("the velocity histograms ({} of {} bins), the angular velocity histograms ({} of {}) and "
+                      "the {} bin edges do not match",
+                      v.time.size(), bins, w.time.size(), w.components, edges.size()));
     for (std::size_t k = 0; k < v.time.size(); ++k) {
       Histogram h;
       h.time = v.time[k];
@@ -313,12 +365,15 @@ Series read_series(const std::string& file) {
     const auto vel = h5md::read_double_dataset(file, "/particles/all/velocity/value");
     const auto spin = h5md::read_double_dataset(file, "/particles/all/angular_velocity/value");
     const auto time = h5md::read_double_dataset(file, "/particles/all/position/time");
-    const auto step = h5md::read_double_dataset(file, "/particles/all/position/step");
-    const std::size_t particles = dims.size() == 3 ? dims[1] : 0;
+    const auto step = h5md::read_integer_dataset(file, "/particles/all/position/step");
+    if (dims.size() != 3 || dims[0] != time.size() || dims[2] != 3 || step.size() != time.size() ||
+        vel.size() != pos.size() || spin.size() != pos.size())
+      malformed("the snapshots' positions, velocities, angular velocities, times and steps do not match");
+    const std::size_t particles = dims[1];
     for (std::size_t k = 0; k < time.size(); ++k) {
       Snapshot snap;
       snap.time = time[k];
-      snap.step = static_cast<std::int64_t>(step[k]);
+      snap.step = step[k];
       snap.position = unflatten(pos, 3 * particles * k, particles);
       snap.velocity = unflatten(vel, 3 * particles * k, particles);
       snap.angular_velocity = unflatten(spin, 3 * particles * k, particles);
@@ -328,10 +383,17 @@ Series read_series(const std::string& file) {
   if (h5md::has_object(file, "/collisions/time")) {
     s.collision_log_recorded = true;
     const auto time = h5md::read_double_dataset(file, "/collisions/time");
-    const auto first = h5md::read_double_dataset(file, "/collisions/first");
-    const auto second = h5md::read_double_dataset(file, "/collisions/second");
-    for (std::size_t k = 0; k < time.size(); ++k)
+    const auto first = h5md::read_integer_dataset(file, "/collisions/first");
+    const auto second = h5md::read_integer_dataset(file, "/collisions/second");
+    if (first.size() != time.size() || second.size() != time.size())
+      malformed(fmt::format("the collision log holds {} times, {} first and {} second partners", time.size(),
+                            first.size(), second.size()));
+    constexpr auto kLow = std::numeric_limits<std::int32_t>::min(), kHigh = std::numeric_limits<std::int32_t>::max();
+    for (std::size_t k = 0; k < time.size(); ++k) {
+      if (first[k] < kLow || first[k] > kHigh || second[k] < kLow || second[k] > kHigh)
+        malformed(fmt::format("collision {} names partners {} and {}: allowed 32-bit indices", k, first[k], second[k]));
       s.collision_log.push_back({time[k], static_cast<std::int32_t>(first[k]), static_cast<std::int32_t>(second[k])});
+    }
   }
   return s;
 }

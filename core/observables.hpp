@@ -99,8 +99,11 @@ class Recorder {
   }
   bool logs_collisions() const { return log_collisions_; }
   const Series& series() const { return series_; }
-  // Continues a run from a checkpoint: the samples already taken, the schedule unchanged.
-  void resume(Series recorded);
+  // Continues a run from a checkpoint: the samples already taken, the schedule unchanged. Throws
+  // InputError naming `checkpoint` when they are not what this recorder would have recorded (the
+  // first sample times of the schedule, every observable at each, the histograms and snapshots
+  // due by then, collisions of the scenario's spheres).
+  void resume(Series recorded, const std::string& checkpoint);
   // The series with t = 0 at run.origin: times shifted, collision counts and the energy ledger
   // from that sample on, the collision log from then on.
   Series take();

@@ -16,6 +16,7 @@
 #include <vector>
 
 #include "core/error.hpp"
+#include "core/range.hpp"
 
 namespace roughgas {
 struct Scenario;
@@ -23,39 +24,10 @@ struct Scenario;
 
 namespace roughgas::scenario_reader {
 
-inline constexpr double kInf = std::numeric_limits<double>::infinity();
 inline constexpr std::int64_t kIntMax = std::numeric_limits<int>::max();
 inline constexpr std::int64_t kInt64Max = std::numeric_limits<std::int64_t>::max();
 
 using Keys = std::vector<std::string_view>;
-
-inline std::string fmt_number(double x) { return fmt::format("{}", x); }
-
-struct Range {
-  double lo = -kInf;
-  double hi = kInf;
-  bool lo_open = false;
-  bool hi_open = false;
-
-  // Written so that NaN is outside every range.
-  bool contains(double x) const {
-    const bool above_lo = lo_open ? x > lo : x >= lo;
-    const bool below_hi = hi_open ? x < hi : x <= hi;
-    return above_lo && below_hi;
-  }
-  std::string describe() const {
-    if (std::isfinite(lo) && std::isfinite(hi))
-      return fmt::format("{}{}, {}{}", lo_open ? '(' : '[', fmt_number(lo), fmt_number(hi), hi_open ? ')' : ']');
-    if (std::isfinite(lo))
-      return fmt::format("{} {}{}", lo_open ? ">" : ">=", fmt_number(lo), hi_open ? " and finite" : "");
-    if (std::isfinite(hi)) return fmt::format("{} {}", hi_open ? "<" : "<=", fmt_number(hi));
-    return "any number";
-  }
-};
-
-inline Range closed(double lo, double hi) { return {lo, hi, false, false}; }
-inline Range positive() { return {0.0, kInf, true, false}; }
-inline Range non_negative() { return {0.0, kInf, false, false}; }
 
 inline std::string join_quoted(const Keys& items, char quote) {
   std::string out;

@@ -559,18 +559,19 @@ void Simulation::write_checkpoint(h5md::Writer& out) const {
   out.write_string_attribute(g, "generator", generator.str());
 }
 
-// The open contacts of a checkpoint (contact_key) into open_, each sphere's in the checkpoint's order.
-void Simulation::restore_open_contacts(const std::vector<double>& key, const std::vector<Eigen::Vector3d>& spring,
-                                       const std::vector<double>& start, const std::vector<double>& overlap) {
+// The open contacts of a checkpoint (contact_key, each below n (n + 6)) into open_, each sphere's
+// in the checkpoint's order.
+void Simulation::restore_open_contacts(const std::vector<std::uint64_t>& key,
+                                       const std::vector<Eigen::Vector3d>& spring, const std::vector<double>& start,
+                                       const std::vector<double>& overlap) {
   const std::uint64_t n = x_.size();
   std::vector<std::pair<std::uint64_t, OpenContact>> owned;
   for (std::size_t k = 0; k < key.size(); ++k) {
-    const auto code = static_cast<std::uint64_t>(key[k]);
+    const std::uint64_t code = key[k];
     const bool pair = code < n * n;
     const std::uint64_t owner = pair ? code / n : (code - n * n) / 6;
     const std::int32_t partner =
         pair ? static_cast<std::int32_t>(code % n) : -1 - static_cast<std::int32_t>((code - n * n) % 6);
-    if (owner >= n) throw InputError("a checkpoint's open contact names a sphere beyond the scenario's");
     owned.push_back({owner, OpenContact{spring[k], start[k], overlap[k], partner, false}});
   }
   std::stable_sort(owned.begin(), owned.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
@@ -584,76 +585,65 @@ void Simulation::restore_open_contacts(const std::vector<double>& key, const std
 }
 
 Simulation Simulation::from_checkpoint(const Scenario& s, const std::string& file, std::uint64_t seed) {
+  using scenario_reader::closed;
+  using scenario_reader::finite;
+  using scenario_reader::finite_non_negative;
+  constexpr std::size_t kAny = CheckpointReader::kAnyCount;
   Simulation sim(s, initial_state(s, seed), seed);
-  const std::string g = kCheckpoint;
+  const CheckpointReader in(file, kCheckpoint);
   const std::size_t n = sim.x_.size();
-  auto vectors = [&](const std::string& name, std::size_t count) {
-    const auto v = h5md::read_double_dataset(file, g + name);
-    if (v.size() != 3 * count)
-      throw InputError(fmt::format("checkpoint '{}' is corrupt: {} holds {} numbers, expected {}", file, g + name,
-                                   v.size(), 3 * count));
-    return unflatten(v, 0, count);
-  };
-  sim.x_ = vectors("position", n);
+  const std::int64_t last = static_cast<std::int64_t>(n) - 1;
+  sim.x_ = in.vectors("position", n);
   sim.list_stale_ = true;
-  sim.v_ = vectors("velocity", n);
-  sim.w_ = vectors("angular_velocity", n);
-  sim.force_ = vectors("force", n);
-  sim.torque_ = vectors("torque", n);
-  sim.contact_force_ = vectors("contact_force", n);
-  const auto q = h5md::read_double_dataset(file, g + "orientation");
-  const auto scalars = h5md::read_double_dataset(file, g + "scalars");
-  const auto counters = h5md::read_double_dataset(file, g + "counters");
-  if (q.size() != 4 * n || scalars.size() != 8 || counters.size() != 4)
-    throw InputError(
-        fmt::format("checkpoint '{}' does not hold the DEM state of {} particles of scenario '{}'", file, n, s.name));
+  sim.v_ = in.vectors("velocity", n);
+  sim.w_ = in.vectors("angular_velocity", n);
+  sim.force_ = in.vectors("force", n);
+  sim.torque_ = in.vectors("torque", n);
+  sim.contact_force_ = in.vectors("contact_force", n);
+  const auto q = in.numbers("orientation", 4 * n, finite());
   for (std::size_t i = 0; i < n; ++i)
     sim.orientation_[i] = Eigen::Quaterniond(q[4 * i], q[4 * i + 1], q[4 * i + 2], q[4 * i + 3]);
+  // The time, the elastic energy, the next sensor sample's time, the field, the work of the drive
+  // and of the contacts.
+  const auto scalars = in.numbers("scalars", 8, finite());
+  in.check("scalars", 0, scalars[0], closed(0.0, run_end_time(s)));
+  in.check("scalars", 1, scalars[1], finite_non_negative());
+  in.check("scalars", 2, scalars[2], finite_non_negative());
   sim.time_ = scalars[0];
   sim.elastic_energy_ = scalars[1];
   sim.next_sensor_time_ = scalars[2];
   sim.field_ = Eigen::Vector3d(scalars[3], scalars[4], scalars[5]);
   sim.stats_.drive_work = scalars[6];
   sim.stats_.contact_work = scalars[7];
-  sim.step_ = static_cast<std::uint64_t>(counters[0]);
-  sim.stats_.steps = static_cast<std::uint64_t>(counters[1]);
-  sim.stats_.pair_contacts = static_cast<std::uint64_t>(counters[2]);
-  sim.stats_.wall_contacts = static_cast<std::uint64_t>(counters[3]);
-  const auto key = h5md::read_double_dataset(file, g + "open/key");
-  const auto start = h5md::read_double_dataset(file, g + "open/start_time");
-  const auto overlap = h5md::read_double_dataset(file, g + "open/max_overlap");
-  if (start.size() != key.size() || overlap.size() != key.size())
-    throw InputError(fmt::format("checkpoint '{}' is corrupt: open-contact arrays of different sizes", file));
-  const auto spring = vectors("open/spring", key.size());
-  sim.restore_open_contacts(key, spring, start, overlap);
-  const auto f_start = h5md::read_double_dataset(file, g + "finished/start_time");
-  const auto f_duration = h5md::read_double_dataset(file, g + "finished/duration");
-  const auto f_overlap = h5md::read_double_dataset(file, g + "finished/max_overlap");
-  const auto f_first = h5md::read_double_dataset(file, g + "finished/first");
-  const auto f_second = h5md::read_double_dataset(file, g + "finished/second");
-  if (f_duration.size() != f_start.size() || f_overlap.size() != f_start.size() || f_first.size() != f_start.size() ||
-      f_second.size() != f_start.size())
-    throw InputError(fmt::format("checkpoint '{}' is corrupt: finished-contact arrays of different sizes", file));
+  const auto counters = in.integers<std::uint64_t>("counters", 4, 0, CheckpointReader::kMaxExactInteger);
+  sim.step_ = counters[0];
+  sim.stats_.steps = counters[1];
+  sim.stats_.pair_contacts = counters[2];
+  sim.stats_.wall_contacts = counters[3];
+  const auto key = in.integers<std::uint64_t>("open/key", kAny, 0, static_cast<std::int64_t>(n * (n + 6)) - 1);
+  const auto start = in.numbers("open/start_time", key.size(), closed(0.0, sim.time_));
+  const auto overlap = in.numbers("open/max_overlap", key.size(), finite_non_negative());
+  sim.restore_open_contacts(key, in.vectors("open/spring", key.size()), start, overlap);
+  const auto f_start = in.numbers("finished/start_time", kAny, closed(0.0, sim.time_));
+  const auto f_duration = in.numbers("finished/duration", f_start.size(), closed(0.0, sim.time_));
+  const auto f_overlap = in.numbers("finished/max_overlap", f_start.size(), finite_non_negative());
+  const auto f_first = in.integers<std::int32_t>("finished/first", f_start.size(), 0, last);
+  const auto f_second = in.integers<std::int32_t>("finished/second", f_start.size(), -6, last);  // -1 - w: wall w
   sim.finished_.clear();
   for (std::size_t k = 0; k < f_start.size(); ++k)
-    sim.finished_.push_back({f_start[k], f_duration[k], static_cast<std::int32_t>(f_first[k]),
-                             static_cast<std::int32_t>(f_second[k]), f_overlap[k]});
+    sim.finished_.push_back({f_start[k], f_duration[k], f_first[k], f_second[k], f_overlap[k]});
   for (std::size_t k = 0; k < sim.sensors_.size(); ++k) {
     const std::string t = fmt::format("sensor_{}/", k);
     SensorTrack& track = sim.sensors_[k];
-    track.time = h5md::read_double_dataset(file, g + t + "time");
-    track.acceleration = vectors(t + "acceleration", track.time.size());
-    track.angular_velocity = vectors(t + "angular_velocity", track.time.size());
-    const auto w = h5md::read_double_dataset(file, g + t + "window");
-    if (w.size() != 7)
-      throw InputError(
-          fmt::format("checkpoint '{}' is corrupt: {} holds {} numbers, expected 7", file, g + t + "window", w.size()));
+    track.time = in.numbers(t + "time", kAny, finite_non_negative());
+    track.acceleration = in.vectors(t + "acceleration", track.time.size());
+    track.angular_velocity = in.vectors(t + "angular_velocity", track.time.size());
+    const auto w = in.numbers(t + "window", 7, finite());
     sim.sensor_window_[k] = {Eigen::Vector3d(w[0], w[1], w[2]), Eigen::Vector3d(w[3], w[4], w[5]), w[6]};
   }
-  std::istringstream generator(h5md::read_string_attribute(file, g, "generator"));
+  std::istringstream generator(in.string_attribute("generator"));
   generator >> sim.rng_;
-  if (!generator)
-    throw InputError(fmt::format("checkpoint '{}' is corrupt: the random generator's state does not read", file));
+  if (!generator) in.corrupt("the random generator's state does not read");
   return sim;
 }
 
@@ -678,15 +668,20 @@ double design_impact_speed(const Scenario& s, const ParticleState& initial) {
   return std::max({2.0 * fastest, 4.0 * wall_speed, 1e-6});
 }
 
+Simulation resume(const Scenario& scenario, const std::string& checkpoint, std::uint64_t seed, Recorder& recorder) {
+  require_same_scenario(checkpoint, scenario);
+  Simulation sim = Simulation::from_checkpoint(scenario, checkpoint, seed);
+  recorder.resume(read_series(checkpoint), checkpoint);
+  return sim;
+}
+
 Output run(const Scenario& scenario, std::uint64_t realization, bool show_progress,
            const CheckpointOptions& checkpoint) {
   const std::uint64_t seed = realization_seed(scenario.initial.seed, realization);
   Recorder recorder(scenario);
   std::optional<Simulation> sim;
   if (!checkpoint.resume.empty()) {
-    require_same_scenario(checkpoint.resume, scenario);
-    sim.emplace(Simulation::from_checkpoint(scenario, checkpoint.resume, seed));
-    recorder.resume(read_series(checkpoint.resume));
+    sim.emplace(resume(scenario, checkpoint.resume, seed, recorder));
   } else {
     sim.emplace(scenario, initial_state(scenario, seed), seed);
   }

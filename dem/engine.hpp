@@ -127,7 +127,7 @@ class Simulation {
   void body_forces();
   void end_untouched_contacts(int i);  // those of i's open contacts the step did not touch
   void end_contact(int i, const OpenContact& a);
-  void restore_open_contacts(const std::vector<double>& key, const std::vector<Eigen::Vector3d>& spring,
+  void restore_open_contacts(const std::vector<std::uint64_t>& key, const std::vector<Eigen::Vector3d>& spring,
                              const std::vector<double>& start, const std::vector<double>& overlap);
   void record_sensors();  // adds the last step to each sensor's window, emits the samples due
   void sample(Recorder& recorder);
@@ -202,6 +202,12 @@ class Simulation {
   Statistics stats_;
   std::vector<Eigen::Vector3d> sample_position_;
 };
+
+// A run continued from the checkpoint file `checkpoint` (run()'s CheckpointOptions::resume) of the
+// realization whose seed is `seed`: the scenario check (require_same_scenario), the engine's state
+// and, into `recorder`, the samples so far. Throws InputError for a checkpoint of another scenario
+// or one that does not read.
+Simulation resume(const Scenario& scenario, const std::string& checkpoint, std::uint64_t seed, Recorder& recorder);
 
 Output run(const Scenario& scenario, std::uint64_t realization = 0, bool show_progress = false,
            const CheckpointOptions& checkpoint = {});

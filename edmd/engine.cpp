@@ -847,83 +847,68 @@ void Simulation::write_checkpoint(h5md::Writer& out) const {
 }
 
 Simulation Simulation::from_checkpoint(const Scenario& s, const std::string& file) {
+  using scenario_reader::closed;
+  using scenario_reader::non_negative;
   Simulation sim(s);
-  const std::string g = kCheckpoint;
-  const auto position = h5md::read_double_dataset(file, g + "position");
-  const auto velocity = h5md::read_double_dataset(file, g + "velocity");
-  const auto spin = h5md::read_double_dataset(file, g + "angular_velocity");
-  const auto time = h5md::read_double_dataset(file, g + "time");
-  const auto cell = h5md::read_double_dataset(file, g + "cell");
-  const auto collisions = h5md::read_double_dataset(file, g + "collisions");
-  sim.last_collision_ = h5md::read_double_dataset(file, g + "last_collision");
-  const auto stats = h5md::read_double_dataset(file, g + "statistics");
-  const auto event_time = h5md::read_double_dataset(file, g + "event_time");
-  const auto partner = h5md::read_double_dataset(file, g + "event_partner");
-  const auto partner_collisions = h5md::read_double_dataset(file, g + "event_partner_collisions");
-  const auto crossing_time = h5md::read_double_dataset(file, g + "crossing_time");
-  const auto crossing_code = h5md::read_double_dataset(file, g + "crossing_code");
-  const auto key = h5md::read_double_dataset(file, g + "queue_key");
-  const std::size_t n = time.size();
-  for (const auto* v : {&event_time, &partner, &partner_collisions, &crossing_time, &crossing_code, &key})
-    if (v->size() != n)
-      throw InputError(fmt::format("checkpoint '{}' is corrupt: event arrays of the wrong size", file));
-  if (n != static_cast<std::size_t>(s.particles.count) || position.size() != 3 * n || velocity.size() != 3 * n ||
-      spin.size() != 3 * n || cell.size() != n || collisions.size() != n || sim.last_collision_.size() != n ||
-      stats.size() != 6)
-    throw InputError(
-        fmt::format("checkpoint '{}' does not hold {} particles of scenario '{}'", file, s.particles.count, s.name));
-  sim.now_ = h5md::read_double_dataset(file, g + "now").at(0);
-  const auto field = h5md::read_double_dataset(file, g + "field");
-  const auto field_steps = h5md::read_double_dataset(file, g + "field_steps");
-  if (field.size() != 3 || field_steps.size() != 3)
-    throw InputError(fmt::format("checkpoint '{}' is corrupt: no jitter field", file));
-  sim.flight_.field = Eigen::Vector3d(field[0], field[1], field[2]);
-  sim.field_steps_ = static_cast<std::uint64_t>(field_steps[0]);
-  sim.seed_ = (static_cast<std::uint64_t>(field_steps[1]) << 32) | static_cast<std::uint64_t>(field_steps[2]);
+  const CheckpointReader in(file, kCheckpoint);
+  const std::size_t n = static_cast<std::size_t>(s.particles.count);
+  const std::int64_t last = static_cast<std::int64_t>(n) - 1;
+  sim.now_ = in.number("now", closed(0.0, run_end_time(s)));
+  const auto position = in.vectors("position", n);
+  const auto velocity = in.vectors("velocity", n);
+  sim.angular_velocity_ = in.vectors("angular_velocity", n);
+  // A record's clock stands at or before now; the pending events lie ahead, or at infinity.
+  const auto time = in.numbers("time", n, closed(0.0, sim.now_));
+  sim.last_collision_ = in.numbers("last_collision", n, closed(-kInf, sim.now_));  // -inf: none yet
+  const auto event_time = in.numbers("event_time", n, non_negative());
+  const auto crossing_time = in.numbers("crossing_time", n, non_negative());
+  const auto key = in.numbers("queue_key", n, non_negative());
   sim.particles_.resize(n);
-  sim.angular_velocity_.resize(n);
   sim.candidate_.resize(n);
   sim.crossing_.resize(n);
-  sim.choose_cells();
+  sim.choose_cells();  // for n particles
+  const auto cell = in.integers<std::int32_t>("cell", n, 0, sim.cells_.prod() - 1);
+  const auto collisions = in.integers<std::uint32_t>("collisions", n, 0, UINT32_MAX);
+  const auto partner = in.integers<std::int32_t>("event_partner", n, kRecheck, last);
+  const auto partner_collisions = in.integers<std::uint32_t>("event_partner_collisions", n, 0, UINT32_MAX);
+  const auto crossing_code = in.integers<std::int32_t>("crossing_code", n, 0, 5);  // 2 * axis + (direction > 0)
+  const auto stats = in.integers<std::uint64_t>("statistics", 6, 0, CheckpointReader::kMaxExactInteger);
+  sim.flight_.field = in.vectors("field", 1)[0];
+  const auto field_steps = in.integers<std::uint64_t>("field_steps", 3, 0, CheckpointReader::kMaxExactInteger);
+  sim.field_steps_ = field_steps[0];
+  sim.seed_ = (field_steps[1] << 32) | field_steps[2];
   for (std::size_t i = 0; i < n; ++i) {
-    Particle& p = sim.particles_[i];
-    p.position = unflatten(position, 3 * i, 1)[0];
-    p.velocity = unflatten(velocity, 3 * i, 1)[0];
-    p.time = time[i];
-    p.cell = static_cast<std::int32_t>(cell[i]);
-    p.collisions = static_cast<std::uint32_t>(collisions[i]);
-    sim.angular_velocity_[i] = unflatten(spin, 3 * i, 1)[0];
-    sim.candidate_[i] =
-        Event{event_time[i], static_cast<std::int32_t>(partner[i]), static_cast<std::uint32_t>(partner_collisions[i])};
-    sim.crossing_[i] = Crossing{crossing_time[i], static_cast<std::int32_t>(crossing_code[i])};
-    if (partner[i] >= static_cast<double>(n) || partner[i] < kRecheck)
-      throw InputError(
-          fmt::format("checkpoint '{}' is corrupt: particle {} has event partner {}", file, i, partner[i]));
-    if (p.cell < 0 || p.cell >= sim.cells_.prod())
-      throw InputError(fmt::format("checkpoint '{}' is corrupt: particle {} in cell {}", file, i, p.cell));
+    sim.particles_[i] = Particle{position[i], time[i], velocity[i], cell[i], collisions[i]};
+    sim.candidate_[i] = Event{event_time[i], partner[i], partner_collisions[i]};
+    sim.crossing_[i] = Crossing{crossing_time[i], crossing_code[i]};
   }
-  sim.stats_ = {static_cast<std::uint64_t>(stats[0]),
-                static_cast<std::uint64_t>(stats[1]),
-                static_cast<std::uint64_t>(stats[2]),
-                static_cast<std::uint64_t>(stats[3]),
-                static_cast<std::uint64_t>(stats[4]),
-                static_cast<std::uint64_t>(stats[5]),
-                h5md::read_double_dataset(file, g + "drive_work").at(0),
-                h5md::read_double_dataset(file, g + "dissipated").at(0)};
+  sim.stats_ = {stats[0],
+                stats[1],
+                stats[2],
+                stats[3],
+                stats[4],
+                stats[5],
+                in.number("drive_work", scenario_reader::finite()),
+                in.number("dissipated", scenario_reader::finite())};
   sim.start(&key);
   return sim;
 }
 
 std::vector<std::string> ignored_keys(const Scenario& s) { return keys_unused_by(s, &UsedBy::edmd); }
 
+Simulation resume(const Scenario& scenario, const std::string& checkpoint, Recorder& recorder) {
+  require_same_scenario(checkpoint, scenario);
+  Simulation sim = Simulation::from_checkpoint(scenario, checkpoint);
+  recorder.resume(read_series(checkpoint), checkpoint);
+  return sim;
+}
+
 Series run(const Scenario& scenario, std::uint64_t realization, bool show_progress, Statistics* statistics,
            const CheckpointOptions& checkpoint) {
   Recorder recorder(scenario);
   std::optional<Simulation> sim;
   if (!checkpoint.resume.empty()) {
-    require_same_scenario(checkpoint.resume, scenario);
-    sim.emplace(Simulation::from_checkpoint(scenario, checkpoint.resume));
-    recorder.resume(read_series(checkpoint.resume));
+    sim.emplace(resume(scenario, checkpoint.resume, recorder));
   } else {
     const std::uint64_t seed = realization_seed(scenario.initial.seed, realization);
     sim.emplace(scenario, initial_state(scenario, seed), seed ^ 0x6A09E667F3BCC909ULL);

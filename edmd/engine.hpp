@@ -199,9 +199,13 @@ class Simulation {
 // tables, effects and effect parameters it has no face for), from the scenario schema.
 std::vector<std::string> ignored_keys(const Scenario& scenario);
 
+// A run continued from the checkpoint file `checkpoint` (run()'s CheckpointOptions::resume): the
+// scenario check (require_same_scenario), the engine's state and, into `recorder`, the samples so
+// far. Throws InputError for a checkpoint of another scenario or one that does not read.
+Simulation resume(const Scenario& scenario, const std::string& checkpoint, Recorder& recorder);
+
 // Checkpointing of a long run: every `interval` seconds of wall-clock the state and the
 // samples so far are written (atomically) to `path`; `resume` names a checkpoint to start from.
-
 // One realization of a scenario through EDMD: initial state from the realization's seed, the
 // run to run.duration with the scenario's sample schedule.
 Series run(const Scenario& scenario, std::uint64_t realization = 0, bool show_progress = false,
