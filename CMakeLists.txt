@@ -11,6 +11,29 @@ endif()
 # No -ffast-math: results must be reproducible bit for bit and NaN checks must work.
 add_compile_options(-Wall -Wextra -Wpedantic)
 
+# AddressSanitizer and UndefinedBehaviorSanitizer over all the code (scripts/sanitize-and-fuzz):
+# undefined behaviour fails the test at once instead of printing and going on.
+option(ROUGHGAS_SANITIZE "Build with -fsanitize=address,undefined" OFF)
+# The libFuzzer targets of tests/fuzz (clang): every library instrumented for coverage, the
+# fuzzer's main linked into the fuzz executables only.
+option(ROUGHGAS_FUZZ "Build the libFuzzer targets (clang, with ROUGHGAS_SANITIZE and ROUGHGAS_TESTS)" OFF)
+if(ROUGHGAS_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=address,undefined)
+  if(CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+    # Reports with file and line; Eigen's internals left to AddressSanitizer alone
+    # (tests/sanitizer-ignorelist.txt: their undefined-behaviour checks keep them from being inlined).
+    add_compile_options(-gline-tables-only -fsanitize-ignorelist=${PROJECT_SOURCE_DIR}/tests/sanitizer-ignorelist.txt)
+  endif()
+endif()
+if(ROUGHGAS_FUZZ)
+  if(NOT ROUGHGAS_SANITIZE OR NOT ROUGHGAS_TESTS OR NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+    message(FATAL_ERROR "ROUGHGAS_FUZZ needs clang, ROUGHGAS_SANITIZE=ON and ROUGHGAS_TESTS=ON "
+                        "(e.g. -DCMAKE_CXX_COMPILER=clang++-14)")
+  endif()
+  add_compile_options(-fsanitize=fuzzer-no-link)
+endif()
+
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(GSL REQUIRED)
 find_package(Boost REQUIRED)

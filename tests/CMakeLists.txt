@@ -10,6 +10,19 @@ function(roughgas_test name)
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 NO_PRETTY_VALUES PROPERTIES TIMEOUT 600)
 endfunction()
 
+# HDF5 files from recipes (the fuzz targets' inputs, tests/fuzz/h5_recipe.hpp) and the seed
+# checkpoints of the checkpoint fuzz target; the suite checks that the seed corpus still reads.
+add_library(roughgas_h5_recipe fuzz/h5_recipe.cpp)
+target_link_libraries(roughgas_h5_recipe PUBLIC roughgas_core)
+add_executable(seed_checkpoints fuzz/seed_checkpoints.cpp)
+target_link_libraries(seed_checkpoints PRIVATE roughgas_edmd roughgas_dem)
+target_compile_definitions(seed_checkpoints PRIVATE ROUGHGAS_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+roughgas_test(test_fuzz fuzz/test_corpus.cpp fuzz/test_findings.cpp)
+target_link_libraries(test_fuzz PRIVATE roughgas_h5_recipe)
+if(ROUGHGAS_FUZZ)
+  add_subdirectory(fuzz)
+endif()
+
 roughgas_test(test_core
   core/test_collision_rules.cpp
   core/test_scenario.cpp
@@ -62,27 +75,31 @@ add_test(NAME cli.compare_intervals
                  -DWORK=${CMAKE_CURRENT_BINARY_DIR}/cli_intervals -DPYTHON=${ROUGHGAS_PYTHON}
                  -P ${CMAKE_CURRENT_SOURCE_DIR}/compare/cli_intervals.cmake)
 
-# The acceptance test of `roughgas fit`: DEM-generated data with a hidden effect (one ctest case
-# per effect, so they spread over the cores).
-add_executable(test_hidden_effect fit/test_hidden_effect.cpp)
-target_link_libraries(test_hidden_effect PRIVATE roughgas_fit GTest::gtest GTest::gtest_main)
-target_compile_definitions(test_hidden_effect PRIVATE ROUGHGAS_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-# A case runs 2-10 min alone and up to twice that beside another on 2 cores: the limit guards
-# against a hang, not against a slow machine.
-gtest_discover_tests(test_hidden_effect DISCOVERY_TIMEOUT 60 NO_PRETTY_VALUES PROPERTIES TIMEOUT 1800 LABELS hidden_effect)
-# Drawn cases of the default fit on EDMD data: controls and hidden effects, fresh seeds at run
-# time (ROUGHGAS_CONTROLS and ROUGHGAS_DRAWS cases; scripts/drawn-cases runs a large draw).
-add_executable(test_drawn_cases fit/test_drawn_cases.cpp)
-target_link_libraries(test_drawn_cases PRIVATE roughgas_fit GTest::gtest GTest::gtest_main)
-target_compile_definitions(test_drawn_cases PRIVATE ROUGHGAS_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-gtest_discover_tests(test_drawn_cases DISCOVERY_TIMEOUT 60 NO_PRETTY_VALUES PROPERTIES TIMEOUT 1800 LABELS hidden_effect)
+# The long labels hidden_effect and effect_faces; the sanitized build (scripts/sanitize-and-fuzz)
+# runs the default suite only and leaves them out.
+if(NOT ROUGHGAS_SANITIZE)
+  # The acceptance test of `roughgas fit`: DEM-generated data with a hidden effect (one ctest case
+  # per effect, so they spread over the cores).
+  add_executable(test_hidden_effect fit/test_hidden_effect.cpp)
+  target_link_libraries(test_hidden_effect PRIVATE roughgas_fit GTest::gtest GTest::gtest_main)
+  target_compile_definitions(test_hidden_effect PRIVATE ROUGHGAS_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  # A case runs 2-10 min alone and up to twice that beside another on 2 cores: the limit guards
+  # against a hang, not against a slow machine.
+  gtest_discover_tests(test_hidden_effect DISCOVERY_TIMEOUT 60 NO_PRETTY_VALUES PROPERTIES TIMEOUT 1800 LABELS hidden_effect)
+  # Drawn cases of the default fit on EDMD data: controls and hidden effects, fresh seeds at run
+  # time (ROUGHGAS_CONTROLS and ROUGHGAS_DRAWS cases; scripts/drawn-cases runs a large draw).
+  add_executable(test_drawn_cases fit/test_drawn_cases.cpp)
+  target_link_libraries(test_drawn_cases PRIVATE roughgas_fit GTest::gtest GTest::gtest_main)
+  target_compile_definitions(test_drawn_cases PRIVATE ROUGHGAS_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  gtest_discover_tests(test_drawn_cases DISCOVERY_TIMEOUT 60 NO_PRETTY_VALUES PROPERTIES TIMEOUT 1800 LABELS hidden_effect)
 
-# Each effect's EDMD face against its DEM face: ensembles of the drop57 box (label effect_faces,
-# about a minute per case on one core).
-add_executable(test_effect_faces_vs_edmd dem/test_effect_faces_vs_edmd.cpp)
-target_link_libraries(test_effect_faces_vs_edmd PRIVATE roughgas_fit GTest::gtest GTest::gtest_main)
-target_compile_definitions(test_effect_faces_vs_edmd PRIVATE ROUGHGAS_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-gtest_discover_tests(test_effect_faces_vs_edmd DISCOVERY_TIMEOUT 60 NO_PRETTY_VALUES PROPERTIES TIMEOUT 1200 LABELS effect_faces)
+  # Each effect's EDMD face against its DEM face: ensembles of the drop57 box (label effect_faces,
+  # about a minute per case on one core).
+  add_executable(test_effect_faces_vs_edmd dem/test_effect_faces_vs_edmd.cpp)
+  target_link_libraries(test_effect_faces_vs_edmd PRIVATE roughgas_fit GTest::gtest GTest::gtest_main)
+  target_compile_definitions(test_effect_faces_vs_edmd PRIVATE ROUGHGAS_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  gtest_discover_tests(test_effect_faces_vs_edmd DISCOVERY_TIMEOUT 60 NO_PRETTY_VALUES PROPERTIES TIMEOUT 1200 LABELS effect_faces)
+endif()
 
 # The reliability probes (docs/dev/reliability.md): outputs, full disks, bad data and nonsense refused.
 add_test(NAME cli.reliability
