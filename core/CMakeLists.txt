@@ -18,6 +18,7 @@ add_library(roughgas_core
   watchdog.cpp
   observables.cpp
   h5md.cpp
+  checkpoint.cpp
   files.cpp
   progress.cpp
   effects.cpp

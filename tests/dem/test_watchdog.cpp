@@ -58,18 +58,29 @@ std::string resumed_alarm(const Scenario& s, const std::string& file, int steps,
 
 }  // namespace
 
-// A velocity made NaN in a checkpoint: the resumed run stops with the samples so far.
+// A velocity NaN from the start (a checkpoint refuses one, so it is set in the initial state):
+// the check after the first slice, at t = 0.1 s, names the sphere, and the alarm carries the
+// samples so far.
 TEST(DemWatchdog, ANonFiniteVelocityStopsTheRunWithTheSamplesSoFar) {
   const Scenario s = scenario("drop57");
-  const std::string file = checkpoint_at_a_tenth("dem_watchdog_nan", s);
-  const std::size_t checkpointed = read_series(file).time.size();
-  corrupt_checkpoint(file, "/checkpoint/dem/velocity", 3 * 9 + 2, std::nan(""));
-  std::size_t samples = 0;
-  const std::string seen = resumed_alarm(s, file, 10, &samples);
-  EXPECT_TRUE(contains(seen, "dem: non-finite positions, velocities or spins at t = 0.1")) << seen;
-  EXPECT_TRUE(contains(seen, "(particle 9: x = (")) << seen;
-  EXPECT_GE(samples, checkpointed);
-  EXPECT_LT(samples, static_cast<std::size_t>(s.run.samples));
+  const std::uint64_t seed = realization_seed(s.initial.seed, 0);
+  ParticleState state = initial_state(s, seed);
+  state.velocity[9].z() = std::nan("");
+  dem::Simulation sim(s, state, seed);
+  Recorder recorder(s);
+  sim.run(0.1, &recorder);
+  try {
+    check_watchdogs(sim, recorder);
+    FAIL() << "no alarm";
+  } catch (const WatchdogAlarm& alarm) {
+    const std::string seen = alarm.what();
+    const std::string lead = "dem: non-finite positions, velocities or spins at t = ";
+    ASSERT_TRUE(contains(seen, lead)) << seen;
+    EXPECT_NEAR(std::stod(seen.substr(seen.find(lead) + lead.size())), 0.1, sim.time_step()) << seen;
+    EXPECT_TRUE(contains(seen, "(particle 9: x = (")) << seen;
+    EXPECT_GT(alarm.samples().time.size(), 1u);
+    EXPECT_LT(alarm.samples().time.size(), static_cast<std::size_t>(s.run.samples));
+  }
 }
 
 // A force of 10^4 N on sphere 7 in a checkpoint (the forces of the last step, which the next

@@ -123,22 +123,23 @@ TEST(EdmdWatchdog, ASpherePressedOnAWallByAFieldStallsTheClock) {
   EXPECT_THROW(edmd::run(scenario("drop57", refused), 0), InputError);
 }
 
-// A velocity made NaN in a checkpoint: the resumed run stops with the samples so far.
+// A velocity NaN from the start (a checkpoint refuses one, so it is set in the initial state):
+// the check after the first slice of 200 events names the sphere, and the alarm carries the
+// samples so far.
 TEST(EdmdWatchdog, ANonFiniteVelocityStopsTheRunWithTheSamplesSoFar) {
   const Scenario s = scenario("drop57", {"run.duration=2", "output.histogram_times=[]"});
-  const std::string file = checkpoint_at_half_a_second("watchdog_nan", s);
-  const std::size_t checkpointed = read_series(file).time.size();
-  corrupt_checkpoint(file, "/checkpoint/edmd/velocity", 3 * 5 + 1, std::nan(""));
-  CheckpointOptions resume;
-  resume.resume = file;
-  resume.work_per_slice = 200;
+  ParticleState state = initial_state(s, 1);
+  state.velocity[5].y() = std::nan("");
+  edmd::Simulation sim(s, state);
+  Recorder recorder(s);
+  sim.run(s.run.duration, &recorder, nullptr, 200);
   try {
-    edmd::run(s, 0, false, nullptr, resume);
+    check_watchdogs(sim, recorder);
     FAIL() << "no alarm";
   } catch (const WatchdogAlarm& alarm) {
     EXPECT_TRUE(contains(alarm.what(), "edmd: non-finite positions, velocities or spins at t = ")) << alarm.what();
     EXPECT_TRUE(contains(alarm.what(), "(particle 5: x = (")) << alarm.what();
-    EXPECT_GE(alarm.samples().time.size(), checkpointed);
+    EXPECT_GE(alarm.samples().time.size(), 1u);
     EXPECT_LT(alarm.samples().time.size(), static_cast<std::size_t>(s.run.samples));
   }
 }

@@ -576,8 +576,12 @@ TEST(Diagnosis, EverySwapAsGoodAsTheSelectionIsATie) {
       });
       std::printf("%s in place of %s: BIC %.1f against %.1f\n", other.c_str(), d.selected_effects[k].c_str(), bic,
                   d.final_fit.bic);
-      if (bic - d.final_fit.bic <= o.significance_bic - 1.0) EXPECT_TRUE(tied) << other << "\n" << text;
-      if (bic - d.final_fit.bic > o.significance_bic + 1.0) EXPECT_FALSE(tied) << other << "\n" << text;
+      if (bic - d.final_fit.bic <= o.significance_bic - 1.0) {
+        EXPECT_TRUE(tied) << other << "\n" << text;
+      }
+      if (bic - d.final_fit.bic > o.significance_bic + 1.0) {
+        EXPECT_FALSE(tied) << other << "\n" << text;
+      }
       exchanged += tied;
     }
   EXPECT_GE(exchanged, 1) << "the rolling resistance's twin, quadratic drag, is named\n" << text;
