@@ -130,15 +130,6 @@ void check_run_outputs(const RunOptions& o, const std::string& out, const roughg
   roughgas::check_output("-o", out, OutputKind::file, inputs);
 }
 
-// A command whose ensembles a signal cut short writes nothing: its figures would mix whole and
-// partial runs.
-struct Stopped {
-  int signal;
-};
-void throw_if_stopped() {
-  if (const int signal = roughgas::stop_signal(); signal != 0) throw Stopped{signal};
-}
-
 // A run a signal stopped: its samples so far are written; the checkpoint, where one was asked
 // for, holds the state to continue from.
 int stopped_run(const RunOptions& o, const std::string& out, const roughgas::Series& series, int signal) {
@@ -259,7 +250,7 @@ int compare_command(const CompareOptions& o) {
     const int r = o.realizations > 0 ? o.realizations : s.run.realizations;
     results.push_back(roughgas::compare::compare_scenario(s, models, r, !o.quiet));
   }
-  throw_if_stopped();
+  roughgas::throw_if_stop_requested();
   roughgas::compare::write_report(results, o.output, ROUGHGAS_PYTHON);
   if (!o.quiet) {
     for (const auto& c : results) {
@@ -336,7 +327,7 @@ int fit_command(const FitCommandOptions& o) {
   options.freed.insert(o.frees.begin(), o.frees.end());
   const auto start = std::chrono::steady_clock::now();
   const roughgas::fit::Diagnosis d = roughgas::fit::diagnose(s, data, options);
-  throw_if_stopped();
+  roughgas::throw_if_stop_requested();
   roughgas::fit::write_diagnosis(d, data, o.output, ROUGHGAS_PYTHON);
   if (!o.quiet) {
     fmt::print("inner model: {} ({})\n", d.baseline.model, d.model_choice);
@@ -386,7 +377,7 @@ int synthesize_command(const SynthesizeOptions& o) {
   options.model = roughgas::parse_model(o.model);
   const auto start = std::chrono::steady_clock::now();
   const roughgas::compare::MeasuredData d = roughgas::compare::synthesize(s, options);
-  throw_if_stopped();
+  roughgas::throw_if_stop_requested();
   roughgas::compare::write_measured_data(d, o.output);
   if (!o.quiet)
     fmt::print("{} ensemble of {} realizations of {}, {} sample times: wrote {} ({:.1f} s)\n", options.model,
@@ -559,7 +550,7 @@ int main(int argc, char** argv) {
   } catch (const roughgas::WatchdogAlarm& a) {
     std::fprintf(stderr, "roughgas: watchdog: %s: nothing written\n", a.what());
     return roughgas::kWatchdogStatus;
-  } catch (const Stopped& s) {
+  } catch (const roughgas::StopRequested& s) {  // a command whose ensembles a signal cut short
     std::fprintf(stderr, "roughgas: stopped by %s before the results were complete: nothing written\n",
                  s.signal == SIGINT ? "SIGINT" : "SIGTERM");
     return 128 + s.signal;

@@ -15,6 +15,7 @@
 #include "core/observables.hpp"
 #include "core/progress.hpp"
 #include "core/species.hpp"
+#include "core/stop.hpp"
 #include "core/watchdog.hpp"
 
 namespace roughgas::compare {
@@ -119,6 +120,7 @@ ModelResult run_model(const Scenario& s, Model model, int realizations, const Me
     std::this_thread::sleep_for(std::chrono::milliseconds(50));
   }
   for (auto& t : pool) t.join();
+  throw_if_stop_requested();  // runs a signal cut short hold fewer samples than the others
   progress.finish(count, count);
   for (std::size_t k = 0; k < errors.size(); ++k) {
     if (alarmed[k])

@@ -1,8 +1,9 @@
 #pragma once
-// The 3 x 3 x 3 block of cells around a cell of a regular grid, with periodic wrap where the box
-// is periodic (and the axis has at least three cells, so no neighbour is visited twice), and the
-// minimum image of a separation in a periodic box.
+// The cell of a point in a regular grid, the 3 x 3 x 3 block of cells around a cell, with
+// periodic wrap where the box is periodic (and the axis has at least three cells, so no neighbour
+// is visited twice), and the minimum image of a separation in a periodic box.
 #include <Eigen/Core>
+#include <algorithm>
 #include <cmath>
 
 namespace roughgas {
@@ -10,6 +11,18 @@ namespace roughgas {
 // The periodic image of the separation dr nearest to zero, in a box of edges `box`.
 inline void minimum_image(Eigen::Vector3d& dr, const Eigen::Vector3d& box) {
   for (int a = 0; a < 3; ++a) dr[a] -= box[a] * std::round(dr[a] / box[a]);
+}
+
+// The cell of point p in a grid of `cells` cells of edges `size` (a box from the origin); points
+// beyond the box fall in its edge cells, and so does a non-finite point (a state the watchdogs
+// stop), without a conversion to int out of its range.
+inline Eigen::Vector3i cell_of(const Eigen::Vector3d& p, const Eigen::Vector3i& cells, const Eigen::Vector3d& size) {
+  Eigen::Vector3i c;
+  for (int a = 0; a < 3; ++a) {
+    const double q = p[a] / size[a];
+    c[a] = q >= 1.0 ? static_cast<int>(std::min(q, cells[a] - 1.0)) : 0;
+  }
+  return c;
 }
 
 inline int cell_linear_index(const Eigen::Vector3i& c, const Eigen::Vector3i& cells) {

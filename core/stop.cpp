@@ -17,6 +17,10 @@ void install_stop_handlers() {
 
 int stop_signal() { return g_stop_signal; }
 
+void throw_if_stop_requested() {
+  if (const int signal = stop_signal(); signal != 0) throw StopRequested(signal);
+}
+
 void request_stop(int signal) { g_stop_signal = signal; }
 
 void clear_stop() { g_stop_signal = 0; }

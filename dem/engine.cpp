@@ -62,14 +62,6 @@ ContactModel build_model(const DemSettings& dem, const ContactLaw& law, const Co
           rotational_inertia};
 }
 
-// The cell of point p in a grid of `cells` cells of edges `size`; points beyond the box fall in
-// its edge cells (truncation toward zero is the floor wherever the clamp leaves it).
-Eigen::Vector3i cell_of(const Eigen::Vector3d& p, const Eigen::Vector3i& cells, const Eigen::Vector3d& size) {
-  Eigen::Vector3i c;
-  for (int a = 0; a < 3; ++a) c[a] = std::clamp(static_cast<int>(p[a] / size[a]), 0, cells[a] - 1);
-  return c;
-}
-
 // x wrapped into the periodic box [0, box): x - box floor(x/box), computed only for a coordinate
 // outside (inside, floor(x/box) = 0).
 void wrap_into_box(Eigen::Vector3d& x, const Eigen::Vector3d& box) {

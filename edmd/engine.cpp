@@ -169,10 +169,7 @@ Simulation::Simulation(const Scenario& s, const ParticleState& init, std::uint64
   last_collision_.assign(n, -kInf);
   choose_cells();
   for (std::size_t i = 0; i < n; ++i) {
-    Eigen::Vector3i c;
-    for (int a = 0; a < 3; ++a)
-      c[a] = std::clamp(static_cast<int>(std::floor(particles_[i].position[a] / cell_size_[a])), 0, cells_[a] - 1);
-    particles_[i].cell = cell_index(c);
+    particles_[i].cell = cell_index(cell_of(particles_[i].position, cells_, cell_size_));
   }
   start();
   const double gap = min_gap();
