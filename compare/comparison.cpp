@@ -248,10 +248,17 @@ void compare_with_data(Summary& m, const Summary& data, const ModelResult& r, co
 
 ScenarioComparison compare_scenario(const Scenario& s, const std::vector<Model>& models, int realizations,
                                     bool show_progress) {
+  std::optional<MeasuredData> data;
+  if (!s.data.file.empty()) data = read_measured_data(s.data.file);
+  return compare_scenario(s, models, realizations, show_progress, std::move(data));
+}
+
+ScenarioComparison compare_scenario(const Scenario& s, const std::vector<Model>& models, int realizations,
+                                    bool show_progress, std::optional<MeasuredData> measured) {
   ScenarioComparison c;
   c.scenario = s;
-  if (!s.data.file.empty()) {
-    c.data = read_measured_data(s.data.file);
+  c.data = std::move(measured);
+  if (c.data) {
     check_same_gas(*c.data, s);
     c.data_summary = summarize_data(*c.data, s);
   }

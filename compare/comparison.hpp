@@ -1,6 +1,7 @@
 #pragma once
 // One scenario through several models, ensemble averaged, summarized against measured data.
 #include <map>
+#include <nlohmann/json_fwd.hpp>
 #include <optional>
 #include <string>
 #include <vector>
@@ -74,8 +75,15 @@ struct ScenarioComparison {
   std::optional<IntervalComparison> intervals;  // when the scenario sets compare.interval_*
 };
 
+// Against the scenario's data.file where it names one.
 ScenarioComparison compare_scenario(const Scenario& scenario, const std::vector<Model>& models, int realizations,
                                     bool show_progress);
+// Against `data` (none: without data), which must be of the scenario's gas (check_same_gas).
+ScenarioComparison compare_scenario(const Scenario& scenario, const std::vector<Model>& models, int realizations,
+                                    bool show_progress, std::optional<MeasuredData> data);
+
+// summary.json's content: per scenario, each model's Summary (and steady state, intervals) and the data's.
+nlohmann::json summary_json(const std::vector<ScenarioComparison>& comparisons);
 
 // Writes DIR/results.h5, DIR/summary.json, DIR/report.md, DIR/report.html and, through
 // /usr/bin/python3 with matplotlib, DIR/<scenario>.png and .pdf. Each file is written under a

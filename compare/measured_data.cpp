@@ -248,6 +248,21 @@ MeasuredData read_csv(const std::string& path) {
   return d;
 }
 
+// The columns of `d` once its header is read: known names, time among them, all of one length,
+// then the row-level checks. `object` is how a column is named ("dataset '/", "column '").
+void check_columns(const MeasuredData& d, const std::string& object) {
+  for (const auto& [name, values] : d.columns)
+    if (std::find(measured_columns().begin(), measured_columns().end(), name) == measured_columns().end())
+      throw InputError(fmt::format("{}: unknown {}{}'; allowed columns: {}", d.path, object, name,
+                                   fmt::format("{}", fmt::join(measured_columns(), ", "))));
+  if (!d.has("time")) throw InputError(fmt::format("{}: no {}time' (s), the one required column", d.path, object));
+  for (const auto& [name, values] : d.columns)
+    if (values.size() != d.time().size())
+      throw InputError(fmt::format("{}: {}{}' has {} values where {}time' has {}", d.path, object, name, values.size(),
+                                   object, d.time().size()));
+  check_values(d, d.path, [](std::size_t row) { return fmt::format(" (row {})", row); });
+}
+
 MeasuredData read_hdf5(const std::string& path) {
   MeasuredData d;
   d.path = path;
@@ -272,12 +287,7 @@ MeasuredData read_hdf5(const std::string& path) {
   interpret_header(d, path);
   for (const auto& name : measured_columns())
     if (h5md::has_object(path, "/" + name)) d.columns[name] = h5md::read_double_dataset(path, "/" + name);
-  if (!d.has("time")) throw InputError(fmt::format("{}: no dataset '/time' (s), the one required column", path));
-  for (const auto& [name, values] : d.columns)
-    if (values.size() != d.time().size())
-      throw InputError(fmt::format("{}: dataset '/{}' has {} values where '/time' has {}", path, name, values.size(),
-                                   d.time().size()));
-  check_values(d, path, [](std::size_t row) { return fmt::format(" (row {})", row); });
+  check_columns(d, "dataset '/");
   return d;
 }
 
@@ -300,6 +310,17 @@ MeasuredData read_measured_data(const std::string& path) {
   const bool hdf5 = path.size() > 3 && (path.compare(path.size() - 3, 3, ".h5") == 0 ||
                                         (path.size() > 5 && path.compare(path.size() - 5, 5, ".hdf5") == 0));
   return hdf5 ? read_hdf5(path) : read_csv(path);
+}
+
+MeasuredData measured_data(const std::string& name, std::map<std::string, std::string> header,
+                           std::map<std::string, std::vector<double>> columns) {
+  MeasuredData d;
+  d.path = name;
+  d.header = std::move(header);
+  interpret_header(d, name);
+  d.columns = std::move(columns);
+  check_columns(d, "column '");
+  return d;
 }
 
 void check_same_gas(const MeasuredData& d, const Scenario& s) {

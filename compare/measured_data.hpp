@@ -40,6 +40,12 @@ inline constexpr std::size_t kMaxDataRows = 10'000'000;
 // Throws InputError naming the file, the line (CSV) and what was expected.
 MeasuredData read_measured_data(const std::string& path);
 
+// Data given as header keys and columns (a caller's arrays, e.g. from Python), read as an HDF5
+// file's: the header as interpret_header reads a file's, the columns' names, lengths and values as
+// the file's rows (InputError naming `name`, the key or column, and the row).
+MeasuredData measured_data(const std::string& name, std::map<std::string, std::string> header,
+                           std::map<std::string, std::vector<double>> columns);
+
 // Writes `data` as CSV in the same format (header keys, then the present columns in the order
 // of measured_columns()), through a temporary file and a rename.
 void write_measured_data(const MeasuredData& data, const std::string& path);

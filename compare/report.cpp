@@ -352,14 +352,7 @@ std::string base64(const std::string& bytes) {
 
 }  // namespace
 
-void write_report(const std::vector<ScenarioComparison>& comparisons, const std::string& directory,
-                  const std::string& python) {
-  const fs::path dir(directory);
-  std::error_code ec;
-  fs::create_directories(dir, ec);
-  if (ec) throw InputError(fmt::format("cannot create output directory '{}': {}", directory, ec.message()));
-  write_results(comparisons, dir / "results.h5");
-
+nlohmann::json summary_json(const std::vector<ScenarioComparison>& comparisons) {
   nlohmann::json summary;
   for (const auto& c : comparisons) {
     nlohmann::json& sc = summary["scenarios"][c.scenario.name];
@@ -376,7 +369,17 @@ void write_report(const std::vector<ScenarioComparison>& comparisons, const std:
       sc["data"]["source"] = c.data->source;
     }
   }
-  write_file((dir / "summary.json").string(), summary.dump(2) + "\n");
+  return summary;
+}
+
+void write_report(const std::vector<ScenarioComparison>& comparisons, const std::string& directory,
+                  const std::string& python) {
+  const fs::path dir(directory);
+  std::error_code ec;
+  fs::create_directories(dir, ec);
+  if (ec) throw InputError(fmt::format("cannot create output directory '{}': {}", directory, ec.message()));
+  write_results(comparisons, dir / "results.h5");
+  write_file((dir / "summary.json").string(), summary_json(comparisons).dump(2) + "\n");
 
   // Plots from results.h5 and summary.json (matplotlib, Agg backend).
   const fs::path script = fs::path(ROUGHGAS_SOURCE_DIR) / "compare" / "plots.py";

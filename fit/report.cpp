@@ -207,9 +207,6 @@ std::string warnings_text(const Diagnosis& d) {
   return out.str();
 }
 
-namespace {
-
-// diagnosis.json's content.
 nlohmann::json diagnosis_json(const Diagnosis& d) {
   nlohmann::json j;
   j["baseline"] = {{"model", model_name(d.baseline.model)},
@@ -241,6 +238,8 @@ nlohmann::json diagnosis_json(const Diagnosis& d) {
   if (d.closure_bias) j["closure_bias"] = closure_bias_json(*d.closure_bias);
   return j;
 }
+
+namespace {
 
 // curves.json's content: data, baseline and final model, residuals, for the plots.
 nlohmann::json curves_json(const Diagnosis& d, const MeasuredData& data) {

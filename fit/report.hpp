@@ -1,6 +1,7 @@
 #pragma once
 // What `roughgas fit` writes and prints: diagnosis.json, report.md, curves.json and the plots,
 // the warnings a user must not miss, and the effect library's listing.
+#include <nlohmann/json_fwd.hpp>
 #include <string>
 
 #include "fit/diagnosis.hpp"
@@ -14,6 +15,9 @@ namespace roughgas::fit {
 // for the theory), DIR/report.md (warnings_text first) and the plots.
 void write_diagnosis(const Diagnosis& d, const MeasuredData& data, const std::string& directory,
                      const std::string& python);
+
+// diagnosis.json's content.
+nlohmann::json diagnosis_json(const Diagnosis& d);
 
 // What the user must not miss, one paragraph each: an unexplained residual, ties, effects not
 // selected because they leave the fit worse, the theory's closure bias (empty where none).
