@@ -21,6 +21,17 @@ find_package(fmt REQUIRED)
 
 set(ROUGHGAS_PYTHON /usr/bin/python3 CACHE FILEPATH "Python with Debian's numpy/h5py/matplotlib")
 
+# The Python module (python/) where pybind11 is found, for the Python of ROUGHGAS_PYTHON.
+set(Python_EXECUTABLE ${ROUGHGAS_PYTHON})
+set(PYBIND11_FINDPYTHON ON)
+find_package(Python COMPONENTS Interpreter Development.Module QUIET)
+find_package(pybind11 CONFIG QUIET)
+option(ROUGHGAS_PYTHON_MODULE "Build the Python module roughgas" ${pybind11_FOUND})
+if(ROUGHGAS_PYTHON_MODULE)
+  # The module is a shared object that links the static libraries.
+  set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+endif()
+
 add_subdirectory(core)
 add_subdirectory(kinetic_theory)
 add_subdirectory(edmd)
@@ -29,6 +40,9 @@ add_subdirectory(sensors)
 add_subdirectory(compare)
 add_subdirectory(fit)
 add_subdirectory(cli)
+if(ROUGHGAS_PYTHON_MODULE)
+  add_subdirectory(python)
+endif()
 
 option(ROUGHGAS_TESTS "Build the test suite" ON)
 option(ROUGHGAS_BENCH "Build the benchmarks" ON)

@@ -1,0 +1,38 @@
+"""roughgas.fit and compare return what `roughgas fit` writes into diagnosis.json and `roughgas
+compare` into summary.json, from a file and from arrays."""
+import json
+
+import pytest
+
+import roughgas
+from conftest import DROP57, DROP57_DATA, SHORT, cli, set_args
+from test_errors import seed_columns, seed_header
+
+# The theory as the inner model, one candidate: a fit of a few seconds.
+FIT = {"model": "theory", "candidates": ["rolling_resistance"], "max_effects": 1}
+
+
+@pytest.fixture(scope="module")
+def cli_diagnosis(tmp_path_factory):
+    out = tmp_path_factory.mktemp("fit")
+    cli("fit", "-q", "--data", DROP57_DATA, "--model", "theory", "--candidates", "rolling_resistance", "--max-effects", 1,
+        "-o", out)
+    return json.loads((out / "diagnosis.json").read_text())
+
+
+def test_fit_of_a_file_is_the_clis(cli_diagnosis):
+    assert roughgas.fit(DROP57_DATA, **FIT) == cli_diagnosis
+
+
+def test_fit_of_arrays_is_the_clis(cli_diagnosis):
+    got = roughgas.fit(seed_columns(), header=seed_header(), **FIT)
+    assert got == cli_diagnosis
+    assert set(got["baseline"]["fitted"]) >= {"contact.normal_restitution"}
+
+
+def test_compare_is_the_clis(tmp_path):
+    cli("compare", "-q", DROP57, "--models", "theory", *set_args(SHORT), "-o", tmp_path)
+    expected = json.loads((tmp_path / "summary.json").read_text())
+    s = roughgas.Scenario.load(DROP57, set=SHORT)
+    assert roughgas.compare(s, models=["theory"]) == expected
+    assert roughgas.compare(s, models=["theory"], data=s.data.file) == expected
