@@ -106,11 +106,17 @@ add_test(NAME cli.reliability
          COMMAND ${CMAKE_COMMAND} -DROUGHGAS=$<TARGET_FILE:roughgas> -DSOURCE=${PROJECT_SOURCE_DIR}
                  -DWORK=${CMAKE_CURRENT_BINARY_DIR}/cli_reliability -P ${CMAKE_CURRENT_SOURCE_DIR}/cli/cli_reliability.cmake)
 
-# The Python module (python/, docs/user/python.md): its tests with Debian's pytest against the CLI.
+# The Python module (python/, docs/user/python.md): its tests with Debian's pytest against the CLI,
+# and the examples, which write their figures into build/examples/.
 if(ROUGHGAS_PYTHON_MODULE)
   set(python_env PYTHONPATH=${PROJECT_BINARY_DIR}/python ROUGHGAS_BINARY=$<TARGET_FILE:roughgas>
                  ROUGHGAS_SOURCE_DIR=${PROJECT_SOURCE_DIR} MPLBACKEND=Agg PYTHONDONTWRITEBYTECODE=1)
   add_test(NAME python.module COMMAND ${ROUGHGAS_PYTHON} -m pytest -q -p no:cacheprovider
                                       ${CMAKE_CURRENT_SOURCE_DIR}/python)
   set_tests_properties(python.module PROPERTIES ENVIRONMENT "${python_env}" TIMEOUT 300)
+  foreach(example beta_sweep fit_seed_arrays)
+    add_test(NAME python.example.${example} COMMAND ${ROUGHGAS_PYTHON} ${PROJECT_SOURCE_DIR}/examples/${example}.py
+                                                    ${PROJECT_BINARY_DIR}/examples)
+    set_tests_properties(python.example.${example} PROPERTIES ENVIRONMENT "${python_env}" TIMEOUT 300)
+  endforeach()
 endif()
