@@ -85,8 +85,8 @@ def test_ensemble_is_the_mean_of_its_runs():
 
 
 def test_runs_release_the_gil():
-    # A DEM run of a few tenths of a second; this thread wakes every 2 ms meanwhile.
-    s = roughgas.Scenario.load(DROP57, set={**SHORT, "run.duration": 5.0, "output.histogram_times": []})
+    # A DEM run of about 0.3 s (drop57, 10 s); this thread wakes every 2 ms meanwhile.
+    s = roughgas.Scenario.load(DROP57, set={**SHORT, "run.duration": 10.0, "output.histogram_times": []})
     took = []
     worker = threading.Thread(target=lambda: took.append(timed(lambda: roughgas.run(s, model="dem"))))
     stamps = [time.perf_counter()]
