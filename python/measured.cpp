@@ -1,6 +1,6 @@
 // Measured data from Python: a file path (CSV or HDF5, read as `roughgas fit --data` reads it), or
-// columns (NumPy arrays, lists, a pandas DataFrame) with the header keys as a dict, checked as a
-// file's rows and header lines are (compare/measured_data.hpp).
+// columns (a mapping of names to NumPy arrays or lists) with the header keys as a dict, checked as
+// a file's rows and header lines are (compare/measured_data.hpp).
 #include <fmt/format.h>
 
 #include "core/error.hpp"

@@ -93,6 +93,43 @@ TEST(MeasuredData, HdfVariantReadsTheSameColumns) {
   EXPECT_EQ(d.source, "synthetic");
 }
 
+// Data given as header keys and columns (the Python module's arrays) read as the file of the
+// same rows is, and refused where the file would be.
+TEST(MeasuredData, ColumnsGivenInMemoryAreTheFilesRows) {
+  const std::string path = std::string(ROUGHGAS_SOURCE_DIR) + "/data/measured/drop57.csv";
+  const MeasuredData file = read_measured_data(path);
+  const MeasuredData given = measured_data("<arrays>", file.header, file.columns);
+  EXPECT_EQ(given.columns, file.columns);
+  EXPECT_EQ(given.particles, file.particles);
+  EXPECT_EQ(given.box, file.box);
+  EXPECT_EQ(given.observed_axes, file.observed_axes);
+  EXPECT_EQ(given.translational_axes(), file.translational_axes());
+  auto error_of_columns = [&](std::map<std::string, std::string> header,
+                              std::map<std::string, std::vector<double>> columns) {
+    try {
+      measured_data("<arrays>", std::move(header), std::move(columns));
+    } catch (const InputError& e) {
+      return std::string(e.what());
+    }
+    return std::string();
+  };
+  auto columns = file.columns;
+  columns["rotational_energy_sigma"][4] = -1.0;
+  EXPECT_EQ(error_of_columns(file.header, columns),
+            "<arrays> (row 4): rotational_energy_sigma = -1 is negative; expected a positive uncertainty");
+  columns = file.columns;
+  columns["time"].pop_back();
+  EXPECT_EQ(error_of_columns(file.header, columns),
+            "<arrays>: column 'collisions_particle' has 19 values where column 'time' has 18");
+  columns = file.columns;
+  columns["energy"] = file.time();
+  EXPECT_NE(error_of_columns(file.header, columns).find("<arrays>: unknown column 'energy'; allowed columns: time"),
+            std::string::npos);
+  auto header = file.header;
+  header.erase("box");
+  EXPECT_NE(error_of_columns(header, file.columns).find("<arrays>: missing header key 'box'"), std::string::npos);
+}
+
 TEST(MeasuredData, MalformedFilesAreRefusedWithTheLine) {
   EXPECT_NE(error_of("a.csv", "time,translational_energy\n0,1\n")
                 .find("a.csv:1: expected the first line '# roughgas measured-data v1'"),

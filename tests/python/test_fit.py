@@ -30,6 +30,17 @@ def test_fit_of_arrays_is_the_clis(cli_diagnosis):
     assert set(got["baseline"]["fitted"]) >= {"contact.normal_restitution"}
 
 
+def test_fit_with_config_set_and_fix_is_the_clis(tmp_path):
+    cli("fit", "-q", "--data", DROP57_DATA, "--config", DROP57, "--set", "contact.tangential_restitution=0.3", "--fix",
+        "contact.normal_restitution=0.8", "--model", "theory", "--candidates", "rolling_resistance", "--max-effects", 1,
+        "-o", tmp_path)
+    expected = json.loads((tmp_path / "diagnosis.json").read_text())
+    got = roughgas.fit(DROP57_DATA, config=DROP57, set={"contact.tangential_restitution": 0.3},
+                       fix={"contact.normal_restitution": 0.8}, **FIT)
+    assert got == expected
+    assert "contact.normal_restitution" not in got["baseline"]["fitted"]
+
+
 def test_compare_is_the_clis(tmp_path):
     cli("compare", "-q", DROP57, "--models", "theory", *set_args(SHORT), "-o", tmp_path)
     expected = json.loads((tmp_path / "summary.json").read_text())
