@@ -4,6 +4,7 @@
 #include <fmt/format.h>
 #include <fmt/ranges.h>
 
+#include <algorithm>
 #include <charconv>
 #include <chrono>
 #include <csignal>
@@ -31,6 +32,9 @@
 #include "core/watchdog.hpp"
 #include "fit/observed.hpp"
 #include "fit/report.hpp"
+#include "lammps/deck.hpp"
+#include "lammps/import.hpp"
+#include "lammps/run.hpp"
 #include "sensors/report.hpp"
 #include "sensors/sensor_model.hpp"
 
@@ -230,7 +234,7 @@ struct CompareOptions {
   std::vector<std::string> scenarios;
   std::string output = "out/compare";
   std::vector<std::string> overrides;
-  std::vector<std::string> models = roughgas::model_names();
+  std::vector<std::string> models = roughgas::own_model_names();
   int realizations = 0;
   bool quiet = false;
 };
@@ -246,6 +250,8 @@ int compare_command(const CompareOptions& o) {
   const auto start = std::chrono::steady_clock::now();
   std::vector<roughgas::Model> models;
   for (const auto& name : o.models) models.push_back(roughgas::parse_model(name));
+  // Before any model runs: LAMMPS's lmp, where the lammps model is asked for.
+  if (std::find(models.begin(), models.end(), roughgas::Model::lammps) != models.end()) roughgas::lammps::find_lmp();
   std::vector<roughgas::Scenario> scenarios;
   std::vector<roughgas::InputPath> inputs;
   for (const auto& f : files) {
@@ -395,6 +401,37 @@ int synthesize_command(const SynthesizeOptions& o) {
   return 0;
 }
 
+struct ExportOptions {
+  std::string scenario;
+  std::string output;
+  std::vector<std::string> overrides;
+  std::uint64_t realization = 0;
+  bool quiet = false;
+};
+
+int export_command(const ExportOptions& o) {
+  const roughgas::Scenario s = roughgas::load_scenario(o.scenario, o.overrides);
+  roughgas::check_output("-o", o.output, roughgas::OutputKind::directory, {{"the scenario", o.scenario}});
+  roughgas::lammps::write_deck(roughgas::lammps::export_deck(s, o.realization), o.output);
+  if (!o.quiet)
+    fmt::print("wrote {}/{} and its files (realization {}); run it there as: lmp -in {}\n", o.output,
+               roughgas::lammps::kDeckFile, o.realization, roughgas::lammps::kDeckFile);
+  return 0;
+}
+
+struct ImportOptions {
+  std::string folder;
+  std::string output;
+  bool quiet = false;
+};
+
+int import_command(const ImportOptions& o) {
+  roughgas::check_output("-o", o.output, roughgas::OutputKind::file, {});
+  roughgas::lammps::write_import(o.folder, o.output);
+  if (!o.quiet) fmt::print("wrote {} from the LAMMPS run in {}\n", o.output, o.folder);
+  return 0;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -463,7 +500,7 @@ int main(int argc, char** argv) {
       ->add_option("--config", fitopt.config,
                    "Scenario giving the box, spheres and contact law (default: the data header)")
       ->check(CLI::ExistingFile);
-  std::vector<std::string> fit_models = roughgas::model_names();
+  std::vector<std::string> fit_models = roughgas::own_model_names();
   fit_models.insert(fit_models.begin(), kAutoModel);
   fit_cmd
       ->add_option("--model", fitopt.model,
@@ -539,6 +576,37 @@ int main(int argc, char** argv) {
       ->capture_default_str();
   sensors_cmd->add_flag("-q,--quiet", sens.quiet, "No summary");
 
+  const std::string lammps = roughgas::model_name(roughgas::Model::lammps);
+  ExportOptions exp;
+  CLI::App* export_cmd = app.add_subcommand("export", "Write a scenario as another program's input: " + lammps);
+  export_cmd->require_subcommand(1);
+  CLI::App* export_lammps = export_cmd->add_subcommand(
+      lammps,
+      "A LAMMPS deck (in.roughgas, its data file of the initial state): the DEM's contacts, walls, effects and "
+      "time step; run it as lmp -in in.roughgas in its folder (docs/user/lammps.md)");
+  export_lammps->add_option("scenario", exp.scenario, "Scenario file (TOML, SI units)")
+      ->required()
+      ->check(CLI::ExistingFile);
+  export_lammps->add_option("-o,--output", exp.output, "Folder of the deck (made if missing)")->required();
+  export_lammps->add_option("--set", exp.overrides, "Override a scenario key, as for run (repeatable)");
+  export_lammps
+      ->add_option("--realization", exp.realization,
+                   "Realization index: the initial state uses a seed derived from initial.seed and this")
+      ->check(integer_range(0, std::numeric_limits<std::int64_t>::max()))
+      ->capture_default_str();
+  export_lammps->add_flag("-q,--quiet", exp.quiet, "No summary");
+
+  ImportOptions imp;
+  CLI::App* import_cmd = app.add_subcommand("import", "Read another program's run of an exported deck: " + lammps);
+  import_cmd->require_subcommand(1);
+  CLI::App* import_lammps = import_cmd->add_subcommand(
+      lammps, "The samples and contacts an exported deck's LAMMPS run wrote, as the H5MD observables of run");
+  import_lammps->add_option("folder", imp.folder, "The deck's folder, after lmp -in in.roughgas ran there")
+      ->required()
+      ->check(CLI::ExistingDirectory);
+  import_lammps->add_option("-o,--output", imp.output, "Output file (H5MD/HDF5)")->required();
+  import_lammps->add_flag("-q,--quiet", imp.quiet, "No summary");
+
   CLI::App* schema_cmd = app.add_subcommand(
       "schema", "Print the scenario reference (every key: type, unit, default, allowed values, models) as Markdown");
 
@@ -555,6 +623,8 @@ int main(int argc, char** argv) {
     if (fit_cmd->parsed()) return fit_command(fitopt);
     if (syn_cmd->parsed()) return synthesize_command(syn);
     if (sensors_cmd->parsed()) return sensors_command(sens);
+    if (export_lammps->parsed()) return export_command(exp);
+    if (import_lammps->parsed()) return import_command(imp);
     if (schema_cmd->parsed()) fmt::print("{}", roughgas::scenario_reference());
   } catch (const roughgas::WatchdogAlarm& a) {
     std::fprintf(stderr, "roughgas: watchdog: %s: nothing written\n", a.what());

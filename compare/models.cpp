@@ -11,6 +11,7 @@
 #include "dem/impact.hpp"
 #include "edmd/engine.hpp"
 #include "kinetic_theory/box_model.hpp"
+#include "lammps/run.hpp"
 #include "sensors/collisions.hpp"
 #include "sensors/sensor_model.hpp"
 
@@ -76,6 +77,18 @@ ModelRun run_dem(const Scenario& s, const RunRequest& request) {
   return out;
 }
 
+// The DEM's contacts and initial state through LAMMPS, in a temporary folder (lammps/run.hpp).
+ModelRun run_lammps(const Scenario& s, const RunRequest& request) {
+  const lammps::Imported imported = lammps::run_deck(lammps::export_deck(s, request.realization));
+  ModelRun out;
+  out.series = imported.series;
+  out.statistics = [dt = imported.time_step, duration = s.run.duration](double wall) {
+    return fmt::format("LAMMPS's lmp: time step {:.3g} s, {:.0f} steps, wall-clock {:.3f} s\n", dt, duration / dt,
+                       wall);
+  };
+  return out;
+}
+
 std::string homogeneous_cooling_text(const Scenario& scenario) {
   const auto h = kinetic_theory::BoxModel(scenario).homogeneous_cooling();
   if (std::isfinite(h.ratio))
@@ -117,6 +130,7 @@ const std::vector<ModelRunner>& model_runners() {
       {Model::edmd, run_edmd, edmd::ignored_keys, measure_steady_state},
       {Model::dem, run_dem, dem::ignored_keys, measure_steady_state},
       {Model::theory, run_theory, kinetic_theory::ignored_keys, theory_steady_state},
+      {Model::lammps, run_lammps, dem::ignored_keys, measure_steady_state},
   };
   return runners;
 }

@@ -15,8 +15,8 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
-COLORS = {"edmd": "C0", "dem": "C1", "theory": "C2"}
-LABELS = {"edmd": "EDMD", "dem": "DEM", "theory": "kinetic theory"}
+COLORS = {"edmd": "C0", "dem": "C1", "theory": "C2", "lammps": "C4"}
+LABELS = {"edmd": "EDMD", "dem": "DEM", "theory": "kinetic theory", "lammps": "LAMMPS"}
 MAX_DATA_MARKERS = 200
 
 

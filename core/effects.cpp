@@ -32,6 +32,7 @@ bool has_face(const EffectInfo& e, Model model) {
     case Model::theory:
       return true;  // every effect is built from its theory face first
     case Model::dem:
+    case Model::lammps:  // the exported deck carries the DEM's faces (lammps/deck.hpp)
       return !e.dem_face.empty();
     case Model::edmd:
       return !e.edmd_face.empty();

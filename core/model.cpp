@@ -8,11 +8,14 @@ namespace roughgas {
 
 const std::vector<ModelInfo>& model_library() {
   static const std::vector<ModelInfo> library = {
-      {Model::edmd, "edmd", "event-driven hard spheres: exact instantaneous collisions by Walton's rule", false, true},
+      {Model::edmd, "edmd", "event-driven hard spheres: exact instantaneous collisions by Walton's rule", false, true,
+       false},
       {Model::dem, "dem", "discrete-element soft spheres: Hertz-Mindlin contacts integrated by velocity Verlet", false,
-       true},
-      {Model::theory, "theory", "kinetic theory: the Maxwellian temperature equations of the box, integrated in time",
        true, false},
+      {Model::theory, "theory", "kinetic theory: the Maxwellian temperature equations of the box, integrated in time",
+       true, false, false},
+      {Model::lammps, "lammps", "the DEM's contacts and initial state exported to LAMMPS and run by its lmp", false,
+       true, true},
   };
   return library;
 }
@@ -40,6 +43,13 @@ std::vector<std::string> model_names(bool particle_only) {
   std::vector<std::string> names;
   for (const auto& m : model_library())
     if (m.particle || !particle_only) names.push_back(m.name);
+  return names;
+}
+
+std::vector<std::string> own_model_names() {
+  std::vector<std::string> names;
+  for (const auto& m : model_library())
+    if (!m.external) names.push_back(m.name);
   return names;
 }
 

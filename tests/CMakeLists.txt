@@ -105,3 +105,7 @@ gtest_discover_tests(test_dem_threads DISCOVERY_TIMEOUT 60 NO_PRETTY_VALUES
 add_test(NAME cli.reliability
          COMMAND ${CMAKE_COMMAND} -DROUGHGAS=$<TARGET_FILE:roughgas> -DSOURCE=${PROJECT_SOURCE_DIR}
                  -DWORK=${CMAKE_CURRENT_BINARY_DIR}/cli_reliability -P ${CMAKE_CURRENT_SOURCE_DIR}/cli/cli_reliability.cmake)
+
+# The LAMMPS export without LAMMPS: the Tsuji calibration, the moduli, the data file, the refusals.
+roughgas_test(test_lammps_deck lammps/test_deck.cpp)
+

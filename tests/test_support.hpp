@@ -77,7 +77,7 @@ inline int for_each_source(const std::function<void(const std::string& file, con
   namespace fs = std::filesystem;
   const fs::path root = ROUGHGAS_SOURCE_DIR;
   int files = 0;
-  for (const char* folder : {"core", "edmd", "dem", "kinetic_theory", "compare", "fit", "cli", "bench"})
+  for (const char* folder : {"core", "edmd", "dem", "lammps", "kinetic_theory", "compare", "fit", "cli", "bench"})
     for (const auto& entry : fs::recursive_directory_iterator(root / folder)) {
       const std::string ext = entry.path().extension().string();
       if (!entry.is_regular_file() || (ext != ".cpp" && ext != ".hpp" && ext != ".py")) continue;

@@ -54,7 +54,7 @@ expect_status_2("--realizations: 0: allowed an integer in [1, 100000]" compare $
                -o ${WORK}/c)
 expect_status_2("File does not exist" run -q ${WORK}/missing.toml)
 expect_status_2("File is actually a directory" run -q ${WORK})
-expect_status_2("--model: foo not in {edmd,dem,theory}" run -q ${scenario} --model foo)
+expect_status_2("--model: foo not in {edmd,dem,theory,lammps}" run -q ${scenario} --model foo)
 # A byte-order mark before the scenario's first line is dropped.
 file(READ ${scenario} text)
 string(ASCII 239 187 191 bom)

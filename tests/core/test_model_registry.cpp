@@ -22,7 +22,7 @@ TEST(ModelRegistry, NamesAreUniqueAndFoundAgain) {
     EXPECT_EQ(model_name(m.model), m.name);
     EXPECT_EQ(fmt::format("{}", m.model), m.name);
   }
-  EXPECT_EQ(names.size(), 3u);
+  EXPECT_EQ(names.size(), 4u);
   EXPECT_EQ(find_model("auto"), std::nullopt);
 }
 
