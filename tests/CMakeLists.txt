@@ -109,3 +109,22 @@ add_test(NAME cli.reliability
 # The LAMMPS export without LAMMPS: the Tsuji calibration, the moduli, the data file, the refusals.
 roughgas_test(test_lammps_deck lammps/test_deck.cpp)
 
+# The cross-validation against LAMMPS (label lammps, in ./test --all: Debian's lmp on PATH):
+# binary impacts through roughgas's DEM and the exported deck, and the round trip of the command
+# line (export, lmp, import, compare --models dem,lammps).
+add_executable(test_lammps lammps/test_binary_impacts.cpp)
+target_link_libraries(test_lammps PRIVATE roughgas_fit GTest::gtest GTest::gtest_main)
+target_compile_definitions(test_lammps PRIVATE ROUGHGAS_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+gtest_discover_tests(test_lammps DISCOVERY_TIMEOUT 60 NO_PRETTY_VALUES PROPERTIES TIMEOUT 300 LABELS lammps)
+add_test(NAME cli.lammps
+         COMMAND ${CMAKE_COMMAND} -DROUGHGAS=$<TARGET_FILE:roughgas> -DSOURCE=${PROJECT_SOURCE_DIR}
+                 -DWORK=${CMAKE_CURRENT_BINARY_DIR}/cli_lammps -DPYTHON=${ROUGHGAS_PYTHON}
+                 -P ${CMAKE_CURRENT_SOURCE_DIR}/lammps/cli_lammps.cmake)
+set_tests_properties(cli.lammps PROPERTIES LABELS lammps TIMEOUT 600)
+# The drop57 gas, 20 seeds through each engine from the same initial states: Haff's tau and
+# <E_R/E_T> over 0-1, 1-3 and 3-10 s agree within 3 standard errors of their seed-paired
+# difference (about 1.5 min on 2 cores).
+add_test(NAME lammps.drop57_gas
+         COMMAND ${ROUGHGAS_PYTHON} ${PROJECT_SOURCE_DIR}/scripts/lammps-cross-validation --roughgas $<TARGET_FILE:roughgas>
+                 --seeds 20 --jobs 2 --out ${CMAKE_CURRENT_BINARY_DIR}/lammps_gas --check)
+set_tests_properties(lammps.drop57_gas PROPERTIES LABELS lammps TIMEOUT 900 PROCESSORS 2)
