@@ -288,7 +288,8 @@ std::string deck_text(const Scenario& s, const dem::Simulation& sim, const std::
   const bool walls = s.box.boundary == Boundary::walls;
   const int every = std::max(1, static_cast<int>(sim.statistics().contact_time / (kContactSamples * dt)));
   std::string out = fmt::format(
-      "# {0}: {1} through LAMMPS (29 Sep 2021 or later), written by roughgas {2} (export {3}).\n"
+      "# {0}: {1} through LAMMPS (29 Sep 2021: fix wall/gran reads its modulus as that version does), written by "
+      "roughgas {2} (export {3}).\n"
       "# The DEM's contact laws, initial state and time step; run it as: lmp -in {0}\n"
       "units si\natom_style sphere\natom_modify map array\nboundary {4}\nnewton off\ncomm_modify vel yes\n"
       "read_data {5}\n\n"

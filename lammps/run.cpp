@@ -51,7 +51,7 @@ std::string find_lmp() {
   }
   throw InputError(fmt::format(
       "model {}: LAMMPS's lmp is not on PATH; install Debian's package (apt-get install lammps, 29 Sep 2021) or put "
-      "an lmp of 29 Sep 2021 or later on PATH",
+      "Debian's lmp of 29 Sep 2021 on PATH (the deck's wall modulus is that version's)",
       model_name(Model::lammps)));
 }
 
