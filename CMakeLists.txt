@@ -18,6 +18,10 @@ find_package(HDF5 REQUIRED COMPONENTS CXX)
 find_package(CLI11 REQUIRED)
 find_package(tomlplusplus REQUIRED)
 find_package(fmt REQUIRED)
+# MPI spreads ensembles over ranks (core/ensemble.hpp); without it the runner uses this process's threads.
+set(MPI_CXX_SKIP_MPICXX ON)  # the C API only
+find_package(MPI COMPONENTS CXX)
+option(ROUGHGAS_MPI "Spread ensembles over MPI ranks under mpirun (needs OpenMPI: libopenmpi-dev)" ${MPI_CXX_FOUND})
 
 set(ROUGHGAS_PYTHON /usr/bin/python3 CACHE FILEPATH "Python with Debian's numpy/h5py/matplotlib")
 

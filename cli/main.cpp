@@ -19,6 +19,7 @@
 #include "compare/models.hpp"
 #include "compare/observables.hpp"
 #include "compare/synthetic.hpp"
+#include "core/ensemble.hpp"
 #include "core/error.hpp"
 #include "core/files.hpp"
 #include "core/h5md.hpp"
@@ -219,7 +220,8 @@ int sensors_command(const SensorsOptions& o) {
     throw roughgas::InputError(fmt::format("--threshold {}: allowed > 0 m/s^2", o.detector.threshold));
   if (!(o.detector.dead_time >= 0.0))
     throw roughgas::InputError(fmt::format("--dead-time {}: allowed >= 0 s", o.detector.dead_time));
-  roughgas::sensors::write_sensor_report(o.logs, o.detector, o.output, ROUGHGAS_PYTHON);
+  if (roughgas::ensemble::writes_outputs())
+    roughgas::sensors::write_sensor_report(o.logs, o.detector, o.output, ROUGHGAS_PYTHON);
   if (!o.quiet)
     fmt::print("{} sensor logs: wrote {}/summary.json, survival.csv, collisions_*.csv, sensors.png and .pdf\n",
                o.logs.size(), o.output);
@@ -260,7 +262,7 @@ int compare_command(const CompareOptions& o) {
     results.push_back(roughgas::compare::compare_scenario(s, models, r, !o.quiet));
   }
   throw_if_stopped();
-  roughgas::compare::write_report(results, o.output, ROUGHGAS_PYTHON);
+  if (roughgas::ensemble::writes_outputs()) roughgas::compare::write_report(results, o.output, ROUGHGAS_PYTHON);
   if (!o.quiet) {
     for (const auto& c : results) {
       fmt::print("{}:\n", c.scenario.name);
@@ -279,6 +281,44 @@ int compare_command(const CompareOptions& o) {
     }
     fmt::print("wrote {}/report.md, report.html, summary.json, results.h5 and the plots ({:.1f} s)\n", o.output,
                std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
+  }
+  return 0;
+}
+
+struct EnsembleOptions {
+  std::string scenario;
+  std::string model = roughgas::model_name(roughgas::Model::edmd);
+  std::string output;
+  std::vector<std::string> overrides;
+  int realizations = 0;  // 0: run.realizations of the scenario
+  bool quiet = false;
+};
+
+int ensemble_command(const EnsembleOptions& o) {
+  const roughgas::Scenario scenario = roughgas::load_scenario(o.scenario, o.overrides);
+  const roughgas::Model model = roughgas::parse_model(o.model);
+  const std::string out = o.output.empty() ? fmt::format("{}_{}_ensemble.h5", scenario.name, o.model) : o.output;
+  roughgas::check_output("-o", out, roughgas::OutputKind::file,
+                         {{"the scenario", o.scenario}, {"data.file", scenario.data.file}});
+  roughgas::h5md::Writer writer(out);  // fail early on an unwritable path, before a long run
+  const std::vector<std::string> ignored = roughgas::compare::model_runner(model).ignored_keys(scenario);
+  if (!o.quiet && !ignored.empty())
+    fmt::print(stderr, "roughgas: {} does not use: {}\n", o.model, fmt::join(ignored, ", "));
+  const int asked = o.realizations > 0 ? o.realizations : scenario.run.realizations;
+  const roughgas::compare::Ensemble e = roughgas::compare::run_ensemble(scenario, model, asked, !o.quiet);
+  throw_if_stopped();
+  roughgas::write_ensemble(writer, e.series, scenario);
+  writer.write_string_attribute("/parameters", "model", o.model);
+  writer.commit();
+  if (!o.quiet) {
+    if (static_cast<int>(e.series.size()) < asked)
+      fmt::print("{} is deterministic: one realization stands for {}\n", o.model, asked);
+    const std::size_t count = e.series.size();
+    const int ranks = roughgas::ensemble::ranks(), threads = roughgas::ensemble::process_threads();
+    fmt::print("{} through {}: {} realization{} on {} process{} of up to {} thread{}, {:.1f} s\n", scenario.source,
+               o.model, count, count > 1 ? "s" : "", ranks, ranks > 1 ? "es" : "", threads, threads > 1 ? "s" : "",
+               e.wall_seconds);
+    fmt::print("wrote {}\n", out);
   }
   return 0;
 }
@@ -337,7 +377,7 @@ int fit_command(const FitCommandOptions& o) {
   const auto start = std::chrono::steady_clock::now();
   const roughgas::fit::Diagnosis d = roughgas::fit::diagnose(s, data, options);
   throw_if_stopped();
-  roughgas::fit::write_diagnosis(d, data, o.output, ROUGHGAS_PYTHON);
+  if (roughgas::ensemble::writes_outputs()) roughgas::fit::write_diagnosis(d, data, o.output, ROUGHGAS_PYTHON);
   if (!o.quiet) {
     fmt::print("inner model: {} ({})\n", d.baseline.model, d.model_choice);
     fmt::print("baseline ({}): chi2/dof = {:.2f}, rms relative error = {:.3f}\n", d.baseline.model,
@@ -398,6 +438,7 @@ int synthesize_command(const SynthesizeOptions& o) {
 }  // namespace
 
 int main(int argc, char** argv) {
+  const roughgas::ensemble::Session mpi(argc, argv);
   roughgas::install_stop_handlers();
   CLI::App app{
       "roughgas: granular gases of inelastic rough spheres through event-driven MD, "
@@ -453,6 +494,26 @@ int main(int argc, char** argv) {
                    "Realizations per particle model (default: run.realizations of each scenario)")
       ->check(integer_range(1, roughgas::kMaxRealizations));
   compare_cmd->add_flag("-q,--quiet", cmp.quiet, "No progress bars and no summary");
+
+  EnsembleOptions ens;
+  CLI::App* ensemble_cmd = app.add_subcommand(
+      "ensemble",
+      "Run realizations of one scenario through one model, on all cores and over the ranks under mpirun; write "
+      "each realization's observables and their ensemble mean and standard error (H5MD)");
+  ensemble_cmd->add_option("scenario", ens.scenario, "Scenario file (TOML, SI units)")
+      ->required()
+      ->check(CLI::ExistingFile);
+  ensemble_cmd->add_option("--model", ens.model, "Model to run")
+      ->check(CLI::IsMember(roughgas::model_names()))
+      ->capture_default_str();
+  ensemble_cmd
+      ->add_option("--realizations", ens.realizations,
+                   "Realizations, k = 0..R-1 as `run --realization k` (default: run.realizations of the scenario)")
+      ->check(integer_range(1, roughgas::kMaxRealizations));
+  ensemble_cmd->add_option("-o,--output", ens.output,
+                           "Output file (H5MD/HDF5); default <scenario>_<model>_ensemble.h5");
+  ensemble_cmd->add_option("--set", ens.overrides, "Override a scenario key, the value read as TOML (repeatable)");
+  ensemble_cmd->add_flag("-q,--quiet", ens.quiet, "No progress bar and no summary");
 
   FitCommandOptions fitopt;
   CLI::App* fit_cmd = app.add_subcommand(
@@ -552,6 +613,7 @@ int main(int argc, char** argv) {
   try {
     if (run_cmd->parsed()) return run_command(run);
     if (compare_cmd->parsed()) return compare_command(cmp);
+    if (ensemble_cmd->parsed()) return ensemble_command(ens);
     if (fit_cmd->parsed()) return fit_command(fitopt);
     if (syn_cmd->parsed()) return synthesize_command(syn);
     if (sensors_cmd->parsed()) return sensors_command(sens);

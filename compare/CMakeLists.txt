@@ -4,6 +4,4 @@ add_library(roughgas_compare measured_data.cpp fit.cpp comparison.cpp report.cpp
 target_link_libraries(roughgas_compare PUBLIC roughgas_edmd roughgas_dem roughgas_kinetic_theory roughgas_sensors GSL::gsl
                                         nlohmann_json::nlohmann_json)
 target_compile_definitions(roughgas_compare PRIVATE ROUGHGAS_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-find_package(Threads REQUIRED)
-target_link_libraries(roughgas_compare PUBLIC Threads::Threads)
 

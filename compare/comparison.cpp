@@ -3,18 +3,18 @@
 #include <fmt/format.h>
 
 #include <algorithm>
-#include <atomic>
 #include <chrono>
 #include <cmath>
 #include <limits>
-#include <thread>
+#include <ranges>
 
 #include "compare/models.hpp"
 #include "compare/observables.hpp"
+#include "core/ensemble.hpp"
 #include "core/error.hpp"
 #include "core/observables.hpp"
-#include "core/progress.hpp"
 #include "core/species.hpp"
+#include "core/stop.hpp"
 #include "core/watchdog.hpp"
 
 namespace roughgas::compare {
@@ -82,55 +82,53 @@ double interpolate(const std::vector<double>& t, const std::vector<double>& y, d
   return (1 - w) * y[k - 1] + w * y[k];
 }
 
+Ensemble run_ensemble(const Scenario& s, Model model, int realizations, bool show_progress) {
+  const int count = model_info(model).deterministic ? 1 : realizations;
+  // A realization's bytes: its series, then whether its sensors' collisions follow and those.
+  auto work = [&](int k) {
+    ModelRun run = model_runner(model).run(s, {.realization = static_cast<std::uint64_t>(k), .checkpoint = {}});
+    ensemble::Packer p;
+    pack_series(p, run.series);
+    const bool sensed = s.compare.compares_intervals() && run.sensor_collisions;
+    p.put<char>(sensed);
+    if (sensed)
+      for (const ParticleCollision& c : run.sensor_collisions()) {
+        p.put(c.time);
+        p.put(c.particle);
+      }
+    return p.take();
+  };
+  const auto start = std::chrono::steady_clock::now();
+  const std::vector<ensemble::Outcome> outcomes =
+      ensemble::run(count, work, fmt::format("{} {} ({} realizations)", model, s.name, count), show_progress);
+  // A signal cuts the realizations at different samples: no ensemble of them (main() reports the stop).
+  if (stop_signal() != 0)
+    throw InputError(fmt::format("{} on '{}': stopped before the realizations ended", model, s.source));
+  Ensemble e;
+  for (std::size_t k = 0; k < outcomes.size(); ++k) {
+    const ensemble::Outcome& o = outcomes[k];
+    if (o.alarmed) throw WatchdogAlarm(fmt::format("{} on '{}', realization {}: {}", model, s.source, k, o.error), {});
+    if (!o.error.empty()) throw InputError(fmt::format("{} on '{}': {}", model, s.source, o.error));
+    ensemble::Unpacker u(o.result);
+    e.series.push_back(unpack_series(u));
+    std::vector<ParticleCollision>& detected = e.detected.emplace_back();
+    e.sensed = u.get<char>() != 0;  // every realization alike: a scenario's sensors do not depend on it
+    while (e.sensed && !u.done()) detected.push_back({u.get<double>(), u.get<int>()});
+  }
+  e.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  return e;
+}
+
 ModelResult run_model(const Scenario& s, Model model, int realizations, const MeasuredData* data, bool show_progress,
                       bool steady_state) {
-  const int count = model_info(model).deterministic ? 1 : realizations;
-  std::vector<Series> runs(static_cast<std::size_t>(count));
-  std::atomic<int> next{0}, done{0};
-  std::vector<std::string> errors(static_cast<std::size_t>(count));
-  std::vector<char> alarmed(static_cast<std::size_t>(count), 0);  // a watchdog stopped the realization
-  std::vector<std::vector<ParticleCollision>> detected(static_cast<std::size_t>(count));
-  std::atomic<bool> sensed{false};
-  const auto start = std::chrono::steady_clock::now();
-  auto worker = [&] {
-    for (int k = next++; k < count; k = next++) {
-      try {
-        ModelRun run = model_runner(model).run(s, {.realization = static_cast<std::uint64_t>(k), .checkpoint = {}});
-        if (s.compare.compares_intervals() && run.sensor_collisions) {
-          detected[k] = run.sensor_collisions();
-          sensed = true;  // every realization alike: a scenario's sensors do not depend on it
-        }
-        runs[k] = std::move(run.series);
-      } catch (const WatchdogAlarm& e) {
-        errors[k] = e.what();
-        alarmed[k] = 1;
-      } catch (const std::exception& e) {
-        errors[k] = e.what();
-      }
-      ++done;
-    }
-  };
-  const int threads = std::max(1, std::min<int>(count, static_cast<int>(std::thread::hardware_concurrency())));
-  std::vector<std::thread> pool;
-  for (int t = 0; t < threads; ++t) pool.emplace_back(worker);
-  Progress progress(fmt::format("{} {} ({} realizations)", model, s.name, count), count, show_progress);
-  while (done < count) {
-    progress.update(done, done);
-    std::this_thread::sleep_for(std::chrono::milliseconds(50));
-  }
-  for (auto& t : pool) t.join();
-  progress.finish(count, count);
-  for (std::size_t k = 0; k < errors.size(); ++k) {
-    if (alarmed[k])
-      throw WatchdogAlarm(fmt::format("{} on '{}', realization {}: {}", model, s.source, k, errors[k]), {});
-    if (!errors[k].empty()) throw InputError(fmt::format("{} on '{}': {}", model, s.source, errors[k]));
-  }
-
+  const Ensemble e = run_ensemble(s, model, realizations, show_progress);
+  const std::vector<Series>& runs = e.series;
+  const int count = static_cast<int>(runs.size());
   ModelResult r;
   r.model = model;
   r.realizations = count;
   r.time = runs.front().time;
-  r.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  r.wall_seconds = e.wall_seconds;
   std::vector<std::map<std::string, std::vector<double>>> obs;
   const IntervalSelection selection = interval_selection(s);
   for (const auto& run : runs) {
@@ -138,21 +136,13 @@ ModelResult run_model(const Scenario& s, Model model, int realizations, const Me
     const auto iv = collision_intervals(particle_collisions(run.collision_log), s.particles.count, selection);
     r.collision_intervals.insert(r.collision_intervals.end(), iv.begin(), iv.end());
   }
-  if (sensed) r.sensor_intervals = sensor_intervals(s, runs, detected);
-  for (const auto& [name, first] : obs.front()) {
-    std::vector<double> mean(first.size(), 0.0), se(first.size(), 0.0);
-    for (std::size_t i = 0; i < first.size(); ++i) {
-      double sum = 0, sum2 = 0;
-      for (const auto& o : obs) {
-        sum += o.at(name)[i];
-        sum2 += o.at(name)[i] * o.at(name)[i];
-      }
-      mean[i] = sum / count;
-      // Standard error of the mean over realizations (zero for a single deterministic run).
-      se[i] = count > 1 ? std::sqrt(std::max(0.0, (sum2 - count * mean[i] * mean[i]) / (count - 1)) / count) : 0.0;
-    }
-    r.mean[name] = std::move(mean);
-    r.standard_error[name] = std::move(se);
+  if (e.sensed) r.sensor_intervals = sensor_intervals(s, runs, e.detected);
+  for (const auto& name : obs.front() | std::views::keys) {
+    std::vector<const std::vector<double>*> values;
+    for (const auto& o : obs) values.push_back(&o.at(name));
+    ensemble::Statistics st = ensemble::statistics(values);
+    r.mean[name] = std::move(st.mean);
+    r.standard_error[name] = std::move(st.standard_error);
   }
   r.runs = std::move(obs);
   if (steady_state) r.steady_state = model_runner(model).steady_state(s, runs);

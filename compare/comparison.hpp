@@ -30,8 +30,23 @@ struct ModelResult {
   double wall_seconds = 0.0;
 };
 
-// Runs `realizations` independent initial states (seeds derived from initial.seed), on all
-// cores, results in realization order so the ensemble is the same whatever the scheduling;
+// A model's realizations of a scenario in realization order: each one's series and, where
+// compare compares intervals and the model has sensors (`sensed`), the collisions its sensors
+// detected. The deterministic theory runs once.
+struct Ensemble {
+  std::vector<Series> series;
+  std::vector<std::vector<ParticleCollision>> detected;
+  bool sensed = false;
+  double wall_seconds = 0.0;
+};
+
+// Runs `realizations` independent initial states (seeds derived from initial.seed and the
+// realization index) through the ensemble runner (core/ensemble.hpp): on all cores and, under
+// MPI, over the ranks, the same ensemble whatever the scheduling. Throws InputError naming the
+// model and the scenario for a failed realization, WatchdogAlarm for one a watchdog stopped.
+Ensemble run_ensemble(const Scenario& scenario, Model model, int realizations, bool show_progress);
+
+// run_ensemble's realizations reduced to their ensemble means and standard errors;
 // `steady_state`: with the steady state of a permanently driven scenario.
 ModelResult run_model(const Scenario& scenario, Model model, int realizations, const MeasuredData* data,
                       bool show_progress, bool steady_state = false);

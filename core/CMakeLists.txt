@@ -20,6 +20,7 @@ add_library(roughgas_core
   h5md.cpp
   files.cpp
   progress.cpp
+  ensemble.cpp
   effects.cpp
   model.cpp
   viscoelastic.cpp
@@ -31,3 +32,10 @@ add_library(roughgas_core
 target_include_directories(roughgas_core PUBLIC ${PROJECT_SOURCE_DIR} ${PROJECT_BINARY_DIR}/generated ${HDF5_INCLUDE_DIRS})
 target_compile_definitions(roughgas_core PUBLIC ${HDF5_DEFINITIONS} ROUGHGAS_VERSION="${PROJECT_VERSION}")
 target_link_libraries(roughgas_core PUBLIC Eigen3::Eigen tomlplusplus::tomlplusplus fmt::fmt GSL::gsl ${HDF5_LIBRARIES})
+find_package(Threads REQUIRED)
+target_link_libraries(roughgas_core PUBLIC Threads::Threads)
+if(ROUGHGAS_MPI)
+  find_package(MPI REQUIRED COMPONENTS CXX)
+  target_link_libraries(roughgas_core PRIVATE MPI::MPI_CXX)
+  target_compile_definitions(roughgas_core PRIVATE ROUGHGAS_MPI=1)
+endif()

@@ -13,6 +13,7 @@
 #include <iterator>
 #include <string_view>
 
+#include "core/ensemble.hpp"
 #include "core/error.hpp"
 
 namespace roughgas {
@@ -128,6 +129,7 @@ void remove_stale_partials(const std::string& path) {
 }
 
 void write_file(const std::string& path, const std::string& bytes) {
+  if (!ensemble::writes_outputs()) return;  // another MPI rank: rank 0 writes the same bytes
   const std::string temp = temporary_path(path);
   const auto fail = [&](const std::string& reason) {
     std::remove(temp.c_str());

@@ -36,7 +36,8 @@ std::string temporary_path(const std::string& path);
 void remove_stale_partials(const std::string& path);
 
 // Writes `bytes` (a text, an HDF5 image) to `path` through its temporary file; on any error the
-// temporary file is removed, `path` is left as it was and InputError gives the reason.
+// temporary file is removed, `path` is left as it was and InputError gives the reason. Under MPI
+// only rank 0 writes (core/ensemble.hpp); on the other ranks it does nothing.
 void write_file(const std::string& path, const std::string& bytes);
 
 }  // namespace roughgas

@@ -332,10 +332,10 @@ void guarded(bool open, const std::string& file, const std::string& object, F&& 
 
 void Writer::write_observable(const std::string& name, const std::vector<std::int64_t>& step,
                               const std::vector<double>& time, const std::vector<double>& value, std::size_t components,
-                              const std::string& unit) {
+                              const std::string& unit, const std::string& group) {
   if (components == 0 || step.size() != time.size() || value.size() != step.size() * components)
     throw std::invalid_argument("h5md: observable '" + name + "': inconsistent step/time/value sizes");
-  std::string base = "/observables/" + name;
+  std::string base = group + "/" + name;
   std::vector<std::size_t> dims{step.size()};
   if (components > 1) dims.push_back(components);
   write_dataset(base + "/step", step);

@@ -22,10 +22,11 @@ class Writer {
   Writer(const Writer&) = delete;
   Writer& operator=(const Writer&) = delete;
 
-  // observables/<name>/{step,time,value}: step (T) int64, time (T) float64 in s, value (T) or
+  // <group>/<name>/{step,time,value}: step (T) int64, time (T) float64 in s, value (T) or
   // (T, components) float64. `unit` becomes the "unit" attribute of value when non-empty.
   void write_observable(const std::string& name, const std::vector<std::int64_t>& step, const std::vector<double>& time,
-                        const std::vector<double>& value, std::size_t components = 1, const std::string& unit = "");
+                        const std::vector<double>& value, std::size_t components = 1, const std::string& unit = "",
+                        const std::string& group = "/observables");
 
   // particles/all/<name>/{step,time,value}, value of shape (T, particles, 3), row-major.
   void write_particle_series(const std::string& name, const std::vector<std::int64_t>& step,

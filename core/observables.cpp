@@ -1,9 +1,13 @@
 #include "core/observables.hpp"
 
+#include <fmt/format.h>
+
 #include <algorithm>
 #include <cmath>
+#include <numeric>
 
 #include "core/drive.hpp"
+#include "core/ensemble.hpp"
 #include "core/h5md.hpp"
 #include "core/species.hpp"
 
@@ -191,25 +195,40 @@ std::vector<Eigen::Vector3d> unflatten(const std::vector<double>& v, std::size_t
   return out;
 }
 
-void write_series(h5md::Writer& out, const Series& s, const Scenario& scenario) {
-  out.write_box(scenario.box.size, scenario.box.boundary == Boundary::periodic);
-  out.write_observable("translational_energy", s.step, s.time, s.translational_energy, 1, "J");
-  out.write_observable("rotational_energy", s.step, s.time, s.rotational_energy, 1, "J");
-  out.write_observable("translational_energy_components", s.step, s.time, flatten(s.translational_energy_components), 3,
-                       "J");
-  out.write_observable("rotational_energy_components", s.step, s.time, flatten(s.rotational_energy_components), 3, "J");
-  out.write_observable("collisions_particle", s.step, s.time, s.collisions_particle);
-  out.write_observable("collisions_wall", s.step, s.time, s.collisions_wall);
+namespace {
+
+// An observable of a series sampled at every sample time: its name under observables/, its
+// values (T, components) row-major and their unit.
+struct Sampled {
+  std::string name;
+  std::vector<double> value;
+  std::size_t components;
+  std::string unit;
+};
+
+std::vector<Sampled> sampled_observables(const Series& s) {
+  std::vector<Sampled> o = {{"translational_energy", s.translational_energy, 1, "J"},
+                            {"rotational_energy", s.rotational_energy, 1, "J"},
+                            {"translational_energy_components", flatten(s.translational_energy_components), 3, "J"},
+                            {"rotational_energy_components", flatten(s.rotational_energy_components), 3, "J"},
+                            {"collisions_particle", s.collisions_particle, 1, ""},
+                            {"collisions_wall", s.collisions_wall, 1, ""}};
   if (!s.sonine_a20.empty()) {  // Maxwellian kinetic theory has none
-    out.write_observable("sonine_a20", s.step, s.time, s.sonine_a20);
-    out.write_observable("sonine_a02", s.step, s.time, s.sonine_a02);
-    out.write_observable("sonine_a11", s.step, s.time, s.sonine_a11);
+    o.push_back({"sonine_a20", s.sonine_a20, 1, ""});
+    o.push_back({"sonine_a02", s.sonine_a02, 1, ""});
+    o.push_back({"sonine_a11", s.sonine_a11, 1, ""});
   }
   if (!s.drive_work.empty()) {  // the theory keeps no ledger
-    out.write_observable("drive_work", s.step, s.time, s.drive_work, 1, "J");
-    out.write_observable("dissipated_energy", s.step, s.time, s.dissipated_energy, 1, "J");
+    o.push_back({"drive_work", s.drive_work, 1, "J"});
+    o.push_back({"dissipated_energy", s.dissipated_energy, 1, "J"});
   }
+  return o;
+}
 
+// The observables of a series, its histograms among them, under `group`.
+void write_observables(h5md::Writer& out, const Series& s, const std::string& group) {
+  for (const Sampled& o : sampled_observables(s))
+    out.write_observable(o.name, s.step, s.time, o.value, o.components, o.unit, group);
   if (!s.histograms.empty()) {
     for (const char* which : {"velocity_histogram", "angular_velocity_histogram"}) {
       std::vector<std::int64_t> step;
@@ -221,10 +240,17 @@ void write_series(h5md::Writer& out, const Series& s, const Scenario& scenario) 
         const auto& d = std::string(which) == "velocity_histogram" ? h.velocity_density : h.angular_velocity_density;
         value.insert(value.end(), d.begin(), d.end());
       }
-      out.write_observable(which, step, time, value, s.histograms.front().velocity_density.size());
-      out.write_dataset(std::string("/observables/") + which + "/bin_edges", s.histograms.front().bin_edges);
+      out.write_observable(which, step, time, value, s.histograms.front().velocity_density.size(), "", group);
+      out.write_dataset(group + "/" + which + "/bin_edges", s.histograms.front().bin_edges);
     }
   }
+}
+
+}  // namespace
+
+void write_series(h5md::Writer& out, const Series& s, const Scenario& scenario) {
+  out.write_box(scenario.box.size, scenario.box.boundary == Boundary::periodic);
+  write_observables(out, s, "/observables");
 
   if (!s.snapshots.empty()) {
     std::vector<std::int64_t> step;
@@ -260,6 +286,87 @@ void write_series(h5md::Writer& out, const Series& s, const Scenario& scenario) 
                                "second = -1 - w a wall w (0..5: -x, +x, -y, +y, -z, +z)");
   }
   out.write_parameters(scenario.resolved_toml);
+}
+
+void write_ensemble(h5md::Writer& out, const std::vector<Series>& runs, const Scenario& scenario) {
+  out.write_box(scenario.box.size, scenario.box.boundary == Boundary::periodic);
+  for (std::size_t k = 0; k < runs.size(); ++k)
+    write_observables(out, runs[k], fmt::format("/realizations/{}/observables", k));
+  std::vector<std::vector<Sampled>> each;
+  for (const Series& r : runs) each.push_back(sampled_observables(r));
+  const std::vector<double>& time = runs.front().time;
+  std::vector<std::int64_t> index(time.size());  // the realizations' own steps differ
+  std::iota(index.begin(), index.end(), 0);
+  for (std::size_t j = 0; j < each.front().size(); ++j) {
+    std::vector<const std::vector<double>*> values;
+    for (const auto& e : each) values.push_back(&e[j].value);
+    const ensemble::Statistics st = ensemble::statistics(values);
+    const Sampled& o = each.front()[j];
+    out.write_observable(o.name, index, time, st.mean, o.components, o.unit);
+    const std::vector<std::size_t> dims =
+        o.components > 1 ? std::vector<std::size_t>{time.size(), o.components} : std::vector<std::size_t>{};
+    out.write_dataset("/observables/" + o.name + "/standard_error", st.standard_error, dims, o.unit);
+  }
+  out.write_double_attribute("/observables", "realizations", static_cast<double>(runs.size()));
+  out.write_parameters(scenario.resolved_toml);
+}
+
+void pack_series(ensemble::Packer& p, const Series& s) {
+  for (const auto* v :
+       {&s.time, &s.translational_energy, &s.rotational_energy, &s.collisions_particle, &s.collisions_wall,
+        &s.sonine_a20, &s.sonine_a02, &s.sonine_a11, &s.drive_work, &s.dissipated_energy})
+    p.put(*v);
+  p.put(s.step);
+  p.put(flatten(s.translational_energy_components));
+  p.put(flatten(s.rotational_energy_components));
+  p.put<std::uint64_t>(s.histograms.size());
+  for (const Histogram& h : s.histograms) {
+    p.put(h.time);
+    p.put(h.bin_edges);
+    p.put(h.velocity_density);
+    p.put(h.angular_velocity_density);
+  }
+  p.put<std::uint64_t>(s.snapshots.size());
+  for (const Snapshot& snap : s.snapshots) {
+    p.put(snap.time);
+    p.put(snap.step);
+    for (const auto* v : {&snap.position, &snap.velocity, &snap.angular_velocity}) p.put(flatten(*v));
+  }
+  p.put(s.collision_log);
+  p.put<char>(s.collision_log_recorded);
+}
+
+namespace {
+std::vector<Eigen::Vector3d> unpack_vectors(ensemble::Unpacker& u) {
+  const std::vector<double> flat = u.get_vector<double>();
+  return unflatten(flat, 0, flat.size() / 3);
+}
+}  // namespace
+
+Series unpack_series(ensemble::Unpacker& u) {
+  Series s;
+  for (auto* v : {&s.time, &s.translational_energy, &s.rotational_energy, &s.collisions_particle, &s.collisions_wall,
+                  &s.sonine_a20, &s.sonine_a02, &s.sonine_a11, &s.drive_work, &s.dissipated_energy})
+    *v = u.get_vector<double>();
+  s.step = u.get_vector<std::int64_t>();
+  s.translational_energy_components = unpack_vectors(u);
+  s.rotational_energy_components = unpack_vectors(u);
+  s.histograms.resize(u.get<std::uint64_t>());
+  for (Histogram& h : s.histograms) {
+    h.time = u.get<double>();
+    h.bin_edges = u.get_vector<double>();
+    h.velocity_density = u.get_vector<double>();
+    h.angular_velocity_density = u.get_vector<double>();
+  }
+  s.snapshots.resize(u.get<std::uint64_t>());
+  for (Snapshot& snap : s.snapshots) {
+    snap.time = u.get<double>();
+    snap.step = u.get<std::int64_t>();
+    for (auto* v : {&snap.position, &snap.velocity, &snap.angular_velocity}) *v = unpack_vectors(u);
+  }
+  s.collision_log = u.get_vector<CollisionRecord>();
+  s.collision_log_recorded = u.get<char>() != 0;
+  return s;
 }
 
 }  // namespace roughgas

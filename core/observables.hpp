@@ -15,6 +15,10 @@ namespace roughgas {
 namespace h5md {
 class Writer;
 }
+namespace ensemble {
+class Packer;
+class Unpacker;
+}  // namespace ensemble
 
 // Shape of the distributions (theory notes §6): a20 = (3/5)<v^4>/<v^2>^2 - 1, a02 the same for
 // the spin, a11 = <v^2 w^2>/(<v^2><w^2>) - 1 (the S1(c^2) S1(w^2) Sonine coefficient of
@@ -124,5 +128,16 @@ std::vector<Eigen::Vector3d> unflatten(const std::vector<double>& v, std::size_t
 // Writes a Series in the H5MD layout of the foundation issue, and reads it back.
 void write_series(h5md::Writer& out, const Series& series, const Scenario& scenario);
 Series read_series(const std::string& file_path);
+
+// An ensemble of a scenario's realizations in the same layout: realization k's observables under
+// /realizations/<k>/observables as write_series writes /observables; under /observables each
+// observable sampled at every sample time (not the histograms) as the ensemble mean (value, step
+// the sample index) with its standard error (standard_error, ensemble::statistics) and the
+// attribute `realizations`; the box and /parameters as write_series.
+void write_ensemble(h5md::Writer& out, const std::vector<Series>& realizations, const Scenario& scenario);
+
+// A Series as bytes for the ensemble runner (core/ensemble.hpp), every member bit for bit, and back.
+void pack_series(ensemble::Packer& packer, const Series& series);
+Series unpack_series(ensemble::Unpacker& unpacker);
 
 }  // namespace roughgas

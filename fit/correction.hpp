@@ -13,7 +13,7 @@ namespace roughgas::fit {
 // The kinetic theory's curves at the data's times.
 Curves theory_curves(const Scenario& s, const MeasuredData& d);
 
-// The ensemble mean of a particle model (run.realizations runs, all cores), sampled densely
+// The ensemble mean of a particle model (run.realizations runs, all cores and MPI ranks), sampled densely
 // on a linear grid and interpolated to the data's times; and its finite-N noise, smooth in time
 // (a cooling gas remembers its fluctuations): the correlation between every pair of data points
 // (shrunk_correlation, observables() order) and each point's single-realization spread.

@@ -21,6 +21,7 @@ roughgas_test(test_core
   core/test_scenario.cpp
   core/test_h5md.cpp
   core/test_files.cpp
+  core/test_ensemble.cpp
   core/test_effect_registry.cpp
   core/test_schema.cpp
   core/test_contact_submodels.cpp
@@ -100,6 +101,15 @@ target_link_libraries(test_dem_threads PRIVATE roughgas_dem GTest::gtest GTest::
 target_compile_definitions(test_dem_threads PRIVATE ROUGHGAS_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 gtest_discover_tests(test_dem_threads DISCOVERY_TIMEOUT 60 NO_PRETTY_VALUES
                      PROPERTIES TIMEOUT 600 ENVIRONMENT OMP_WAIT_POLICY=passive)
+
+# `roughgas ensemble`, and the ensemble runner across MPI ranks against one process.
+if(ROUGHGAS_MPI)
+  set(ensemble_mpiexec ${MPIEXEC_EXECUTABLE})
+endif()
+add_test(NAME cli.ensemble
+         COMMAND ${CMAKE_COMMAND} -DROUGHGAS=$<TARGET_FILE:roughgas> -DSOURCE=${PROJECT_SOURCE_DIR}
+                 -DWORK=${CMAKE_CURRENT_BINARY_DIR}/cli_ensemble -DPYTHON=${ROUGHGAS_PYTHON}
+                 "-DMPIEXEC=${ensemble_mpiexec}" -P ${CMAKE_CURRENT_SOURCE_DIR}/cli/cli_ensemble.cmake)
 
 # The reliability probes (docs/dev/reliability.md): outputs, full disks, bad data and nonsense refused.
 add_test(NAME cli.reliability
