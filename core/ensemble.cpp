@@ -41,6 +41,12 @@ Outcome attempt(const std::function<std::string(int)>& work, int k) {
   return o;
 }
 
+bool launched_by_mpi() {
+  for (const char* v : {"OMPI_COMM_WORLD_SIZE", "PMIX_RANK", "PMI_SIZE"})
+    if (std::getenv(v)) return true;
+  return false;
+}
+
 #if ROUGHGAS_MPI
 
 // A realization's outcome as bytes, for its broadcast.
@@ -61,12 +67,6 @@ Outcome unpack(std::string_view bytes) {
   return o;
 }
 
-bool launched_by_mpi() {
-  for (const char* v : {"OMPI_COMM_WORLD_SIZE", "PMIX_RANK", "PMI_SIZE"})
-    if (std::getenv(v)) return true;
-  return false;
-}
-
 // `bytes` of rank `owner` on every rank, in pieces that an int count holds.
 std::string broadcast(std::string bytes, int owner) {
   std::uint64_t size = bytes.size();
@@ -83,8 +83,8 @@ std::string broadcast(std::string bytes, int owner) {
 }  // namespace
 
 Session::Session([[maybe_unused]] int& argc, [[maybe_unused]] char**& argv) {
-#if ROUGHGAS_MPI
   if (!launched_by_mpi()) return;
+#if ROUGHGAS_MPI
   // Only the main thread calls MPI; the realizations' threads never do.
   int provided = 0;
   MPI_Init_thread(&argc, &argv, MPI_THREAD_FUNNELED, &provided);
@@ -98,6 +98,11 @@ Session::Session([[maybe_unused]] int& argc, [[maybe_unused]] char**& argv) {
     std::freopen("/dev/null", "w", stdout);
     std::freopen("/dev/null", "w", stderr);
   }
+#else
+  std::fputs(
+      "roughgas: started by an MPI launcher but built without MPI (CMake ROUGHGAS_MPI=OFF): this process runs the "
+      "whole command alone\n",
+      stderr);
 #endif
 }
 

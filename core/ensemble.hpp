@@ -22,8 +22,9 @@ namespace roughgas::ensemble {
 
 // MPI for the life of main(). Joins MPI where a launcher started the process (its variables
 // OMPI_COMM_WORLD_SIZE, PMIX_RANK or PMI_SIZE are set) and roughgas was built with MPI; else
-// the process is rank 0 of 1 and MPI is never initialized. Ranks other than 0 send stdout and
-// stderr to /dev/null: they compute what rank 0 prints.
+// the process is rank 0 of 1 and MPI is never initialized (a launcher's process of a build
+// without MPI says so on stderr). Ranks other than 0 send stdout and stderr to /dev/null: they
+// compute what rank 0 prints.
 class Session {
  public:
   Session(int& argc, char**& argv);
