@@ -68,7 +68,9 @@ if(NOT MPIEXEC)
   message(STATUS "roughgas built without MPI: the runs under mpirun are skipped")
   return()
 endif()
-# CI runs as root; two ranks on however many cores.
+# CI runs as root; two ranks on however many cores. Shared memory without cross-memory attach,
+# which containers without ptrace rights refuse.
+set(ENV{OMPI_MCA_btl_vader_single_copy_mechanism} none)
 set(mpirun ${MPIEXEC} --allow-run-as-root --oversubscribe -np)
 foreach(np 1 2)
   set(out ${WORK}/edmd_np${np}.h5)
