@@ -6,7 +6,6 @@
 #include <chrono>
 #include <cmath>
 #include <limits>
-#include <ranges>
 
 #include "compare/models.hpp"
 #include "compare/observables.hpp"
@@ -135,7 +134,7 @@ ModelResult run_model(const Scenario& s, Model model, int realizations, const Me
     r.collision_intervals.insert(r.collision_intervals.end(), iv.begin(), iv.end());
   }
   if (e.sensed) r.sensor_intervals = sensor_intervals(s, runs, e.detected);
-  for (const auto& name : obs.front() | std::views::keys) {
+  for (const auto& [name, first] : obs.front()) {
     std::vector<const std::vector<double>*> values;
     for (const auto& o : obs) values.push_back(&o.at(name));
     ensemble::Statistics st = ensemble::statistics(values);

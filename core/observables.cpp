@@ -250,39 +250,46 @@ void write_observables(h5md::Writer& out, const Series& s, const std::string& gr
 
 }  // namespace
 
+SnapshotColumns snapshot_columns(const std::vector<Snapshot>& snapshots) {
+  SnapshotColumns c;
+  for (const Snapshot& snap : snapshots) {
+    c.step.push_back(snap.step);
+    c.time.push_back(snap.time);
+    for (auto [dst, src] : {std::pair{&c.position, &snap.position},
+                            {&c.velocity, &snap.velocity},
+                            {&c.angular_velocity, &snap.angular_velocity}})
+      for (const Eigen::Vector3d& v : *src) dst->insert(dst->end(), v.data(), v.data() + 3);
+  }
+  return c;
+}
+
+CollisionColumns collision_columns(const std::vector<CollisionRecord>& log) {
+  CollisionColumns c;
+  for (const CollisionRecord& r : log) {
+    c.time.push_back(r.time);
+    c.first.push_back(r.first);
+    c.second.push_back(r.second);
+  }
+  return c;
+}
+
 void write_series(h5md::Writer& out, const Series& s, const Scenario& scenario) {
   out.write_box(scenario.box.size, scenario.box.boundary == Boundary::periodic);
   write_observables(out, s, "/observables");
 
   if (!s.snapshots.empty()) {
-    std::vector<std::int64_t> step;
-    std::vector<double> time, pos, vel, spin;
-    for (const auto& snap : s.snapshots) {
-      step.push_back(snap.step);
-      time.push_back(snap.time);
-      for (auto [dst, src] :
-           {std::pair{&pos, &snap.position}, {&vel, &snap.velocity}, {&spin, &snap.angular_velocity}}) {
-        const auto f = flatten(*src);
-        dst->insert(dst->end(), f.begin(), f.end());
-      }
-    }
+    const SnapshotColumns c = snapshot_columns(s.snapshots);
     const std::size_t n = s.snapshots.front().position.size();
-    out.write_particle_series("position", step, time, pos, n, "m");
-    out.write_particle_series("velocity", step, time, vel, n, "m s-1");
-    out.write_particle_series("angular_velocity", step, time, spin, n, "rad s-1");
+    out.write_particle_series("position", c.step, c.time, c.position, n, "m");
+    out.write_particle_series("velocity", c.step, c.time, c.velocity, n, "m s-1");
+    out.write_particle_series("angular_velocity", c.step, c.time, c.angular_velocity, n, "rad s-1");
   }
 
   if (s.collision_log_recorded) {
-    std::vector<double> time;
-    std::vector<std::int64_t> first, second;
-    for (const auto& c : s.collision_log) {
-      time.push_back(c.time);
-      first.push_back(c.first);
-      second.push_back(c.second);
-    }
-    out.write_dataset("/collisions/time", time, {}, "s");
-    out.write_dataset("/collisions/first", first);
-    out.write_dataset("/collisions/second", second);
+    const CollisionColumns c = collision_columns(s.collision_log);
+    out.write_dataset("/collisions/time", c.time, {}, "s");
+    out.write_dataset("/collisions/first", c.first);
+    out.write_dataset("/collisions/second", c.second);
     out.write_string_attribute("/collisions", "description",
                                "every collision in time order; second >= 0 is a particle, "
                                "second = -1 - w a wall w (0..5: -x, +x, -y, +y, -z, +z)");

@@ -129,6 +129,20 @@ std::vector<double> flatten(const std::vector<Eigen::Vector3d>& v);
 std::vector<Eigen::Vector3d> unflatten(const std::vector<double>& v, std::size_t offset, std::size_t count);
 
 // Writes a Series in the H5MD layout of the foundation issue, and reads it back.
+// The snapshots as particles/all/ holds them, and as the Python module gives them: step and time
+// (S), position, velocity and angular_velocity (S x N x 3, row-major).
+struct SnapshotColumns {
+  std::vector<std::int64_t> step;
+  std::vector<double> time, position, velocity, angular_velocity;
+};
+SnapshotColumns snapshot_columns(const std::vector<Snapshot>& snapshots);
+// The collision log as /collisions/ holds it.
+struct CollisionColumns {
+  std::vector<double> time;
+  std::vector<std::int64_t> first, second;
+};
+CollisionColumns collision_columns(const std::vector<CollisionRecord>& log);
+
 void write_series(h5md::Writer& out, const Series& series, const Scenario& scenario);
 Series read_series(const std::string& file_path);
 

@@ -33,41 +33,27 @@ py::object histograms_of(std::vector<Histogram>&& histograms) {
 
 // The snapshots as particles/all/ holds them: time and step (S), position, velocity and
 // angular_velocity (S, N, 3).
-py::object snapshots_of(std::vector<Snapshot>&& snapshots) {
+py::object snapshots_of(const std::vector<Snapshot>& snapshots) {
   if (snapshots.empty()) return py::none();
-  const std::size_t n = snapshots.front().position.size();
-  std::vector<double> time, position, velocity, spin;
-  std::vector<std::int64_t> step;
-  for (const Snapshot& s : snapshots) {
-    time.push_back(s.time);
-    step.push_back(s.step);
-    for (auto [dst, src] : {std::pair{&position, &s.position}, {&velocity, &s.velocity}, {&spin, &s.angular_velocity}})
-      for (const Eigen::Vector3d& v : *src) dst->insert(dst->end(), v.data(), v.data() + 3);
-  }
-  const std::vector<py::ssize_t> shape = {ssize(snapshots.size()), ssize(n), 3};
+  SnapshotColumns c = snapshot_columns(snapshots);
+  const std::vector<py::ssize_t> shape = {ssize(snapshots.size()), ssize(snapshots.front().position.size()), 3};
   py::dict f;
-  f["time"] = owning_array(std::move(time));
-  f["step"] = owning_array(std::move(step));
-  f["position"] = owning_array(std::move(position), shape);
-  f["velocity"] = owning_array(std::move(velocity), shape);
-  f["angular_velocity"] = owning_array(std::move(spin), shape);
+  f["time"] = owning_array(std::move(c.time));
+  f["step"] = owning_array(std::move(c.step));
+  f["position"] = owning_array(std::move(c.position), shape);
+  f["velocity"] = owning_array(std::move(c.velocity), shape);
+  f["angular_velocity"] = owning_array(std::move(c.angular_velocity), shape);
   return namespace_of(f);
 }
 
 // The collision log as /collisions/ holds it: time, first, second (-1 - w for wall w).
 py::object collisions_of(const Series& s) {
   if (!s.collision_log_recorded) return py::none();
-  std::vector<double> time;
-  std::vector<std::int64_t> first, second;
-  for (const CollisionRecord& c : s.collision_log) {
-    time.push_back(c.time);
-    first.push_back(c.first);
-    second.push_back(c.second);
-  }
+  CollisionColumns c = collision_columns(s.collision_log);
   py::dict f;
-  f["time"] = owning_array(std::move(time));
-  f["first"] = owning_array(std::move(first));
-  f["second"] = owning_array(std::move(second));
+  f["time"] = owning_array(std::move(c.time));
+  f["first"] = owning_array(std::move(c.first));
+  f["second"] = owning_array(std::move(c.second));
   return namespace_of(f);
 }
 
@@ -99,7 +85,7 @@ py::object series_result(Series&& s, const Scenario& scenario) {
   f["drive_work"] = owning_array(std::move(s.drive_work));
   f["dissipated_energy"] = owning_array(std::move(s.dissipated_energy));
   f["histograms"] = histograms_of(std::move(s.histograms));
-  f["snapshots"] = snapshots_of(std::move(s.snapshots));
+  f["snapshots"] = snapshots_of(s.snapshots);
   return namespace_of(f);
 }
 
