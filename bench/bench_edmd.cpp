@@ -1,8 +1,11 @@
-// EDMD throughput: events per second and bytes per particle for N = 1e3..1e6 at packing
-// fractions 0.05 and 0.3, elastic smooth and e = 0.9 rough; a walled box with its walls at rest
-// and driven ([drive]: the cost of a moving wall per event); and the wall-clock of the drop57
-// scenario (10 s of cooling). Figures are printed, not asserted.
+// EDMD throughput: events and pair collisions per CPU-second and bytes per particle for N =
+// 1e3..1e6 at packing fractions 0.05 and 0.3, elastic smooth and e = 0.9 rough; a freely cooling
+// rough gas's rates at its start and after 100 collisions per sphere (the calendar's tuning as
+// the gas slows down); a walled box with its walls at rest and driven ([drive]: the cost of a
+// moving wall per event); and the wall-clock of the drop57 scenario (10 s of cooling). Figures
+// are printed, not asserted.
 #include <benchmark/benchmark.h>
+#include <time.h>
 
 #include <cmath>
 #include <limits>
@@ -41,6 +44,7 @@ void BM_Periodic(benchmark::State& state) {
   constexpr double forever = std::numeric_limits<double>::infinity();
   sim.run(forever, nullptr, nullptr, 5ull * n);  // melt the lattice first
   const double energy0 = sim.translational_energy() + sim.rotational_energy();
+  const std::uint64_t collisions0 = sim.statistics().pair_collisions;
   // An inelastic gas is brought back to its initial energy every two events per particle, so
   // the figures describe a homogeneous gas rather than a collapsing cluster.
   const std::uint64_t chunk = rough ? 2ull * n : 1000000ull;
@@ -58,9 +62,55 @@ void BM_Periodic(benchmark::State& state) {
     processed += total;
   }
   state.counters["events_per_s"] = benchmark::Counter(static_cast<double>(processed), benchmark::Counter::kIsRate);
+  state.counters["collisions_per_s"] = benchmark::Counter(
+      static_cast<double>(sim.statistics().pair_collisions - collisions0), benchmark::Counter::kIsRate);
   state.counters["bytes_per_particle"] = static_cast<double>(sim.bytes_per_particle());
   state.counters["collision_share"] =
       static_cast<double>(sim.statistics().pair_collisions) / static_cast<double>(sim.statistics().events);
+}
+
+double cpu_seconds() {
+  timespec t{};
+  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &t);
+  return static_cast<double>(t.tv_sec) + 1e-9 * static_cast<double>(t.tv_nsec);
+}
+
+// N rough spheres at phi = 0.3 cooling freely from a lattice (e = 0.8, Walton's friction with
+// beta_0 = 0.5 and mu = 0.5, the TC guard at the Hertz time), never rescaled: the events and pair
+// collisions per CPU-second over 2 N events after the melt (start_*) and over 2 N events once
+// the spheres have had 100 collisions each (late_*), and the translational energy's fall between
+// the two (cooled_by): a calendar whose bins follow the event rate keeps the cost per event.
+void BM_Cooling(benchmark::State& state) {
+  const int n = static_cast<int>(state.range(0));
+  Scenario s = periodic_box(n, 0.3, true);
+  s.contact.normal_restitution = 0.8;
+  s.contact.tangential = TangentialModel::coulomb;
+  s.contact.tangential_restitution = 0.5;
+  s.contact.friction_coefficient = 0.5;
+  s.edmd.collapse_time = -1.0;
+  edmd::Simulation sim(s, initial_state(s, 1));
+  constexpr double forever = std::numeric_limits<double>::infinity();
+  const std::uint64_t window = 2ull * n;
+  // The rates over one window of events, under `prefix`.
+  const auto measure = [&](const std::string& prefix) {
+    const std::uint64_t events0 = sim.statistics().events, collisions0 = sim.statistics().pair_collisions;
+    const double cpu0 = cpu_seconds();
+    sim.run(forever, nullptr, nullptr, window);
+    const double cpu = cpu_seconds() - cpu0;
+    state.counters[prefix + "events_per_s"] = static_cast<double>(sim.statistics().events - events0) / cpu;
+    state.counters[prefix + "collisions_per_s"] =
+        static_cast<double>(sim.statistics().pair_collisions - collisions0) / cpu;
+  };
+  for (auto _ : state) {
+    sim.run(forever, nullptr, nullptr, 5ull * n);  // melt the lattice
+    const double energy0 = sim.translational_energy();
+    measure("start_");
+    while (2.0 * static_cast<double>(sim.statistics().pair_collisions) < 100.0 * n)
+      sim.run(forever, nullptr, nullptr, static_cast<std::uint64_t>(n));
+    state.counters["cooled_by"] = energy0 / sim.translational_energy();
+    measure("late_");
+  }
+  state.counters["bytes_per_particle"] = static_cast<double>(sim.bytes_per_particle());
 }
 
 // N = 1000 rough spheres (e = 0.9) at phi = 0.05 in a walled box, its six walls at rest or each
@@ -121,6 +171,7 @@ BENCHMARK(BM_Periodic)
     ->ArgNames({"N", "phi_percent", "rough"})
     ->Unit(benchmark::kMillisecond)
     ->Iterations(1);
+BENCHMARK(BM_Cooling)->ArgNames({"N"})->Arg(100000)->Unit(benchmark::kSecond)->Iterations(1);
 BENCHMARK(BM_Walls)->ArgNames({"driven"})->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond)->Iterations(1);
 BENCHMARK(BM_Drop57)->Unit(benchmark::kMillisecond)->Iterations(3);
 BENCHMARK_MAIN();

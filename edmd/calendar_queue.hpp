@@ -11,6 +11,23 @@
 
 namespace roughgas::edmd {
 
+// Renumbers the elements of intrusive doubly linked lists (nodes with `next` and `prev`, a head
+// per list, -1 at an end): element order[k] becomes element k (inverse[order[k]] = k), and every
+// list keeps its members in their order.
+template <class Node>
+void relabel_lists(std::vector<Node>& nodes, std::vector<std::int32_t>& heads, const std::vector<std::int32_t>& order,
+                   const std::vector<std::int32_t>& inverse) {
+  const auto renamed = [&](std::int32_t i) { return i < 0 ? i : inverse[static_cast<std::size_t>(i)]; };
+  std::vector<Node> out(nodes.size());
+  for (std::size_t k = 0; k < out.size(); ++k) {
+    out[k] = nodes[static_cast<std::size_t>(order[k])];
+    out[k].next = renamed(out[k].next);
+    out[k].prev = renamed(out[k].prev);
+  }
+  nodes.swap(out);
+  for (std::int32_t& h : heads) h = renamed(h);
+}
+
 class CalendarQueue {
  public:
   static constexpr std::int32_t none = -1;
@@ -18,10 +35,7 @@ class CalendarQueue {
   void reset(std::size_t elements, double now, double bin_width, std::size_t min_bins = 64) {
     std::size_t bins = min_bins;
     while (bins < 2 * elements) bins *= 2;
-    key_.assign(elements, std::numeric_limits<double>::infinity());
-    next_.assign(elements, none);
-    prev_.assign(elements, none);
-    list_.assign(elements, none);
+    node_.assign(elements, Node{std::numeric_limits<double>::infinity(), none, none, none});
     head_.assign(bins + 1, none);
     mask_ = static_cast<std::int64_t>(bins) - 1;
     overflow_ = static_cast<std::int32_t>(bins);
@@ -30,17 +44,22 @@ class CalendarQueue {
   }
 
   void insert(std::int32_t i, double t) {
-    key_[i] = t;
+    node_[i].key = t;
     link(i, list_for(t));
   }
   void remove(std::int32_t i) {
-    if (list_[i] != none) unlink(i);
+    if (node_[i].list != none) unlink(i);
   }
   void update(std::int32_t i, double t) {
     remove(i);
     insert(i, t);
   }
-  double key(std::int32_t i) const { return key_[i]; }
+  double key(std::int32_t i) const { return node_[i].key; }
+  // Element order[k] becomes element k (inverse[order[k]] = k); the bins and their lists stay as
+  // they are, so the order of the pops does not change.
+  void relabel(const std::vector<std::int32_t>& order, const std::vector<std::int32_t>& inverse) {
+    relabel_lists(node_, head_, order, inverse);
+  }
 
   // Removes and returns the element with the smallest key, or `none` when nothing is queued
   // at a finite time.
@@ -50,10 +69,10 @@ class CalendarQueue {
       const std::int32_t b = static_cast<std::int32_t>(current_ & mask_);
       std::int32_t best = head_[b];
       if (best != none) {
-        for (std::int32_t j = next_[best]; j != none; j = next_[j])
-          if (key_[j] < key_[best]) best = j;
+        for (std::int32_t j = node_[best].next; j != none; j = node_[j].next)
+          if (node_[j].key < node_[best].key) best = j;
         unlink(best);
-        now_ = key_[best];
+        now_ = node_[best].key;
         ++pops_this_year_;
         return best;
       }
@@ -64,12 +83,15 @@ class CalendarQueue {
 
   double bin_width() const { return width_; }
   std::size_t bins() const { return static_cast<std::size_t>(mask_ + 1); }
-  std::size_t memory_bytes() const {
-    return key_.capacity() * sizeof(double) +
-           (next_.capacity() + prev_.capacity() + list_.capacity() + head_.capacity()) * sizeof(std::int32_t);
-  }
+  std::size_t memory_bytes() const { return node_.capacity() * sizeof(Node) + head_.capacity() * sizeof(std::int32_t); }
 
  private:
+  // An element's key and links in one record: a pop or an update touches one cache line per element.
+  struct Node {
+    double key;
+    std::int32_t next, prev, list;  // list: its bin, the overflow list, or none
+  };
+
   std::int64_t absolute_bin(double t) const {
     const double x = t * inv_width_;
     return x < 4e18 ? static_cast<std::int64_t>(std::floor(x)) : std::numeric_limits<std::int64_t>::max();
@@ -80,28 +102,30 @@ class CalendarQueue {
     return k < year_start_ + mask_ + 1 ? static_cast<std::int32_t>(k & mask_) : overflow_;
   }
   void link(std::int32_t i, std::int32_t list) {
-    list_[i] = list;
-    prev_[i] = none;
-    next_[i] = head_[list];
-    if (next_[i] != none) prev_[next_[i]] = i;
+    Node& e = node_[i];
+    e.list = list;
+    e.prev = none;
+    e.next = head_[list];
+    if (e.next != none) node_[e.next].prev = i;
     head_[list] = i;
     if (list != overflow_) ++in_bins_;
   }
   void unlink(std::int32_t i) {
-    const std::int32_t list = list_[i];
-    if (prev_[i] != none)
-      next_[prev_[i]] = next_[i];
+    Node& e = node_[i];
+    const std::int32_t list = e.list;
+    if (e.prev != none)
+      node_[e.prev].next = e.next;
     else
-      head_[list] = next_[i];
-    if (next_[i] != none) prev_[next_[i]] = prev_[i];
-    list_[i] = none;
+      head_[list] = e.next;
+    if (e.next != none) node_[e.next].prev = e.prev;
+    e.list = none;
     if (list != overflow_) --in_bins_;
   }
   void redistribute_overflow() {
     std::int32_t i = head_[overflow_];
     while (i != none) {
-      const std::int32_t following = next_[i];
-      const std::int32_t target = list_for(key_[i]);
+      const std::int32_t following = node_[i].next;
+      const std::int32_t target = list_for(node_[i].key);
       if (target != overflow_) {
         unlink(i);
         link(i, target);
@@ -123,8 +147,8 @@ class CalendarQueue {
   // Jumps over empty years straight to the earliest overflow event.
   bool refill_from_overflow() {
     double earliest = std::numeric_limits<double>::infinity();
-    for (std::int32_t i = head_[overflow_]; i != none; i = next_[i])
-      if (key_[i] < earliest) earliest = key_[i];
+    for (std::int32_t i = head_[overflow_]; i != none; i = node_[i].next)
+      if (node_[i].key < earliest) earliest = node_[i].key;
     if (!std::isfinite(earliest)) return false;
     if (earliest * inv_width_ > 1e15) set_width(earliest * 1e-6, now_);  // keep bin indices far from overflow
     current_ = std::max(current_, absolute_bin(earliest));
@@ -141,13 +165,13 @@ class CalendarQueue {
     pops_this_year_ = 0;
     std::vector<std::int32_t> queued;
     for (std::int32_t h : head_)
-      for (std::int32_t i = h; i != none; i = next_[i]) queued.push_back(i);
+      for (std::int32_t i = h; i != none; i = node_[i].next) queued.push_back(i);
     for (std::int32_t i : queued) unlink(i);
-    for (std::int32_t i : queued) link(i, list_for(key_[i]));
+    for (std::int32_t i : queued) link(i, list_for(node_[i].key));
   }
 
-  std::vector<double> key_;
-  std::vector<std::int32_t> next_, prev_, list_, head_;
+  std::vector<Node> node_;
+  std::vector<std::int32_t> head_;
   std::int64_t mask_ = 0, current_ = 0, year_start_ = 0;
   std::int32_t overflow_ = 0;
   std::size_t in_bins_ = 0, pops_this_year_ = 0;

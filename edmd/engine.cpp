@@ -10,6 +10,7 @@
 #include <functional>
 #include <limits>
 #include <numbers>
+#include <numeric>
 #include <tuple>
 #include <utility>
 
@@ -183,9 +184,11 @@ Simulation::Simulation(const Scenario& s, const ParticleState& init, std::uint64
 
 void Simulation::start(const std::vector<double>* pending) {
   const std::size_t n = particles_.size();
+  id_.resize(n);
+  std::iota(id_.begin(), id_.end(), 0);
+  slot_ = id_;
   cell_head_.assign(static_cast<std::size_t>(cells_.prod()), -1);
-  cell_next_.assign(n, -1);
-  cell_prev_.assign(n, -1);
+  cell_link_.assign(n, CellLink{-1, -1});
   for (std::size_t i = 0; i < n; ++i) cell_insert(static_cast<std::int32_t>(i), particles_[i].cell);
   queue_.reset(n, now_, 1.0);
   if (pending == nullptr) {
@@ -207,6 +210,64 @@ void Simulation::start(const std::vector<double>* pending) {
   for (std::size_t i = 0; i < n; ++i) keys[i] = key(i);
   queue_.reset(n, now_, 2.0 * mean_wait / static_cast<double>(n));
   for (std::size_t i = 0; i < n; ++i) queue_.insert(static_cast<std::int32_t>(i), keys[i]);
+  sort_records();
+}
+
+namespace {
+
+// The Morton code of a cell: the bits of its three coordinates interleaved, so that cells near
+// one another on the curve are near in space (21 bits per axis).
+std::uint64_t morton_code(const Eigen::Vector3i& c) {
+  const auto spread = [](std::uint64_t x) {
+    x &= 0x1FFFFFULL;
+    x = (x | x << 32) & 0x1F00000000FFFFULL;
+    x = (x | x << 16) & 0x1F0000FF0000FFULL;
+    x = (x | x << 8) & 0x100F00F00F00F00FULL;
+    x = (x | x << 4) & 0x10C30C30C30C30C3ULL;
+    x = (x | x << 2) & 0x1249249249249249ULL;
+    return x;
+  };
+  return spread(static_cast<std::uint64_t>(c[0])) | spread(static_cast<std::uint64_t>(c[1])) << 1 |
+         spread(static_cast<std::uint64_t>(c[2])) << 2;
+}
+
+// v[k] = v[order[k]] for every k.
+template <class T>
+void permute(std::vector<T>& v, const std::vector<std::int32_t>& order) {
+  std::vector<T> out(v.size());
+  for (std::size_t k = 0; k < out.size(); ++k) out[k] = v[static_cast<std::size_t>(order[k])];
+  v.swap(out);
+}
+
+}  // namespace
+
+void Simulation::sort_records() {
+  const std::size_t n = particles_.size();
+  std::vector<std::pair<std::uint64_t, std::int32_t>> key(n);  // (Morton code, particle number)
+  for (std::size_t i = 0; i < n; ++i) key[i] = {morton_code(cell_coords(particles_[i].cell)), id_[i]};
+  std::sort(key.begin(), key.end());
+  std::vector<std::int32_t> order(n);
+  for (std::size_t k = 0; k < n; ++k) order[k] = slot_[static_cast<std::size_t>(key[k].second)];
+  renumber(order);
+  next_sort_ = stats_.events + kSortEvents * n;
+}
+
+void Simulation::renumber(const std::vector<std::int32_t>& order) {
+  const std::size_t n = order.size();
+  std::vector<std::int32_t> inverse(n);
+  for (std::size_t k = 0; k < n; ++k) inverse[static_cast<std::size_t>(order[k])] = static_cast<std::int32_t>(k);
+  permute(particles_, order);
+  permute(angular_velocity_, order);
+  permute(candidate_, order);
+  for (Event& e : candidate_)
+    if (e.partner >= 0) e.partner = inverse[static_cast<std::size_t>(e.partner)];
+  permute(crossing_, order);
+  permute(last_collision_, order);
+  permute(kind_, order);
+  permute(id_, order);
+  for (std::size_t k = 0; k < n; ++k) slot_[static_cast<std::size_t>(id_[k])] = static_cast<std::int32_t>(k);
+  relabel_lists(cell_link_, cell_head_, order, inverse);
+  queue_.relabel(order, inverse);
 }
 
 void Simulation::choose_cells() {
@@ -234,19 +295,19 @@ Eigen::Vector3i Simulation::cell_coords(std::int32_t cell) const {
 
 void Simulation::cell_insert(std::int32_t i, std::int32_t cell) {
   particles_[i].cell = cell;
-  cell_prev_[i] = -1;
-  cell_next_[i] = cell_head_[cell];
-  if (cell_head_[cell] >= 0) cell_prev_[cell_head_[cell]] = i;
+  cell_link_[i] = CellLink{cell_head_[cell], -1};
+  if (cell_head_[cell] >= 0) cell_link_[cell_head_[cell]].prev = i;
   cell_head_[cell] = i;
 }
 
 void Simulation::cell_remove(std::int32_t i) {
   const std::int32_t cell = particles_[i].cell;
-  if (cell_prev_[i] >= 0)
-    cell_next_[cell_prev_[i]] = cell_next_[i];
+  const CellLink l = cell_link_[i];
+  if (l.prev >= 0)
+    cell_link_[l.prev].next = l.next;
   else
-    cell_head_[cell] = cell_next_[i];
-  if (cell_next_[i] >= 0) cell_prev_[cell_next_[i]] = cell_prev_[i];
+    cell_head_[cell] = l.next;
+  if (l.next >= 0) cell_link_[l.next].prev = l.prev;
 }
 
 // Earliest t with |r_a(t) - r_b(t) - image| = sigma while approaching. Both records are first
@@ -289,9 +350,32 @@ double Simulation::flight_pair_time(const Particle& a, const Particle& b, const 
   return t_ref + flight_.time_at_reach(contact_reach(dr, va - vb, diameter2_));
 }
 
+// The partners are listed a batch at a time, their records prefetched as they are found, and then
+// tried in the order found: the loads of a batch's records overlap instead of waiting on one
+// another (in a gas larger than the cache each record is a miss), and the order of the tries, so
+// every result, is that of one pass.
 void Simulation::scan_cells(std::int32_t i, const Eigen::Vector3i& lo, const Eigen::Vector3i& hi, Event& best) const {
   const Particle& p = particles_[i];
   const Eigen::Vector3i c = cell_coords(p.cell);
+  constexpr int kBatch = 32;
+  std::array<std::int32_t, kBatch> partner;
+  std::array<Eigen::Vector3d, kBatch> shift;
+  int listed = 0;
+  const auto try_listed = [&] {
+    for (int k = 0; k < listed; ++k) {
+      const std::int32_t j = partner[static_cast<std::size_t>(k)];
+      const Eigen::Vector3d& image = shift[static_cast<std::size_t>(k)];
+      // Always the lower particle number first: the same pair gives the same bits whoever
+      // predicts it and wherever the two records lie, which keeps a resumed or renumbered run
+      // identical to an uninterrupted one.
+      // A Newton drag's search ends at i's next event: nothing later is needed now.
+      const double horizon = straight_ ? kInf : std::min(best.time, crossing_[i].time);
+      const double t =
+          id_[i] < id_[j] ? pair_time(p, particles_[j], image, horizon) : pair_time(particles_[j], p, -image, horizon);
+      if (t < best.time) best = Event{t, j, particles_[j].collisions};
+    }
+    listed = 0;
+  };
   for (int dz = lo[2]; dz <= hi[2]; ++dz) {
     int cz = c[2] + dz;
     double iz = 0.0;
@@ -316,20 +400,17 @@ void Simulation::scan_cells(std::int32_t i, const Eigen::Vector3i& lo, const Eig
           ix = cx < 0 ? -box_[0] : box_[0];
           cx -= cx < 0 ? -cells_[0] : cells_[0];
         }
-        const Eigen::Vector3d image(ix, iy, iz);
-        for (std::int32_t j = cell_head_[(cz * cells_[1] + cy) * cells_[0] + cx]; j >= 0; j = cell_next_[j]) {
+        for (std::int32_t j = cell_head_[(cz * cells_[1] + cy) * cells_[0] + cx]; j >= 0; j = cell_link_[j].next) {
           if (j == i) continue;
-          // Always the lower index first: the same pair gives the same bits whoever predicts it,
-          // which keeps a resumed run identical to an uninterrupted one.
-          // A Newton drag's search ends at i's next event: nothing later is needed now.
-          const double horizon = straight_ ? kInf : std::min(best.time, crossing_[i].time);
-          const double t =
-              i < j ? pair_time(p, particles_[j], image, horizon) : pair_time(particles_[j], p, -image, horizon);
-          if (t < best.time) best = Event{t, j, particles_[j].collisions};
+          __builtin_prefetch(&particles_[j]);
+          partner[static_cast<std::size_t>(listed)] = j;
+          shift[static_cast<std::size_t>(listed)] = Eigen::Vector3d(ix, iy, iz);
+          if (++listed == kBatch) try_listed();
         }
       }
     }
   }
+  try_listed();
 }
 
 Simulation::Event Simulation::wall_event(const Particle& p, double horizon) const {
@@ -557,7 +638,7 @@ const ContactLaw& Simulation::law_at(const ContactLaw& law, ContactLaw& scratch,
 }
 
 void Simulation::process_pair(std::int32_t i, std::int32_t j, Recorder* recorder) {
-  if (i > j) std::swap(i, j);  // canonical order, as in scan_cells
+  if (id_[i] > id_[j]) std::swap(i, j);  // canonical order, as in scan_cells
   advance_particle(i);
   advance_particle(j);
   Particle& a = particles_[i];
@@ -600,7 +681,7 @@ void Simulation::process_pair(std::int32_t i, std::int32_t j, Recorder* recorder
   last_collision_[i] = last_collision_[j] = now_;
   ++stats_.pair_collisions;
   stats_.elastic_by_collapse_protection += protect;
-  if (recorder) recorder->log_collision({now_, i, j});
+  if (recorder) recorder->log_collision({now_, id_[i], id_[j]});
   predict(i);
   predict(j);
 }
@@ -645,7 +726,7 @@ void Simulation::process_wall(std::int32_t i, int wall, Recorder* recorder) {
   last_collision_[i] = now_;
   ++stats_.wall_collisions;
   stats_.elastic_by_collapse_protection += protect;
-  if (recorder) recorder->log_collision({now_, i, -1 - wall});
+  if (recorder) recorder->log_collision({now_, id_[i], -1 - wall});
   predict(i);
 }
 
@@ -670,15 +751,18 @@ void Simulation::sample(double t, Recorder& recorder) {
   const std::size_t n = particles_.size();
   sample_velocity_.resize(n);
   sample_spin_.resize(n);
-  for (std::size_t i = 0; i < n; ++i) {
-    sample_velocity_[i] = flight_.velocity(particles_[i].velocity, t - particles_[i].time);
-    sample_spin_[i] = flight_.spin(angular_velocity_[i], t - particles_[i].time);
+  for (std::size_t k = 0; k < n; ++k) {
+    const std::int32_t i = slot_[k];
+    sample_velocity_[k] = flight_.velocity(particles_[i].velocity, t - particles_[i].time);
+    sample_spin_[k] = flight_.spin(angular_velocity_[i], t - particles_[i].time);
   }
   sample_position_.clear();
   if (recorder.wants_positions()) {
     sample_position_.resize(n);
-    for (std::size_t i = 0; i < n; ++i)
-      sample_position_[i] = flight_.position(particles_[i].position, particles_[i].velocity, t - particles_[i].time);
+    for (std::size_t k = 0; k < n; ++k) {
+      const Particle& p = particles_[slot_[k]];
+      sample_position_[k] = flight_.position(p.position, p.velocity, t - p.time);
+    }
   }
   const double per = 1.0 / static_cast<double>(n);
   recorder.record(static_cast<std::int64_t>(stats_.events), sample_position_, sample_velocity_, sample_spin_,
@@ -690,6 +774,7 @@ void Simulation::sample(double t, Recorder& recorder) {
 bool Simulation::run(double end_time, Recorder* recorder, Progress* progress, std::uint64_t max_events) {
   bool reached = false;
   for (std::uint64_t processed = 0; processed < max_events;) {
+    if (stats_.events >= next_sort_) sort_records();
     const std::int32_t i = queue_.pop_min();
     const double t_event = i >= 0 ? queue_.key(i) : kInf;
     // The jitter's field changes between events: the gas is brought to the step, predicted anew.
@@ -753,27 +838,27 @@ Eigen::Vector3d Simulation::jitter_sample(std::uint64_t step) const {
 }
 
 void Simulation::step_field() {
-  for (std::size_t i = 0; i < particles_.size(); ++i) advance_particle(static_cast<std::int32_t>(i));
+  for (const std::int32_t i : slot_) advance_particle(i);  // by particle number: field_work_'s order of sums
   ++field_steps_;
   // The Ornstein-Uhlenbeck process sampled exactly at the step (Gillespie, PRE 54, 2084 (1996)).
   const double decay = std::exp(-field_step_ / jitter_time_);
   flight_.field = decay * flight_.field +
                   jitter_rms_ / std::sqrt(3.0) * std::sqrt(1.0 - decay * decay) * jitter_sample(field_steps_);
-  for (std::size_t i = 0; i < particles_.size(); ++i) predict_after_field_step(static_cast<std::int32_t>(i));
+  for (const std::int32_t i : slot_) predict_after_field_step(i);
 }
 
 void Simulation::scale_velocities(double factor) {
-  for (std::size_t i = 0; i < particles_.size(); ++i) {
-    advance_particle(static_cast<std::int32_t>(i));
+  for (const std::int32_t i : slot_) {
+    advance_particle(i);
     particles_[i].velocity *= factor;
     angular_velocity_[i] *= factor;
   }
-  for (std::size_t i = 0; i < particles_.size(); ++i) predict(static_cast<std::int32_t>(i));
+  for (const std::int32_t i : slot_) predict(i);
 }
 
 ParticleState Simulation::state() const {
   ParticleState s;
-  for (std::size_t i = 0; i < particles_.size(); ++i) {
+  for (const std::int32_t i : slot_) {
     const Particle& p = particles_[i];
     s.position.push_back(flight_.position(p.position, p.velocity, now_ - p.time));
     s.velocity.push_back(flight_.velocity(p.velocity, now_ - p.time));
@@ -784,7 +869,7 @@ ParticleState Simulation::state() const {
 
 double Simulation::translational_energy() const {
   KindWeightedSum sum(kind_mass_);
-  for (std::size_t i = 0; i < particles_.size(); ++i) {
+  for (const std::int32_t i : slot_) {
     const Particle& p = particles_[i];
     sum.add(kind_[i], flight_.velocity(p.velocity, now_ - p.time).squaredNorm());
   }
@@ -793,7 +878,7 @@ double Simulation::translational_energy() const {
 
 double Simulation::rotational_energy() const {
   KindWeightedSum sum(kind_inertia_);
-  for (std::size_t i = 0; i < particles_.size(); ++i)
+  for (const std::int32_t i : slot_)
     sum.add(kind_[i], flight_.spin(angular_velocity_[i], now_ - particles_[i].time).squaredNorm());
   return sum.half_weighted();
 }
@@ -805,8 +890,9 @@ Simulation::Gap Simulation::closest_gap() const {
   for (std::size_t i = 0; i < n; ++i)
     x[i] = flight_.position(particles_[i].position, particles_[i].velocity, now_ - particles_[i].time);
   const double r = species_.radius();
-  for (std::size_t i = 0; i < n; ++i) {
-    const auto id = static_cast<std::int32_t>(i);
+  for (std::size_t k = 0; k < n; ++k) {  // by particle number: the pairs (k, id j > k)
+    const auto id = static_cast<std::int32_t>(k);
+    const std::int32_t i = slot_[k];
     if (!periodic_)
       for (int w = 0; w < 6; ++w) {
         const double gap =
@@ -814,11 +900,11 @@ Simulation::Gap Simulation::closest_gap() const {
         if (gap < closest.gap) closest = {gap, id, -1 - w};
       }
     for_each_neighbour_cell(cell_coords(particles_[i].cell), cells_, periodic_, [&](int cell) {
-      for (std::int32_t j = cell_head_[cell]; j >= 0; j = cell_next_[j]) {
-        if (j <= id) continue;
+      for (std::int32_t j = cell_head_[cell]; j >= 0; j = cell_link_[j].next) {
+        if (id_[j] <= id) continue;
         Eigen::Vector3d dr = x[i] - x[j];
         if (periodic_) minimum_image(dr, box_);
-        if (const double gap = dr.norm() - diameter_; gap < closest.gap) closest = {gap, id, j};
+        if (const double gap = dr.norm() - diameter_; gap < closest.gap) closest = {gap, id, id_[j]};
       }
     });
   }
@@ -834,7 +920,7 @@ void Simulation::mark_clock() {
   stall_mark_time_ = now_;
   stall_mark_ = stats_;
   stall_collisions_.resize(particles_.size());
-  for (std::size_t i = 0; i < particles_.size(); ++i) stall_collisions_[i] = particles_[i].collisions;
+  for (std::size_t k = 0; k < particles_.size(); ++k) stall_collisions_[k] = particles_[slot_[k]].collisions;
 }
 
 std::string Simulation::watch() {
@@ -844,16 +930,17 @@ std::string Simulation::watch() {
 }
 
 std::string Simulation::non_finite() const {
-  std::vector<std::size_t> bad;
-  for (std::size_t i = 0; i < particles_.size(); ++i) {
+  std::vector<std::size_t> bad;  // particle numbers
+  for (std::size_t k = 0; k < particles_.size(); ++k) {
+    const std::int32_t i = slot_[k];
     const Particle& p = particles_[i];
     if (!p.position.allFinite() || !p.velocity.allFinite() || !std::isfinite(p.time) ||
         !angular_velocity_[i].allFinite())
-      bad.push_back(i);
+      bad.push_back(k);
   }
   if (bad.empty()) return "";
-  const Particle& p = particles_[bad.front()];
-  const Eigen::Vector3d& w = angular_velocity_[bad.front()];
+  const Particle& p = particles_[slot_[bad.front()]];
+  const Eigen::Vector3d& w = angular_velocity_[slot_[bad.front()]];
   return fmt::format(
       "non-finite positions, velocities or spins at t = {:.9g} s: particles {} (particle {}: x = ({}, {}, {}) m at t = "
       "{:.9g} s, v = ({}, {}, {}) m/s, w = ({}, {}, {}) rad/s)",
@@ -880,11 +967,12 @@ std::string Simulation::energy_growth() {
   if (seen.empty()) return "";
   std::size_t top = 0;
   double most = -1.0;
-  for (std::size_t i = 0; i < particles_.size(); ++i) {
+  for (std::size_t k = 0; k < particles_.size(); ++k) {
+    const std::int32_t i = slot_[k];
     const double e =
         kinetic_energy(body_[kind_[i]], flight_.velocity(particles_[i].velocity, now_ - particles_[i].time),
                        flight_.spin(angular_velocity_[i], now_ - particles_[i].time));
-    if (e > most) std::tie(top, most) = std::pair{i, e};
+    if (e > most) std::tie(top, most) = std::pair{k, e};
   }
   return fmt::format("{}; the most energetic sphere is particle {} ({:.6g} J)", seen, top, most);
 }
@@ -904,8 +992,8 @@ std::string Simulation::stall() {
   const std::uint64_t crossings = stats_.cell_crossings - m.cell_crossings,
                       stale = stats_.stale_events - m.stale_events;
   std::vector<std::size_t> due;  // the spheres whose next event lies within the stalled span
-  for (std::size_t i = 0; i < particles_.size(); ++i)
-    if (queue_.key(static_cast<std::int32_t>(i)) <= now_ + stall_time_) due.push_back(i);
+  for (std::size_t k = 0; k < particles_.size(); ++k)
+    if (queue_.key(slot_[k]) <= now_ + stall_time_) due.push_back(k);
   return fmt::format(
       "the simulated clock stalled at t = {:.17g} s: {} events in {:.3g} s, over {} per sphere per {:.3g} s ({} of "
       "the run's span): {} pair and {} wall collisions, {} cell crossings, {} stale events, {} wall searches cut "
@@ -918,7 +1006,8 @@ std::string Simulation::stall() {
 // The spheres that collided most since the clock's mark, with their counts.
 std::string Simulation::most_colliding() const {
   std::vector<std::pair<std::uint32_t, std::size_t>> most(particles_.size());
-  for (std::size_t i = 0; i < particles_.size(); ++i) most[i] = {particles_[i].collisions - stall_collisions_[i], i};
+  for (std::size_t k = 0; k < particles_.size(); ++k)
+    most[k] = {particles_[slot_[k]].collisions - stall_collisions_[k], k};
   const std::size_t shown = std::min<std::size_t>(4, most.size());
   std::partial_sort(most.begin(), most.begin() + shown, most.end(), std::greater<>());
   if (most.front().first == 0)
@@ -933,7 +1022,7 @@ std::string Simulation::most_colliding() const {
 double Simulation::field_work() const {
   if (flight_.field.isZero()) return field_work_;
   double work = field_work_;
-  for (std::size_t i = 0; i < particles_.size(); ++i) {
+  for (const std::int32_t i : slot_) {
     const Particle& p = particles_[i];
     work +=
         kind_mass_[kind_[i]] * flight_.field.dot(flight_.position(p.position, p.velocity, now_ - p.time) - p.position);
@@ -945,9 +1034,8 @@ std::size_t Simulation::bytes_per_particle() const {
   const std::size_t bytes =
       particles_.capacity() * sizeof(Particle) + angular_velocity_.capacity() * sizeof(Eigen::Vector3d) +
       candidate_.capacity() * sizeof(Event) + crossing_.capacity() * sizeof(Crossing) +
-      last_collision_.capacity() * sizeof(double) +
-      (cell_next_.capacity() + cell_prev_.capacity() + cell_head_.capacity()) * sizeof(std::int32_t) +
-      queue_.memory_bytes();
+      last_collision_.capacity() * sizeof(double) + cell_link_.capacity() * sizeof(CellLink) +
+      (cell_head_.capacity() + id_.capacity() + slot_.capacity()) * sizeof(std::int32_t) + queue_.memory_bytes();
   return bytes / std::max<std::size_t>(1, particles_.size());
 }
 
@@ -957,25 +1045,30 @@ constexpr const char* kCheckpoint = "/checkpoint/edmd/";
 
 }  // namespace
 
+// Every per-particle dataset by particle number, partners too: the file does not depend on the
+// records' order.
 void Simulation::write_checkpoint(h5md::Writer& out) const {
   const std::size_t n = particles_.size();
-  std::vector<Eigen::Vector3d> position(n), velocity(n);
-  std::vector<double> time(n), cell(n), collisions(n);
-  for (std::size_t i = 0; i < n; ++i) {
-    position[i] = particles_[i].position;
-    velocity[i] = particles_[i].velocity;
-    time[i] = particles_[i].time;
-    cell[i] = particles_[i].cell;
-    collisions[i] = particles_[i].collisions;
+  std::vector<Eigen::Vector3d> position(n), velocity(n), spin(n);
+  std::vector<double> time(n), cell(n), collisions(n), last_collision(n);
+  for (std::size_t k = 0; k < n; ++k) {
+    const std::int32_t i = slot_[k];
+    position[k] = particles_[i].position;
+    velocity[k] = particles_[i].velocity;
+    spin[k] = angular_velocity_[i];
+    time[k] = particles_[i].time;
+    cell[k] = particles_[i].cell;
+    collisions[k] = particles_[i].collisions;
+    last_collision[k] = last_collision_[i];
   }
   const std::string g = kCheckpoint;
   out.write_dataset(g + "position", flatten(position), {n, 3});
   out.write_dataset(g + "velocity", flatten(velocity), {n, 3});
-  out.write_dataset(g + "angular_velocity", flatten(angular_velocity_), {n, 3});
+  out.write_dataset(g + "angular_velocity", flatten(spin), {n, 3});
   out.write_dataset(g + "time", time);
   out.write_dataset(g + "cell", cell);
   out.write_dataset(g + "collisions", collisions);
-  out.write_dataset(g + "last_collision", last_collision_);
+  out.write_dataset(g + "last_collision", last_collision);
   out.write_dataset(g + "now", std::vector<double>{now_});
   // The jitter: its seed, steps taken and the field held now.
   out.write_dataset(g + "field", std::vector<double>{flight_.field.x(), flight_.field.y(), flight_.field.z()});
@@ -985,13 +1078,15 @@ void Simulation::write_checkpoint(h5md::Writer& out) const {
   // The pending events themselves, not a fresh prediction: a prediction depends on when it is
   // made (a periodic wrap moves a record by one box length, which changes the rounding).
   std::vector<double> event_time(n), partner(n), partner_collisions(n), crossing_time(n), crossing_code(n), key(n);
-  for (std::size_t i = 0; i < n; ++i) {
-    event_time[i] = candidate_[i].time;
-    partner[i] = candidate_[i].partner;
-    partner_collisions[i] = candidate_[i].partner_collisions;
-    crossing_time[i] = crossing_[i].time;
-    crossing_code[i] = crossing_[i].axis_direction;
-    key[i] = queue_.key(static_cast<std::int32_t>(i));
+  for (std::size_t k = 0; k < n; ++k) {
+    const std::int32_t i = slot_[k];
+    const Event& e = candidate_[i];
+    event_time[k] = e.time;
+    partner[k] = e.partner >= 0 ? id_[e.partner] : e.partner;
+    partner_collisions[k] = e.partner_collisions;
+    crossing_time[k] = crossing_[i].time;
+    crossing_code[k] = crossing_[i].axis_direction;
+    key[k] = queue_.key(i);
   }
   out.write_dataset(g + "event_time", event_time);
   out.write_dataset(g + "event_partner", partner);

@@ -5,7 +5,11 @@
 // contiguous cache-line records, positions advanced lazily (each record holds the position at
 // its own time), one pending event per particle in a calendar queue, cell lists with cell
 // crossings as events, and lazy invalidation: an event stores its partner's collision counter
-// and is discarded on pop when the partner has collided since.
+// and is discarded on pop when the partner has collided since. The records are kept in the
+// order of their cells along a Morton curve, renumbered at the start and every kSortEvents events
+// per sphere, so that a sphere's neighbours lie near it in memory; every output, and every choice
+// that decides a result's bits (which sphere of a pair comes first), goes by the scenario's
+// particle numbers, so the renumbering changes no result.
 #include <Eigen/Core>
 #include <array>
 #include <cstdint>
@@ -79,6 +83,11 @@ class Simulation {
   const Statistics& statistics() const { return stats_; }
   double collapse_time() const { return collapse_time_; }
   std::size_t bytes_per_particle() const;
+  // Renumbers the records in the Morton order of their cells (ties by particle number), with
+  // every per-record array, partner, cell list and the calendar's elements; the lists and the
+  // calendar's bins keep their order, so a renumbering at any moment changes no result. run()
+  // does it every kSortEvents events per sphere.
+  void sort_records();
 
  private:
   static constexpr std::int32_t kCrossing = -7;  // partner codes -1..-6 are the six walls
@@ -112,6 +121,7 @@ class Simulation {
   std::int32_t cell_index(const Eigen::Vector3i& c) const { return (c[2] * cells_[1] + c[1]) * cells_[0] + c[0]; }
   void cell_insert(std::int32_t i, std::int32_t cell);
   void cell_remove(std::int32_t i);
+  void renumber(const std::vector<std::int32_t>& order);  // record order[k] becomes record k
 
   // The pair's next collision; a search that is not closed form stops at `horizon`.
   double pair_time(const Particle& a, const Particle& b, const Eigen::Vector3d& image, double horizon) const;
@@ -206,7 +216,15 @@ class Simulation {
   std::vector<Event> candidate_;  // earliest pair or wall event found by the last scan
   std::vector<Crossing> crossing_;
   std::vector<double> last_collision_;  // for collapse protection
-  std::vector<std::int32_t> cell_next_, cell_prev_, cell_head_;
+  struct CellLink {
+    std::int32_t next, prev;  // the records before and after in the cell's list, -1 at an end
+  };
+  std::vector<CellLink> cell_link_;
+  std::vector<std::int32_t> cell_head_;
+  // Record i holds particle id_[i] of the scenario; particle k is in record slot_[k].
+  std::vector<std::int32_t> id_, slot_;
+  static constexpr std::uint64_t kSortEvents = 16;
+  std::uint64_t next_sort_ = 0;  // the event count at which the records are sorted again
   Eigen::Vector3i cells_;
   Eigen::Vector3d cell_size_;
   CalendarQueue queue_;
@@ -215,7 +233,7 @@ class Simulation {
   // The watchdogs' state: times are reported on the samples' clock (t = 0 at run.origin); the
   // field's work on the records up to their own times; the least advance of the clock per
   // kStallEvents events per sphere, and its last check: the time, the statistics and the
-  // collision counters then.
+  // collision counters then (by particle number).
   double origin_ = 0.0;
   double field_work_ = 0.0;
   EnergyWatch energy_watch_;

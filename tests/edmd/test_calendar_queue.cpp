@@ -1,7 +1,9 @@
 // The calendar queue against a sorted reference under random inserts, updates and pops.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <map>
+#include <numeric>
 #include <random>
 #include <set>
 
@@ -55,4 +57,41 @@ TEST(CalendarQueue, EmptyAndInfiniteKeys) {
   EXPECT_EQ(q.pop_min(), CalendarQueue::none);
   q.insert(2, 5.0e6);  // an event due "now" after the clock moved on is still returned
   EXPECT_EQ(q.pop_min(), 2);
+}
+
+// Relabelling the elements keeps the order of the pops, ties included: at every step a queue
+// relabelled now and then pops the relabelled element of its twin's pop.
+TEST(CalendarQueue, RelabelKeepsThePopOrderTiesIncluded) {
+  const int n = 400;
+  std::mt19937_64 rng(7);
+  CalendarQueue plain, relabelled;
+  plain.reset(n, 0.0, 0.5);
+  relabelled.reset(n, 0.0, 0.5);
+  const auto grid_time = [&](int steps) { return 0.25 * static_cast<double>(rng() % steps); };  // many equal keys
+  for (int i = 0; i < n; ++i) {
+    const double t = grid_time(400);
+    plain.insert(i, t);
+    relabelled.insert(i, t);
+  }
+  std::vector<std::int32_t> label(n);  // the relabelled queue's name for each of the plain one's elements
+  std::iota(label.begin(), label.end(), 0);
+  int ties = 0;
+  double last = -1.0;
+  for (int step = 0; step < 20000; ++step) {
+    if (step % 1000 == 0) {
+      std::vector<std::int32_t> order(label), inverse(n);
+      std::shuffle(order.begin(), order.end(), rng);
+      for (int k = 0; k < n; ++k) inverse[static_cast<std::size_t>(order[k])] = k;
+      relabelled.relabel(order, inverse);
+      for (std::int32_t& l : label) l = inverse[static_cast<std::size_t>(l)];
+    }
+    const std::int32_t i = plain.pop_min();
+    ASSERT_EQ(relabelled.pop_min(), label[static_cast<std::size_t>(i)]) << "step " << step;
+    ties += plain.key(i) == last;
+    last = plain.key(i);
+    const double t = plain.key(i) + grid_time(40);
+    plain.insert(i, t);
+    relabelled.insert(label[static_cast<std::size_t>(i)], t);
+  }
+  EXPECT_GT(ties, 1000);  // the ties the order must keep
 }

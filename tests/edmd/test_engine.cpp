@@ -3,6 +3,7 @@
 
 #include <cmath>
 #include <cstdio>
+#include <limits>
 
 #include "core/error.hpp"
 #include "core/initial_state.hpp"
@@ -131,6 +132,40 @@ TEST(Engine, MemoryPerParticleStaysUnderTwoHundredBytes) {
   const Scenario s = scenario_from(periodic_gas(20000, 0.3, 1.0, -1.0, 1.0, 1.0), {"initial.positions=\"lattice\""});
   edmd::Simulation sim(s, initial_state(s, 1));
   EXPECT_LT(sim.bytes_per_particle(), 200u);
+}
+
+// A renumbering of the records (sort_records) at any moment changes no result: a run renumbered
+// after every slice against the same run renumbered on its own schedule only, bit for bit, in
+// particle order (states, statistics, collision logs with the scenario's particle numbers).
+TEST(Engine, RenumberingTheRecordsChangesNoResult) {
+  for (const std::string boundary : {"periodic", "walls"}) {
+    SCOPED_TRACE(boundary);
+    Scenario s = scenario_from(periodic_gas(2000, 0.25, 0.8, 0.3, 1.0, 10.0), {"box.boundary=\"" + boundary + "\""});
+    s.output.collision_log = true;
+    const ParticleState start = initial_state(s, 1);
+    edmd::Simulation plain(s, start), renumbered(s, start);
+    Recorder plain_log(s), renumbered_log(s);
+    constexpr double forever = std::numeric_limits<double>::infinity();
+    plain.run(forever, &plain_log, nullptr, 30000);
+    for (int slice = 0; slice < 6; ++slice) {
+      renumbered.run(forever, &renumbered_log, nullptr, 5000);
+      renumbered.sort_records();
+    }
+    const ParticleState a = plain.state(), b = renumbered.state();
+    EXPECT_EQ(a.position, b.position);
+    EXPECT_EQ(a.velocity, b.velocity);
+    EXPECT_EQ(a.angular_velocity, b.angular_velocity);
+    EXPECT_EQ(plain.statistics().pair_collisions, renumbered.statistics().pair_collisions);
+    EXPECT_EQ(plain.statistics().dissipated, renumbered.statistics().dissipated);
+    const Series x = plain_log.take(), y = renumbered_log.take();
+    ASSERT_EQ(x.collision_log.size(), y.collision_log.size());
+    ASSERT_GT(x.collision_log.size(), 10000u);
+    for (std::size_t k = 0; k < x.collision_log.size(); ++k) {
+      const CollisionRecord &p = x.collision_log[k], &q = y.collision_log[k];
+      ASSERT_TRUE(p.time == q.time && p.first == q.first && p.second == q.second) << "collision " << k;
+    }
+    EXPECT_EQ(x.translational_energy, y.translational_energy);
+  }
 }
 
 TEST(Engine, ResumedRunIsIdenticalToAnUninterruptedOne) {
