@@ -11,23 +11,6 @@
 
 namespace roughgas::edmd {
 
-// Renumbers the elements of intrusive doubly linked lists (nodes with `next` and `prev`, a head
-// per list, -1 at an end): element order[k] becomes element k (inverse[order[k]] = k), and every
-// list keeps its members in their order.
-template <class Node>
-void relabel_lists(std::vector<Node>& nodes, std::vector<std::int32_t>& heads, const std::vector<std::int32_t>& order,
-                   const std::vector<std::int32_t>& inverse) {
-  const auto renamed = [&](std::int32_t i) { return i < 0 ? i : inverse[static_cast<std::size_t>(i)]; };
-  std::vector<Node> out(nodes.size());
-  for (std::size_t k = 0; k < out.size(); ++k) {
-    out[k] = nodes[static_cast<std::size_t>(order[k])];
-    out[k].next = renamed(out[k].next);
-    out[k].prev = renamed(out[k].prev);
-  }
-  nodes.swap(out);
-  for (std::int32_t& h : heads) h = renamed(h);
-}
-
 class CalendarQueue {
  public:
   static constexpr std::int32_t none = -1;
@@ -58,7 +41,15 @@ class CalendarQueue {
   // Element order[k] becomes element k (inverse[order[k]] = k); the bins and their lists stay as
   // they are, so the order of the pops does not change.
   void relabel(const std::vector<std::int32_t>& order, const std::vector<std::int32_t>& inverse) {
-    relabel_lists(node_, head_, order, inverse);
+    const auto renamed = [&](std::int32_t i) { return i == none ? i : inverse[static_cast<std::size_t>(i)]; };
+    std::vector<Node> relabelled(node_.size());
+    for (std::size_t k = 0; k < relabelled.size(); ++k) {
+      relabelled[k] = node_[static_cast<std::size_t>(order[k])];
+      relabelled[k].next = renamed(relabelled[k].next);
+      relabelled[k].prev = renamed(relabelled[k].prev);
+    }
+    node_.swap(relabelled);
+    for (std::int32_t& h : head_) h = renamed(h);
   }
 
   // Removes and returns the element with the smallest key, or `none` when nothing is queued

@@ -154,7 +154,6 @@ Simulation::Simulation(const Scenario& s, const ParticleState& init, std::uint64
     p.position = init.position[i];
     p.velocity = init.velocity[i];
     p.time = 0.0;
-    p.collisions = 0;
     for (int a = 0; a < 3; ++a) {
       if (periodic_) {
         p.position[a] -= box_[a] * std::floor(p.position[a] / box_[a]);
@@ -169,9 +168,9 @@ Simulation::Simulation(const Scenario& s, const ParticleState& init, std::uint64
   }
   last_collision_.assign(n, -kInf);
   choose_cells();
-  for (std::size_t i = 0; i < n; ++i) {
-    particles_[i].cell = cell_index(cell_of(particles_[i].position, cells_, cell_size_));
-  }
+  book_.resize(n);
+  for (std::size_t i = 0; i < n; ++i)
+    book_[i] = Book{cell_index(cell_of(particles_[i].position, cells_, cell_size_)), -1, 0};
   start();
   const double gap = min_gap();
   if (gap < -1e-12 * diameter_)
@@ -184,12 +183,11 @@ Simulation::Simulation(const Scenario& s, const ParticleState& init, std::uint64
 
 void Simulation::start(const std::vector<double>* pending) {
   const std::size_t n = particles_.size();
-  id_.resize(n);
-  std::iota(id_.begin(), id_.end(), 0);
-  slot_ = id_;
+  slot_.resize(n);
+  std::iota(slot_.begin(), slot_.end(), 0);
+  for (std::size_t i = 0; i < n; ++i) particles_[i].id = static_cast<std::int32_t>(i);
   cell_head_.assign(static_cast<std::size_t>(cells_.prod()), -1);
-  cell_link_.assign(n, CellLink{-1, -1});
-  for (std::size_t i = 0; i < n; ++i) cell_insert(static_cast<std::int32_t>(i), particles_[i].cell);
+  for (std::size_t i = 0; i < n; ++i) cell_insert(static_cast<std::int32_t>(i), book_[i].cell);
   queue_.reset(n, now_, 1.0);
   if (pending == nullptr) {
     candidate_.assign(n, Event{kInf, kCrossing, 0});
@@ -244,7 +242,7 @@ void permute(std::vector<T>& v, const std::vector<std::int32_t>& order) {
 void Simulation::sort_records() {
   const std::size_t n = particles_.size();
   std::vector<std::pair<std::uint64_t, std::int32_t>> key(n);  // (Morton code, particle number)
-  for (std::size_t i = 0; i < n; ++i) key[i] = {morton_code(cell_coords(particles_[i].cell)), id_[i]};
+  for (std::size_t i = 0; i < n; ++i) key[i] = {morton_code(cell_coords(book_[i].cell)), particles_[i].id};
   std::sort(key.begin(), key.end());
   std::vector<std::int32_t> order(n);
   for (std::size_t k = 0; k < n; ++k) order[k] = slot_[static_cast<std::size_t>(key[k].second)];
@@ -256,17 +254,21 @@ void Simulation::renumber(const std::vector<std::int32_t>& order) {
   const std::size_t n = order.size();
   std::vector<std::int32_t> inverse(n);
   for (std::size_t k = 0; k < n; ++k) inverse[static_cast<std::size_t>(order[k])] = static_cast<std::int32_t>(k);
+  const auto renamed = [&](std::int32_t i) { return i < 0 ? i : inverse[static_cast<std::size_t>(i)]; };
   permute(particles_, order);
+  permute(book_, order);
+  for (std::size_t k = 0; k < n; ++k) {
+    particles_[k].next = renamed(particles_[k].next);
+    book_[k].prev = renamed(book_[k].prev);
+    slot_[static_cast<std::size_t>(particles_[k].id)] = static_cast<std::int32_t>(k);
+  }
+  for (std::int32_t& h : cell_head_) h = renamed(h);
   permute(angular_velocity_, order);
   permute(candidate_, order);
-  for (Event& e : candidate_)
-    if (e.partner >= 0) e.partner = inverse[static_cast<std::size_t>(e.partner)];
+  for (Event& e : candidate_) e.partner = renamed(e.partner);
   permute(crossing_, order);
   permute(last_collision_, order);
   permute(kind_, order);
-  permute(id_, order);
-  for (std::size_t k = 0; k < n; ++k) slot_[static_cast<std::size_t>(id_[k])] = static_cast<std::int32_t>(k);
-  relabel_lists(cell_link_, cell_head_, order, inverse);
   queue_.relabel(order, inverse);
 }
 
@@ -294,20 +296,20 @@ Eigen::Vector3i Simulation::cell_coords(std::int32_t cell) const {
 }
 
 void Simulation::cell_insert(std::int32_t i, std::int32_t cell) {
-  particles_[i].cell = cell;
-  cell_link_[i] = CellLink{cell_head_[cell], -1};
-  if (cell_head_[cell] >= 0) cell_link_[cell_head_[cell]].prev = i;
+  book_[i].cell = cell;
+  book_[i].prev = -1;
+  particles_[i].next = cell_head_[cell];
+  if (cell_head_[cell] >= 0) book_[cell_head_[cell]].prev = i;
   cell_head_[cell] = i;
 }
 
 void Simulation::cell_remove(std::int32_t i) {
-  const std::int32_t cell = particles_[i].cell;
-  const CellLink l = cell_link_[i];
-  if (l.prev >= 0)
-    cell_link_[l.prev].next = l.next;
+  const std::int32_t cell = book_[i].cell, prev = book_[i].prev, next = particles_[i].next;
+  if (prev >= 0)
+    particles_[prev].next = next;
   else
-    cell_head_[cell] = l.next;
-  if (l.next >= 0) cell_link_[l.next].prev = l.prev;
+    cell_head_[cell] = next;
+  if (next >= 0) book_[next].prev = prev;
 }
 
 // Earliest t with |r_a(t) - r_b(t) - image| = sigma while approaching. Both records are first
@@ -350,32 +352,16 @@ double Simulation::flight_pair_time(const Particle& a, const Particle& b, const 
   return t_ref + flight_.time_at_reach(contact_reach(dr, va - vb, diameter2_));
 }
 
-// The partners are listed a batch at a time, their records prefetched as they are found, and then
-// tried in the order found: the loads of a batch's records overlap instead of waiting on one
-// another (in a gas larger than the cache each record is a miss), and the order of the tries, so
-// every result, is that of one pass.
+// Three passes over the block's cells: their list heads, a prefetch of each head's record, then
+// the lists themselves. Neither of the first two branches on what it loads, so their loads (in a
+// gas larger than the cache each is a miss) overlap instead of waiting on one another; the tries
+// run in the order of a single pass, so every result is that pass's.
 void Simulation::scan_cells(std::int32_t i, const Eigen::Vector3i& lo, const Eigen::Vector3i& hi, Event& best) const {
   const Particle& p = particles_[i];
-  const Eigen::Vector3i c = cell_coords(p.cell);
-  constexpr int kBatch = 32;
-  std::array<std::int32_t, kBatch> partner;
-  std::array<Eigen::Vector3d, kBatch> shift;
-  int listed = 0;
-  const auto try_listed = [&] {
-    for (int k = 0; k < listed; ++k) {
-      const std::int32_t j = partner[static_cast<std::size_t>(k)];
-      const Eigen::Vector3d& image = shift[static_cast<std::size_t>(k)];
-      // Always the lower particle number first: the same pair gives the same bits whoever
-      // predicts it and wherever the two records lie, which keeps a resumed or renumbered run
-      // identical to an uninterrupted one.
-      // A Newton drag's search ends at i's next event: nothing later is needed now.
-      const double horizon = straight_ ? kInf : std::min(best.time, crossing_[i].time);
-      const double t =
-          id_[i] < id_[j] ? pair_time(p, particles_[j], image, horizon) : pair_time(particles_[j], p, -image, horizon);
-      if (t < best.time) best = Event{t, j, particles_[j].collisions};
-    }
-    listed = 0;
-  };
+  const Eigen::Vector3i c = cell_coords(book_[i].cell);
+  std::array<std::int32_t, 27> head;  // a block has at most 3 x 3 x 3 cells
+  std::array<Eigen::Vector3d, 27> image;
+  std::size_t listed = 0;
   for (int dz = lo[2]; dz <= hi[2]; ++dz) {
     int cz = c[2] + dz;
     double iz = 0.0;
@@ -400,17 +386,24 @@ void Simulation::scan_cells(std::int32_t i, const Eigen::Vector3i& lo, const Eig
           ix = cx < 0 ? -box_[0] : box_[0];
           cx -= cx < 0 ? -cells_[0] : cells_[0];
         }
-        for (std::int32_t j = cell_head_[(cz * cells_[1] + cy) * cells_[0] + cx]; j >= 0; j = cell_link_[j].next) {
-          if (j == i) continue;
-          __builtin_prefetch(&particles_[j]);
-          partner[static_cast<std::size_t>(listed)] = j;
-          shift[static_cast<std::size_t>(listed)] = Eigen::Vector3d(ix, iy, iz);
-          if (++listed == kBatch) try_listed();
-        }
+        head[listed] = cell_head_[(cz * cells_[1] + cy) * cells_[0] + cx];
+        image[listed++] = Eigen::Vector3d(ix, iy, iz);
       }
     }
   }
-  try_listed();
+  for (std::size_t k = 0; k < listed; ++k) __builtin_prefetch(&particles_[std::max(head[k], 0)]);
+  for (std::size_t k = 0; k < listed; ++k)
+    for (std::int32_t j = head[k]; j >= 0; j = particles_[j].next) {
+      if (j == i) continue;
+      // Always the lower particle number first: the same pair gives the same bits whoever
+      // predicts it and wherever the two records lie, which keeps a resumed or renumbered run
+      // identical to an uninterrupted one.
+      // A Newton drag's search ends at i's next event: nothing later is needed now.
+      const double horizon = straight_ ? kInf : std::min(best.time, crossing_[i].time);
+      const Particle& q = particles_[j];
+      const double t = p.id < q.id ? pair_time(p, q, image[k], horizon) : pair_time(q, p, -image[k], horizon);
+      if (t < best.time) best = Event{t, j, book_[j].collisions};
+    }
 }
 
 Simulation::Event Simulation::wall_event(const Particle& p, double horizon) const {
@@ -543,10 +536,11 @@ double Simulation::flight_acceleration_bound(const Particle& p) const {
   return g + flight_.drag_rate * v + flight_.quadratic_drag * v * v;
 }
 
-Simulation::Crossing Simulation::crossing_event(const Particle& p) const {
-  if (!straight_) return flight_crossing_event(p);
+Simulation::Crossing Simulation::crossing_event(std::int32_t i) const {
+  if (!straight_) return flight_crossing_event(i);
+  const Particle& p = particles_[i];
   Crossing x{kInf, 0};
-  const Eigen::Vector3i c = cell_coords(p.cell);
+  const Eigen::Vector3i c = cell_coords(book_[i].cell);
   for (int a = 0; a < 3; ++a) {
     const double v = p.velocity[a];
     if (v == 0.0) continue;
@@ -561,9 +555,10 @@ Simulation::Crossing Simulation::crossing_event(const Particle& p) const {
 
 // Under the effects' flight: both faces of each axis, searched from now (a field brings a sphere
 // back through a face it crossed since its record's time).
-Simulation::Crossing Simulation::flight_crossing_event(const Particle& p) const {
+Simulation::Crossing Simulation::flight_crossing_event(std::int32_t i) const {
+  const Particle& p = particles_[i];
   Crossing x{kInf, 0};
-  const Eigen::Vector3i c = cell_coords(p.cell);
+  const Eigen::Vector3i c = cell_coords(book_[i].cell);
   const double after = std::max(0.0, now_ - p.time), speed = p.velocity.norm();
   const double horizon = next_field_step() - p.time;
   for (int a = 0; a < 3; ++a)
@@ -582,7 +577,7 @@ void Simulation::schedule(std::int32_t i) {
 }
 
 void Simulation::predict(std::int32_t i) {
-  crossing_[i] = crossing_event(particles_[i]);
+  crossing_[i] = crossing_event(i);
   Event best = wall_event(particles_[i], crossing_[i].time);
   scan_cells(i, Eigen::Vector3i::Constant(-1), Eigen::Vector3i::Constant(1), best);
   candidate_[i] = best;
@@ -597,7 +592,7 @@ void Simulation::predict_after_crossing(std::int32_t i, int axis, int direction)
   Eigen::Vector3i lo = Eigen::Vector3i::Constant(-1), hi = Eigen::Vector3i::Constant(1);
   lo[axis] = hi[axis] = direction;
   scan_cells(i, lo, hi, candidate_[i]);
-  crossing_[i] = crossing_event(particles_[i]);
+  crossing_[i] = crossing_event(i);
   schedule(i);
 }
 
@@ -606,7 +601,7 @@ void Simulation::predict_after_crossing(std::int32_t i, int axis, int direction)
 // and its cell crossing anew; one whose next event is a wall needs every prediction.
 void Simulation::predict_after_field_step(std::int32_t i) {
   if (candidate_[i].partner < 0 || !flight_.pairs_straight()) return predict(i);
-  crossing_[i] = crossing_event(particles_[i]);
+  crossing_[i] = crossing_event(i);
   const Event wall = wall_event(particles_[i], std::min(crossing_[i].time, candidate_[i].time));
   if (wall.time < candidate_[i].time) candidate_[i] = wall;
   schedule(i);
@@ -638,7 +633,7 @@ const ContactLaw& Simulation::law_at(const ContactLaw& law, ContactLaw& scratch,
 }
 
 void Simulation::process_pair(std::int32_t i, std::int32_t j, Recorder* recorder) {
-  if (id_[i] > id_[j]) std::swap(i, j);  // canonical order, as in scan_cells
+  if (particles_[i].id > particles_[j].id) std::swap(i, j);  // canonical order, as in scan_cells
   advance_particle(i);
   advance_particle(j);
   Particle& a = particles_[i];
@@ -676,12 +671,12 @@ void Simulation::process_pair(std::int32_t i, std::int32_t j, Recorder* recorder
   b.velocity = out.second.velocity;
   angular_velocity_[i] = out.first.angular_velocity;
   angular_velocity_[j] = out.second.angular_velocity;
-  ++a.collisions;
-  ++b.collisions;
+  ++book_[i].collisions;
+  ++book_[j].collisions;
   last_collision_[i] = last_collision_[j] = now_;
   ++stats_.pair_collisions;
   stats_.elastic_by_collapse_protection += protect;
-  if (recorder) recorder->log_collision({now_, id_[i], id_[j]});
+  if (recorder) recorder->log_collision({now_, a.id, b.id});
   predict(i);
   predict(j);
 }
@@ -722,11 +717,11 @@ void Simulation::process_wall(std::int32_t i, int wall, Recorder* recorder) {
                        kinetic_energy(body, out.body.velocity, out.body.angular_velocity);  // in the wall's frame
   p.velocity = out.body.velocity + wall_velocity;
   angular_velocity_[i] = out.body.angular_velocity;
-  ++p.collisions;
+  ++book_[i].collisions;
   last_collision_[i] = now_;
   ++stats_.wall_collisions;
   stats_.elastic_by_collapse_protection += protect;
-  if (recorder) recorder->log_collision({now_, id_[i], -1 - wall});
+  if (recorder) recorder->log_collision({now_, p.id, -1 - wall});
   predict(i);
 }
 
@@ -734,7 +729,7 @@ void Simulation::process_crossing(std::int32_t i) {
   Particle& p = particles_[i];
   const int axis = crossing_[i].axis_direction / 2;
   const int direction = (crossing_[i].axis_direction % 2 == 1) ? 1 : -1;
-  Eigen::Vector3i c = cell_coords(p.cell);
+  Eigen::Vector3i c = cell_coords(book_[i].cell);
   c[axis] += direction;
   if (c[axis] < 0 || c[axis] >= cells_[axis]) {
     // Periodic wrap: the record moves by one box length, its clock unchanged.
@@ -803,7 +798,7 @@ bool Simulation::run(double end_time, Recorder* recorder, Progress* progress, st
     if (crossing_[i].time <= e.time) {
       process_crossing(i);
     } else if (e.partner >= 0) {
-      if (particles_[e.partner].collisions != e.partner_collisions) {
+      if (book_[e.partner].collisions != e.partner_collisions) {
         ++stats_.stale_events;
         predict(i);
       } else {
@@ -899,12 +894,12 @@ Simulation::Gap Simulation::closest_gap() const {
             w % 2 == 1 ? wall_position(w, now_) - r - x[i][w / 2] : x[i][w / 2] - wall_position(w, now_) - r;
         if (gap < closest.gap) closest = {gap, id, -1 - w};
       }
-    for_each_neighbour_cell(cell_coords(particles_[i].cell), cells_, periodic_, [&](int cell) {
-      for (std::int32_t j = cell_head_[cell]; j >= 0; j = cell_link_[j].next) {
-        if (id_[j] <= id) continue;
+    for_each_neighbour_cell(cell_coords(book_[i].cell), cells_, periodic_, [&](int cell) {
+      for (std::int32_t j = cell_head_[cell]; j >= 0; j = particles_[j].next) {
+        if (particles_[j].id <= id) continue;
         Eigen::Vector3d dr = x[i] - x[j];
         if (periodic_) minimum_image(dr, box_);
-        if (const double gap = dr.norm() - diameter_; gap < closest.gap) closest = {gap, id, id_[j]};
+        if (const double gap = dr.norm() - diameter_; gap < closest.gap) closest = {gap, id, particles_[j].id};
       }
     });
   }
@@ -920,7 +915,7 @@ void Simulation::mark_clock() {
   stall_mark_time_ = now_;
   stall_mark_ = stats_;
   stall_collisions_.resize(particles_.size());
-  for (std::size_t k = 0; k < particles_.size(); ++k) stall_collisions_[k] = particles_[slot_[k]].collisions;
+  for (std::size_t k = 0; k < particles_.size(); ++k) stall_collisions_[k] = book_[slot_[k]].collisions;
 }
 
 std::string Simulation::watch() {
@@ -1006,8 +1001,7 @@ std::string Simulation::stall() {
 // The spheres that collided most since the clock's mark, with their counts.
 std::string Simulation::most_colliding() const {
   std::vector<std::pair<std::uint32_t, std::size_t>> most(particles_.size());
-  for (std::size_t k = 0; k < particles_.size(); ++k)
-    most[k] = {particles_[slot_[k]].collisions - stall_collisions_[k], k};
+  for (std::size_t k = 0; k < particles_.size(); ++k) most[k] = {book_[slot_[k]].collisions - stall_collisions_[k], k};
   const std::size_t shown = std::min<std::size_t>(4, most.size());
   std::partial_sort(most.begin(), most.begin() + shown, most.end(), std::greater<>());
   if (most.front().first == 0)
@@ -1031,11 +1025,11 @@ double Simulation::field_work() const {
 }
 
 std::size_t Simulation::bytes_per_particle() const {
-  const std::size_t bytes =
-      particles_.capacity() * sizeof(Particle) + angular_velocity_.capacity() * sizeof(Eigen::Vector3d) +
-      candidate_.capacity() * sizeof(Event) + crossing_.capacity() * sizeof(Crossing) +
-      last_collision_.capacity() * sizeof(double) + cell_link_.capacity() * sizeof(CellLink) +
-      (cell_head_.capacity() + id_.capacity() + slot_.capacity()) * sizeof(std::int32_t) + queue_.memory_bytes();
+  const std::size_t bytes = particles_.capacity() * sizeof(Particle) +
+                            angular_velocity_.capacity() * sizeof(Eigen::Vector3d) +
+                            candidate_.capacity() * sizeof(Event) + crossing_.capacity() * sizeof(Crossing) +
+                            last_collision_.capacity() * sizeof(double) + book_.capacity() * sizeof(Book) +
+                            (cell_head_.capacity() + slot_.capacity()) * sizeof(std::int32_t) + queue_.memory_bytes();
   return bytes / std::max<std::size_t>(1, particles_.size());
 }
 
@@ -1057,8 +1051,8 @@ void Simulation::write_checkpoint(h5md::Writer& out) const {
     velocity[k] = particles_[i].velocity;
     spin[k] = angular_velocity_[i];
     time[k] = particles_[i].time;
-    cell[k] = particles_[i].cell;
-    collisions[k] = particles_[i].collisions;
+    cell[k] = book_[i].cell;
+    collisions[k] = book_[i].collisions;
     last_collision[k] = last_collision_[i];
   }
   const std::string g = kCheckpoint;
@@ -1082,7 +1076,7 @@ void Simulation::write_checkpoint(h5md::Writer& out) const {
     const std::int32_t i = slot_[k];
     const Event& e = candidate_[i];
     event_time[k] = e.time;
-    partner[k] = e.partner >= 0 ? id_[e.partner] : e.partner;
+    partner[k] = e.partner >= 0 ? particles_[e.partner].id : e.partner;
     partner_collisions[k] = e.partner_collisions;
     crossing_time[k] = crossing_[i].time;
     crossing_code[k] = crossing_[i].axis_direction;
@@ -1123,6 +1117,7 @@ Simulation Simulation::from_checkpoint(const Scenario& s, const std::string& fil
   const auto crossing_time = in.numbers("crossing_time", n, non_negative());
   const auto key = in.numbers("queue_key", n, non_negative());
   sim.particles_.resize(n);
+  sim.book_.resize(n);
   sim.candidate_.resize(n);
   sim.crossing_.resize(n);
   sim.choose_cells();  // for n particles
@@ -1137,7 +1132,8 @@ Simulation Simulation::from_checkpoint(const Scenario& s, const std::string& fil
   sim.field_steps_ = field_steps[0];
   sim.seed_ = (field_steps[1] << 32) | field_steps[2];
   for (std::size_t i = 0; i < n; ++i) {
-    sim.particles_[i] = Particle{position[i], time[i], velocity[i], cell[i], collisions[i]};
+    sim.particles_[i] = Particle{position[i], time[i], velocity[i], -1, 0};  // its list and number: start()
+    sim.book_[i] = Book{cell[i], -1, collisions[i]};
     sim.candidate_[i] = Event{event_time[i], partner[i], partner_collisions[i]};
     sim.crossing_[i] = Crossing{crossing_time[i], crossing_code[i]};
   }

@@ -94,11 +94,19 @@ class Simulation {
   // A driven wall's search stopped short of a contact at the event's time: predicted anew there.
   static constexpr std::int32_t kRecheck = -8;
 
+  // What a neighbour's scan reads, in one cache line: the flight, the next record of the cell's
+  // list and the particle number that orders a pair.
   struct alignas(64) Particle {
     Eigen::Vector3d position;  // at time `time`
     double time;
     Eigen::Vector3d velocity;
+    std::int32_t next;  // the next record in its cell's list, -1 at the end
+    std::int32_t id;    // its particle number in the scenario
+  };
+  // The rest of a record, read for the sphere of an event rather than for its neighbours.
+  struct Book {
     std::int32_t cell;
+    std::int32_t prev;         // the record before it in its cell's list, -1 at the head
     std::uint32_t collisions;  // counter that invalidates events predicted with the old trajectory
   };
   struct Event {
@@ -142,9 +150,9 @@ class Simulation {
   WallSearch driven_wall_time(const Particle& p, int wall, double from, double until) const;
   WallSearch oscillating_wall_search(const Particle& p, int wall, double from, double until) const;
   double flight_acceleration_bound(const Particle& p) const;  // |x''| of p's free flight, m/s^2
-  Crossing crossing_event(const Particle& p) const;
+  Crossing crossing_event(std::int32_t i) const;
   Event flight_wall_event(const Particle& p) const;  // the same two under the effects' free flight
-  Crossing flight_crossing_event(const Particle& p) const;
+  Crossing flight_crossing_event(std::int32_t i) const;
   void predict(std::int32_t i);
   void predict_after_crossing(std::int32_t i, int axis, int direction);
   void predict_after_field_step(std::int32_t i);
@@ -216,13 +224,9 @@ class Simulation {
   std::vector<Event> candidate_;  // earliest pair or wall event found by the last scan
   std::vector<Crossing> crossing_;
   std::vector<double> last_collision_;  // for collapse protection
-  struct CellLink {
-    std::int32_t next, prev;  // the records before and after in the cell's list, -1 at an end
-  };
-  std::vector<CellLink> cell_link_;
+  std::vector<Book> book_;
   std::vector<std::int32_t> cell_head_;
-  // Record i holds particle id_[i] of the scenario; particle k is in record slot_[k].
-  std::vector<std::int32_t> id_, slot_;
+  std::vector<std::int32_t> slot_;  // particle k is in record slot_[k]
   static constexpr std::uint64_t kSortEvents = 16;
   std::uint64_t next_sort_ = 0;  // the event count at which the records are sorted again
   Eigen::Vector3i cells_;
