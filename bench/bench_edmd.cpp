@@ -171,7 +171,7 @@ BENCHMARK(BM_Periodic)
     ->ArgNames({"N", "phi_percent", "rough"})
     ->Unit(benchmark::kMillisecond)
     ->Iterations(1);
-BENCHMARK(BM_Cooling)->ArgNames({"N"})->Arg(100000)->Unit(benchmark::kSecond)->Iterations(1);
+BENCHMARK(BM_Cooling)->ArgNames({"N"})->Arg(10000)->Arg(100000)->Unit(benchmark::kSecond)->Iterations(1);
 BENCHMARK(BM_Walls)->ArgNames({"driven"})->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond)->Iterations(1);
 BENCHMARK(BM_Drop57)->Unit(benchmark::kMillisecond)->Iterations(3);
 BENCHMARK_MAIN();
