@@ -78,8 +78,10 @@ double cpu_seconds() {
 // N rough spheres at phi = 0.3 cooling freely from a lattice (e = 0.8, Walton's friction with
 // beta_0 = 0.5 and mu = 0.5, the TC guard at the Hertz time), never rescaled: the events and pair
 // collisions per CPU-second over 2 N events after the melt (start_*) and over 2 N events once
-// the spheres have had 100 collisions each (late_*), and the translational energy's fall between
-// the two (cooled_by): a calendar whose bins follow the event rate keeps the cost per event.
+// the spheres have had 100 collisions each (late_*), the same for a fresh engine started from that
+// late state (restarted_*: its calendar and records set up anew), and the translational energy's
+// fall between the start and the late state (cooled_by): a calendar whose bins follow the event
+// rate keeps the cost per event, and the late rates then match the restarted ones.
 void BM_Cooling(benchmark::State& state) {
   const int n = static_cast<int>(state.range(0));
   Scenario s = periodic_box(n, 0.3, true);
@@ -91,24 +93,26 @@ void BM_Cooling(benchmark::State& state) {
   edmd::Simulation sim(s, initial_state(s, 1));
   constexpr double forever = std::numeric_limits<double>::infinity();
   const std::uint64_t window = 2ull * n;
-  // The rates over one window of events, under `prefix`.
-  const auto measure = [&](const std::string& prefix) {
-    const std::uint64_t events0 = sim.statistics().events, collisions0 = sim.statistics().pair_collisions;
+  // The rates of `gas` over one window of events, under `prefix`.
+  const auto measure = [&](edmd::Simulation& gas, const std::string& prefix) {
+    const std::uint64_t events0 = gas.statistics().events, collisions0 = gas.statistics().pair_collisions;
     const double cpu0 = cpu_seconds();
-    sim.run(forever, nullptr, nullptr, window);
+    gas.run(forever, nullptr, nullptr, window);
     const double cpu = cpu_seconds() - cpu0;
-    state.counters[prefix + "events_per_s"] = static_cast<double>(sim.statistics().events - events0) / cpu;
+    state.counters[prefix + "events_per_s"] = static_cast<double>(gas.statistics().events - events0) / cpu;
     state.counters[prefix + "collisions_per_s"] =
-        static_cast<double>(sim.statistics().pair_collisions - collisions0) / cpu;
+        static_cast<double>(gas.statistics().pair_collisions - collisions0) / cpu;
   };
   for (auto _ : state) {
     sim.run(forever, nullptr, nullptr, 5ull * n);  // melt the lattice
     const double energy0 = sim.translational_energy();
-    measure("start_");
+    measure(sim, "start_");
     while (2.0 * static_cast<double>(sim.statistics().pair_collisions) < 100.0 * n)
       sim.run(forever, nullptr, nullptr, static_cast<std::uint64_t>(n));
     state.counters["cooled_by"] = energy0 / sim.translational_energy();
-    measure("late_");
+    edmd::Simulation restarted(s, sim.state());
+    measure(sim, "late_");
+    measure(restarted, "restarted_");
   }
   state.counters["bytes_per_particle"] = static_cast<double>(sim.bytes_per_particle());
 }

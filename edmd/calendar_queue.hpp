@@ -124,24 +124,33 @@ class CalendarQueue {
       i = following;
     }
   }
+  // Aims at about two pops per bin (fewer wastes time on empty bins, more on list scans): the
+  // year's pops over the `passed` bins they came from, outside 0.5-8, set a new width (at most
+  // 128 x wider at a time). Returns whether it did.
+  bool retune(std::int64_t passed) {
+    const double per_bin =
+        static_cast<double>(pops_this_year_) / static_cast<double>(std::max<std::int64_t>(passed, 1));
+    pops_this_year_ = 0;
+    if (per_bin <= 8.0 && per_bin >= 0.5) return false;
+    set_width(width_ * 2.0 / std::max(per_bin, 1.0 / 64.0), now_);
+    return true;
+  }
   void new_year() {
     year_start_ = current_;
-    // Aim at about two pops per bin: fewer wastes time on empty bins, more on list scans.
-    const double per_bin = static_cast<double>(pops_this_year_) / static_cast<double>(mask_ + 1);
-    pops_this_year_ = 0;
-    if (per_bin > 8.0 || per_bin < 0.5) {
-      set_width(width_ * 2.0 / std::max(per_bin, 1.0 / 64.0), now_);
-      return;
-    }
-    redistribute_overflow();
+    if (!retune(mask_ + 1)) redistribute_overflow();
   }
-  // Jumps over empty years straight to the earliest overflow event.
+  // Jumps over empty years straight to the earliest overflow event. A year emptied before its end
+  // says the bins are too narrow for the event rate (a cooling gas): it is retuned over the bins
+  // up to that event, or narrow bins would stay, each year a walk of the whole overflow list.
   bool refill_from_overflow() {
     double earliest = std::numeric_limits<double>::infinity();
     for (std::int32_t i = head_[overflow_]; i != none; i = node_[i].next)
       if (node_[i].key < earliest) earliest = node_[i].key;
     if (!std::isfinite(earliest)) return false;
-    if (earliest * inv_width_ > 1e15) set_width(earliest * 1e-6, now_);  // keep bin indices far from overflow
+    if (earliest * inv_width_ > 1e15)
+      set_width(earliest * 1e-6, now_);  // keep bin indices far from overflow
+    else
+      retune(absolute_bin(earliest) - year_start_);
     current_ = std::max(current_, absolute_bin(earliest));
     year_start_ = current_ & ~mask_;
     redistribute_overflow();
