@@ -125,23 +125,25 @@ class CalendarQueue {
     }
   }
   // Aims at about two pops per bin (fewer wastes time on empty bins, more on list scans): the
-  // year's pops over the `passed` bins they came from, outside 0.5-8, set a new width (at most
-  // 128 x wider at a time). Returns whether it did.
-  bool retune(std::int64_t passed) {
+  // year's pops over the `passed` bins they came from, outside 0.5-8, set a new width, at most
+  // `most` x wider. Returns whether it did.
+  bool retune(std::int64_t passed, double most) {
     const double per_bin =
         static_cast<double>(pops_this_year_) / static_cast<double>(std::max<std::int64_t>(passed, 1));
     pops_this_year_ = 0;
     if (per_bin <= 8.0 && per_bin >= 0.5) return false;
-    set_width(width_ * 2.0 / std::max(per_bin, 1.0 / 64.0), now_);
+    set_width(width_ * std::min(most, 2.0 / per_bin), now_);
     return true;
   }
   void new_year() {
     year_start_ = current_;
-    if (!retune(mask_ + 1)) redistribute_overflow();
+    if (!retune(mask_ + 1, 128.0)) redistribute_overflow();
   }
   // Jumps over empty years straight to the earliest overflow event. A year emptied before its end
-  // says the bins are too narrow for the event rate (a cooling gas): it is retuned over the bins
-  // up to that event, or narrow bins would stay, each year a walk of the whole overflow list.
+  // says the bins may be too narrow for the event rate (a cooling gas): it is retuned over the bins
+  // up to that event, or narrow bins would stay, each year a walk of the whole overflow list. The
+  // widening is at most 2 x there: a mere gap in the events also empties a year, and a width far
+  // too wide would stand until the end of its own, far longer, year.
   bool refill_from_overflow() {
     double earliest = std::numeric_limits<double>::infinity();
     for (std::int32_t i = head_[overflow_]; i != none; i = node_[i].next)
@@ -150,7 +152,7 @@ class CalendarQueue {
     if (earliest * inv_width_ > 1e15)
       set_width(earliest * 1e-6, now_);  // keep bin indices far from overflow
     else
-      retune(absolute_bin(earliest) - year_start_);
+      retune(absolute_bin(earliest) - year_start_, 2.0);
     current_ = std::max(current_, absolute_bin(earliest));
     year_start_ = current_ & ~mask_;
     redistribute_overflow();

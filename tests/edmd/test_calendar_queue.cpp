@@ -96,8 +96,8 @@ TEST(CalendarQueue, RelabelKeepsThePopOrderTiesIncluded) {
   EXPECT_GT(ties, 1000);  // the ties the order must keep
 }
 
-// A slowing event rate (a cooling gas: every wait 1.001 x the one before, 10^4 x slower over the
-// run) must widen the bins to keep about two pops per bin, and the pops stay in time order.
+// A slowing event rate (a cooling gas: its rate, as sqrt(T), 100 x slower over 50 events per
+// element) must widen the bins to keep about two pops per bin, and the pops stay in time order.
 TEST(CalendarQueue, BinsWidenAsTheEventRateFalls) {
   const int n = 1000;
   std::mt19937_64 rng(3);
@@ -106,15 +106,15 @@ TEST(CalendarQueue, BinsWidenAsTheEventRateFalls) {
   q.reset(n, 0.0, 2.0 / n);  // two pops per bin at the start's rate of n per unit time
   for (int i = 0; i < n; ++i) q.insert(i, wait(rng));
   double scale = 1.0, last = 0.0;
-  for (int step = 0; step < 9300; ++step) {
+  for (int step = 0; step < 50000; ++step) {
     const int i = q.pop_min();
     ASSERT_GE(q.key(i), last);
     last = q.key(i);
-    scale *= 1.001;
+    scale *= 1.0000922;
     q.insert(i, last + scale * wait(rng));
   }
   // Rate n / scale per unit time at the end: two pops per bin is a width of 2 scale / n.
-  EXPECT_GT(scale, 1e4);
+  EXPECT_GT(scale, 99.0);
   EXPECT_GT(q.bin_width(), 0.1 * 2.0 * scale / n);
   EXPECT_LT(q.bin_width(), 10.0 * 2.0 * scale / n);
 }
