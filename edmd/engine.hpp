@@ -5,7 +5,11 @@
 // contiguous cache-line records, positions advanced lazily (each record holds the position at
 // its own time), one pending event per particle in a calendar queue, cell lists with cell
 // crossings as events, and lazy invalidation: an event stores its partner's collision counter
-// and is discarded on pop when the partner has collided since.
+// and is discarded on pop when the partner has collided since. The records are kept in the
+// order of their cells along a Morton curve, renumbered at the start and every kSortEvents events
+// per sphere, so that a sphere's neighbours lie near it in memory; every output, and every choice
+// that decides a result's bits (which sphere of a pair comes first), goes by the scenario's
+// particle numbers, so the renumbering changes no result.
 #include <Eigen/Core>
 #include <array>
 #include <cstdint>
@@ -79,17 +83,30 @@ class Simulation {
   const Statistics& statistics() const { return stats_; }
   double collapse_time() const { return collapse_time_; }
   std::size_t bytes_per_particle() const;
+  // Renumbers the records in the Morton order of their cells (ties by particle number), with
+  // every per-record array, partner, cell list and the calendar's elements; the lists and the
+  // calendar's bins keep their order, so a renumbering at any moment changes no result. run()
+  // does it every kSortEvents events per sphere.
+  void sort_records();
 
  private:
   static constexpr std::int32_t kCrossing = -7;  // partner codes -1..-6 are the six walls
   // A driven wall's search stopped short of a contact at the event's time: predicted anew there.
   static constexpr std::int32_t kRecheck = -8;
 
+  // What a neighbour's scan reads, in one cache line: the flight, the next record of the cell's
+  // list and the particle number that orders a pair.
   struct alignas(64) Particle {
     Eigen::Vector3d position;  // at time `time`
     double time;
     Eigen::Vector3d velocity;
+    std::int32_t next;  // the next record in its cell's list, -1 at the end
+    std::int32_t id;    // its particle number in the scenario
+  };
+  // The rest of a record, read for the sphere of an event rather than for its neighbours.
+  struct Book {
     std::int32_t cell;
+    std::int32_t prev;         // the record before it in its cell's list, -1 at the head
     std::uint32_t collisions;  // counter that invalidates events predicted with the old trajectory
   };
   struct Event {
@@ -112,6 +129,7 @@ class Simulation {
   std::int32_t cell_index(const Eigen::Vector3i& c) const { return (c[2] * cells_[1] + c[1]) * cells_[0] + c[0]; }
   void cell_insert(std::int32_t i, std::int32_t cell);
   void cell_remove(std::int32_t i);
+  void renumber(const std::vector<std::int32_t>& order);  // record order[k] becomes record k
 
   // The pair's next collision; a search that is not closed form stops at `horizon`.
   double pair_time(const Particle& a, const Particle& b, const Eigen::Vector3d& image, double horizon) const;
@@ -132,9 +150,9 @@ class Simulation {
   WallSearch driven_wall_time(const Particle& p, int wall, double from, double until) const;
   WallSearch oscillating_wall_search(const Particle& p, int wall, double from, double until) const;
   double flight_acceleration_bound(const Particle& p) const;  // |x''| of p's free flight, m/s^2
-  Crossing crossing_event(const Particle& p) const;
+  Crossing crossing_event(std::int32_t i) const;
   Event flight_wall_event(const Particle& p) const;  // the same two under the effects' free flight
-  Crossing flight_crossing_event(const Particle& p) const;
+  Crossing flight_crossing_event(std::int32_t i) const;
   void predict(std::int32_t i);
   void predict_after_crossing(std::int32_t i, int axis, int direction);
   void predict_after_field_step(std::int32_t i);
@@ -206,7 +224,11 @@ class Simulation {
   std::vector<Event> candidate_;  // earliest pair or wall event found by the last scan
   std::vector<Crossing> crossing_;
   std::vector<double> last_collision_;  // for collapse protection
-  std::vector<std::int32_t> cell_next_, cell_prev_, cell_head_;
+  std::vector<Book> book_;
+  std::vector<std::int32_t> cell_head_;
+  std::vector<std::int32_t> slot_;  // particle k is in record slot_[k]
+  static constexpr std::uint64_t kSortEvents = 16;
+  std::uint64_t next_sort_ = 0;  // the event count at which the records are sorted again
   Eigen::Vector3i cells_;
   Eigen::Vector3d cell_size_;
   CalendarQueue queue_;
@@ -215,7 +237,7 @@ class Simulation {
   // The watchdogs' state: times are reported on the samples' clock (t = 0 at run.origin); the
   // field's work on the records up to their own times; the least advance of the clock per
   // kStallEvents events per sphere, and its last check: the time, the statistics and the
-  // collision counters then.
+  // collision counters then (by particle number).
   double origin_ = 0.0;
   double field_work_ = 0.0;
   EnergyWatch energy_watch_;
