@@ -26,6 +26,7 @@
 #include "core/species.hpp"
 #include "core/stop.hpp"
 #include "core/viscoelastic.hpp"
+#include "dem/jitter.hpp"
 
 namespace roughgas::dem {
 
@@ -123,7 +124,7 @@ Simulation::Simulation(const Scenario& s, const ParticleState& init, std::uint64
       periodic_(s.box.boundary == Boundary::periodic),
       box_(s.box.size),
       skin_(s.dem.neighbour_skin * s.particles.diameter),
-      rng_(seed ^ 0xD1B54A32D192ED03ULL),
+      rng_(jitter_generator(seed)),
       origin_(time_origin(s)),
       energy_watch_(kEnergyTolerance) {
   const std::size_t n = init.position.size();
@@ -186,8 +187,7 @@ Simulation::Simulation(const Scenario& s, const ParticleState& init, std::uint64
     if (std::isinf(jitter_time_)) {
       field_ = Eigen::Vector3d(0.0, 0.0, -jitter_rms_);  // a steady residual field along -z (the drop axis)
     } else {
-      std::normal_distribution<double> g(0.0, jitter_rms_ / std::sqrt(3.0));
-      field_ = Eigen::Vector3d(g(rng_), g(rng_), g(rng_));
+      field_ = jitter_start(jitter_rms_, rng_);
     }
   }
   body_forces_ =
@@ -415,12 +415,8 @@ void Simulation::wall_contacts(int i, Tally& tally) {
 
 // The residual field of [effects.residual_acceleration] at the step's end.
 void Simulation::update_field() {
-  if (jitter_rms_ > 0.0 && std::isfinite(jitter_time_)) {
-    // Ornstein-Uhlenbeck acceleration with rms magnitude a and correlation time t_j, exact in dt.
-    const double decay = std::exp(-dt_ / jitter_time_);
-    std::normal_distribution<double> g(0.0, jitter_rms_ / std::sqrt(3.0) * std::sqrt(1.0 - decay * decay));
-    field_ = decay * field_ + Eigen::Vector3d(g(rng_), g(rng_), g(rng_));
-  }
+  if (jitter_rms_ > 0.0 && std::isfinite(jitter_time_))
+    field_ = jitter_step(field_, jitter_rms_, jitter_time_, dt_, rng_);
 }
 
 void Simulation::place_walls() {

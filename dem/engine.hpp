@@ -106,9 +106,11 @@ class Simulation {
   int threads() const { return threads_; }  // that the passes over the spheres run on
 
   // Pair and wall contact models as built from the scenario (for tests and reports).
-  // The models of [particles]' own spheres, with each other and with the walls.
-  const ContactModel& pair_model() const { return pair_.front(); }
-  const ContactModel& wall_model() const { return wall_.front(); }
+  // Kinds index particle_kinds() (core/species.hpp); kind 0 is [particles].
+  const ContactModel& pair_model(std::size_t a = 0, std::size_t b = 0) const {
+    return pair_[a * kind_mass_.size() + b];
+  }
+  const ContactModel& wall_model(std::size_t kind = 0) const { return wall_[kind]; }
 
  private:
   // An open contact's history, kept by its lower-index sphere i: the partner j > i, or -1 - w for

@@ -21,11 +21,14 @@ inline constexpr const char* kDataFile = "initial.data";
 inline constexpr const char* kSampleStepsFile = "sample_steps.txt";  // the steps of the samples after t = 0
 inline constexpr const char* kScenarioFile = "scenario.toml";        // the resolved scenario
 inline constexpr const char* kExportFile = "export.txt";             // realization and time step, for the import
+// The g-jitter's acceleration per stretch of the run, one line per stretch, m/s^2 along x, y, z.
+inline constexpr const char* kJitterFiles[3] = {"jitter_x.txt", "jitter_y.txt", "jitter_z.txt"};
 // What LAMMPS writes: every sphere at each sample, and the spheres touching anything every few steps.
 inline constexpr const char* kSamplesFile = "samples.dump";
 inline constexpr const char* kContactsFile = "contacts.dump";
 
-// The step at which the DEM records a sample of time t (its first step within half a step of t).
+// The step at which the DEM records a sample of time t on its clock (its first step within half a
+// step of t).
 inline long sample_step(double t, double time_step) { return std::lround(t / time_step); }
 
 struct DeckFile {
