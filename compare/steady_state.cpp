@@ -86,8 +86,9 @@ SteadyRun measure_run(const Scenario& s, const Series& r, int& snapshots) {
         "{}: compare.steady_start = {} s leaves {} sample(s) in the steady window up to run.duration = {} s; "
         "allowed: a start that leaves at least 2 (lower it, or raise run.samples)",
         s.source, t0, r.time.size() - first, s.run.duration));
-  if (r.drive_work.size() != r.time.size())
-    throw InputError(fmt::format("{}: the series holds no energy ledger for the steady state", s.source));
+  // A series without the engines' energy ledger (a LAMMPS run read back) has no drive power or
+  // dissipation rate: NaN, shown as "-".
+  const bool ledger = r.drive_work.size() == r.time.size();
   const int axis = drive_axis(s);
   std::vector<double> along(r.time.size()), across(r.time.size());
   for (std::size_t k = 0; k < r.time.size(); ++k) {
@@ -100,8 +101,8 @@ SteadyRun measure_run(const Scenario& s, const Series& r, int& snapshots) {
                 time_average(r.time, r.rotational_energy, t0),
                 time_average(r.time, along, t0),
                 time_average(r.time, across, t0),
-                (r.drive_work.back() - r.drive_work[first]) / span,
-                (r.dissipated_energy.back() - r.dissipated_energy[first]) / span,
+                ledger ? (r.drive_work.back() - r.drive_work[first]) / span : std::nan(""),
+                ledger ? (r.dissipated_energy.back() - r.dissipated_energy[first]) / span : std::nan(""),
                 {}};
   out.profile = density_profile(s, r.snapshots, r.time[first], snapshots);
   return out;

@@ -2,8 +2,8 @@
 // The steady state of a gas driven for the whole run ([drive] to the run's end or beyond): over
 // the window [compare.steady_start, run.duration] the time averages of E_T, E_R, E_R/E_T and the
 // anisotropy T_drive/T_other, the driven walls' input rate against the collisions' dissipation
-// rate (the engines' EnergyLedger), and the number density along the drive axis from the
-// snapshots in the window; ensemble means with their standard errors.
+// rate (the engines' EnergyLedger; NaN for a series without it), and the number density along the
+// drive axis from the snapshots in the window; ensemble means with their standard errors.
 #include <limits>
 #include <vector>
 

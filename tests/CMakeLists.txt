@@ -163,6 +163,27 @@ add_test(NAME cli.lammps
                  -DWORK=${CMAKE_CURRENT_BINARY_DIR}/cli_lammps -DPYTHON=${ROUGHGAS_PYTHON}
                  -P ${CMAKE_CURRENT_SOURCE_DIR}/lammps/cli_lammps.cmake)
 set_tests_properties(cli.lammps PROPERTIES LABELS lammps TIMEOUT 600)
+# g-jitter, driven walls and species through the exported deck: the jitter's impulse in LAMMPS,
+# parabolic120 and drop57_excited following the DEM sample by sample, a refused phase.
+add_test(NAME cli.lammps_driven
+         COMMAND ${CMAKE_COMMAND} -DROUGHGAS=$<TARGET_FILE:roughgas> -DSOURCE=${PROJECT_SOURCE_DIR}
+                 -DWORK=${CMAKE_CURRENT_BINARY_DIR}/cli_lammps_driven -DPYTHON=${ROUGHGAS_PYTHON}
+                 -P ${CMAKE_CURRENT_SOURCE_DIR}/lammps/cli_lammps_driven.cmake)
+set_tests_properties(cli.lammps_driven PROPERTIES LABELS lammps TIMEOUT 300)
+# Driven steady states through each engine from the same initial states, seed by seed: E_T, E_R
+# and E_R/E_T averaged over the steady window agree within 3 standard errors of their seed-paired
+# difference (driven57: 10 seeds of 10 s; parabolic120: 6 seeds of its first 10 s, steady from
+# 5 s; about 1 min on 2 cores together).
+add_test(NAME lammps.driven57_steady
+         COMMAND ${ROUGHGAS_PYTHON} ${PROJECT_SOURCE_DIR}/scripts/lammps-driven-validation
+                 ${PROJECT_SOURCE_DIR}/data/scenarios/driven57.toml --roughgas $<TARGET_FILE:roughgas> --seeds 10
+                 --jobs 2 --out ${CMAKE_CURRENT_BINARY_DIR}/lammps_driven57 --check)
+add_test(NAME lammps.parabolic120_steady
+         COMMAND ${ROUGHGAS_PYTHON} ${PROJECT_SOURCE_DIR}/scripts/lammps-driven-validation
+                 ${PROJECT_SOURCE_DIR}/data/scenarios/parabolic120.toml --roughgas $<TARGET_FILE:roughgas> --seeds 6
+                 --jobs 2 --out ${CMAKE_CURRENT_BINARY_DIR}/lammps_parabolic120 --set run.duration=10.0
+                 --set run.samples=101 --set output.snapshots=51 --set compare.interval_window=[5.0,9.9] --check)
+set_tests_properties(lammps.driven57_steady lammps.parabolic120_steady PROPERTIES LABELS lammps TIMEOUT 600 PROCESSORS 2)
 # The drop57 gas, 20 seeds through each engine from the same initial states: Haff's tau and
 # <E_R/E_T> over 0-1, 1-3 and 3-10 s agree within 3 standard errors of their seed-paired
 # difference (about 1.5 min on 2 cores).

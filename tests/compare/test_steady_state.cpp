@@ -97,3 +97,20 @@ TEST(SteadyState, EdmdIsHotterAlongTheDriveAndMirrorSymmetricInDensity) {
 }
 
 }  // namespace
+
+// A series without the engines' energy ledger (LAMMPS's run read back): the window's averages of
+// its energies, and no drive power or dissipation rate (NaN, "-" in the report).
+TEST(SteadyState, SeriesWithoutLedgerHasEnergiesButNoPower) {
+  const Scenario s = driven57({"run.duration=1", "run.samples=3", "compare.steady_start=0.5"});
+  Series r;
+  r.time = {0.0, 0.5, 1.0};
+  r.translational_energy = {1e-3, 2e-3, 2e-3};
+  r.rotational_energy = {5e-4, 5e-4, 5e-4};
+  r.translational_energy_components.assign(3, Eigen::Vector3d(1e-3, 5e-4, 5e-4) * (4.0 / 3.0));
+  const SteadyState st = measure_steady_state(s, {r, r});
+  EXPECT_DOUBLE_EQ(st.translational_energy.mean, 2e-3);
+  EXPECT_DOUBLE_EQ(st.ratio.mean, 0.25);
+  EXPECT_DOUBLE_EQ(st.anisotropy.mean, 2.0);
+  EXPECT_TRUE(std::isnan(st.drive_power.mean));
+  EXPECT_TRUE(std::isnan(st.dissipation_rate.mean));
+}
