@@ -282,6 +282,8 @@ TEST(LammpsDeck, DriveEndStopsTheWallWhereTheDemsStops) {
   const std::size_t unfix = text.find("unfix wall_xlo\n", text.find("fix integrate"));
   ASSERT_NE(unfix, std::string::npos);
   EXPECT_EQ(step_of(text, "unfix wall_xlo"), first + end);
+  for (const char* fix : {"unfix wall_xhi\n", "unfix wall_y\n", "unfix wall_z\n"})
+    EXPECT_NE(text.find(fix, text.find("fix integrate")), std::string::npos) << fix << ": every wall's fix anew";
   const std::size_t remade = text.find("fix wall_xlo all", unfix);
   const std::string line = text.substr(remade, text.find('\n', remade) - remade);
   EXPECT_EQ(line.find("wiggle"), std::string::npos) << line;
