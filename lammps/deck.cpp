@@ -478,7 +478,7 @@ std::string runs_text(const Clock& c, const Events& events, long k) {
   long at = c.first;
   auto run = [&](long until) {
     if (until <= at) return;
-    out += k > 0 ? fmt::format("run {} pre no every {} \"next jitter_x jitter_y jitter_z\"\n", until - at, k)
+    out += k > 0 ? fmt::format("run {} pre no post no every {} \"next jitter_x jitter_y jitter_z\"\n", until - at, k)
                  : fmt::format("run {}\n", until - at);
     at = until;
   };
