@@ -148,7 +148,8 @@ if(ROUGHGAS_PYTHON_MODULE)
   endforeach()
 endif()
 
-# The LAMMPS export without LAMMPS: the Tsuji calibration, the moduli, the data file, the refusals.
+# The LAMMPS export without LAMMPS: the Tsuji calibration, the moduli, the data file, the jitter's
+# table, the wiggles, the species, the refusals.
 roughgas_test(test_lammps_deck lammps/test_deck.cpp)
 
 # The cross-validation against LAMMPS (label lammps, in ./test --all: Debian's lmp on PATH):

@@ -1,6 +1,8 @@
 // The LAMMPS export without LAMMPS: the Tsuji calibration against the bisection that ran LAMMPS
 // itself (shared/reference/lammps/calib/calib_results.txt), the deck's moduli against Hertz's
-// effective modulus, the data file against the DEM's initial state, and the refusals.
+// effective modulus, the data file against the DEM's initial state, the g-jitter's table against
+// the DEM's impulse, the wiggles against core/drive.hpp, the species' types and walls, and the
+// refusals.
 #include <fmt/format.h>
 #include <gtest/gtest.h>
 
