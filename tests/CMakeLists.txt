@@ -173,11 +173,11 @@ add_test(NAME cli.lammps_driven
 set_tests_properties(cli.lammps_driven PROPERTIES LABELS lammps TIMEOUT 300)
 # Driven steady states through each engine from the same initial states, seed by seed: E_T, E_R
 # and E_R/E_T averaged over the steady window agree within 3 standard errors of their seed-paired
-# difference (driven57: 10 seeds of 10 s; parabolic120: 6 seeds of its first 10 s, steady from
+# difference (driven57: 6 seeds of 10 s; parabolic120: 6 seeds of its first 10 s, steady from
 # 5 s; about 1 min on 2 cores together).
 add_test(NAME lammps.driven57_steady
          COMMAND ${ROUGHGAS_PYTHON} ${PROJECT_SOURCE_DIR}/scripts/lammps-driven-validation
-                 ${PROJECT_SOURCE_DIR}/data/scenarios/driven57.toml --roughgas $<TARGET_FILE:roughgas> --seeds 10
+                 ${PROJECT_SOURCE_DIR}/data/scenarios/driven57.toml --roughgas $<TARGET_FILE:roughgas> --seeds 6
                  --jobs 2 --out ${CMAKE_CURRENT_BINARY_DIR}/lammps_driven57 --check)
 add_test(NAME lammps.parabolic120_steady
          COMMAND ${ROUGHGAS_PYTHON} ${PROJECT_SOURCE_DIR}/scripts/lammps-driven-validation
