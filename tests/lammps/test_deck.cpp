@@ -235,6 +235,14 @@ TEST(LammpsDeck, JitterTableCarriesTheDemsImpulse) {
   EXPECT_NEAR(std::sqrt(square / a[0].size()), rms, 0.3) << "an OU field of 0.5 m/s^2 rms over 2.5 t_j";
 }
 
+namespace {
+// The DEM's time step for realization 0 of `s`, the one the deck of realization 0 runs at.
+double realization_time_step(const Scenario& s) {
+  const std::uint64_t seed = realization_seed(s.initial.seed, 0);
+  return dem::Simulation(s, initial_state(s, seed), seed).time_step();
+}
+}  // namespace
+
 // The wiggles against core/drive.hpp: LAMMPS's wall at c + A - A cos(2 pi (L - L0) dt/P), L0 the
 // step its fix is made, L = first_step + n at the DEM's step n, stands where the DEM's wall does.
 TEST(LammpsDeck, WiggleFollowsTheDemsDrive) {
@@ -242,9 +250,7 @@ TEST(LammpsDeck, WiggleFollowsTheDemsDrive) {
   const std::vector<lammps::DeckFile> deck = lammps::export_deck(s, 0);
   const std::string text = file_of(deck, lammps::kDeckFile);
   const long first = export_value(deck, "first_step");
-  const dem::Simulation sim(s, initial_state(s, realization_seed(s.initial.seed, 0)),
-                            realization_seed(s.initial.seed, 0));
-  const double dt = sim.time_step();
+  const double dt = realization_time_step(s);
   const std::array<WallMotion, 6> motion = wall_motions(s);
   EXPECT_GT(first, 0);
   EXPECT_LT(first * dt, 1.0 / 15.0) << "at most a period before t = 0";
@@ -277,9 +283,7 @@ TEST(LammpsDeck, DriveEndStopsTheWallWhereTheDemsStops) {
   const std::vector<lammps::DeckFile> deck = lammps::export_deck(s, 0);
   const std::string text = file_of(deck, lammps::kDeckFile);
   const long first = export_value(deck, "first_step");
-  const dem::Simulation sim(s, initial_state(s, realization_seed(s.initial.seed, 0)),
-                            realization_seed(s.initial.seed, 0));
-  const double dt = sim.time_step();
+  const double dt = realization_time_step(s);
   const long end = std::lround(0.3 / dt);
   const std::size_t unfix = text.find("unfix wall_xlo\n", text.find("fix integrate"));
   ASSERT_NE(unfix, std::string::npos);
