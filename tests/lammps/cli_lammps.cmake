@@ -5,18 +5,13 @@
 file(REMOVE_RECURSE ${WORK})
 file(MAKE_DIRECTORY ${WORK})
 include(${SOURCE}/tests/cli_support.cmake)
-find_program(LMP lmp REQUIRED)
+include(${SOURCE}/tests/lammps/lammps_support.cmake)
 
 set(scenario ${SOURCE}/data/scenarios/drop57.toml)
 set(short --set run.duration=0.5 --set particles.moment_of_inertia=2.744e-6 --set output.histogram_times=[0.25])
 set(deck ${WORK}/deck)
 run_ok("export lammps" export lammps ${scenario} -o ${deck} ${short} --realization 1)
-execute_process(COMMAND ${LMP} -in in.roughgas -log log.lammps -screen none WORKING_DIRECTORY ${deck}
-                RESULT_VARIABLE rc)
-if(NOT rc EQUAL 0)
-  file(READ ${deck}/log.lammps log)
-  message(FATAL_ERROR "lmp -in in.roughgas failed (${rc}):\n${log}")
-endif()
+run_lmp(${deck})
 run_ok("import lammps" import lammps ${deck} -o ${WORK}/lammps.h5)
 run_ok("run --model dem" run --model dem ${scenario} -o ${WORK}/dem.h5 ${short} --realization 1 -q)
 execute_process(

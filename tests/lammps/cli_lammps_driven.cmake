@@ -10,24 +10,7 @@
 file(REMOVE_RECURSE ${WORK})
 file(MAKE_DIRECTORY ${WORK})
 include(${SOURCE}/tests/cli_support.cmake)
-find_program(LMP lmp REQUIRED)
-
-function(run_lmp deck)
-  execute_process(COMMAND ${LMP} -in in.roughgas -log log.lammps -screen none WORKING_DIRECTORY ${deck}
-                  RESULT_VARIABLE rc)
-  if(NOT rc EQUAL 0)
-    file(READ ${deck}/log.lammps log)
-    message(FATAL_ERROR "lmp -in in.roughgas in ${deck} failed (${rc}):\n${log}")
-  endif()
-endfunction()
-
-function(run_python label)
-  execute_process(COMMAND ${PYTHON} ${ARGN} RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
-  if(NOT rc EQUAL 0)
-    message(FATAL_ERROR "${label} (${rc}):\n${out}\n${err}")
-  endif()
-  message(STATUS "${out}")
-endfunction()
+include(${SOURCE}/tests/lammps/lammps_support.cmake)
 
 run_ok("export lammps, jitter" export lammps ${SOURCE}/data/scenarios/drop57.toml -o ${WORK}/jitter
        --set box.boundary="periodic" --set effects.residual_acceleration.acceleration=2.0
