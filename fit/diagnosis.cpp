@@ -300,8 +300,17 @@ bool refined_winner_significant(const Search& s, Ranking& r) {
                "  {} refined: BIC {:.1f} ({:.1f} refitted on its correction) against {:.1f} without it on the same "
                "correction\n",
                r.best_name, r.best->bic, own.bic, paired.bic);
-  return paired.bic - own.bic > s.options.significance_bic &&
-         strength_significant(*r.best, r.best_name, s.data, s.options);
+  // Where the two corrections disagree, the particle model's own ensembles decide: the refined fits
+  // with and without the effect, each at its optimum, and the fresh ensembles at both. An effect
+  // whose theory face is weaker than its particle face leaves the rest in the winner's correction,
+  // and the model without it refitted there fits as well (walls of their own hidden in drawn EDMD
+  // data, seed 289684761325861145: 77.0 against 78.3 on the winner's correction, while the EDMD
+  // itself went from chi2/dof 1.52 to 0.31, BIC 143.7 -> 79.1). Direct comparison is the
+  // conservative one (rank_candidates), so an effect it finds significant is.
+  const bool paired_significant = paired.bic - own.bic > s.options.significance_bic;
+  const bool direct_significant =
+      s.current.bic - r.best->bic > s.options.significance_bic && fits_better(*r.best, s.current);
+  return (paired_significant || direct_significant) && strength_significant(*r.best, r.best_name, s.data, s.options);
 }
 
 // A winner whose refinement leaves a poor fit (chi2/dof above kUnexplainedChi2) was ranked on the
