@@ -230,6 +230,7 @@ Ranking rank_candidates(const Search& s, const std::vector<std::string>& candida
     if (first_round) {
       d.candidates.push_back(r);
       d.candidate_effects.push_back(name);
+      d.candidate_reference_bic = out.reference.bic;
     }
     if (!out.best || r.bic < out.best->bic) {
       out.second = std::exchange(out.best, r);
@@ -458,6 +459,51 @@ void exchange(Search& s, const std::vector<std::string>& candidates, Diagnosis& 
     }
 }
 
+// Each effect that was significant alone in the first round, is not selected and is tied with no
+// selected effect, fitted beside the selected ones on the same correction: where it lowers the
+// BIC, but by no more than the threshold, the data cannot tell whether it acts too, and it is
+// reported as a tie "beside" (Stokes drag hidden with rolling resistance in drawn EDMD data: alone
+// it lowered the BIC to 104.3 from 2006.1, beside the rolling resistance to 46.4 from 49.4; the
+// fit at chi2/dof 1.22 with the rolling resistance alone said nothing of the drag).
+void undecided_beside(const Search& s, Diagnosis& d) {
+  if (s.chosen.empty()) return;
+  const Estimator ranking = s.particles ? Estimator::generalized : Estimator::weighted;
+  const EnsembleCorrection* on = s.particles ? &s.current.correction : nullptr;
+  const FitResult reference =
+      s.particles ? fit_surrogate(s.current.scenario, s.data, s.chosen, s.options, on, ranking) : s.current;
+  const auto tied_with_chosen = [&](const std::string& name) {
+    return std::any_of(d.ties.begin(), d.ties.end(), [&](const Tie& t) {
+      return std::count(t.effects.begin(), t.effects.end(), name) &&
+             std::any_of(s.chosen.begin(), s.chosen.end(),
+                         [&](const std::string& c) { return std::count(t.effects.begin(), t.effects.end(), c); });
+    });
+  };
+  for (std::size_t i = 0; i < d.candidates.size(); ++i) {
+    const std::string& name = d.candidate_effects[i];
+    if (std::count(s.chosen.begin(), s.chosen.end(), name) || tied_with_chosen(name) ||
+        d.candidate_reference_bic - d.candidates[i].bic <= s.options.significance_bic)
+      continue;
+    std::vector<std::string> with = s.chosen;
+    with.push_back(name);
+    const FitResult r =
+        fit_from_both(s.current.scenario, s.scenario.contact, s.data, with, s.options, on, ranking, "beside " + name);
+    if (s.options.progress)
+      fmt::print(stderr, "  {} beside the selected: BIC {:.1f} against {:.1f}\n", name, r.bic, reference.bic);
+    // Undecided where the data lean toward it without deciding: a BIC lower than without it, by no
+    // more than the threshold (one no lower took a strength the data do not ask for).
+    const double gain = reference.bic - r.bic;
+    if (gain <= 0.0 || gain > s.options.significance_bic) continue;
+    Separation apart = separation(r, reference, s.options.significance_bic);
+    apart.effect = name;
+    d.ties.push_back({with,
+                      {reference.bic, r.bic},
+                      {reference.rms_relative_error, r.rms_relative_error},
+                      d.candidate_reference_bic,
+                      "beside",
+                      {std::move(apart)}});
+  }
+}
+
 // The final model: the baseline where the selection leaves the fit no better than it, or where
 // the residual stays unexplained (the effects then reported as partial: what does not explain
 // the data is not a finding).
@@ -495,6 +541,7 @@ Diagnosis diagnose(const Scenario& declared, const MeasuredData& data, const Fit
     if (!selection_round(search, candidates, round, d)) break;
   backward_elimination(search, d);
   exchange(search, candidates, d);
+  undecided_beside(search, d);
   conclude(std::move(search.current), data, d);
   if (!search.particles) d.closure_bias = closure_bias(d.baseline, data);
   return d;

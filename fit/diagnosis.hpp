@@ -23,7 +23,11 @@ namespace roughgas::fit {
 // threshold and lies within it of the best; bic[i] and rms_relative_error[i] are those of the fit
 // with effects[i] added, the first the one selected. Or in backward "elimination": the last of
 // `effects` was selected but the others explain what it did; bic = {without it, with it}, and
-// reference_bic the model with it.
+// reference_bic the model with it. Or "beside": an effect that lowered the BIC by more than the
+// threshold alone, in the first round, but beside the selected effects (effects: those, then it)
+// by less than it (and more than nothing); bic = {without it, with it} on the final model's correction, reference_bic
+// the first round's reference (its own fit there is among the candidates), and the data cannot
+// tell whether it acts too.
 // What would tell two tied fits apart: sum over the points of ((a - b)/sigma)^2, the chi2 one
 // fit would lose against data the other describes, overall and in the observable where it is
 // largest. It grows in proportion to the data's realizations, so `more_data` (the selection
@@ -60,6 +64,7 @@ struct Diagnosis {
   std::string model_choice;  // why the inner model is the one it is
   FitResult baseline;
   std::vector<FitResult> candidates;           // one per effect, in library order
+  double candidate_reference_bic = 0.0;        // the model the candidates were ranked against
   std::vector<std::string> candidate_effects;  // the effect of each candidate
   std::vector<std::string> selected_effects;
   FitResult final_fit;

@@ -133,6 +133,12 @@ nlohmann::json closure_bias_json(const ClosureBias& b) {
           {"largest_relative_deviation", b.largest_deviation}};
 }
 
+// The BIC of an effect's first-round fit alone on top of the baseline.
+double alone_bic(const Diagnosis& d, const std::string& effect) {
+  const auto at = std::find(d.candidate_effects.begin(), d.candidate_effects.end(), effect);
+  return d.candidates.at(static_cast<std::size_t>(at - d.candidate_effects.begin())).bic;
+}
+
 }  // namespace
 
 std::string warnings_text(const Diagnosis& d) {
@@ -154,6 +160,7 @@ std::string warnings_text(const Diagnosis& d) {
           e.window_mean_z > 0 ? "above" : "below");
   }
   for (const Tie& t : d.ties) {
+    const std::vector<std::string> others(t.effects.begin(), t.effects.end() - 1);
     std::vector<std::string> each;
     for (std::size_t i = 0; i < t.effects.size(); ++i)
       each.push_back(t.where == "ranking"
@@ -167,16 +174,22 @@ std::string warnings_text(const Diagnosis& d) {
           "TIE: {} in place of {} fits the data as well (BIC {:.1f} against {:.1f}); the data cannot tell them "
           "apart; {} is kept\n",
           t.effects[1], t.effects[0], t.bic[1], t.bic[0], t.effects[0]);
+    else if (t.where == "beside")
+      out << fmt::format(
+          "TIE: the data cannot tell whether {} acts beside {}: alone it lowered the BIC to {:.1f} from {:.1f}, "
+          "beside {} only to {:.1f} from {:.1f}\n",
+          t.effects.back(), fmt::join(others, ", "), alone_bic(d, t.effects.back()), t.reference_bic,
+          others.size() == 1 ? "it" : "them", t.bic[1], t.bic[0]);
     else
       out << fmt::format(
           "TIE: {} was selected, but beside {} it does not earn its place (BIC {:.1f} without it, {:.1f} "
           "with it); the data cannot tell them apart\n",
-          t.effects.back(), fmt::join(std::vector<std::string>(t.effects.begin(), t.effects.end() - 1), ", "), t.bic[0],
-          t.bic[1]);
+          t.effects.back(), fmt::join(others, ", "), t.bic[0], t.bic[1]);
     for (const Separation& p : t.separations)
       out << fmt::format(
           "  {} against {}: their fits differ by chi2 {:.1f} over the data's sigmas, most in {} ({:.1f}); {}\n",
-          t.effects.front(), p.effect, p.chi2, p.observable, p.observable_chi2,
+          t.where == "beside" ? "without it" : t.effects.front(), t.where == "beside" ? "with it" : p.effect, p.chi2,
+          p.observable, p.observable_chi2,
           p.more_data > 1.0
               ? fmt::format("about {:.1f} times the realizations would tell them apart", p.more_data)
               : std::string("more than the selection threshold, yet they fit the data alike: where they part, "
@@ -213,6 +226,7 @@ nlohmann::json diagnosis_json(const Diagnosis& d) {
                    {"fitted", fitted_json(d.baseline)},
                    {"chi2_per_dof", d.baseline.chi2_per_dof},
                    {"rms_relative_error", d.baseline.rms_relative_error}};
+  j["candidate_reference_bic"] = d.candidate_reference_bic;
   j["candidates"] = nlohmann::json::array();
   for (std::size_t i = 0; i < d.candidates.size(); ++i)
     j["candidates"].push_back({{"effect", d.candidate_effects[i]},

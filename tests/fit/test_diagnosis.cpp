@@ -472,6 +472,34 @@ TEST(Diagnosis, TheDefaultInnerModelIsTheEdmdWhereItRunsTheLaw) {
   EXPECT_EQ(default_inner_model(s).first, Model::theory);
 }
 
+// An effect hidden behind another: theory data with rolling resistance (0.05) and a Stokes drag
+// (3e-4 Pa s) too weak to show beside it at 2 % noise. The drag alone stands in for much of the
+// rolling resistance (significant in the first round); beside it the data lean toward it without
+// deciding (BIC 53.1 against 56.2). The fit must not keep silent about an effect that is there: a
+// tie "beside" names it, with the BIC with and without it.
+TEST(Diagnosis, AnEffectTheDataCannotDecideBesideTheSelectedIsATie) {
+  FitOptions o = theory_fit();
+  o.candidates = {"rolling_resistance", "air_drag_linear"};
+  Scenario truth = box_scenario();
+  truth.effects.push_back({"rolling_resistance", {{"coefficient", 0.05}}});
+  truth.effects.push_back({"air_drag_linear", {{"viscosity", 3e-4}}});
+  const MeasuredData data = synthetic(truth, 1);
+  const Diagnosis d = diagnose(fit_scenario(data, box_scenario()), data, o);
+  const std::string text = warnings_text(d);
+  std::printf("%s", text.c_str());
+  ASSERT_EQ(d.selected_effects, std::vector<std::string>{"rolling_resistance"}) << text;
+  const auto beside = std::find_if(d.ties.begin(), d.ties.end(), [](const Tie& t) { return t.where == "beside"; });
+  ASSERT_NE(beside, d.ties.end()) << text;
+  EXPECT_EQ(beside->effects, (std::vector<std::string>{"rolling_resistance", "air_drag_linear"}));
+  ASSERT_EQ(beside->bic.size(), 2u);
+  EXPECT_LT(beside->bic[1], beside->bic[0]);                       // the data lean toward it
+  EXPECT_LE(beside->bic[0] - beside->bic[1], o.significance_bic);  // without deciding
+  const auto alone = std::find(d.candidate_effects.begin(), d.candidate_effects.end(), "air_drag_linear");
+  ASSERT_NE(alone, d.candidate_effects.end());
+  EXPECT_GT(d.candidate_reference_bic - d.candidates[alone - d.candidate_effects.begin()].bic, o.significance_bic);
+  EXPECT_NE(text.find("cannot tell whether air_drag_linear acts beside rolling_resistance"), std::string::npos);
+}
+
 // Two sinks the energies cannot tell apart: theory data with rolling resistance (0.05) fit as well
 // with Newton drag (BIC 50.0 against 50.5, 2 % noise). The fit must not drop one silently: the
 // selected effect comes with a tie that names the true one and gives each one's evidence.

@@ -305,17 +305,20 @@ std::uint64_t fresh_seed() {
   return replay ? std::stoull(replay) : (std::uint64_t{std::random_device{}()} << 32) ^ std::random_device{}();
 }
 
+// A tie "beside" ties its last effect to each of the others, not those to each other.
 bool tied(const Diagnosis& d, const std::string& a, const std::string& b) {
   return std::any_of(d.ties.begin(), d.ties.end(), [&](const Tie& t) {
-    return std::count(t.effects.begin(), t.effects.end(), a) && std::count(t.effects.begin(), t.effects.end(), b);
+    const bool both =
+        std::count(t.effects.begin(), t.effects.end(), a) && std::count(t.effects.begin(), t.effects.end(), b);
+    return both && (t.where != "beside" || a == t.effects.back() || b == t.effects.back());
   });
 }
 
 // How a diagnosis meets the hidden effects: "correct", it selects exactly them (on a control,
 // nothing, and it finds nothing unexplained); "degenerate", what it selects and what that is tied
 // with cover them and it selects nothing tied to none of them (the report names the pair it cannot
-// tell apart); "flagged", an unexplained residual (the report says that nothing it was offered
-// explains the data); "wrong", a wrong or a missing effect with no word of it.
+// tell apart, or an effect it cannot tell acts beside the selected); "flagged", an unexplained residual (the report
+// says that nothing it was offered explains the data); "wrong", a wrong or a missing effect with no word of it.
 std::string verdict(const Diagnosis& d, std::vector<std::string> hidden) {
   std::vector<std::string> selected = d.selected_effects;
   std::sort(hidden.begin(), hidden.end());
