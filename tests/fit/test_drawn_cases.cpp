@@ -91,7 +91,8 @@ const std::vector<Hideable>& hideable() {
          return effect_keys("velocity_dependent_restitution", {{"dissipation_time", 1.5e-4 * s}});
        }},
       // Walls more elastic and smoother than the spheres: e_w from e toward 0.97, mu_w from mu toward 0.
-      {"wall_dissipation", 1.5,
+      // Their threshold is 2: alone they were missed at 1.55 and 1.59 and found at 1.59, 1.67 and 1.91.
+      {"wall_dissipation", 2.0,
        [](double s, const Law& law) {
          const double d = s / 4.0;
          return effect_keys("wall_dissipation",
@@ -204,7 +205,8 @@ struct TwinLaw {
 
 // The change an effect makes to the observables that its effect-free twin cannot mimic: the
 // twin's e, tangential law and initial energies fitted to the effect's curves (Gauss-Newton by
-// finite differences, four steps from the true values, each halved until it helps), and the remaining difference r, in
+// finite differences, four steps from the true values and, where that leaves more than 1, from
+// more elastic and smoother spheres, each step halved until it helps), and the remaining difference r, in
 // units of the data's sigma; sqrt(mean r^2) over the points after t = 0. A rolling resistance that looks like a smaller
 // beta, a viscoelastic sphere's mean restitution: what the baseline fit absorbs does not count. Every ensemble has 8
 // times the data's realizations, from the same seeds (other than the data's); their noise (the squared standard errors
@@ -227,28 +229,42 @@ double twin_change(const DrawnCase& c, const std::vector<std::string>& effect) {
     const Eigen::VectorXd r = with.value - t.value;
     return std::max((r.squaredNorm() - (with.noise + t.noise).sum()) / static_cast<double>(r.size()), 0.0);
   };
-  Whitened at = twin(law);
-  double best = misfit(at);
-  for (int iteration = 0; iteration < 4; ++iteration) {
-    Eigen::MatrixXd jacobian(at.value.size(), 4);
-    for (int k = 0; k < 4; ++k) {
-      TwinLaw moved = law;
-      moved.p[k] += step[k];
-      jacobian.col(k) = (twin(moved).value - at.value) / step[k];
+  // Gauss-Newton from `law`: its best misfit.
+  const auto descend = [&](TwinLaw law) {
+    Whitened at = twin(law);
+    double best = misfit(at);
+    for (int iteration = 0; iteration < 4; ++iteration) {
+      Eigen::MatrixXd jacobian(at.value.size(), 4);
+      for (int k = 0; k < 4; ++k) {
+        TwinLaw moved = law;
+        moved.p[k] += step[k];
+        jacobian.col(k) = (twin(moved).value - at.value) / step[k];
+      }
+      const Eigen::VectorXd delta = jacobian.colPivHouseholderQr().solve(with.value - at.value);
+      bool improved = false;
+      for (double length = 1.0; length >= 0.125 && !improved; length /= 2) {  // the step halved until it helps
+        TwinLaw next = law;
+        for (int k = 0; k < 4; ++k) next.p[k] += length * delta[k];
+        const Whitened there = twin(next);
+        if (misfit(there) >= best) continue;
+        best = misfit(there);
+        law = next;
+        at = there;
+        improved = true;
+      }
+      if (!improved) break;
     }
-    const Eigen::VectorXd delta = jacobian.colPivHouseholderQr().solve(with.value - at.value);
-    bool improved = false;
-    for (double length = 1.0; length >= 0.125 && !improved; length /= 2) {  // the step halved until it helps
-      TwinLaw next = law;
-      for (int k = 0; k < 4; ++k) next.p[k] += length * delta[k];
-      const Whitened there = twin(next);
-      if (misfit(there) >= best) continue;
-      best = misfit(there);
-      law = next;
-      at = there;
-      improved = true;
-    }
-    if (!improved) break;
+    return best;
+  };
+  // From the true law, and from more elastic and smoother spheres where that is far from mimicked
+  // (walls of their own at e_w = 0.966 and mu_w = 0.058 beside spheres of 0.84 and 0.46: 4.27 from
+  // the true law, stuck at e = 0.93 and mu = 0.19, where the fit's own baseline reached chi2/dof 1.23).
+  double best = descend(law);
+  if (best > 1.0) {
+    TwinLaw other = law;
+    other.p[0] = 0.95;
+    other.p[1] = c.law.walton ? 0.15 : std::clamp(c.law.beta - 0.3, -1.0, 1.0);
+    best = std::min(best, descend(other));
   }
   return std::sqrt(best);
 }
