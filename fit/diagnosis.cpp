@@ -541,8 +541,8 @@ Diagnosis diagnose(const Scenario& declared, const MeasuredData& data, const Fit
     if (!selection_round(search, candidates, round, d)) break;
   backward_elimination(search, d);
   exchange(search, candidates, d);
-  undecided_beside(search, d);
-  conclude(std::move(search.current), data, d);
+  conclude(search.current, data, d);
+  if (!d.selected_effects.empty()) undecided_beside(search, d);  // what the final model may leave out
   if (!search.particles) d.closure_bias = closure_bias(d.baseline, data);
   return d;
 }
