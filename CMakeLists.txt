@@ -54,6 +54,10 @@ set(PYBIND11_FINDPYTHON ON)
 find_package(Python COMPONENTS Interpreter Development.Module QUIET)
 find_package(pybind11 CONFIG QUIET)
 option(ROUGHGAS_PYTHON_MODULE "Build the Python module roughgas" ${pybind11_FOUND})
+if(ROUGHGAS_PYTHON_MODULE AND NOT pybind11_FOUND)
+  message(FATAL_ERROR "ROUGHGAS_PYTHON_MODULE=ON needs pybind11 for ${ROUGHGAS_PYTHON}: apt-get install pybind11-dev "
+                      "python3-dev python3-numpy (scripts/install-deps), or -DROUGHGAS_PYTHON_MODULE=OFF")
+endif()
 if(ROUGHGAS_PYTHON_MODULE)
   # The module is a shared object that links the static libraries.
   set(CMAKE_POSITION_INDEPENDENT_CODE ON)

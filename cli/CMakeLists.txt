@@ -4,3 +4,4 @@ target_compile_definitions(roughgas PRIVATE ROUGHGAS_SOURCE_DIR="${PROJECT_SOURC
                                             ROUGHGAS_PYTHON="${ROUGHGAS_PYTHON}")
 # The README promises the binary at build/roughgas.
 set_target_properties(roughgas PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
+install(TARGETS roughgas RUNTIME DESTINATION bin)

@@ -56,7 +56,8 @@ def fitted_scenario(fitted):
     return roughgas.Scenario.from_dict(tables, name="seed")
 
 
-# %% The figure: the data's two observed components (x and z) beside each fit's.
+# %% The figure: the data's observed components (the header's observed_axes, x and z) beside each fit's.
+axes = ["xyz".index(a) for a in header.get("observed_axes", "xyz")]
 fig, ax = plt.subplots(figsize=(5.5, 3.8))
 for name, colour in [("translational_energy", "C0"), ("rotational_energy", "C1")]:
     ax.errorbar(columns["time"], columns[name], yerr=columns[name + "_sigma"], fmt="o", ms=3, color=colour,
@@ -65,11 +66,11 @@ for (label, fitted), style in zip(fits.items(), ["--", "-"]):
     print(label)
     model = roughgas.run(fitted_scenario(fitted), model="theory")
     for name, colour in [("translational_energy", "C0"), ("rotational_energy", "C1")]:
-        observed = getattr(model, name + "_components")[:, [0, 2]].sum(axis=1)
+        observed = getattr(model, name + "_components")[:, axes].sum(axis=1)
         ax.plot(model.time, observed, style, color=colour, label=f"theory {label}, {name.split('_')[0]}")
 ax.set_yscale("log")
 ax.set_xlabel("t / s")
-ax.set_ylabel("energy per particle, x and z / J")
+ax.set_ylabel(f"energy per particle, {'+'.join(header.get('observed_axes', 'xyz'))} / J")
 ax.set_title("seed case (drop57): the fit from arrays")
 ax.legend(fontsize=7)
 fig.tight_layout()

@@ -6,6 +6,7 @@
 #include <fmt/ranges.h>
 #include <pybind11/stl.h>
 
+#include <algorithm>
 #include <nlohmann/json.hpp>
 #include <optional>
 
@@ -20,6 +21,7 @@
 #include "fit/observed.hpp"
 #include "fit/parameters.hpp"
 #include "fit/report.hpp"
+#include "lammps/run.hpp"
 #include "python/binding.hpp"
 
 namespace roughgas::python {
@@ -64,9 +66,12 @@ py::object ensemble(py::handle scenario_object, const std::string& model, std::o
   return ensemble_result(std::move(result));
 }
 
+// compare's models: by default the project's own, as `roughgas compare` without --models; LAMMPS's
+// lmp looked for before any model runs, where the lammps model is asked for.
 std::vector<Model> models_of(const std::optional<std::vector<std::string>>& names) {
   std::vector<Model> out;
-  for (const std::string& name : names.value_or(model_names())) out.push_back(parse_model(name));
+  for (const std::string& name : names.value_or(own_model_names())) out.push_back(parse_model(name));
+  if (std::find(out.begin(), out.end(), Model::lammps) != out.end()) lammps::find_lmp();
   return out;
 }
 
@@ -88,9 +93,8 @@ py::object compare_models(py::handle scenario_object, const std::optional<std::v
 
 // `roughgas fit`'s options from Python's: the model, --fix KEY=VALUE (each value checked as the
 // CLI checks it), --free, --candidates, --max-effects.
-fit::FitOptions fit_options(const std::string& model, const std::map<std::string, double>& fix,
-                            const std::vector<std::string>& free, const std::vector<std::string>& candidates,
-                            int max_effects) {
+fit::FitOptions fit_options(const std::string& model, const py::dict& fix, const std::vector<std::string>& free,
+                            const std::vector<std::string>& candidates, int max_effects) {
   fit::FitOptions options;
   if (model != kAutoModel) options.model = parse_model(model);
   if (max_effects < 0 || max_effects > 6)
@@ -104,7 +108,12 @@ fit::FitOptions fit_options(const std::string& model, const std::map<std::string
           fmt::format("candidates: '{}' is not an effect of the library; allowed: {}", c, fmt::join(names, ", ")));
     }
   options.candidates = candidates;
-  for (const auto& [key, value] : fix) {
+  for (const auto& [key_object, value_object] : fix) {
+    const std::string key = py::str(key_object);
+    if (!py::isinstance<py::float_>(value_object) && !py::isinstance<py::int_>(value_object))
+      throw InputError(fmt::format("--fix {}={}: '{}' is not a number", key, std::string(py::str(value_object)),
+                                   std::string(py::str(value_object))));
+    const double value = value_object.cast<double>();
     check_fit_value(key, value);
     options.fixed[key] = value;
   }
@@ -113,7 +122,7 @@ fit::FitOptions fit_options(const std::string& model, const std::map<std::string
 }
 
 py::object fit_data(py::handle data, py::handle header, py::handle config, py::handle set, const std::string& model,
-                    const std::map<std::string, double>& fix, const std::vector<std::string>& free,
+                    const py::dict& fix, const std::vector<std::string>& free,
                     const std::vector<std::string>& candidates, int max_effects) {
   const compare::MeasuredData rows = measured_data(data, header);
   std::optional<Scenario> scenario_config;
@@ -127,13 +136,41 @@ py::object fit_data(py::handle data, py::handle header, py::handle config, py::h
   return to_python(fit::diagnosis_json(d));
 }
 
+// The standard errors `roughgas ensemble` writes beside each observable's mean, and its count of realizations.
+void add_ensemble_errors(py::object& out, const std::string& path) {
+  py::dict errors;
+  for (const char* name : {"translational_energy", "rotational_energy", "translational_energy_components",
+                           "rotational_energy_components", "collisions_particle", "collisions_wall", "sonine_a20",
+                           "sonine_a02", "sonine_a11", "drive_work", "dissipated_energy"}) {
+    const std::string dataset = fmt::format("/observables/{}/standard_error", name);
+    if (!h5md::has_object(path, dataset)) continue;
+    std::vector<std::size_t> dims;
+    std::vector<double> values = h5md::read_double_dataset(path, dataset, &dims);
+    std::vector<py::ssize_t> shape(dims.begin(), dims.end());
+    errors[name] = owning_array(std::move(values), shape);
+  }
+  int realizations = 0;
+  while (h5md::has_object(path, fmt::format("/realizations/{}", realizations))) ++realizations;
+  out.attr("standard_error") = errors;
+  out.attr("realizations") = realizations;
+}
+
+// A file of `roughgas run` (one realization's series) or of `roughgas ensemble` (the means in the
+// series' fields, with standard_error and realizations); other HDF5 files are refused by name.
 py::object read(py::handle path_object) {
   const std::string path = py::str(py::module_::import("os").attr("fspath")(path_object));
+  if (!h5md::has_object(path, "/observables/translational_energy") || !h5md::has_object(path, "/parameters"))
+    throw InputError(
+        fmt::format("HDF5 file '{}': no /observables/translational_energy and /parameters; read() "
+                    "reads the files of `roughgas run` and `roughgas ensemble` (compare's results.h5: "
+                    "docs/user/outputs.md, with h5py)",
+                    path));
   Series series = read_series(path);
   py::object scenario = make_scenario(h5md::read_string_attribute(path, "/parameters", "scenario_toml"), path);
   py::object out = series_result(std::move(series), scenario_of(scenario));
   out.attr("model") = h5md::read_string_attribute(path, "/parameters", "model");
   out.attr("scenario") = scenario;
+  if (h5md::has_object(path, "/realizations")) add_ensemble_errors(out, path);
   return out;
 }
 
@@ -150,7 +187,8 @@ PYBIND11_MODULE(roughgas, m) {
   py::register_exception<roughgas::WatchdogAlarm>(m, "WatchdogAlarm", PyExc_RuntimeError);
   rp::bind_scenario(m);
   m.def(
-      "models", [] { return roughgas::model_names(); }, "The models' names, in the order compare runs them.");
+      "models", [] { return roughgas::model_names(); },
+      "Every model's name; compare runs the project's own (all but lammps) unless told which.");
   m.def("run", &rp::run, py::arg("scenario"), py::kw_only(), py::arg("model") = "edmd", py::arg("realization") = 0,
         "One realization of a scenario through one model (as `roughgas run`): NumPy arrays.");
   m.def("ensemble", &rp::ensemble, py::arg("scenario"), py::arg("model") = "edmd", py::kw_only(),
@@ -163,9 +201,11 @@ PYBIND11_MODULE(roughgas, m) {
         "summary.json's content.");
   m.def("fit", &rp::fit_data, py::arg("data"), py::kw_only(), py::arg("header") = py::none(),
         py::arg("config") = py::none(), py::arg("set") = py::none(), py::arg("model") = rp::kAutoModel,
-        py::arg("fix") = std::map<std::string, double>{}, py::arg("free") = std::vector<std::string>{},
+        py::arg("fix") = py::dict(), py::arg("free") = std::vector<std::string>{},
         py::arg("candidates") = std::vector<std::string>{}, py::arg("max_effects") = 2,
         "Fits a model to measured data and diagnoses the missing effect (as `roughgas fit`): "
         "diagnosis.json's content.");
-  m.def("read", &rp::read, py::arg("path"), "The series of an H5MD file `roughgas run` wrote, as run() returns it.");
+  m.def("read", &rp::read, py::arg("path"),
+        "The series of an H5MD file `roughgas run` wrote, as run() returns it; of a file of `roughgas ensemble`, "
+        "the means, with standard_error and realizations.");
 }

@@ -146,6 +146,11 @@ if(ROUGHGAS_PYTHON_MODULE)
                                                     ${PROJECT_BINARY_DIR}/examples)
     set_tests_properties(python.example.${example} PROPERTIES ENVIRONMENT "${python_env}" TIMEOUT 300)
   endforeach()
+  # `cmake --install` into a prefix, and the module imported from there.
+  add_test(NAME python.install
+           COMMAND ${CMAKE_COMMAND} -DBUILD=${PROJECT_BINARY_DIR} -DPREFIX=${CMAKE_CURRENT_BINARY_DIR}/python_install
+                   -DPYTHON=${ROUGHGAS_PYTHON} -DMODULE_DIR=${ROUGHGAS_PYTHON_INSTALL_DIR} -DSOURCE=${PROJECT_SOURCE_DIR}
+                   -P ${CMAKE_CURRENT_SOURCE_DIR}/python/python_install.cmake)
 endif()
 
 # The LAMMPS export without LAMMPS: the Tsuji calibration, the moduli, the data file, the jitter's

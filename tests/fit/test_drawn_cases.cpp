@@ -205,13 +205,13 @@ struct TwinLaw {
 
 // The change an effect makes to the observables that its effect-free twin cannot mimic: the
 // twin's e, tangential law and initial energies fitted to the effect's curves (Gauss-Newton by
-// finite differences, four steps from the true values and, where that leaves more than 1, from
-// more elastic and smoother spheres, each step halved until it helps), and the remaining difference r, in
-// units of the data's sigma; sqrt(mean r^2) over the points after t = 0. A rolling resistance that looks like a smaller
-// beta, a viscoelastic sphere's mean restitution: what the baseline fit absorbs does not count. Every ensemble has 8
-// times the data's realizations, from the same seeds (other than the data's); their noise (the squared standard errors
-// of the two that make r) is taken out.
-double twin_change(const DrawnCase& c, const std::vector<std::string>& effect) {
+// finite differences, four steps from the true values and, where that leaves more than 1 and reads above the threshold,
+// from more elastic and smoother spheres, each step halved until it helps), and the remaining difference r, in units of
+// the data's sigma; sqrt(mean r^2) over the points after t = 0. A rolling resistance that looks like a smaller beta, a
+// viscoelastic sphere's mean restitution: what the baseline fit absorbs does not count. Every ensemble has 8 times the
+// data's realizations, from the same seeds (other than the data's); their noise (the squared standard errors of the two
+// that make r) is taken out.
+double twin_change(const DrawnCase& c, const std::vector<std::string>& effect, double threshold) {
   const int big = 8 * c.data_realizations;
   const std::vector<std::string> base = joined(c.truth, {fmt::format("initial.seed={}", c.seed % 1000000007 + 1)});
   const MeasuredData data = ensemble(joined(base, effect), c.data_realizations, 0.01, c.observed_axes);
@@ -259,8 +259,9 @@ double twin_change(const DrawnCase& c, const std::vector<std::string>& effect) {
   // From the true law, and from more elastic and smoother spheres where that is far from mimicked
   // (walls of their own at e_w = 0.966 and mu_w = 0.058 beside spheres of 0.84 and 0.46: 4.27 from
   // the true law, stuck at e = 0.93 and mu = 0.19, where the fit's own baseline reached chi2/dof 1.23).
+  // A second start can only lower the change, so it is spent only where the first reads above the threshold.
   double best = descend(law);
-  if (best > 1.0) {
+  if (best > 1.0 && std::sqrt(best) >= threshold) {
     TwinLaw other = law;
     other.p[0] = 0.95;
     other.p[1] = c.law.walton ? 0.15 : std::clamp(c.law.beta - 0.3, -1.0, 1.0);
@@ -294,7 +295,7 @@ DrawnCase draw_case(std::uint64_t seed, int count) {
       for (int attempt = 0; attempt < 6 && !reached; ++attempt) {
         const double s = std::pow(4.0, std::uniform_real_distribution<double>(0.0, 1.0)(rng));
         const std::vector<std::string> settings = h.settings(s, c.law);
-        const double change = twin_change(c, settings);
+        const double change = twin_change(c, settings, h.threshold);
         if (std::getenv("ROUGHGAS_HIDDEN_PROGRESS"))
           std::fprintf(stderr, "  %s at %s: twin change %.2f (threshold %.1f)\n", h.effect.c_str(),
                        fmt::format("{}", fmt::join(settings, " ")).c_str(), change, h.threshold);

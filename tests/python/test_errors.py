@@ -5,7 +5,7 @@ import numpy as np
 import pytest
 
 import roughgas
-from conftest import DROP57, DROP57_DATA, cli_error
+from conftest import DROP57, DROP57_DATA, SOURCE, cli_error
 
 
 def message(call):
@@ -85,3 +85,26 @@ def test_a_missing_header_key_is_named():
 def test_an_unknown_model_lists_the_models():
     got = message(lambda: roughgas.run(roughgas.Scenario.load(DROP57), model="md"))
     assert "md" in got and all(m in got for m in roughgas.models())
+
+
+def test_a_dict_is_named_as_the_source():
+    got = message(lambda: roughgas.Scenario.from_dict({"particles": {"count": 57}}))
+    assert got.startswith("<dict>: missing required key 'box.size'"), got
+
+
+@pytest.mark.parametrize("value", ["x", 2])
+def test_fixed_values_are_refused_with_the_clis_message(value):
+    expected = cli_error("fit", "--data", DROP57_DATA, "--fix", f"contact.normal_restitution={value}")
+    got = message(lambda: roughgas.fit(DROP57_DATA, model="theory", fix={"contact.normal_restitution": value}))
+    assert got == expected
+
+
+def test_a_watchdogs_stop_is_a_watchdog_alarm():
+    # parabolic120 with the design speed of its fastest sphere at the start: the drive heats the
+    # spheres to impacts the DEM's time step was not designed for (as cli.reliability).
+    s = roughgas.Scenario.load(str(SOURCE / "data" / "scenarios" / "parabolic120.toml"),
+                               set={"dem.max_impact_speed": 0.07, "run.duration": 1.0, "compare.steady_start": 0.5,
+                                    "compare.interval_window": [0.2, 0.8]})
+    with pytest.raises(roughgas.WatchdogAlarm, match="overlapped") as e:
+        roughgas.run(s, model="dem")
+    assert isinstance(e.value, RuntimeError)

@@ -47,3 +47,38 @@ def test_compare_is_the_clis(tmp_path):
     s = roughgas.Scenario.load(DROP57, set=SHORT)
     assert roughgas.compare(s, models=["theory"]) == expected
     assert roughgas.compare(s, models=["theory"], data=s.data.file) == expected
+
+
+def test_fit_with_a_freed_parameter_is_the_clis(tmp_path):
+    cli("fit", "-q", "--data", DROP57_DATA, "--free", "contact.tangential_restitution", "--model", "theory",
+        "--candidates", "rolling_resistance", "--max-effects", 1, "-o", tmp_path)
+    expected = json.loads((tmp_path / "diagnosis.json").read_text())
+    got = roughgas.fit(DROP57_DATA, free=["contact.tangential_restitution"], **FIT)
+    assert got == expected
+    assert "contact.tangential_restitution" in got["baseline"]["fitted"]
+
+
+def test_compare_by_default_runs_the_clis_models(tmp_path):
+    # The project's own models, as `roughgas compare` without --models: not LAMMPS.
+    cli("compare", "-q", DROP57, *set_args(SHORT), "-o", tmp_path)
+    expected = json.loads((tmp_path / "summary.json").read_text())
+    got = roughgas.compare(roughgas.Scenario.load(DROP57, set=SHORT))
+    assert without_timings(got) == without_timings(expected)
+    assert set(got["scenarios"]["drop57"]["models"]) == {"edmd", "dem", "theory"}
+
+
+def without_timings(summary):
+    """summary.json less the wall-clock seconds, which differ from run to run."""
+    if isinstance(summary, dict):
+        return {k: without_timings(v) for k, v in summary.items() if k != "wall_seconds"}
+    if isinstance(summary, list):
+        return [without_timings(v) for v in summary]
+    return summary
+
+
+def test_compare_of_arrays_is_the_clis(tmp_path):
+    cli("compare", "-q", DROP57, "--models", "theory", *set_args(SHORT), "-o", tmp_path)
+    expected = json.loads((tmp_path / "summary.json").read_text())
+    expected["scenarios"]["drop57"]["data"]["file"] = "<arrays>"  # the data's name, as in the messages
+    s = roughgas.Scenario.load(DROP57, set=SHORT)
+    assert roughgas.compare(s, models=["theory"], data=seed_columns(), header=seed_header()) == expected

@@ -33,11 +33,17 @@ def assert_equals_file(result, path):
             else:
                 assert getattr(result, name).size == 0, name
         if result.histograms is not None:
-            assert same_bits(result.histograms.velocity_density, obs["velocity_histogram/value"][()])
-            assert same_bits(result.histograms.bin_edges, obs["velocity_histogram/bin_edges"][()])
+            for name in ["velocity", "angular_velocity"]:
+                group = obs[name + "_histogram"]
+                assert same_bits(getattr(result.histograms, name + "_density"), group["value"][()]), name
+                assert same_bits(result.histograms.bin_edges, group["bin_edges"][()]), name
+                assert same_bits(result.histograms.time, group["time"][()]), name
         if result.snapshots is not None:
             for name in ["position", "velocity", "angular_velocity"]:
-                assert same_bits(getattr(result.snapshots, name), f["particles/all/" + name + "/value"][()]), name
+                group = f["particles/all/" + name]
+                assert same_bits(getattr(result.snapshots, name), group["value"][()]), name
+                assert same_bits(result.snapshots.time, group["time"][()]), name
+                assert same_bits(result.snapshots.step, group["step"][()]), name
         assert (result.collisions is not None) == ("collisions" in f)
         if result.collisions is not None:
             for name in ["time", "first", "second"]:
@@ -60,7 +66,38 @@ def test_run_equals_the_clis_file(tmp_path, model, overrides):
     assert roughgas.read(out).model == model
     if model != "theory":
         assert result.snapshots.position.shape == (2, settings.get("particles.count", 57), 3)
-        assert result.collision_intervals.size > 0
+        assert same_bits(result.collision_intervals, intervals_of_the_log(roughgas.read(out).collisions))
+
+
+def intervals_of_the_log(log):
+    """Each particle's times between its consecutive collisions (a wall's too), in the log's order."""
+    last, out = {}, []
+    for t, first, second in zip(log.time, log.first, log.second):
+        for p in (first, second) if second >= 0 else (first,):
+            if p in last:
+                out.append(t - last[p])
+            last[p] = t
+    return np.array(out)
+
+
+def test_read_gives_an_ensemble_files_means_and_standard_errors(tmp_path):
+    out = tmp_path / "ensemble.h5"
+    cli("ensemble", "-q", "--model", "edmd", "--realizations", 3, DROP57, *set_args(SHORT), "-o", out)
+    s = roughgas.Scenario.load(DROP57, set=SHORT)
+    ens, f = roughgas.ensemble(s, "edmd", realizations=3), roughgas.read(out)
+    assert f.realizations == 3 and f.model == "edmd"
+    assert same_bits(f.time, ens.time)
+    for name in ["translational_energy", "rotational_energy", "collisions_particle", "collisions_wall"]:
+        assert same_bits(getattr(f, name), ens.mean[name]), name
+        assert same_bits(f.standard_error[name], ens.standard_error[name]), name
+    assert same_bits(f.translational_energy_components[:, 0], ens.mean["translational_energy_x"])
+    assert f.standard_error["rotational_energy_components"].shape == (20, 3)
+
+
+def test_read_names_what_it_reads(tmp_path):
+    cli("compare", "-q", DROP57, "--models", "theory", *set_args(SHORT), "-o", tmp_path)
+    with pytest.raises(roughgas.InputError, match="reads the files of `roughgas run` and `roughgas ensemble`"):
+        roughgas.read(tmp_path / "results.h5")
 
 
 def test_arrays_own_the_library_memory():
