@@ -12,6 +12,7 @@
 #include <optional>
 #include <cstdio>
 #include <filesystem>
+#include <new>
 #include <limits>
 #include <string>
 #include <vector>
@@ -142,7 +143,8 @@ int stopped_run(const RunOptions& o, const std::string& out, const roughgas::Ser
   fmt::print(stderr, "roughgas: stopped by {} after the sample at t = {} s: wrote {} with the samples so far\n",
              signal == SIGINT ? "SIGINT" : "SIGTERM", reached, out);
   if (!o.checkpoint.path.empty())
-    fmt::print(stderr, "roughgas: continue with the same command and --resume {} (a new --checkpoint path)\n",
+    fmt::print(stderr,
+               "roughgas: continue with the same command and --resume {} (the checkpoint may stay the same path)\n",
                o.checkpoint.path);
   return 128 + signal;
 }
@@ -693,6 +695,17 @@ int main(int argc, char** argv) {
     }
     std::fprintf(stderr, "roughgas: error: %s\n", e.what());
     return 2;
+  } catch (const std::filesystem::filesystem_error& e) {  // a folder that cannot be made, a permission, a full disk
+    std::fprintf(stderr, "roughgas: error: %s\n", e.what());
+    return 2;
+  } catch (const std::bad_alloc&) {
+    std::fprintf(stderr,
+                 "roughgas: error: out of memory: the run's outputs (run.samples, output.snapshots times "
+                 "particles.count, output.collision_log) or realizations do not fit; ask for fewer\n");
+    return 2;
+  } catch (const std::exception& e) {  // not the input's fault: a defect to report
+    std::fprintf(stderr, "roughgas: internal error: %s\n", e.what());
+    return 1;
   }
   return 0;
 }

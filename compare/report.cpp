@@ -383,9 +383,7 @@ void write_report(const std::vector<ScenarioComparison>& comparisons, const std:
 
   // Plots from results.h5 and summary.json (matplotlib, Agg backend).
   const fs::path script = fs::path(ROUGHGAS_SOURCE_DIR) / "compare" / "plots.py";
-  const std::string command = fmt::format("'{}' '{}' '{}'", python, script.string(), dir.string());
-  if (std::system(command.c_str()) != 0)
-    throw InputError(fmt::format("plotting failed: {} (needs Debian's python3-matplotlib and python3-h5py)", command));
+  run_plot_script(python, script.string(), dir.string());
 
   std::ostringstream md, html;
   md << "# roughgas model comparison\n\n";

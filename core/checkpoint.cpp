@@ -1,6 +1,7 @@
 #include "core/checkpoint.hpp"
 
 #include <cmath>
+#include <cstdio>
 
 #include "core/observables.hpp"
 
@@ -33,6 +34,11 @@ std::vector<Eigen::Vector3d> CheckpointReader::vectors(const std::string& name, 
 
 std::string CheckpointReader::string_attribute(const std::string& name) const {
   return h5md::read_string_attribute(file_, group_, name);
+}
+
+void CheckpointWriter::warn_not_written(const std::string& reason) const {
+  std::fprintf(stderr, "roughgas: warning: checkpoint not written (%s); the run goes on, the last checkpoint is kept\n",
+               reason.c_str());
 }
 
 }  // namespace roughgas

@@ -87,18 +87,25 @@ class CheckpointWriter {
     if (std::chrono::duration<double>(now - last_).count() < options_.interval) return;
     write(simulation, recorder, scenario);
   }
-  // Now, whatever the clock says (a run asked to stop); nothing without a checkpoint path.
+  // Now, whatever the clock says (a run asked to stop); nothing without a checkpoint path. A
+  // checkpoint that cannot be written (a full disk) does not end the run: the previous one stays as
+  // it was (core/files.hpp write_file), a warning says why, and the next is tried an interval later.
   template <class Simulation>
   void write(const Simulation& simulation, const Recorder& recorder, const Scenario& scenario) {
     if (options_.path.empty()) return;
-    h5md::Writer out(options_.path);
-    write_series(out, recorder.series(), scenario);
-    simulation.write_checkpoint(out);
-    out.commit();
+    try {
+      h5md::Writer out(options_.path);
+      write_series(out, recorder.series(), scenario);
+      simulation.write_checkpoint(out);
+      out.commit();
+    } catch (const InputError& e) {
+      warn_not_written(e.what());
+    }
     last_ = std::chrono::steady_clock::now();
   }
 
  private:
+  void warn_not_written(const std::string& reason) const;
   const CheckpointOptions& options_;
   std::chrono::steady_clock::time_point last_;
 };

@@ -2,6 +2,8 @@
 
 #include <fmt/format.h>
 #include <signal.h>
+#include <spawn.h>
+#include <sys/wait.h>
 #include <unistd.h>
 
 #include <cerrno>
@@ -130,6 +132,7 @@ void remove_stale_partials(const std::string& path) {
 
 void write_file(const std::string& path, const std::string& bytes) {
   if (!ensemble::writes_outputs()) return;  // another MPI rank: rank 0 writes the same bytes
+  remove_stale_partials(path);              // a killed writer's litter beside it
   const std::string temp = temporary_path(path);
   const auto fail = [&](const std::string& reason) {
     std::remove(temp.c_str());
@@ -144,6 +147,26 @@ void write_file(const std::string& path, const std::string& bytes) {
   }
   if (std::rename(temp.c_str(), path.c_str()) != 0)
     fail(fmt::format("cannot rename '{}' onto it: {}", temp, std::strerror(errno)));
+}
+
+void run_plot_script(const std::string& python, const std::string& script, const std::string& folder) {
+  std::vector<std::string> words = {python, script, folder};
+  std::vector<char*> argv;
+  for (std::string& w : words) argv.push_back(w.data());
+  argv.push_back(nullptr);
+  const std::string command = fmt::format("{} {} {}", python, script, folder);
+  const auto failed = [&](const std::string& why) {
+    return InputError(
+        fmt::format("plotting failed: {}: {} (needs Debian's python3-matplotlib and python3-h5py)", command, why));
+  };
+  pid_t pid = 0;
+  if (const int e = posix_spawnp(&pid, python.c_str(), nullptr, nullptr, argv.data(), environ); e != 0)
+    throw failed(fmt::format("cannot start {}: {}", python, std::strerror(e)));
+  int status = 0;
+  while (waitpid(pid, &status, 0) < 0)
+    if (errno != EINTR) throw failed(std::strerror(errno));
+  if (WIFSIGNALED(status)) throw failed(fmt::format("killed by signal {}", WTERMSIG(status)));
+  if (WEXITSTATUS(status) != 0) throw failed(fmt::format("exit status {}", WEXITSTATUS(status)));
 }
 
 }  // namespace roughgas

@@ -35,9 +35,15 @@ std::string temporary_path(const std::string& path);
 // beside `path` (a killed run's litter); those of live processes stay.
 void remove_stale_partials(const std::string& path);
 
-// Writes `bytes` (a text, an HDF5 image) to `path` through its temporary file; on any error the
+// Writes `bytes` (a text, an HDF5 image) to `path` through its temporary file, first removing the
+// temporary files dead processes left beside it (remove_stale_partials); on any error the
 // temporary file is removed, `path` is left as it was and InputError gives the reason. Under MPI
 // only rank 0 writes (core/ensemble.hpp); on the other ranks it does nothing.
 void write_file(const std::string& path, const std::string& bytes);
+
+// Runs a report's plotting script as `python script folder`, without a shell (no character of the
+// paths is interpreted), and waits for it. Throws InputError naming the command and the Debian
+// packages the scripts need where it cannot start or exits with a failure.
+void run_plot_script(const std::string& python, const std::string& script, const std::string& folder);
 
 }  // namespace roughgas

@@ -162,6 +162,14 @@ Scenario parse_scenario(const std::string& toml_text, const std::string& source_
                     "particles.diameter = {} m in box.size = {} m is too high: allowed < {}",
                     phi, s.particles.count, fmt_number(d), render_vector(s.box.size), fmt_number(kMaxPackingFraction)));
 
+  // Snapshots are kept in memory to the end of a run (at most one per sample).
+  if (const double values = 9.0 * std::min(s.output.snapshots, s.run.samples) * s.particles.count;
+      values > kMaxSnapshotValues)
+    ctx.fail("output.snapshots", top.sub("output").get("snapshots"),
+             fmt::format("output.snapshots = {} of particles.count = {} spheres (run.samples = {}) hold {:.3g} "
+                         "numbers: allowed at most {:.3g} (2 GB); ask for fewer snapshots",
+                         s.output.snapshots, s.particles.count, s.run.samples, values, kMaxSnapshotValues));
+
   s.resolved_toml = resolve(std::move(root), s);
   return s;
 }

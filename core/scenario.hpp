@@ -83,7 +83,9 @@ struct InitialSpec {
 // The largest schedules a scenario may ask for. A sample of drop57 takes about 300 bytes of H5MD
 // and of memory per realization, so 10^6 samples stay below 300 MB; the ensembles of compare and
 // fit hold every realization's series; a histogram is written at each of output.histogram_times.
+// The snapshots hold 9 numbers per sphere each (position, velocity, spin): at most 2.5e8, 2 GB.
 inline constexpr int kMaxSamples = 1'000'000;
+inline constexpr double kMaxSnapshotValues = 2.5e8;
 inline constexpr int kMaxRealizations = 100'000;
 inline constexpr int kMaxHistogramBins = 100'000;
 

@@ -328,8 +328,7 @@ void write_diagnosis(const Diagnosis& d, const MeasuredData& data, const std::st
   write_file((fs::path(directory) / "diagnosis.json").string(), diagnosis_json(d).dump(2) + "\n");
   write_file((fs::path(directory) / "curves.json").string(), curves_json(d, data).dump() + "\n");
   const std::string script = (fs::path(ROUGHGAS_SOURCE_DIR) / "fit" / "fit_plots.py").string();
-  const std::string command = fmt::format("'{}' '{}' '{}'", python, script, directory);
-  if (std::system(command.c_str()) != 0) throw InputError(fmt::format("plotting failed: {}", command));
+  run_plot_script(python, script, directory);
   write_file((fs::path(directory) / "report.md").string(), report_markdown(d, data));
 }
 

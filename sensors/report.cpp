@@ -4,7 +4,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <cstdlib>
 #include <filesystem>
 #include <nlohmann/json.hpp>
 #include <numeric>
@@ -140,16 +139,6 @@ nlohmann::json summary_json(const std::vector<LogAnalysis>& all, const DetectorO
             {"omega_change", statistics(spin.change)}}}};
 }
 
-void check_output_directory(const std::vector<std::string>& logs, const std::string& directory) {
-  std::error_code ec;
-  for (const auto& f : logs)
-    if (fs::equivalent(f, directory, ec))
-      throw InputError(fmt::format("sensors: -o {} is the input log '{}': allowed a directory", directory, f));
-  if (fs::exists(directory) && !fs::is_directory(directory))
-    throw InputError(
-        fmt::format("sensors: -o {} is an existing file: allowed a directory (made if missing)", directory));
-}
-
 }  // namespace
 
 LogAnalysis analyze(const std::string& file, const SensorLog& log, const DetectorOptions& options) {
@@ -159,7 +148,9 @@ LogAnalysis analyze(const std::string& file, const SensorLog& log, const Detecto
 
 void write_sensor_report(const std::vector<std::string>& logs, const DetectorOptions& options,
                          const std::string& directory, const std::string& python) {
-  check_output_directory(logs, directory);
+  std::vector<InputPath> inputs;
+  for (const auto& f : logs) inputs.push_back({"the input log", f});
+  check_output("-o", directory, OutputKind::directory, inputs);
   std::vector<LogAnalysis> all;
   for (const auto& f : logs) {
     all.push_back(analyze(f, read_sensor_log(f), options));
@@ -177,9 +168,7 @@ void write_sensor_report(const std::vector<std::string>& logs, const DetectorOpt
   write_file((dir / "survival.csv").string(), survival_csv(pooled_intervals(all)));
   write_file((dir / "summary.json").string(), summary_json(all, options).dump(2) + "\n");
   const fs::path script = fs::path(ROUGHGAS_SOURCE_DIR) / "sensors" / "sensor_plots.py";
-  const std::string command = fmt::format("'{}' '{}' '{}'", python, script.string(), dir.string());
-  if (std::system(command.c_str()) != 0)
-    throw InputError(fmt::format("plotting failed: {} (needs Debian's python3-matplotlib and python3-h5py)", command));
+  run_plot_script(python, script.string(), dir.string());
 }
 
 }  // namespace roughgas::sensors

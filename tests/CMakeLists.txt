@@ -131,7 +131,10 @@ add_test(NAME cli.ensemble
 # The reliability probes (docs/dev/reliability.md): outputs, full disks, bad data and nonsense refused.
 add_test(NAME cli.reliability
          COMMAND ${CMAKE_COMMAND} -DROUGHGAS=$<TARGET_FILE:roughgas> -DSOURCE=${PROJECT_SOURCE_DIR}
-                 -DWORK=${CMAKE_CURRENT_BINARY_DIR}/cli_reliability -P ${CMAKE_CURRENT_SOURCE_DIR}/cli/cli_reliability.cmake)
+                 -DWORK=${CMAKE_CURRENT_BINARY_DIR}/cli_reliability -DPYTHON=${ROUGHGAS_PYTHON}
+                 -P ${CMAKE_CURRENT_SOURCE_DIR}/cli/cli_reliability.cmake)
+# An e = 0 or signal regression there would otherwise hang until ctest's default of 1500 s.
+set_tests_properties(cli.reliability PROPERTIES TIMEOUT 300)
 
 # The Python module (python/, docs/user/python.md): its tests with Debian's pytest against the CLI,
 # and the examples, which write their figures into build/examples/.

@@ -91,11 +91,17 @@ endif()
 # Long data: a fit averages 10^4 rows in 200 bins (its noise model grows as rows^2).
 run_ok("synthesize 10^4 rows" synthesize -q --model edmd --realizations 2 ${scenario} -o ${WORK}/rows.csv
        --set run.samples=10000 --set output.histogram_times=[])
+# Its output folder's name holds a quote and a shell command: the plots are drawn all the same, and
+# nothing of the name runs (the plotting script starts without a shell).
+set(odd_folder "${WORK}/fit rows' $(touch ${WORK}/injected) '")
 run_ok("fit 10^4 rows" fit --data ${WORK}/rows.csv --config ${scenario} --model theory --max-effects 0
-       -o ${WORK}/fit_rows)
+       -o ${odd_folder})
 string(FIND "${stdout}" "10000 rows averaged in 200 bins for the fit" pos)
-if(pos EQUAL -1 OR NOT EXISTS ${WORK}/fit_rows/diagnosis.json)
+if(pos EQUAL -1 OR NOT EXISTS ${odd_folder}/diagnosis.json)
   message(FATAL_ERROR "fit of 10^4 rows did not bin them:\n${stdout}")
+endif()
+if(NOT EXISTS ${odd_folder}/fit.png OR EXISTS ${WORK}/injected)
+  message(FATAL_ERROR "an output folder's odd name: plots missing, or a command of the name ran")
 endif()
 
 # Signals: SIGINT and SIGTERM stop a run at its next slice, keep the samples so far (and the
@@ -121,6 +127,40 @@ foreach(signal INT TERM)
     message(FATAL_ERROR "SIG${signal}: the message does not say how to resume:\n${err}")
   endif()
 endforeach()
+# The EDMD stopped by SIGTERM in an elastic, smooth drop57 (its collision rate does not decay): the
+# samples kept are those of an uninterrupted run up to the stop, and a run resumed from the stop's
+# checkpoint ends with the uninterrupted run's file, bit for bit.
+set(elastic --set run.duration=12000 --set output.histogram_times=[] --set contact.normal_restitution=1
+            --set wall.normal_restitution=1 "--set=contact.tangential=\"constant\"" --set contact.tangential_restitution=-1
+            "--set=wall.tangential=\"constant\"" --set wall.tangential_restitution=-1)
+file(REMOVE ${WORK}/edmd_stopped.h5 ${WORK}/edmd_checkpoint.h5)
+execute_process(COMMAND ${TIMEOUT} --preserve-status -s TERM 1 ${ROUGHGAS} run -q --model edmd ${scenario}
+                        -o ${WORK}/edmd_stopped.h5 --checkpoint ${WORK}/edmd_checkpoint.h5 ${elastic}
+                RESULT_VARIABLE rc ERROR_VARIABLE err)
+if(NOT rc EQUAL 143 OR NOT EXISTS ${WORK}/edmd_stopped.h5 OR NOT EXISTS ${WORK}/edmd_checkpoint.h5)
+  message(FATAL_ERROR "EDMD SIGTERM: expected status 143, the samples and the checkpoint, got ${rc}:\n${err}")
+endif()
+run_ok("the stopped EDMD run resumed" run -q --model edmd ${scenario} -o ${WORK}/edmd_resumed.h5
+       --resume ${WORK}/edmd_checkpoint.h5 ${elastic})
+run_ok("the EDMD run uninterrupted" run -q --model edmd ${scenario} -o ${WORK}/edmd_whole.h5 ${elastic})
+set(same_samples [=[
+import sys, h5py
+def observables(path):
+    with h5py.File(path) as f:
+        out = {}
+        f["observables"].visititems(lambda name, o: out.update({name: o[()].tobytes()}) if isinstance(o, h5py.Dataset) else None)
+        return out
+stopped, resumed, whole = (observables(p) for p in sys.argv[1:4])
+assert resumed == whole, "the resumed run's observables differ from the uninterrupted run's"
+n = len(stopped["translational_energy/time"]) // 8
+assert 1 < n < len(whole["translational_energy/time"]) // 8, n
+for name, value in stopped.items():
+    assert whole[name].startswith(value), f"the stopped run's {name} is not the uninterrupted run's start"
+print(n, "samples kept")
+]=])
+run_command_ok("the stopped, resumed and uninterrupted EDMD runs" ${PYTHON} -c "${same_samples}"
+               ${WORK}/edmd_stopped.h5 ${WORK}/edmd_resumed.h5 ${WORK}/edmd_whole.h5)
+
 execute_process(COMMAND ${TIMEOUT} --preserve-status -s INT 1 ${ROUGHGAS} compare ${scenario} --models dem -q
                         -o ${WORK}/stopped_compare --set run.duration=200 --set output.histogram_times=[]
                 RESULT_VARIABLE rc ERROR_VARIABLE err)

@@ -100,6 +100,16 @@ TEST(RemoveStalePartials, RemovesThoseOfDeadProcessesOnly) {
   EXPECT_TRUE(fs::exists(other));  // beside another output
 }
 
+// A report's files (diagnosis.json, summary.json, ...) clear the litter of a killed writer as they are written.
+TEST(WriteFile, RemovesTheTemporaryFilesDeadProcessesLeftBesideIt) {
+  const std::string out = fresh("diagnosis.json");
+  const std::string dead = out + ".partial-" + std::to_string(dead_pid());
+  std::ofstream(dead) << "x";
+  write_file(out, "{}");
+  EXPECT_FALSE(fs::exists(dead));
+  EXPECT_EQ(read(out), "{}");
+}
+
 TEST(WriteFile, FailureKeepsThePreviousFileAndLeavesNoTemporary) {
   const std::string out = fresh("full.txt");
   write_file(out, "previous");

@@ -290,6 +290,11 @@ TEST(Scenario, SizesAndDurationHaveStatedBounds) {
                   "output.histogram_bins = 100001 is out of range: allowed [1, 100000]");
   EXPECT_CONTAINS(error_of(minimal_with_line(14, "duration = inf")),
                   "test.toml:14: run.duration = inf is out of range: allowed > 0 and finite");
+  // 9 numbers per sphere and snapshot: 57 spheres at 10^6 snapshots are 5.13e8, 400000 are 2.05e8.
+  EXPECT_CONTAINS(error_of(kMinimal + "samples = 1000000\n[output]\nsnapshots = 1000000\n"),
+                  "test.toml:17: output.snapshots = 1000000 of particles.count = 57 spheres (run.samples = 1000000) "
+                  "hold 5.13e+08 numbers: allowed at most 2.5e+08 (2 GB)");
+  EXPECT_NO_THROW(parse_scenario(kMinimal + "samples = 1000000\n[output]\nsnapshots = 400000\n", "test.toml"));
 }
 
 TEST(Scenario, WrongTypeNamesFileLineKeyValueAndType) {

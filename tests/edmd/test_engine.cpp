@@ -211,6 +211,24 @@ TEST(Engine, ResumedRunIsIdenticalToAnUninterruptedOne) {
   EXPECT_THROW(edmd::run(s, 0, false, nullptr, resume), InputError);
 }
 
+// A checkpoint that cannot be written (here its folder is gone, as a full disk fails a write) does
+// not end the run: it runs to the end with the same samples, and a warning says why.
+TEST(Engine, ACheckpointThatCannotBeWrittenLeavesTheRunGoing) {
+  const Scenario s = scenario_from(periodic_gas(300, 0.1, 0.8, 0.3, 1.0, 0.3));
+  const Series uninterrupted = edmd::run(s, 0);
+  CheckpointOptions write;
+  write.path = ROUGHGAS_BINARY_DIR "/tests/no_such_folder/checkpoint.h5";
+  write.interval = 0.0;
+  write.work_per_slice = 2000;
+  ::testing::internal::CaptureStderr();
+  const Series with_failing_checkpoints = edmd::run(s, 0, false, nullptr, write);
+  const std::string warnings = ::testing::internal::GetCapturedStderr();
+  EXPECT_NE(warnings.find("roughgas: warning: checkpoint not written"), std::string::npos) << warnings;
+  EXPECT_NE(warnings.find("the run goes on"), std::string::npos) << warnings;
+  EXPECT_EQ(with_failing_checkpoints.translational_energy, uninterrupted.translational_energy);
+  EXPECT_EQ(with_failing_checkpoints.rotational_energy, uninterrupted.rotational_energy);
+}
+
 TEST(Engine, VelocityDependentRestitutionFollowsTheViscoelasticSeries) {
   // One head-on collision of two spheres: the restitution is eps(g) at the impact speed.
   Scenario s = scenario_from(periodic_gas(2, 0.001, 1.0, -1.0, 0.0, 1.0,

@@ -40,8 +40,9 @@ expect_status_2("no particle carries a sensor" run --model dem ${scenario} -o ${
                 --sensor-logs ${WORK}/elogs)
 expect_status_2("--sensor-format xml: allowed csv, h5" run --model dem ${scenario} -o ${WORK}/e.h5 -q
                 --sensor-logs ${WORK}/elogs --sensor-format xml ${box})
-expect_status_2("is the input log" sensors ${WORK}/logs/particle_2.csv -o ${WORK}/logs/particle_2.csv)
-expect_status_2("is an existing file" sensors ${WORK}/logs/particle_2.csv -o ${WORK}/box.h5)
+expect_status_2("-o ${WORK}/logs/particle_2.csv: a regular file, not a folder" sensors ${WORK}/logs/particle_2.csv
+                -o ${WORK}/logs/particle_2.csv)
+expect_status_2("-o ${WORK}/box.h5: a regular file, not a folder" sensors ${WORK}/logs/particle_2.csv -o ${WORK}/box.h5)
 file(WRITE ${WORK}/bad.csv "# particle: 1\n# mass: 0.02\n# diameter: 0.035\n# rate: 1600\n# units: s, m/s^2, rad/s\ntime,a_x,a_y,a_z,omega_x,omega_y,omega_z\n0.000625,0,0,x,0,0,0\n")
 expect_status_2("bad.csv:7: a_z = 'x'" sensors ${WORK}/bad.csv -o ${WORK}/bad_report)
 expect_status_2("--threshold -1: allowed > 0" sensors ${WORK}/logs/particle_2.csv -o ${WORK}/r2 --threshold -1)
