@@ -20,6 +20,7 @@
 #include "core/schema.hpp"
 #include "core/soft_tangential.hpp"
 #include "core/species.hpp"
+#include "core/stop.hpp"
 #include "kinetic_theory/homogeneous_cooling.hpp"
 #include "core/viscoelastic.hpp"
 
@@ -362,6 +363,8 @@ std::vector<std::string> ignored_keys(const Scenario& s) { return keys_unused_by
 Series run(const Scenario& s) { return run(s, sample_times(s.run)); }
 
 Series run(const Scenario& s, const std::vector<double>& times) {
+  // A fit integrates thousands of these: each looks for a signal first, so SIGINT ends it within one.
+  throw_if_stop_requested();
   const BoxModel model(s);
   // The initial state is at rest as a whole: no centre-of-mass flow.
   double y[7] = {

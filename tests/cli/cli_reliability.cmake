@@ -127,6 +127,15 @@ foreach(signal INT TERM)
     message(FATAL_ERROR "SIG${signal}: the message does not say how to resume:\n${err}")
   endif()
 endforeach()
+# A fit through the theory (about 10 s) stops at its next integration, a few ms after SIGINT at
+# 1 s; one that went on would be killed at 5 s.
+execute_process(COMMAND ${TIMEOUT} -s KILL 5 ${TIMEOUT} --preserve-status -s INT 1 ${ROUGHGAS} fit -q --model theory
+                        --data ${SOURCE}/data/measured/drop57.csv -o ${WORK}/stopped_fit
+                RESULT_VARIABLE rc ERROR_VARIABLE err)
+if(NOT rc EQUAL 130 OR EXISTS ${WORK}/stopped_fit OR NOT err MATCHES "stopped by SIGINT")
+  message(FATAL_ERROR "a stopped theory fit must write nothing and exit 130, got ${rc}:\n${err}")
+endif()
+
 # The EDMD stopped by SIGTERM in an elastic, smooth drop57 (its collision rate does not decay): the
 # samples kept are those of an uninterrupted run up to the stop, and a run resumed from the stop's
 # checkpoint ends with the uninterrupted run's file, bit for bit.
