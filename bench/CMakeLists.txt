@@ -5,3 +5,5 @@ target_compile_definitions(bench_edmd PRIVATE ROUGHGAS_SOURCE_DIR="${PROJECT_SOU
 add_executable(bench_dem bench_dem.cpp)
 target_link_libraries(bench_dem PRIVATE roughgas_dem benchmark::benchmark)
 target_compile_definitions(bench_dem PRIVATE ROUGHGAS_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+add_executable(bench_io bench_io.cpp)
+target_link_libraries(bench_io PRIVATE roughgas_fit benchmark::benchmark)
