@@ -160,8 +160,7 @@ void add_row(SensorLog& log, const std::vector<std::string_view>& fields, const 
 }
 
 SensorLog read_csv(const std::string& path) {
-  std::ifstream in(path);
-  if (!in) throw InputError(fmt::format("cannot open sensor log '{}'", path));
+  std::istringstream in(read_text_file(path, "sensor log"));  // without a byte-order mark
   HeaderText header;
   SensorLog log;
   std::vector<std::size_t> lines;  // the file's line of each sample

@@ -90,6 +90,16 @@ TEST(SensorLog, AWellFormedLogReads) {
   std::remove(path.c_str());
 }
 
+// A spreadsheet's UTF-8 byte-order mark before the first line is dropped, as in the other readers.
+TEST(SensorLog, AByteOrderMarkIsDropped) {
+  const std::string path = temp_path("bom_sensor_log.csv");
+  std::ofstream(path) << "\xEF\xBB\xBF" << kHeader << kColumns << kRows;
+  const SensorLog log = read_sensor_log(path);
+  EXPECT_EQ(log.header.particle, 3);
+  EXPECT_EQ(log.time.size(), 3u);
+  std::remove(path.c_str());
+}
+
 TEST(SensorLog, RefusesAMissingColumn) {
   expect_refused(
       std::string(kHeader) + "time,a_x,a_y,a_z,omega_x,omega_y\n0.001,0,0,0,1,2\n",
