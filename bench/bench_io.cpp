@@ -37,7 +37,8 @@ void read_rows(benchmark::State& state, bool binned) {
   }
   std::ifstream in(path, std::ios::ate | std::ios::binary);
   state.counters["MB"] = static_cast<double>(in.tellg()) / 1e6;
-  state.counters["rows_per_s"] = benchmark::Counter(static_cast<double>(rows), benchmark::Counter::kIsIterationInvariantRate);
+  state.counters["rows_per_s"] =
+      benchmark::Counter(static_cast<double>(rows), benchmark::Counter::kIsIterationInvariantRate);
   std::remove(path.c_str());
 }
 

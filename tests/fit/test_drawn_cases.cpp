@@ -123,7 +123,7 @@ struct DrawnCase {
   std::string observed_axes;
   std::vector<std::string> hidden;           // the hidden effects' names
   std::vector<std::string> hidden_settings;  // their overrides
-  std::vector<double> twin_change;           // each effect's, alone
+  std::vector<double> twin_change;           // each effect's, beside the others hidden
   std::string text;
 };
 
@@ -211,9 +211,11 @@ struct TwinLaw {
 // viscoelastic sphere's mean restitution: what the baseline fit absorbs does not count. Every ensemble has 8 times the
 // data's realizations, from the same seeds (other than the data's); their noise (the squared standard errors of the two
 // that make r) is taken out.
-double twin_change(const DrawnCase& c, const std::vector<std::string>& effect, double threshold) {
+double twin_change(const DrawnCase& c, const std::vector<std::string>& effect, double threshold,
+                   const std::vector<std::string>& beside = {}) {
   const int big = 8 * c.data_realizations;
-  const std::vector<std::string> base = joined(c.truth, {fmt::format("initial.seed={}", c.seed % 1000000007 + 1)});
+  const std::vector<std::string> base =
+      joined(joined(c.truth, beside), {fmt::format("initial.seed={}", c.seed % 1000000007 + 1)});
   const MeasuredData data = ensemble(joined(base, effect), c.data_realizations, 0.01, c.observed_axes);
   const Whitened with = whitened(ensemble(joined(base, effect), big, 0.0, c.observed_axes), data);
   const Scenario declared = load_scenario(kConfig, c.truth);
@@ -270,8 +272,9 @@ double twin_change(const DrawnCase& c, const std::vector<std::string>& effect, d
   return std::sqrt(best);
 }
 
-// A case hiding `count` distinct effects, each at a strength whose twin change is above its
-// threshold (strengths redrawn until it is; a law where one cannot reach it is drawn again).
+// A case hiding `count` distinct effects, each at a strength whose twin change beside the others is
+// above its threshold (strengths redrawn until it is; a law where one cannot reach it is drawn
+// again): an effect the data cannot show beside another is not asked of the fit.
 DrawnCase draw_case(std::uint64_t seed, int count) {
   std::mt19937_64 rng(seed);
   const auto& pool = hideable();
@@ -295,7 +298,7 @@ DrawnCase draw_case(std::uint64_t seed, int count) {
       for (int attempt = 0; attempt < 6 && !reached; ++attempt) {
         const double s = std::pow(4.0, std::uniform_real_distribution<double>(0.0, 1.0)(rng));
         const std::vector<std::string> settings = h.settings(s, c.law);
-        const double change = twin_change(c, settings, h.threshold);
+        const double change = twin_change(c, settings, h.threshold, c.hidden_settings);
         if (std::getenv("ROUGHGAS_HIDDEN_PROGRESS"))
           std::fprintf(stderr, "  %s at %s: twin change %.2f (threshold %.1f)\n", h.effect.c_str(),
                        fmt::format("{}", fmt::join(settings, " ")).c_str(), change, h.threshold);
@@ -305,6 +308,17 @@ DrawnCase draw_case(std::uint64_t seed, int count) {
         c.hidden_settings = joined(c.hidden_settings, settings);
         c.twin_change.push_back(change);
       }
+    }
+    if (!reached) continue;
+    // The earlier effects again, each beside those drawn after it.
+    for (std::size_t k = 0; k + 1 < c.hidden.size() && reached; ++k) {
+      const Hideable& h =
+          *std::find_if(pool.begin(), pool.end(), [&](const Hideable& e) { return e.effect == c.hidden[k]; });
+      std::vector<std::string> own, others;
+      for (const std::string& setting : c.hidden_settings)
+        (setting.rfind("effects." + c.hidden[k] + ".", 0) == 0 ? own : others).push_back(setting);
+      c.twin_change[k] = twin_change(c, own, h.threshold, others);
+      reached = c.twin_change[k] >= h.threshold;
     }
     if (!reached) continue;
     std::vector<std::string> hidden_text;

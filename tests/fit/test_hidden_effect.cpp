@@ -178,8 +178,8 @@ INSTANTIATE_TEST_SUITE_P(
 // with candidates that leave out every sink on translation and spin (both drags and rolling
 // resistance). No other effect may stand in for it, and the fit must say that nothing it was
 // offered explains the data (diagnosis.json's unexplained_residual). A 4-s record and ensembles
-// of 16 keep the DEM's cost down: the baseline bends to e near 0.1 and every trial is a full
-// DEM ensemble.
+// of 8 keep the DEM's cost down (the baseline misses by chi2/dof 374, far above 3): the baseline bends to e near 0.1
+// and every trial is a full DEM ensemble.
 TEST(UnofferedEffect, IsAnUnexplainedResidualNotAWrongEffect) {
   const std::string config = std::string(ROUGHGAS_SOURCE_DIR) + "/data/scenarios/hidden_effect.toml";
   const auto seed = 103 + static_cast<std::uint64_t>(env_number("ROUGHGAS_HIDDEN_SEED", 0));
@@ -198,7 +198,7 @@ TEST(UnofferedEffect, IsAnUnexplainedResidualNotAWrongEffect) {
   o.max_effects = 1;  // the first that lowers the BIC must already be found partial
   o.progress = std::getenv("ROUGHGAS_HIDDEN_PROGRESS") != nullptr;
   std::vector<std::string> fit_settings = record;
-  fit_settings.push_back("run.realizations=16");
+  fit_settings.push_back("run.realizations=8");
   fit_settings.push_back("theory.dem_contact_face=true");
   const Diagnosis d = diagnose(fit_scenario(data, load_scenario(config, fit_settings)), data, o);
   const std::string report = fmt::format(
