@@ -359,18 +359,9 @@ int fit_command(const FitCommandOptions& o) {
   options.candidates = o.candidates;
   for (const auto& f : o.fixes) {
     const auto eq = f.find('=');
-    double v = 0;
     if (eq == std::string::npos || eq == 0)
       throw roughgas::InputError(fmt::format("--fix {}: expected KEY=VALUE, e.g. contact.normal_restitution=0.8", f));
-    try {
-      std::size_t used = 0;
-      v = std::stod(f.substr(eq + 1), &used);
-      if (used != f.size() - eq - 1) throw std::invalid_argument("trailing");
-    } catch (const std::exception&) {
-      throw roughgas::InputError(fmt::format("--fix {}: '{}' is not a number", f, f.substr(eq + 1)));
-    }
-    roughgas::check_fit_value(f.substr(0, eq), v);
-    options.fixed[f.substr(0, eq)] = v;
+    options.fixed[f.substr(0, eq)] = roughgas::parse_fit_value(f.substr(0, eq), f.substr(eq + 1));
   }
   options.freed.insert(o.frees.begin(), o.frees.end());
   const auto start = std::chrono::steady_clock::now();

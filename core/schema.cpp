@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <functional>
 #include <limits>
+#include <stdexcept>
 #include <utility>
 
 #include "core/contact/composition.hpp"
@@ -879,6 +880,19 @@ double& fit_parameter(Scenario& s, const std::string& key) {
   }
   if (const Field* f = find_field(key); f && f->number) return f->number(s);
   throw InputError(fmt::format("--fix {}: not a fit parameter; allowed {}", key, fit_keys_text()));
+}
+
+double parse_fit_value(const std::string& key, const std::string& text) {
+  double value = 0.0;
+  try {
+    std::size_t used = 0;
+    value = std::stod(text, &used);
+    if (used != text.size()) throw std::invalid_argument("trailing characters");
+  } catch (const std::exception&) {
+    throw InputError(fmt::format("--fix {0}={1}: '{1}' is not a number", key, text));
+  }
+  check_fit_value(key, value);
+  return value;
 }
 
 void check_fit_value(const std::string& key, double value) {

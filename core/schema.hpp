@@ -40,6 +40,9 @@ double fit_parameter(const Scenario& s, const std::string& key);
 // Throws InputError naming the key, the value and the allowed range when `value` lies outside
 // what a scenario file allows for the fit parameter `key` (--fix KEY=VALUE, before any work).
 void check_fit_value(const std::string& key, double value);
+// The value of `--fix KEY=TEXT`: TEXT as a number (InputError "'TEXT' is not a number" where it is
+// not one, whole), checked by check_fit_value.
+double parse_fit_value(const std::string& key, const std::string& text);
 
 // docs/user/scenario.md: the reference page generated from the table.
 std::string scenario_reference();

@@ -110,12 +110,14 @@ fit::FitOptions fit_options(const std::string& model, const py::dict& fix, const
   options.candidates = candidates;
   for (const auto& [key_object, value_object] : fix) {
     const std::string key = py::str(key_object);
-    if (!py::isinstance<py::float_>(value_object) && !py::isinstance<py::int_>(value_object))
-      throw InputError(fmt::format("--fix {}={}: '{}' is not a number", key, std::string(py::str(value_object)),
-                                   std::string(py::str(value_object))));
-    const double value = value_object.cast<double>();
-    check_fit_value(key, value);
-    options.fixed[key] = value;
+    // A number as it is; anything else read as the CLI reads the text after '='.
+    if (py::isinstance<py::float_>(value_object) || py::isinstance<py::int_>(value_object)) {
+      const double value = value_object.cast<double>();
+      check_fit_value(key, value);
+      options.fixed[key] = value;
+    } else {
+      options.fixed[key] = parse_fit_value(key, py::str(value_object));
+    }
   }
   options.freed.insert(free.begin(), free.end());
   return options;
