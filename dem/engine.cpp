@@ -135,6 +135,8 @@ Simulation::Simulation(const Scenario& s, const ParticleState& init, std::uint64
   w_ = init.angular_velocity;
   force_.assign(n, Eigen::Vector3d::Zero());
   torque_.assign(n, Eigen::Vector3d::Zero());
+  sum_force_.assign(n, Eigen::Vector3d::Zero());
+  sum_torque_.assign(n, Eigen::Vector3d::Zero());
 
   const std::vector<ParticleKind> kinds = particle_kinds(s);
   kind_ = kind_of_particles(s);
@@ -279,22 +281,27 @@ std::uint32_t Simulation::touch(int i, std::int32_t partner, double overlap, std
 }
 
 // The listed pairs of slots [first, last) that touch, by ascending slot (so by owner), in one
-// loop over the slots rather than one per owner.
+// loop over the slots rather than one per owner. Each slot's candidate is written, and counted
+// only if it touches: a branch on the separation, taken at random in a dense gas, costs more
+// than the write.
 void Simulation::find_touching(std::uint32_t first, std::uint32_t last, std::vector<Touching>& touching) {
   const double d2 = species_.diameter * species_.diameter;
-  // Local copies: the compiler need not reload them after the rare push_back.
   const Eigen::Vector3d* x = x_.data();
   const std::int32_t *owner = owner_.data(), *partner = neighbour_.data();
   std::int32_t* entry = slot_entry_.data();
-  const bool periodic = periodic_;
+  const bool periodic = periodic_, gathered = threads_ > 1;
   const Eigen::Vector3d box = box_;
-  touching.clear();
+  touching.resize(last - first + 1);
+  Touching* out = touching.data();
+  std::size_t count = 0;
   for (std::uint32_t s = first; s < last; ++s) {
-    entry[s] = -1;
+    if (gathered) entry[s] = -1;
     Eigen::Vector3d dr = x[owner[s]] - x[partner[s]];
     if (periodic) minimum_image_of_wrapped(dr, box);
-    if (dr.squaredNorm() < d2) touching.push_back({0, s, dr});
+    out[count] = {0, s, dr};
+    count += dr.squaredNorm() < d2 ? 1 : 0;
   }
+  touching.resize(count);
 }
 
 // The contacts of i with its touching listed partners, in the order in which a scan of the cell
@@ -375,13 +382,20 @@ void Simulation::pair_contact(int i, std::uint32_t slot, const Eigen::Vector3d& 
   c.relative_velocity = v_[i] - v_[j] - (r * (w_[i] + w_[j])).cross(c.normal);
   c.relative_spin = w_[i] - w_[j];
   const std::uint32_t k = touch(i, j, c.overlap, tally.pair_contacts);
-  slot_entry_[slot] = static_cast<std::int32_t>(k);
+  if (threads_ > 1) slot_entry_[slot] = static_cast<std::int32_t>(k);
   std::atomic_ref<std::uint8_t>(pulled_[static_cast<std::size_t>(j)]).store(1, std::memory_order_relaxed);
   OpenContact& a = next_open_[k];
   const ContactForce f = contact_force(pair_[kind_[i] * kind_mass_.size() + kind_[j]], c, a.spring, dt_);
   // The tangential force acts at the contact point, -R n from i and +R n from j: both spins turn
   // the same way (as in core/collision_rules.hpp).
   const Eigen::Vector3d lever = -r * c.normal.cross(f.force);
+  if (threads_ == 1) {  // added at once (contact_sums)
+    sum_force_[i] += f.force;
+    sum_torque_[i] += lever + f.torque;
+    sum_force_[j] -= f.force;
+    sum_torque_[j] += lever - f.torque;
+    return;
+  }
   a.force = f.force;
   a.torque = lever + f.torque;
   a.partner_torque = lever - f.torque;
@@ -408,6 +422,11 @@ void Simulation::wall_contacts(int i, Tally& tally) {
     OpenContact& a = next_open_[touch(i, -1 - wall, c.overlap, tally.wall_contacts)];
     const ContactForce f = contact_force(wall_[kind_[i]], c, a.spring, dt_);
     if (wall_velocity[axis] != 0.0) tally.wall_work.push_back(f.force.dot(wall_velocity) * dt_);
+    if (threads_ == 1) {  // added at once (contact_sums)
+      sum_force_[i] += f.force;
+      sum_torque_[i] += -r * c.normal.cross(f.force) + f.torque;
+      continue;
+    }
     a.force = f.force;
     a.torque = -r * c.normal.cross(f.force) + f.torque;
   }
@@ -460,8 +479,18 @@ void Simulation::compute_forces() {
 
 // Sphere k's contact force and torque summed as one pass over the pairs (i, j > i) in order
 // would add them: the contacts with lower-index partners by ascending partner, then its own in
-// the order of its open contacts (pairs in scan order, then walls).
+// the order of its open contacts (pairs in scan order, then walls). On one thread the force pass
+// is that pass and has added them into sum_force_ and sum_torque_ as it went: the same sums in
+// the same order, so the same bits, without storing each contact's force.
 void Simulation::contact_sums(int k, Eigen::Vector3d& f, Eigen::Vector3d& m) {
+  if (threads_ == 1) {
+    f = sum_force_[k];
+    m = sum_torque_[k];
+    sum_force_[k].setZero();
+    sum_torque_[k].setZero();
+    pulled_[static_cast<std::size_t>(k)] = 0;
+    return;
+  }
   const OpenContact* open = open_.data();
   const std::int32_t* entry = slot_entry_.data();
   f.setZero();
@@ -804,7 +833,7 @@ std::size_t Simulation::bytes_per_particle() const {
   const std::size_t n = std::max<std::size_t>(1, x_.size());
   const std::size_t bytes =
       (x_.capacity() + v_.capacity() + w_.capacity() + force_.capacity() + torque_.capacity() +
-       contact_force_.capacity() + x_at_build_.capacity()) *
+       contact_force_.capacity() + sum_force_.capacity() + sum_torque_.capacity() + x_at_build_.capacity()) *
           sizeof(Eigen::Vector3d) +
       (cell_head_.capacity() + cell_next_.capacity() + neighbour_.capacity() + neighbour_begin_.capacity() +
        owner_.capacity() + incoming_.capacity() + incoming_begin_.capacity() + slot_entry_.capacity() +

@@ -115,7 +115,7 @@ class Simulation {
  private:
   // An open contact's history, kept by its lower-index sphere i: the partner j > i, or -1 - w for
   // wall w; `touched` marks it as found again in this step's force pass, which also leaves in it
-  // the step's force and torques for gather_forces.
+  // the step's force and torques for gather_forces when the passes run on several threads.
   struct OpenContact {
     Eigen::Vector3d spring = Eigen::Vector3d::Zero();
     double start_time = 0.0;
@@ -132,6 +132,8 @@ class Simulation {
     std::uint64_t order;
     std::uint32_t slot;  // in neighbour_
     Eigen::Vector3d dr;
+    Touching() {}  // left unset: find_touching writes each before it reads it
+    Touching(std::uint64_t o, std::uint32_t s, const Eigen::Vector3d& d) : order(o), slot(s), dr(d) {}
   };
   // What a block of spheres adds to the run's totals in a pass over the spheres, merged in block
   // order (for_each_block_in_order), and the block's scratch.
@@ -219,6 +221,9 @@ class Simulation {
   // residual field) contact_force_ holds what an accelerometer feels, the contacts' and the
   // drag's; without, force_ does (felt_force()).
   std::vector<Eigen::Vector3d> x_, v_, w_, force_, torque_, contact_force_;
+  // On one thread: each sphere's contact force and torque, added by the force pass as it goes,
+  // read and zeroed by the gather pass (contact_sums).
+  std::vector<Eigen::Vector3d> sum_force_, sum_torque_;
   bool body_forces_ = false;
   const std::vector<Eigen::Vector3d>& felt_force() const { return body_forces_ ? contact_force_ : force_; }
   // The grid of cells of at least a diameter whose scan orders each sphere's contacts (scan_order).
