@@ -109,6 +109,7 @@ struct DemSpec {
   double time_step_safety = 0.02;       // time step over the Hertz contact time at the largest impact speed
   double max_impact_speed = 0.0;        // m/s; 0: twice the largest initial contact speed
   double neighbour_skin = 0.2;          // diameters: the Verlet list's shell beyond contact
+  int sort_interval = 1000;             // steps between the spheres' reorderings in memory; 0: never
   std::vector<int> sensor_particles{};  // particles carrying an embedded IMU
   double sensor_rate = 1600.0;          // Hz
   // The sensor model of `roughgas run --sensor-logs` (sensors/sensor_model.hpp).

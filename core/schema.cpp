@@ -411,6 +411,11 @@ Table dem_table() {
                   "shell of the Verlet neighbour list beyond contact; the list is rebuilt once a sphere has moved "
                   "half of it",
                   [](Scenario& s) -> double& { return s.dem.neighbour_skin; }),
+           integer<int>(dem, "sort_interval", 0, kIntMax, kDem,
+                        "steps between reorderings of the spheres in memory along the cell grid, from 4096 spheres "
+                        "on (partners then lie near in memory); 0: never. A reordering changes the order of the "
+                        "force sums, so a run differs from an unsorted one in its last bits",
+                        [](Scenario& s) -> int& { return s.dem.sort_interval; }),
            std::move(sensors),
            number(dem, "sensor_rate", "Hz", positive(), kDem, "IMU sample rate",
                   [](Scenario& s) -> double& { return s.dem.sensor_rate; }),

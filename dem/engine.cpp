@@ -6,6 +6,7 @@
 #endif
 
 #include <algorithm>
+#include <numeric>
 #include <atomic>
 #include <cmath>
 #include <cstdlib>
@@ -82,6 +83,10 @@ void minimum_image_of_wrapped(Eigen::Vector3d& dr, const Eigen::Vector3d& box) {
   }
 }
 
+// From this many spheres on they are sorted in memory (dem.sort_interval): below it the arrays of
+// a step fit in a core's cache and a sort gains nothing.
+constexpr std::size_t kSortedSpheres = 4096;
+
 // The threads of a run of n spheres: one unless OMP_NUM_THREADS asks for more (threads that wait
 // for each other in every step slow a run down on a machine whose cores are busy), and one below
 // kParallelSpheres spheres, whose steps are too short to share.
@@ -120,7 +125,8 @@ constexpr double kLeastStep = 0x1p-40;
 }  // namespace
 
 Simulation::Simulation(const Scenario& s, const ParticleState& init, std::uint64_t seed)
-    : species_(s.particles),
+    : sort_interval_(s.dem.sort_interval),
+      species_(s.particles),
       periodic_(s.box.boundary == Boundary::periodic),
       box_(s.box.size),
       skin_(s.dem.neighbour_skin * s.particles.diameter),
@@ -137,6 +143,9 @@ Simulation::Simulation(const Scenario& s, const ParticleState& init, std::uint64
   torque_.assign(n, Eigen::Vector3d::Zero());
   sum_force_.assign(n, Eigen::Vector3d::Zero());
   sum_torque_.assign(n, Eigen::Vector3d::Zero());
+  particle_.resize(n);
+  std::iota(particle_.begin(), particle_.end(), 0);
+  slot_ = particle_;
 
   const std::vector<ParticleKind> kinds = particle_kinds(s);
   kind_ = kind_of_particles(s);
@@ -333,6 +342,82 @@ std::uint64_t Simulation::scan_order(int i, int j) const {
   return rank * n + (n - 1 - static_cast<std::uint64_t>(j));
 }
 
+bool Simulation::sort_due() const {
+  return sort_interval_ > 0 && x_.size() >= kSortedSpheres && step_ % static_cast<std::uint64_t>(sort_interval_) == 0;
+}
+
+// The spheres reordered by their cell of the list's grid (cells of a diameter and the skin, in
+// linear order, x fastest), each cell's keeping their order: a sphere's listed partners then lie
+// within a plane of cells of it in memory, not anywhere, as LAMMPS sorts its atoms (atom_modify
+// sort). At step 0 and every dem.sort_interval steps: a function of the step and the state, so
+// a run on any number of threads, and one resumed from a checkpoint, reorders where the others do.
+void Simulation::sort_spheres() {
+  const std::size_t n = x_.size();
+  std::vector<std::uint32_t> cell(n), first(static_cast<std::size_t>(list_cells_.prod()) + 1, 0);
+  for (std::size_t i = 0; i < n; ++i) {
+    cell[i] = static_cast<std::uint32_t>(cell_linear_index(cell_of(x_[i], list_cells_, list_cell_size_), list_cells_));
+    ++first[cell[i] + 1];
+  }
+  for (std::size_t c = 1; c < first.size(); ++c) first[c] += first[c - 1];
+  std::vector<std::int32_t> from(n);
+  for (std::size_t i = 0; i < n; ++i) from[first[cell[i]]++] = static_cast<std::int32_t>(i);
+  reorder(from);
+}
+
+// Slot s takes the sphere now in slot from[s], with every array by slot and the open contacts. A
+// contact stays with the pair's sphere that now comes first; where that is its partner, the pair's
+// relative motion changes sign, and with it the spring (the displacement of the contact point of
+// the keeper relative to the other's).
+void Simulation::reorder(const std::vector<std::int32_t>& from) {
+  const std::size_t n = x_.size();
+  std::vector<std::int32_t> to(n);
+  for (std::size_t s = 0; s < n; ++s) to[static_cast<std::size_t>(from[s])] = static_cast<std::int32_t>(s);
+  auto permute = [&](auto& a) {
+    const auto old = a;
+    for (std::size_t s = 0; s < n; ++s) a[s] = old[static_cast<std::size_t>(from[s])];
+  };
+  for (auto* a : {&x_, &v_, &w_, &force_, &torque_}) permute(*a);
+  if (body_forces_) permute(contact_force_);
+  permute(kind_);
+  permute(particle_);
+  for (std::size_t s = 0; s < n; ++s) slot_[static_cast<std::size_t>(particle_[s])] = static_cast<std::int32_t>(s);
+  reordered_ = false;
+  for (std::size_t s = 0; s < n && !reordered_; ++s) reordered_ = particle_[s] != static_cast<std::int32_t>(s);
+
+  std::vector<std::pair<std::int32_t, OpenContact>> kept;  // by their new keeper
+  for (std::size_t s = 0; s < n; ++s) {
+    const std::size_t i = static_cast<std::size_t>(from[s]);
+    for (std::uint32_t k = open_begin_[i]; k < open_begin_[i] + open_count_[i]; ++k) {
+      OpenContact a = open_[k];
+      std::int32_t keeper = static_cast<std::int32_t>(s);
+      if (a.partner >= 0) {
+        a.partner = to[static_cast<std::size_t>(a.partner)];
+        if (a.partner < keeper) {
+          std::swap(a.partner, keeper);
+          a.spring = -a.spring;
+        }
+      }
+      kept.push_back({keeper, a});
+    }
+  }
+  std::stable_sort(kept.begin(), kept.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
+  open_.clear();
+  std::fill(open_count_.begin(), open_count_.end(), 0);
+  for (const auto& [keeper, contact] : kept) {
+    open_.push_back(contact);
+    ++open_count_[static_cast<std::size_t>(keeper)];
+  }
+  for (std::size_t i = 1; i < n; ++i) open_begin_[i] = open_begin_[i - 1] + open_count_[i - 1];
+  list_stale_ = true;
+}
+
+std::vector<Eigen::Vector3d> Simulation::by_particle(const std::vector<Eigen::Vector3d>& a) const {
+  if (!reordered_) return a;
+  std::vector<Eigen::Vector3d> out(a.size());
+  for (std::size_t s = 0; s < a.size(); ++s) out[static_cast<std::size_t>(particle_[s])] = a[s];
+  return out;
+}
+
 void Simulation::build_neighbour_list() {
   const int n = static_cast<int>(x_.size());
   std::fill(cell_head_.begin(), cell_head_.end(), -1);
@@ -448,6 +533,7 @@ void Simulation::place_walls() {
 
 void Simulation::compute_forces() {
   place_walls();
+  if (sort_due()) sort_spheres();
   if (list_stale_) build_neighbour_list();
   const std::size_t capacity = neighbour_.size() + std::size_t{wall_slots_} * x_.size();
   if (next_open_.size() < capacity) next_open_.resize(capacity);
@@ -602,8 +688,14 @@ void Simulation::end_untouched_contacts(int i, Tally& tally) {
     if (!open_[k].touched) end_contact(i, open_[k], tally.ended);
 }
 
+// The record by particle number, the lower one first.
 void Simulation::end_contact(int i, const OpenContact& a, std::vector<ContactRecord>& ended) const {
-  ended.push_back({a.start_time, time_ - a.start_time, i, a.partner, a.max_overlap});
+  std::int32_t first = particle_[static_cast<std::size_t>(i)], second = a.partner;
+  if (second >= 0) {
+    second = particle_[static_cast<std::size_t>(second)];
+    if (second < first) std::swap(first, second);
+  }
+  ended.push_back({a.start_time, time_ - a.start_time, first, second, a.max_overlap});
 }
 
 // A sample is the mean over its window, (1/T) sum of x dt over the steps since the last one (a
@@ -611,7 +703,7 @@ void Simulation::end_contact(int i, const OpenContact& a, std::vector<ContactRec
 // the instantaneous value.
 void Simulation::record_sensors() {
   for (std::size_t k = 0; k < sensors_.size(); ++k) {
-    const int p = sensors_[k].particle;
+    const int p = slot_[static_cast<std::size_t>(sensors_[k].particle)];
     const Eigen::Quaterniond to_body = sensor_orientation_[k].conjugate();
     SensorWindow& w = sensor_window_[k];
     w.acceleration += to_body * (felt_force()[p] / mass(p)) * dt_;
@@ -624,11 +716,11 @@ void Simulation::record_sensors() {
       SensorWindow& w = sensor_window_[k];
       const Eigen::Quaterniond to_body = sensor_orientation_[k].conjugate();
       s.time.push_back(next_sensor_time_);
-      s.acceleration.push_back(w.duration > 0.0
-                                   ? Eigen::Vector3d(w.acceleration / w.duration)
-                                   : Eigen::Vector3d(to_body * (felt_force()[s.particle] / mass(s.particle))));
+      const int p = slot_[static_cast<std::size_t>(s.particle)];
+      s.acceleration.push_back(w.duration > 0.0 ? Eigen::Vector3d(w.acceleration / w.duration)
+                                                : Eigen::Vector3d(to_body * (felt_force()[p] / mass(p))));
       s.angular_velocity.push_back(w.duration > 0.0 ? Eigen::Vector3d(w.angular_velocity / w.duration)
-                                                    : Eigen::Vector3d(to_body * w_[s.particle]));
+                                                    : Eigen::Vector3d(to_body * w_[p]));
       w = SensorWindow{};
     }
     next_sensor_time_ += sensor_period_;
@@ -643,8 +735,8 @@ void Simulation::sample(Recorder& recorder) {
   const std::size_t n = x_.size();
   while (sample_due(recorder)) {
     sample_position_.clear();
-    if (recorder.wants_positions()) sample_position_ = x_;
-    recorder.record(static_cast<std::int64_t>(step_), sample_position_, v_, w_,
+    if (recorder.wants_positions()) sample_position_ = by_particle(x_);
+    recorder.record(static_cast<std::int64_t>(step_), sample_position_, by_particle(v_), by_particle(w_),
                     2.0 * static_cast<double>(stats_.pair_contacts) / n, static_cast<double>(stats_.wall_contacts) / n,
                     {stats_.drive_work / n, -(stats_.contact_work + elastic_energy()) / n});
   }
@@ -719,7 +811,7 @@ Simulation::Drift Simulation::drift_rule() {
 // A sphere turns by the angle |w| dt about w in a step (w of the step's first half kick).
 void Simulation::turn_sensors() {
   for (std::size_t k = 0; k < sensors_.size(); ++k) {
-    const Eigen::Vector3d& w = w_[sensors_[k].particle];
+    const Eigen::Vector3d& w = w_[slot_[static_cast<std::size_t>(sensors_[k].particle)]];
     const double angle = w.norm() * dt_;
     Eigen::Quaterniond& q = sensor_orientation_[k];
     if (angle > 0.0) q = (Eigen::Quaterniond(Eigen::AngleAxisd(angle, w / w.norm())) * q).normalized();
@@ -746,16 +838,18 @@ std::string Simulation::watch() {
 }
 
 std::string Simulation::non_finite() const {
-  std::vector<std::size_t> bad;
+  std::vector<std::size_t> bad;  // particle numbers
   for (std::size_t i = 0; i < x_.size(); ++i)
-    if (!x_[i].allFinite() || !v_[i].allFinite() || !w_[i].allFinite()) bad.push_back(i);
+    if (!x_[i].allFinite() || !v_[i].allFinite() || !w_[i].allFinite())
+      bad.push_back(static_cast<std::size_t>(particle_[i]));
   if (bad.empty()) return "";
-  const std::size_t i = bad.front();
+  std::sort(bad.begin(), bad.end());
+  const std::size_t i = static_cast<std::size_t>(slot_[bad.front()]);
   return fmt::format(
       "non-finite positions, velocities or spins at t = {:.9g} s: particles {} (particle {}: x = ({}, {}, {}) m, "
       "v = ({}, {}, {}) m/s, w = ({}, {}, {}) rad/s)",
-      time_ - origin_, index_list(bad), i, x_[i].x(), x_[i].y(), x_[i].z(), v_[i].x(), v_[i].y(), v_[i].z(), w_[i].x(),
-      w_[i].y(), w_[i].z());
+      time_ - origin_, index_list(bad), bad.front(), x_[i].x(), x_[i].y(), x_[i].z(), v_[i].x(), v_[i].y(), v_[i].z(),
+      w_[i].x(), w_[i].y(), w_[i].z());
 }
 
 // The open contacts and those finished since the last check.
@@ -763,7 +857,8 @@ std::string Simulation::overlap() {
   for (std::size_t i = 0; i < x_.size(); ++i)
     for (std::uint32_t k = open_begin_[i]; k < open_begin_[i] + open_count_[i]; ++k)
       if (std::string seen =
-              deep_contact(static_cast<int>(i), open_[k].partner, open_[k].max_overlap, open_[k].start_time);
+              deep_contact(particle_[i], open_[k].partner >= 0 ? particle_[open_[k].partner] : open_[k].partner,
+                           open_[k].max_overlap, open_[k].start_time);
           !seen.empty())
         return seen;
   for (; finished_watched_ < finished_.size(); ++finished_watched_) {
@@ -773,10 +868,13 @@ std::string Simulation::overlap() {
   return "";
 }
 
+// Of particles (not slots) i and partner, or i and wall -1 - partner.
 std::string Simulation::deep_contact(int i, std::int32_t partner, double overlap, double start) const {
   const std::size_t kinds = kind_mass_.size();
-  const double limit =
-      partner >= 0 ? pair_overlap_limit_[kind_[i] * kinds + kind_[partner]] : wall_overlap_limit_[kind_[i]];
+  const std::uint8_t kind = kind_[slot_[static_cast<std::size_t>(i)]];
+  const double limit = partner >= 0
+                           ? pair_overlap_limit_[kind * kinds + kind_[slot_[static_cast<std::size_t>(partner)]]]
+                           : wall_overlap_limit_[kind];
   if (overlap <= limit) return "";
   const std::string other = partner >= 0 ? fmt::format("particle {}", partner)
                                          : fmt::format("wall {}", kWallNames[static_cast<std::size_t>(-1 - partner)]);
@@ -799,10 +897,10 @@ std::string Simulation::energy_growth() {
     if (const double e = 0.5 * (mass(i) * v_[i].squaredNorm() + kind_inertia_[kind_[i]] * w_[i].squaredNorm());
         e > most)
       std::tie(top, most) = std::pair{i, e};
-  return fmt::format("{}; the most energetic sphere is particle {} ({:.6g} J)", seen, top, most);
+  return fmt::format("{}; the most energetic sphere is particle {} ({:.6g} J)", seen, particle_[top], most);
 }
 
-ParticleState Simulation::state() const { return {x_, v_, w_}; }
+ParticleState Simulation::state() const { return {by_particle(x_), by_particle(v_), by_particle(w_)}; }
 
 // Summed in the order of the force pass, which laid out open_.
 double Simulation::elastic_energy() const {
@@ -847,7 +945,8 @@ namespace {
 
 constexpr const char* kCheckpoint = "/checkpoint/dem/";
 
-// An open contact in a checkpoint: i n + j for spheres i < j, n^2 + 6 i + w for sphere i at wall w.
+// An open contact in a checkpoint: i n + j for particle i keeping its contact with j, n^2 + 6 i + w
+// for particle i at wall w.
 std::int64_t contact_key(std::size_t i, std::int32_t partner, std::size_t n) {
   const std::size_t key =
       partner >= 0 ? i * n + static_cast<std::size_t>(partner) : n * n + 6 * i + static_cast<std::size_t>(-1 - partner);
@@ -884,13 +983,15 @@ void write_sensor_track(h5md::Writer& out, const std::string& group, const Senso
 void Simulation::write_checkpoint(h5md::Writer& out) const {
   const std::string g = kCheckpoint;
   const std::size_t n = x_.size();
-  out.write_dataset(g + "position", flatten(x_), {n, 3});
-  out.write_dataset(g + "velocity", flatten(v_), {n, 3});
-  out.write_dataset(g + "angular_velocity", flatten(w_), {n, 3});
+  out.write_dataset(g + "position", flatten(by_particle(x_)), {n, 3});
+  out.write_dataset(g + "velocity", flatten(by_particle(v_)), {n, 3});
+  out.write_dataset(g + "angular_velocity", flatten(by_particle(w_)), {n, 3});
   // The forces of the last step, not a fresh evaluation: that would advance the springs again.
-  out.write_dataset(g + "force", flatten(force_), {n, 3});
-  out.write_dataset(g + "torque", flatten(torque_), {n, 3});
-  out.write_dataset(g + "contact_force", flatten(felt_force()), {n, 3});
+  out.write_dataset(g + "force", flatten(by_particle(force_)), {n, 3});
+  out.write_dataset(g + "torque", flatten(by_particle(torque_)), {n, 3});
+  out.write_dataset(g + "contact_force", flatten(by_particle(felt_force())), {n, 3});
+  // The particle in each slot of memory: the sums over the spheres run in that order.
+  out.write_dataset(g + "storage_order", std::vector<std::int64_t>(particle_.begin(), particle_.end()));
   out.write_dataset(g + "scalars", std::vector<double>{time_, elastic_energy(), next_sensor_time_, field_.x(),
                                                        field_.y(), field_.z(), stats_.drive_work, stats_.contact_work});
   out.write_dataset(g + "counters",
@@ -903,7 +1004,8 @@ void Simulation::write_checkpoint(h5md::Writer& out) const {
   for (std::size_t i = 0; i < n; ++i)
     for (std::uint32_t k = open_begin_[i]; k < open_begin_[i] + open_count_[i]; ++k) {
       const OpenContact& a = open_[k];
-      key.push_back(contact_key(i, a.partner, n));
+      key.push_back(
+          contact_key(static_cast<std::size_t>(particle_[i]), a.partner >= 0 ? particle_[a.partner] : a.partner, n));
       spring.push_back(a.spring);
       start.push_back(a.start_time);
       max_overlap.push_back(a.max_overlap);
@@ -964,6 +1066,7 @@ Simulation Simulation::from_checkpoint(const Scenario& s, const std::string& fil
   const CheckpointReader in(file, kCheckpoint);
   const std::size_t n = sim.x_.size();
   const std::int64_t last = static_cast<std::int64_t>(n) - 1;
+  sim.reorder(std::vector<std::int32_t>(sim.slot_));  // by particle, as the checkpoint is
   sim.x_ = in.vectors("position", n);
   sim.list_stale_ = true;
   sim.v_ = in.vectors("velocity", n);
@@ -991,6 +1094,13 @@ Simulation Simulation::from_checkpoint(const Scenario& s, const std::string& fil
   const auto max_overlap = in.numbers("open/max_overlap", key.size(), finite_non_negative());
   const auto overlap = in.numbers("open/overlap", key.size(), finite_non_negative());
   sim.restore_open_contacts(key, in.vectors("open/spring", key.size()), start, max_overlap, overlap);
+  const auto order = in.integers<std::int32_t>("storage_order", n, 0, last);
+  std::vector<bool> seen(n, false);
+  for (std::int32_t p : order) {
+    if (seen[static_cast<std::size_t>(p)]) in.corrupt(fmt::format("storage_order names particle {} twice", p));
+    seen[static_cast<std::size_t>(p)] = true;
+  }
+  sim.reorder(order);
   const auto f_start = in.numbers("finished/start_time", kAny, closed(0.0, sim.time_));
   const auto f_duration = in.numbers("finished/duration", f_start.size(), closed(0.0, sim.time_));
   const auto f_overlap = in.numbers("finished/max_overlap", f_start.size(), finite_non_negative());

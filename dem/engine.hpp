@@ -97,7 +97,6 @@ class Simulation {
   // at the design speed, a kinetic energy above the last check's plus the work done on the gas
   // since and the energy its contacts then held. Returns what was seen, or "".
   std::string watch();
-  Eigen::Vector3d body_frame_angular_velocity(int i) const;
   const Statistics& statistics() const { return stats_; }
   const std::vector<ContactRecord>& contacts() const { return finished_; }
   void close_contacts();  // ends every open contact now (at the end of a run)
@@ -186,6 +185,10 @@ class Simulation {
   void end_untouched_contacts(int i, Tally& tally);  // those of i's open contacts the step did not touch
   void end_contact(int i, const OpenContact& a, std::vector<ContactRecord>& ended) const;
   void merge(Tally& tally);
+  bool sort_due() const;
+  void sort_spheres();
+  void reorder(const std::vector<std::int32_t>& from);
+  std::vector<Eigen::Vector3d> by_particle(const std::vector<Eigen::Vector3d>& a) const;
   void restore_open_contacts(const std::vector<std::uint64_t>& key, const std::vector<Eigen::Vector3d>& spring,
                              const std::vector<double>& start, const std::vector<double>& max_overlap,
                              const std::vector<double>& overlap);
@@ -200,6 +203,13 @@ class Simulation {
   std::string overlap();
   std::string deep_contact(int i, std::int32_t partner, double overlap, double start) const;
   std::string energy_growth();
+
+  // The spheres lie in an order of their own (sort_spheres): slot s holds particle particle_[s],
+  // particle p lies in slot slot_[p]. The arrays below are by slot; the outputs, checkpoints and
+  // messages by particle.
+  std::vector<std::int32_t> particle_, slot_;
+  bool reordered_ = false;  // particle_ is not the identity
+  int sort_interval_;       // steps between sorts (dem.sort_interval); 0: never
 
   ParticleSpec species_;                          // the diameter every kind shares
   std::vector<std::uint8_t> kind_;                // each sphere's kind (core/species.hpp)

@@ -49,7 +49,7 @@ roughgas_test(test_compare compare/test_measured_data.cpp compare/test_fit_and_s
               compare/test_observables.cpp compare/test_steady_state.cpp compare/test_intervals.cpp)
 roughgas_test(test_fit fit/test_diagnosis.cpp fit/test_binning.cpp)
 roughgas_test(test_dem dem/test_contacts.cpp dem/test_dem_vs_edmd.cpp dem/test_dem_vs_theory.cpp dem/test_impact.cpp
-              dem/test_driven_walls.cpp dem/test_species.cpp)
+              dem/test_driven_walls.cpp dem/test_species.cpp dem/test_sort.cpp)
 roughgas_test(test_theory_vs_edmd kinetic_theory/test_theory_vs_edmd.cpp kinetic_theory/test_collision_intervals.cpp)
 roughgas_test(test_edmd
   edmd/test_calendar_queue.cpp

@@ -1,9 +1,11 @@
 // The DEM on two threads reproduces its run on one bit for bit: the passes over the spheres add
 // their contributions in one fixed order whatever the number of threads (dem/engine.cpp,
-// for_each_block_in_order). Two runs of a few thousand spheres, above the size that runs on one
-// thread: a dense periodic gas (the pass that fuses a step's second half kick with the next
-// step's drift), and a box with driven walls, two species, sensors, a residual field, drag and
-// rolling and twisting friction.
+// for_each_block_in_order), on one thread as the force pass adds them (contact_sums) and on two
+// as the gather pass does. Two runs of a few thousand spheres, above the size that runs on one
+// thread and the size from which the spheres are sorted in memory (every 50 steps here): a dense
+// periodic gas (the pass that fuses a step's second half kick with the next step's drift), and a
+// box with driven walls, two species, sensors, a residual field, drag and rolling and twisting
+// friction.
 #include <gtest/gtest.h>
 #include <omp.h>
 
@@ -77,13 +79,14 @@ void expect_same(const ThreadedRun& a, const ThreadedRun& b) {
 }  // namespace
 
 TEST(DemThreads, DensePeriodicGasOnTwoThreadsIsTheRunOnOne) {
-  // 3000 spheres at packing 0.3, started on a lattice: contacts from the first steps on.
-  const Scenario s = scenario_from(
-      "[box]\nsize = [0.6, 0.6, 0.6]\nboundary = \"periodic\"\n" + roughgas::testing::rubber_spheres(3000) +
-      "[contact]\nnormal_restitution = 0.8\nfriction_coefficient = 0.5\n"
-      "youngs_modulus = 50e6\npoisson_ratio = 0.45\n"
-      "[initial]\ntranslational_energy = 0.94e-3\nrotational_energy = 0.58e-3\n"
-      "positions = \"lattice\"\n[run]\nduration = 0.01\nsamples = 5\nspacing = \"linear\"\n");
+  // 5000 spheres at packing 0.3, started on a lattice: contacts from the first steps on.
+  const Scenario s = scenario_from("[box]\nsize = [0.711, 0.711, 0.711]\nboundary = \"periodic\"\n" +
+                                   roughgas::testing::rubber_spheres(5000) +
+                                   "[contact]\nnormal_restitution = 0.8\nfriction_coefficient = 0.5\n"
+                                   "youngs_modulus = 50e6\npoisson_ratio = 0.45\n"
+                                   "[initial]\ntranslational_energy = 0.94e-3\nrotational_energy = 0.58e-3\n"
+                                   "positions = \"lattice\"\n[run]\nduration = 0.01\nsamples = 5\nspacing = "
+                                   "\"linear\"\n[dem]\nsort_interval = 50\n");
   const ThreadedRun one = run_on(1, s), two = run_on(2, s);
   EXPECT_GT(one.statistics.pair_contacts, 1000u);
   expect_same(one, two);
@@ -91,8 +94,8 @@ TEST(DemThreads, DensePeriodicGasOnTwoThreadsIsTheRunOnOne) {
 
 TEST(DemThreads, DrivenBoxWithSensorsAndBodyForcesOnTwoThreadsIsTheRunOnOne) {
   const Scenario s =
-      scenario_from("[box]\nsize = [0.6, 0.6, 0.6]\nboundary = \"walls\"\n" + roughgas::testing::rubber_spheres(2400) +
-                    "[species.smart]\ncount = 400\nmass = 0.0175\nmoment_of_inertia = 2.14e-6\nwall_restitution = 0.7\n"
+      scenario_from("[box]\nsize = [0.7, 0.7, 0.7]\nboundary = \"walls\"\n" + roughgas::testing::rubber_spheres(4000) +
+                    "[species.smart]\ncount = 600\nmass = 0.0175\nmoment_of_inertia = 2.14e-6\nwall_restitution = 0.7\n"
                     "sensors = true\n"
                     "[contact]\nnormal_restitution = 0.8\nfriction_coefficient = 0.5\nyoungs_modulus = 50e6\n"
                     "poisson_ratio = 0.45\n"
@@ -104,10 +107,11 @@ TEST(DemThreads, DrivenBoxWithSensorsAndBodyForcesOnTwoThreadsIsTheRunOnOne) {
                     "[effects.air_drag_linear]\nviscosity = 1.8e-3\n"
                     "[effects.rolling_resistance]\ncoefficient = 0.01\n"
                     "[effects.torsional_friction]\ncoefficient = 0.1\n"
-                    "[run]\nduration = 0.01\nsamples = 5\nspacing = \"linear\"\n[dem]\nsensor_rate = 1600.0\n");
+                    "[run]\nduration = 0.01\nsamples = 5\nspacing = \"linear\"\n[dem]\nsensor_rate = 1600.0\n"
+                    "sort_interval = 50\n");
   const ThreadedRun one = run_on(1, s), two = run_on(2, s);
   EXPECT_GT(one.statistics.pair_contacts, 100u);
   EXPECT_GT(one.statistics.wall_contacts, 10u);
-  EXPECT_EQ(one.sensors.size(), 400u);
+  EXPECT_EQ(one.sensors.size(), 600u);
   expect_same(one, two);
 }
