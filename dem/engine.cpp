@@ -479,11 +479,9 @@ void Simulation::pair_contact(int i, std::uint32_t slot, const Eigen::Vector3d& 
     sum_torque_[i] += lever + f.torque;
     sum_force_[j] -= f.force;
     sum_torque_[j] += lever - f.torque;
-    return;
+  } else {
+    load_[k] = {f.force, lever + f.torque, lever - f.torque};
   }
-  a.force = f.force;
-  a.torque = lever + f.torque;
-  a.partner_torque = lever - f.torque;
 }
 
 // A driven wall stands at its displacement u(t) and moves at u'(t) along its axis (place_walls):
@@ -504,16 +502,16 @@ void Simulation::wall_contacts(int i, Tally& tally) {
     wall_velocity[axis] = wall_velocity_[static_cast<std::size_t>(wall)];
     c.relative_velocity = v_[i] - wall_velocity - r * w_[i].cross(c.normal);
     c.relative_spin = w_[i];
-    OpenContact& a = next_open_[touch(i, -1 - wall, c.overlap, tally.wall_contacts)];
-    const ContactForce f = contact_force(wall_[kind_[i]], c, a.spring, dt_);
+    const std::uint32_t k = touch(i, -1 - wall, c.overlap, tally.wall_contacts);
+    const ContactForce f = contact_force(wall_[kind_[i]], c, next_open_[k].spring, dt_);
     if (wall_velocity[axis] != 0.0) tally.wall_work.push_back(f.force.dot(wall_velocity) * dt_);
+    const Eigen::Vector3d torque = -r * c.normal.cross(f.force) + f.torque;
     if (threads_ == 1) {  // added at once (contact_sums)
       sum_force_[i] += f.force;
-      sum_torque_[i] += -r * c.normal.cross(f.force) + f.torque;
-      continue;
+      sum_torque_[i] += torque;
+    } else {
+      load_[k] = {f.force, torque, Eigen::Vector3d::Zero()};
     }
-    a.force = f.force;
-    a.torque = -r * c.normal.cross(f.force) + f.torque;
   }
 }
 
@@ -537,6 +535,7 @@ void Simulation::compute_forces() {
   if (list_stale_) build_neighbour_list();
   const std::size_t capacity = neighbour_.size() + std::size_t{wall_slots_} * x_.size();
   if (next_open_.size() < capacity) next_open_.resize(capacity);
+  if (threads_ > 1 && load_.size() < capacity) load_.resize(capacity);
   for_each_block_in_order(
       [&](int begin, int end, Tally& tally) {
         find_touching(neighbour_begin_[begin], neighbour_begin_[end], tally.touching);
@@ -568,7 +567,7 @@ void Simulation::compute_forces() {
 // the order of its open contacts (pairs in scan order, then walls). On one thread the force pass
 // is that pass and has added them into sum_force_ and sum_torque_ as it went: the same sums in
 // the same order, so the same bits, without storing each contact's force.
-void Simulation::contact_sums(int k, Eigen::Vector3d& f, Eigen::Vector3d& m) {
+inline void Simulation::contact_sums(int k, Eigen::Vector3d& f, Eigen::Vector3d& m) {
   if (threads_ == 1) {
     f = sum_force_[k];
     m = sum_torque_[k];
@@ -577,7 +576,7 @@ void Simulation::contact_sums(int k, Eigen::Vector3d& f, Eigen::Vector3d& m) {
     pulled_[static_cast<std::size_t>(k)] = 0;
     return;
   }
-  const OpenContact* open = open_.data();
+  const ContactLoad* load = load_.data();
   const std::int32_t* entry = slot_entry_.data();
   f.setZero();
   m.setZero();
@@ -585,12 +584,12 @@ void Simulation::contact_sums(int k, Eigen::Vector3d& f, Eigen::Vector3d& m) {
     for (std::uint32_t s = incoming_begin_[k]; s < incoming_begin_[k + 1]; ++s) {
       const std::int32_t e = entry[incoming_[s]];
       if (e < 0) continue;
-      f -= open[e].force;
-      m += open[e].partner_torque;
+      f -= load[e].force;
+      m += load[e].partner_torque;
     }
   for (std::uint32_t e = open_begin_[k]; e < open_begin_[k] + open_count_[k]; ++e) {
-    f += open[e].force;
-    m += open[e].torque;
+    f += load[e].force;
+    m += load[e].torque;
   }
   pulled_[static_cast<std::size_t>(k)] = 0;
 }
@@ -616,7 +615,8 @@ template <Simulation::Pass pass>
 double Simulation::gather_block(int begin, int end, std::vector<double>& power) {
   const Drift d = drift_rule();
   Eigen::Vector3d *force = force_.data(), *torque = torque_.data();
-  double speed2 = 0.0;
+  const bool serial = threads_ == 1;
+  double speed2 = 0.0, serial_power = 0.0;
   for (int k = begin; k < end; ++k) {
     // A sphere free of contacts and body forces drifts alone: its force and torque are +0, so
     // its kicks leave the velocities as they are and its power is 0.
@@ -635,9 +635,15 @@ double Simulation::gather_block(int begin, int end, std::vector<double>& power) 
     }
     if constexpr (pass == Pass::forces) continue;
     d.kick(k, f, m);
-    power.push_back(contact_f.dot(d.v[k]) + contact_m.dot(d.w[k]));
+    // One thread sums the powers as it goes, as the merge of the blocks' would (gather_forces).
+    const double p = contact_f.dot(d.v[k]) + contact_m.dot(d.w[k]);
+    if (serial)
+      serial_power += p;
+    else
+      power.push_back(p);
     if constexpr (pass == Pass::kick_and_drift) speed2 = std::max(speed2, d(k, f, m));
   }
+  if (serial) power.push_back(serial_power);
   return speed2;
 }
 
@@ -937,7 +943,7 @@ std::size_t Simulation::bytes_per_particle() const {
        owner_.capacity() + incoming_.capacity() + incoming_begin_.capacity() + slot_entry_.capacity() +
        open_begin_.capacity() + open_count_.capacity() + next_open_begin_.capacity() + next_open_count_.capacity()) *
           sizeof(std::int32_t) +
-      (open_.capacity() + next_open_.capacity()) * sizeof(OpenContact);
+      (open_.capacity() + next_open_.capacity()) * sizeof(OpenContact) + load_.capacity() * sizeof(ContactLoad);
   return bytes / n;
 }
 

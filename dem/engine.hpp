@@ -113,8 +113,7 @@ class Simulation {
 
  private:
   // An open contact's history, kept by its lower-index sphere i: the partner j > i, or -1 - w for
-  // wall w; `touched` marks it as found again in this step's force pass, which also leaves in it
-  // the step's force and torques for gather_forces when the passes run on several threads.
+  // wall w; `touched` marks it as found again in this step's force pass.
   struct OpenContact {
     Eigen::Vector3d spring = Eigen::Vector3d::Zero();
     double start_time = 0.0;
@@ -122,9 +121,13 @@ class Simulation {
     double overlap = 0.0;  // m, in the last step
     std::int32_t partner = 0;
     bool touched = false;
-    Eigen::Vector3d force = Eigen::Vector3d::Zero();           // on i, N (the partner sphere: -force)
-    Eigen::Vector3d torque = Eigen::Vector3d::Zero();          // on i, N m
-    Eigen::Vector3d partner_torque = Eigen::Vector3d::Zero();  // on the partner sphere, N m
+  };
+  // What a contact of this step exerts, left by the force pass for the gather pass when the passes
+  // run on several threads (load_[k] for next_open_[k]).
+  struct ContactLoad {
+    Eigen::Vector3d force;           // on i, N (the partner sphere: -force)
+    Eigen::Vector3d torque;          // on i, N m
+    Eigen::Vector3d partner_torque;  // on the partner sphere, N m
   };
   // One sphere's touching partners of this step, with the place at which the cell scan meets each.
   struct Touching {
@@ -268,6 +271,7 @@ class Simulation {
   // walls), so the blocks write apart. slot_entry_[s] is the open contact of this step at slot s
   // of neighbour_, or -1.
   std::vector<OpenContact> open_, next_open_;
+  std::vector<ContactLoad> load_;  // with several threads
   std::vector<std::uint32_t> open_begin_, open_count_, next_open_begin_, next_open_count_;
   std::vector<std::int32_t> slot_entry_;
   std::uint32_t wall_slots_;  // per sphere: 6 with walls, 0 in a periodic box
