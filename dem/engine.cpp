@@ -224,9 +224,9 @@ Simulation::Simulation(const Scenario& s, const ParticleState& init, std::uint64
   for (auto* v : {&open_begin_, &open_count_, &next_open_begin_, &next_open_count_}) v->assign(n, 0);
   wall_slots_ = periodic_ ? 0 : 6;
   threads_ = thread_count(n);
-  // Many blocks per thread, so that a thread the system holds up leaves its share to the others.
-  block_ =
-      threads_ > 1 ? std::max(256, static_cast<int>((n + 16 * threads_ - 1) / (16 * threads_))) : static_cast<int>(n);
+  // One block per thread, the same one in every pass (for_each_block_in_order): its spheres stay in
+  // its core's cache from one pass to the next.
+  block_ = static_cast<int>((n + static_cast<std::size_t>(threads_) - 1) / static_cast<std::size_t>(threads_));
   tallies_.resize(static_cast<std::size_t>((static_cast<int>(n) + block_ - 1) / block_));
   if (periodic_)
     for (Eigen::Vector3d& x : x_) wrap_into_box(x, box_);
@@ -246,10 +246,11 @@ inline double Simulation::Drift::drift(int i) const {
   return v[i].squaredNorm();
 }
 
-// Runs body(begin, end, tally) for the blocks [begin, end) of block_ spheres, spread over the
-// threads as they come free, each block with its own tally, then merge(tally) for the blocks in
-// order: what they add to the totals is added as by one pass over the spheres in order,
-// whatever the number of threads.
+// Runs body(begin, end, tally) for the blocks [begin, end) of block_ spheres, block b on thread b
+// in every pass (a block handed to the other core from one pass to the next would bring all its
+// spheres' lines across: on this project's two cores that made two threads no faster than one),
+// each block with its own tally, then merge(tally) for the blocks in order: what they add to the
+// totals is added as by one pass over the spheres in order, whatever the number of threads.
 template <class Body, class Merge>
 void Simulation::for_each_block_in_order(Body&& body, Merge&& merge) {
   const int n = static_cast<int>(x_.size());
@@ -260,7 +261,7 @@ void Simulation::for_each_block_in_order(Body&& body, Merge&& merge) {
   if (threads_ == 1) {  // without OpenMP's set-up, which would outlast a step of a few spheres
     for (int b = 0; b < blocks; ++b) run_block(b);
   } else {
-#pragma omp parallel for num_threads(threads_) schedule(dynamic, 1)
+#pragma omp parallel for num_threads(threads_) schedule(static)
     for (int b = 0; b < blocks; ++b) run_block(b);
   }
   for (Tally& tally : tallies_) merge(tally);
