@@ -94,7 +94,7 @@ const std::vector<Hideable>& hideable() {
       // Their threshold is 2: alone they were missed at 1.55 and 1.59 and found at 1.59, 1.67 and 1.91.
       {"wall_dissipation", 2.0,
        [](double s, const Law& law) {
-         const double d = s / 4.0;
+         const double d = std::min(s / 4.0, 1.1);  // a twin's refitted strength stays below e_w = 1 and mu_w = 0
          return effect_keys("wall_dissipation",
                             {{"normal_restitution", law.e + (0.97 - law.e) * d},
                              {"tangential_restitution", law.beta},
@@ -123,6 +123,8 @@ struct DrawnCase {
   std::string observed_axes;
   std::vector<std::string> hidden;           // the hidden effects' names
   std::vector<std::string> hidden_settings;  // their overrides
+  std::vector<const Hideable*> hidden_form;  // their forms
+  std::vector<double> strength;              // their strengths s
   std::vector<double> twin_change;           // each effect's, beside the others hidden
   std::string text;
 };
@@ -186,8 +188,14 @@ Whitened whitened(const MeasuredData& ensemble, const MeasuredData& data) {
           Eigen::Map<Eigen::VectorXd>(noise.data(), noise.size())};
 }
 
+// Another hidden effect beside the one whose twin change is asked: its form and its hidden strength.
+struct Beside {
+  const Hideable* form;
+  double strength;
+};
+
 // The baseline's parameters of an effect-free twin: e, the tangential law (mu, or beta), and the
-// two initial energies; as scenario overrides, and the steps of their finite differences.
+// two initial energies; as scenario overrides.
 struct TwinLaw {
   std::array<double, 4> p;
   std::vector<std::string> overrides(const DrawnCase& c) const {
@@ -203,73 +211,135 @@ struct TwinLaw {
   }
 };
 
-// The change an effect makes to the observables that its effect-free twin cannot mimic: the
-// twin's e, tangential law and initial energies fitted to the effect's curves (Gauss-Newton by
-// finite differences, four steps from the true values and, where that leaves more than 1 and reads above the threshold,
-// from more elastic and smoother spheres, each step halved until it helps), and the remaining difference r, in units of
-// the data's sigma; sqrt(mean r^2) over the points after t = 0. A rolling resistance that looks like a smaller beta, a
-// viscoelastic sphere's mean restitution: what the baseline fit absorbs does not count. Every ensemble has 8 times the
-// data's realizations, from the same seeds (other than the data's); their noise (the squared standard errors of the two
-// that make r) is taken out.
+// A twin: its baseline, and the log of the factor on each effect beside's hidden strength.
+struct TwinPoint {
+  TwinLaw law;
+  std::vector<double> log_factor;
+};
+
+// The change an effect makes to the observables that its effect-free twin cannot mimic, in units of the data's sigma:
+// sqrt(mean r^2) over the points after t = 0 of what remains, r, once the twin's e, tangential law and initial
+// energies are fitted to the effect's curves. A rolling resistance that looks like a smaller beta, a viscoelastic
+// sphere's mean restitution: what the baseline fit absorbs does not count. The fit is Gauss-Newton by finite
+// differences, four steps from the true values and, where that leaves more than 1 and reads above the threshold, from
+// more elastic and smoother spheres, each step halved until it helps. Beside other hidden effects (`beside`), those are
+// in the effect's curves and in the twin's, and where the change still reads above the threshold their strengths are
+// refitted as the fit refits them (a drag and rolling resistance trade strength): one Gauss-Newton step in the
+// baseline and the logs of those strengths together (the baseline's columns of the last step, a finite difference of
+// a factor 1.25 in each strength, the step halved until it helps, each strength kept within a factor 4 of its hidden
+// one), then one more in the baseline from there; the lowest misfit counts. Every ensemble has 8 times the data's
+// realizations, from the same seeds (other than the data's); their noise (the squared standard errors of the two that
+// make r) is taken out.
 double twin_change(const DrawnCase& c, const std::vector<std::string>& effect, double threshold,
-                   const std::vector<std::string>& beside = {}) {
+                   const std::vector<Beside>& beside = {}) {
   const int big = 8 * c.data_realizations;
-  const std::vector<std::string> base =
-      joined(joined(c.truth, beside), {fmt::format("initial.seed={}", c.seed % 1000000007 + 1)});
+  const std::vector<std::string> seed = {fmt::format("initial.seed={}", c.seed % 1000000007 + 1)};
+  const auto beside_at = [&](const std::vector<double>& log_factor) {
+    std::vector<std::string> out;
+    for (std::size_t k = 0; k < beside.size(); ++k)
+      out = joined(out, beside[k].form->settings(beside[k].strength * std::exp(log_factor[k]), c.law));
+    return out;
+  };
+  const std::vector<double> held(beside.size(), 0.0);  // the strengths beside at their hidden values
+  const std::vector<std::string> base = joined(joined(c.truth, beside_at(held)), seed);
   const MeasuredData data = ensemble(joined(base, effect), c.data_realizations, 0.01, c.observed_axes);
   const Whitened with = whitened(ensemble(joined(base, effect), big, 0.0, c.observed_axes), data);
   const Scenario declared = load_scenario(kConfig, c.truth);
-  TwinLaw law{{c.law.e, c.law.walton ? c.law.mu : c.law.beta, declared.initial.translational_energy,
-               declared.initial.rotational_energy}};
+  const TwinLaw law{{c.law.e, c.law.walton ? c.law.mu : c.law.beta, declared.initial.translational_energy,
+                     declared.initial.rotational_energy}};
   const std::array<double, 4> step = {0.02, c.law.walton ? 0.25 * c.law.mu : 0.05,
                                       0.03 * declared.initial.translational_energy,
                                       0.05 * declared.initial.rotational_energy};
-  auto twin = [&](const TwinLaw& l) {
-    return whitened(ensemble(joined(base, l.overrides(c)), big, 0.0, c.observed_axes), data);
+  const double log_step = std::log(1.25), log_bound = std::log(4.0);
+  auto twin = [&](const TwinPoint& t) {
+    return whitened(ensemble(joined(joined(joined(c.truth, beside_at(t.log_factor)), seed), t.law.overrides(c)), big,
+                             0.0, c.observed_axes),
+                    data);
   };
   auto misfit = [&](const Whitened& t) {
     const Eigen::VectorXd r = with.value - t.value;
     return std::max((r.squaredNorm() - (with.noise + t.noise).sum()) / static_cast<double>(r.size()), 0.0);
   };
-  // Gauss-Newton from `law`: its best misfit.
-  const auto descend = [&](TwinLaw law) {
-    Whitened at = twin(law);
-    double best = misfit(at);
-    for (int iteration = 0; iteration < 4; ++iteration) {
-      Eigen::MatrixXd jacobian(at.value.size(), 4);
+  struct Descent {
+    TwinPoint point;
+    Whitened at;
+    double misfit;
+    Eigen::MatrixXd jacobian;  // the baseline's columns of the last step
+  };
+  // Gauss-Newton in the baseline from d, the strengths beside held: at most `iterations` steps.
+  const auto descend = [&](Descent d, int iterations) {
+    for (int iteration = 0; iteration < iterations; ++iteration) {
+      d.jacobian.resize(d.at.value.size(), 4);
       for (int k = 0; k < 4; ++k) {
-        TwinLaw moved = law;
-        moved.p[k] += step[k];
-        jacobian.col(k) = (twin(moved).value - at.value) / step[k];
+        TwinPoint moved = d.point;
+        moved.law.p[k] += step[k];
+        d.jacobian.col(k) = (twin(moved).value - d.at.value) / step[k];
       }
-      const Eigen::VectorXd delta = jacobian.colPivHouseholderQr().solve(with.value - at.value);
+      const Eigen::VectorXd delta = d.jacobian.colPivHouseholderQr().solve(with.value - d.at.value);
       bool improved = false;
       for (double length = 1.0; length >= 0.125 && !improved; length /= 2) {  // the step halved until it helps
-        TwinLaw next = law;
-        for (int k = 0; k < 4; ++k) next.p[k] += length * delta[k];
-        const Whitened there = twin(next);
-        if (misfit(there) >= best) continue;
-        best = misfit(there);
-        law = next;
-        at = there;
+        TwinPoint next = d.point;
+        for (int k = 0; k < 4; ++k) next.law.p[k] += length * delta[k];
+        Whitened there = twin(next);
+        const double m = misfit(there);
+        if (m >= d.misfit) continue;
+        d = {next, std::move(there), m, d.jacobian};
         improved = true;
       }
       if (!improved) break;
     }
-    return best;
+    return d;
+  };
+  const auto start = [&](const TwinLaw& l) {
+    const TwinPoint p{l, held};
+    Whitened at = twin(p);
+    const double m = misfit(at);
+    return descend({p, std::move(at), m, {}}, 4);
   };
   // From the true law, and from more elastic and smoother spheres where that is far from mimicked
   // (walls of their own at e_w = 0.966 and mu_w = 0.058 beside spheres of 0.84 and 0.46: 4.27 from
   // the true law, stuck at e = 0.93 and mu = 0.19, where the fit's own baseline reached chi2/dof 1.23).
-  // A second start can only lower the change, so it is spent only where the first reads above the threshold.
-  double best = descend(law);
-  if (best > 1.0 && std::sqrt(best) >= threshold) {
+  // A second start, or a refit of the strengths beside, can only lower the change, so each is spent only where the
+  // change reads above the threshold.
+  Descent best = start(law);
+  if (best.misfit > 1.0 && std::sqrt(best.misfit) >= threshold) {
     TwinLaw other = law;
     other.p[0] = 0.95;
     other.p[1] = c.law.walton ? 0.15 : std::clamp(c.law.beta - 0.3, -1.0, 1.0);
-    best = std::min(best, descend(other));
+    Descent second = start(other);
+    if (second.misfit < best.misfit) best = std::move(second);
   }
-  return std::sqrt(best);
+  if (!beside.empty() && std::sqrt(best.misfit) >= threshold) {
+    const int n = 4 + static_cast<int>(beside.size());
+    Eigen::MatrixXd jacobian(best.at.value.size(), n);
+    jacobian.leftCols(4) = best.jacobian;
+    for (std::size_t k = 0; k < beside.size(); ++k) {
+      TwinPoint moved = best.point;
+      moved.log_factor[k] += log_step;
+      jacobian.col(4 + static_cast<int>(k)) = (twin(moved).value - best.at.value) / log_step;
+    }
+    const Eigen::VectorXd delta = jacobian.colPivHouseholderQr().solve(with.value - best.at.value);
+    bool improved = false;
+    for (double length = 1.0; length >= 0.125 && !improved; length /= 2) {  // the step halved until it helps
+      TwinPoint next = best.point;
+      for (int k = 0; k < 4; ++k) next.law.p[k] += length * delta[k];
+      for (std::size_t k = 0; k < beside.size(); ++k)
+        next.log_factor[k] =
+            std::clamp(next.log_factor[k] + length * delta[4 + static_cast<int>(k)], -log_bound, log_bound);
+      Whitened there = twin(next);
+      const double m = misfit(there);
+      if (m >= best.misfit) continue;
+      best = {next, std::move(there), m, best.jacobian};
+      improved = true;
+    }
+    if (improved) best = descend(std::move(best), 1);
+    if (std::getenv("ROUGHGAS_HIDDEN_PROGRESS")) {
+      std::string factors;
+      for (const double x : best.point.log_factor) factors += fmt::format(" {:.3g}", std::exp(x));
+      std::fprintf(stderr, "    beside refitted by factors%s: %.2f\n", factors.c_str(), std::sqrt(best.misfit));
+    }
+  }
+  return std::sqrt(best.misfit);
 }
 
 // A case hiding `count` distinct effects, each at a strength whose twin change beside the others is
@@ -298,7 +368,9 @@ DrawnCase draw_case(std::uint64_t seed, int count) {
       for (int attempt = 0; attempt < 6 && !reached; ++attempt) {
         const double s = std::pow(4.0, std::uniform_real_distribution<double>(0.0, 1.0)(rng));
         const std::vector<std::string> settings = h.settings(s, c.law);
-        const double change = twin_change(c, settings, h.threshold, c.hidden_settings);
+        std::vector<Beside> beside;
+        for (std::size_t j = 0; j < c.hidden.size(); ++j) beside.push_back({c.hidden_form[j], c.strength[j]});
+        const double change = twin_change(c, settings, h.threshold, beside);
         if (std::getenv("ROUGHGAS_HIDDEN_PROGRESS"))
           std::fprintf(stderr, "  %s at %s: twin change %.2f (threshold %.1f)\n", h.effect.c_str(),
                        fmt::format("{}", fmt::join(settings, " ")).c_str(), change, h.threshold);
@@ -306,18 +378,19 @@ DrawnCase draw_case(std::uint64_t seed, int count) {
         reached = true;
         c.hidden.push_back(h.effect);
         c.hidden_settings = joined(c.hidden_settings, settings);
+        c.hidden_form.push_back(&h);
+        c.strength.push_back(s);
         c.twin_change.push_back(change);
       }
     }
     if (!reached) continue;
     // The earlier effects again, each beside those drawn after it.
     for (std::size_t k = 0; k + 1 < c.hidden.size() && reached; ++k) {
-      const Hideable& h =
-          *std::find_if(pool.begin(), pool.end(), [&](const Hideable& e) { return e.effect == c.hidden[k]; });
-      std::vector<std::string> own, others;
-      for (const std::string& setting : c.hidden_settings)
-        (setting.rfind("effects." + c.hidden[k] + ".", 0) == 0 ? own : others).push_back(setting);
-      c.twin_change[k] = twin_change(c, own, h.threshold, others);
+      std::vector<Beside> others;
+      for (std::size_t j = 0; j < c.hidden.size(); ++j)
+        if (j != k) others.push_back({c.hidden_form[j], c.strength[j]});
+      const Hideable& h = *c.hidden_form[k];
+      c.twin_change[k] = twin_change(c, h.settings(c.strength[k], c.law), h.threshold, others);
       reached = c.twin_change[k] >= h.threshold;
     }
     if (!reached) continue;
