@@ -365,16 +365,31 @@ DrawnCase draw_case(std::uint64_t seed, int count) {
       const Scenario both = load_scenario(kConfig, joined(joined(c.truth, c.hidden_settings), h.settings(1.0, c.law)));
       if (!edmd_conflict(edmd_settings(both)).empty()) continue;
       reached = false;
+      std::vector<Beside> beside;
+      for (std::size_t j = 0; j < c.hidden.size(); ++j) beside.push_back({c.hidden_form[j], c.strength[j]});
+      // Beside another effect a second one may not show at any strength: its twin at the strongest
+      // strength drawn rules it out in one call, and no strength below one that fell short is tried
+      // (a weaker effect changes the curves less).
+      double short_of = 1.0;
+      if (!beside.empty()) {
+        const double strongest = twin_change(c, h.settings(4.0, c.law), h.threshold, beside);
+        if (std::getenv("ROUGHGAS_HIDDEN_PROGRESS"))
+          std::fprintf(stderr, "  %s at the strongest strength: twin change %.2f (threshold %.1f)\n", h.effect.c_str(),
+                       strongest, h.threshold);
+        if (strongest < h.threshold) continue;
+      }
       for (int attempt = 0; attempt < 6 && !reached; ++attempt) {
         const double s = std::pow(4.0, std::uniform_real_distribution<double>(0.0, 1.0)(rng));
+        if (s <= short_of) continue;
         const std::vector<std::string> settings = h.settings(s, c.law);
-        std::vector<Beside> beside;
-        for (std::size_t j = 0; j < c.hidden.size(); ++j) beside.push_back({c.hidden_form[j], c.strength[j]});
         const double change = twin_change(c, settings, h.threshold, beside);
         if (std::getenv("ROUGHGAS_HIDDEN_PROGRESS"))
           std::fprintf(stderr, "  %s at %s: twin change %.2f (threshold %.1f)\n", h.effect.c_str(),
                        fmt::format("{}", fmt::join(settings, " ")).c_str(), change, h.threshold);
-        if (change < h.threshold) continue;
+        if (change < h.threshold) {
+          short_of = s;
+          continue;
+        }
         reached = true;
         c.hidden.push_back(h.effect);
         c.hidden_settings = joined(c.hidden_settings, settings);
