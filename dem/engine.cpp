@@ -385,7 +385,7 @@ void Simulation::reorder(const std::vector<std::int32_t>& from) {
   reordered_ = false;
   for (std::size_t s = 0; s < n && !reordered_; ++s) reordered_ = particle_[s] != static_cast<std::int32_t>(s);
 
-  std::vector<std::pair<std::int32_t, OpenContact>> kept;  // by their new keeper
+  std::vector<std::pair<std::uint64_t, OpenContact>> kept;  // with their new keeper
   for (std::size_t s = 0; s < n; ++s) {
     const std::size_t i = static_cast<std::size_t>(from[s]);
     for (std::uint32_t k = open_begin_[i]; k < open_begin_[i] + open_count_[i]; ++k) {
@@ -398,17 +398,10 @@ void Simulation::reorder(const std::vector<std::int32_t>& from) {
           a.spring = -a.spring;
         }
       }
-      kept.push_back({keeper, a});
+      kept.push_back({static_cast<std::uint64_t>(keeper), a});
     }
   }
-  std::stable_sort(kept.begin(), kept.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
-  open_.clear();
-  std::fill(open_count_.begin(), open_count_.end(), 0);
-  for (const auto& [keeper, contact] : kept) {
-    open_.push_back(contact);
-    ++open_count_[static_cast<std::size_t>(keeper)];
-  }
-  for (std::size_t i = 1; i < n; ++i) open_begin_[i] = open_begin_[i - 1] + open_count_[i - 1];
+  set_open_contacts(std::move(kept));
   list_stale_ = true;
 }
 
@@ -458,6 +451,20 @@ void Simulation::build_neighbour_list() {
   list_stale_ = false;
 }
 
+// Contact k's force and torques (of sphere i with `partner`, or a wall where partner < 0): on one
+// thread added into its spheres at once (contact_sums), on several kept for the gather pass.
+inline void Simulation::add_load(std::uint32_t k, int i, int partner, const ContactLoad& load) {
+  if (threads_ > 1) {
+    load_[k] = load;
+    return;
+  }
+  sum_force_[i] += load.force;
+  sum_torque_[i] += load.torque;
+  if (partner < 0) return;
+  sum_force_[partner] -= load.force;
+  sum_torque_[partner] += load.partner_torque;
+}
+
 void Simulation::pair_contact(int i, std::uint32_t slot, const Eigen::Vector3d& dr, Tally& tally) {
   const int j = neighbour_[slot];
   const double dist = dr.norm();
@@ -475,14 +482,7 @@ void Simulation::pair_contact(int i, std::uint32_t slot, const Eigen::Vector3d& 
   // The tangential force acts at the contact point, -R n from i and +R n from j: both spins turn
   // the same way (as in core/collision_rules.hpp).
   const Eigen::Vector3d lever = -r * c.normal.cross(f.force);
-  if (threads_ == 1) {  // added at once (contact_sums)
-    sum_force_[i] += f.force;
-    sum_torque_[i] += lever + f.torque;
-    sum_force_[j] -= f.force;
-    sum_torque_[j] += lever - f.torque;
-  } else {
-    load_[k] = {f.force, lever + f.torque, lever - f.torque};
-  }
+  add_load(k, i, j, {f.force, lever + f.torque, lever - f.torque});
 }
 
 // A driven wall stands at its displacement u(t) and moves at u'(t) along its axis (place_walls):
@@ -506,13 +506,7 @@ void Simulation::wall_contacts(int i, Tally& tally) {
     const std::uint32_t k = touch(i, -1 - wall, c.overlap, tally.wall_contacts);
     const ContactForce f = contact_force(wall_[kind_[i]], c, next_open_[k].spring, dt_);
     if (wall_velocity[axis] != 0.0) tally.wall_work.push_back(f.force.dot(wall_velocity) * dt_);
-    const Eigen::Vector3d torque = -r * c.normal.cross(f.force) + f.torque;
-    if (threads_ == 1) {  // added at once (contact_sums)
-      sum_force_[i] += f.force;
-      sum_torque_[i] += torque;
-    } else {
-      load_[k] = {f.force, torque, Eigen::Vector3d::Zero()};
-    }
+    add_load(k, i, -1, {f.force, -r * c.normal.cross(f.force) + f.torque, Eigen::Vector3d::Zero()});
   }
 }
 
@@ -1054,6 +1048,12 @@ void Simulation::restore_open_contacts(const std::vector<std::uint64_t>& key,
         pair ? static_cast<std::int32_t>(code % n) : -1 - static_cast<std::int32_t>((code - n * n) % 6);
     owned.push_back({owner, OpenContact{spring[k], start[k], max_overlap[k], overlap[k], partner, false}});
   }
+  set_open_contacts(std::move(owned));
+}
+
+// The open contacts (each with the slot of the sphere that keeps it) into open_, each sphere's
+// in the order given.
+void Simulation::set_open_contacts(std::vector<std::pair<std::uint64_t, OpenContact>> owned) {
   std::stable_sort(owned.begin(), owned.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
   open_.clear();
   std::fill(open_count_.begin(), open_count_.end(), 0);
@@ -1061,7 +1061,7 @@ void Simulation::restore_open_contacts(const std::vector<std::uint64_t>& key,
     open_.push_back(contact);
     ++open_count_[owner];
   }
-  for (std::size_t i = 1; i < n; ++i) open_begin_[i] = open_begin_[i - 1] + open_count_[i - 1];
+  for (std::size_t i = 1; i < x_.size(); ++i) open_begin_[i] = open_begin_[i - 1] + open_count_[i - 1];
 }
 
 Simulation Simulation::from_checkpoint(const Scenario& s, const std::string& file, std::uint64_t seed) {

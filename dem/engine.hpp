@@ -10,6 +10,7 @@
 #include <cstdint>
 #include <random>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "core/checkpoint.hpp"
@@ -180,6 +181,7 @@ class Simulation {
   void find_touching(std::uint32_t first, std::uint32_t last, std::vector<Touching>& touching);
   void pair_contacts(int i, Touching* first, Touching* last, Tally& tally);  // i's with partners j > i
   void pair_contact(int i, std::uint32_t slot, const Eigen::Vector3d& dr, Tally& tally);
+  void add_load(std::uint32_t k, int i, int partner, const ContactLoad& load);
   std::uint64_t scan_order(int i, int j) const;
   void build_neighbour_list();
   void wall_contacts(int i, Tally& tally);
@@ -192,6 +194,7 @@ class Simulation {
   void sort_spheres();
   void reorder(const std::vector<std::int32_t>& from);
   std::vector<Eigen::Vector3d> by_particle(const std::vector<Eigen::Vector3d>& a) const;
+  void set_open_contacts(std::vector<std::pair<std::uint64_t, OpenContact>> owned);
   void restore_open_contacts(const std::vector<std::uint64_t>& key, const std::vector<Eigen::Vector3d>& spring,
                              const std::vector<double>& start, const std::vector<double>& max_overlap,
                              const std::vector<double>& overlap);
