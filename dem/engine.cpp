@@ -471,7 +471,7 @@ void Simulation::pair_contact(int i, std::uint32_t slot, const Eigen::Vector3d& 
   const double r = species_.radius();
   ContactGeometry c;
   c.overlap = species_.diameter - dist;
-  c.normal = dr / dist;
+  c.normal = dr * (1.0 / dist);  // one division, not three
   c.relative_velocity = v_[i] - v_[j] - (r * (w_[i] + w_[j])).cross(c.normal);
   c.relative_spin = w_[i] - w_[j];
   const std::uint32_t k = touch(i, j, c.overlap, tally.pair_contacts);

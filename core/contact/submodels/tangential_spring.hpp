@@ -50,18 +50,20 @@ struct TangentialSpring {
   // value consistent with the force on the Coulomb cone.
   TangentialOutput force(const TangentialInput& in, Eigen::Vector3d& spring) const {
     const Eigen::Vector3d& n = in.normal;
-    const double length = spring.norm();
+    // Squared lengths and one square root each, where most contacts stick: the spring's rescale
+    // and the cone's test are on the hot path of every touching pair.
+    const double length2 = spring.squaredNorm();
     spring -= spring.dot(n) * n;
-    const double projected = spring.norm();
-    if (projected > 0.0) spring *= length / projected;
+    const double projected2 = spring.squaredNorm();
+    if (projected2 > 0.0) spring *= std::sqrt(length2 / projected2);
     spring += in.sliding_velocity * in.time_step;
 
     const double k_t = stiffness_ratio * in.normal_stiffness;
     const double gamma_t = damping_ratio * in.normal_damping_rate;
     Eigen::Vector3d f_t = -k_t * spring - gamma_t * in.sliding_velocity;
-    if (f_t.norm() > in.coulomb_limit) {  // sliding
-      const double norm = f_t.norm();
-      f_t *= in.coulomb_limit / norm;
+    const double force2 = f_t.squaredNorm();
+    if (force2 > in.coulomb_limit * in.coulomb_limit) {  // sliding
+      f_t *= in.coulomb_limit / std::sqrt(force2);
       spring = k_t > 0.0 ? Eigen::Vector3d(-(f_t + gamma_t * in.sliding_velocity) / k_t) : Eigen::Vector3d::Zero();
     }
     return {f_t};
