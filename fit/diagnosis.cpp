@@ -318,28 +318,50 @@ bool refined_winner_significant(const Search& s, Ranking& r) {
 // correction of a model far from the data, where the theory's faces of two sinks can swap places:
 // the runner-up is refined too and kept where it is significant and fits better (Newton drag
 // hidden in drawn EDMD data, baseline at chi2/dof 143: rolling resistance ranked first by 53 in
-// BIC and refined to 11.7, an unexplained residual); the two are then reported as a tie.
-Ranking better_refined_runner_up(const Search& s, Ranking r) {
-  if (!r.second || verified_chi2_per_dof(*r.best) <= kUnexplainedChi2) return r;
+// BIC and refined to 11.7, an unexplained residual); the two are then reported as a tie. Where
+// ensembles are cheap (the EDMD) a runner-up ranked within kCloseRunnerUp thresholds of the
+// winner (`ranked_gap`, in the surrogate's BIC) is refined too, however well the winner fits: a
+// Newton drag hidden in drawn EDMD data (seed 12131450973476110669, baseline at chi2/dof 89)
+// ranked 14.6 behind rolling resistance, which refined to 2.11 and was selected, with no word of
+// the drag. There the particle model settles the two where their refined BICs differ by more than
+// the threshold, and they are a tie where they do not.
+constexpr double kCloseRunnerUp = 3.0;
+Ranking better_refined_runner_up(const Search& s, Ranking r, double ranked_gap) {
+  if (!r.second) return r;
+  const double threshold = s.options.significance_bic;
+  const bool poor = verified_chi2_per_dof(*r.best) > kUnexplainedChi2;
+  const bool close = s.options.model == Model::edmd && ranked_gap <= kCloseRunnerUp * threshold;
+  if (!poor && !close) return r;
   Ranking other = r;
   other.best = std::move(other.second);
   other.best_name = other.second_name;
   if (s.options.progress)
-    fmt::print(stderr, "  {} refined to chi2/dof {:.2f}: the runner-up {} refined too\n", r.best_name,
-               verified_chi2_per_dof(*r.best), other.best_name);
-  if (!refined_winner_significant(s, other) || !fits_better(*other.best, *r.best)) return r;
-  // The two as a tie, the kept one first: the correction ranked the one and the particle model
-  // prefers the other, so these data do not settle them (a drawn rolling resistance ranked first
-  // by 48 in BIC and refined to a poor fit, Newton drag kept in its place, and no word of it).
-  Separation apart = separation(*other.best, *r.best, s.options.significance_bic);
-  apart.effect = r.best_name;
-  other.tie = Tie{{other.best_name, r.best_name},
-                  {other.best->bic, r.best->bic},
-                  {other.best->rms_relative_error, r.best->rms_relative_error},
-                  r.tie.reference_bic,
-                  r.tie.where,
-                  {apart}};
-  return other;
+    fmt::print(stderr, "  {} refined to chi2/dof {:.2f}: the runner-up {}, ranked {:.1f} behind, refined too\n",
+               r.best_name, verified_chi2_per_dof(*r.best), other.best_name, ranked_gap);
+  if (!refined_winner_significant(s, other)) return r;
+  const bool better = fits_better(*other.best, *r.best);
+  if (!poor && std::abs(r.best->bic - other.best->bic) > threshold) {  // the particle model settles them
+    if (!better || other.best->bic > r.best->bic) return r;
+    other.tie = Tie{{other.best_name}, {other.best->bic}, {other.best->rms_relative_error}, r.tie.reference_bic,
+                    r.tie.where, {}};
+    return other;
+  }
+  if (poor && !better) return r;
+  // The two as a tie, the better fit first: the correction ranked the one and the particle model
+  // prefers the other, or cannot tell them apart, so these data do not settle them (a drawn rolling
+  // resistance ranked first by 48 in BIC and refined to a poor fit, Newton drag kept in its place,
+  // and no word of it; the Newton drag above refined to BIC 106.2 against rolling resistance's 106.1).
+  Ranking& kept = better ? other : r;
+  const Ranking& beside = better ? r : other;
+  Separation apart = separation(*kept.best, *beside.best, threshold);
+  apart.effect = beside.best_name;
+  kept.tie = Tie{{kept.best_name, beside.best_name},
+                 {kept.best->bic, beside.best->bic},
+                 {kept.best->rms_relative_error, beside.best->rms_relative_error},
+                 r.tie.reference_bic,
+                 r.tie.where,
+                 {apart}};
+  return std::move(kept);
 }
 
 // One round of forward selection; whether an effect was added and the residual still has
@@ -350,8 +372,9 @@ bool selection_round(Search& s, const std::vector<std::string>& candidates, int 
   if (!r.best || r.reference.bic - r.best->bic <= s.options.significance_bic ||
       !strength_significant(*r.best, r.best_name, s.data, s.options))
     return false;
+  const double ranked_gap = r.second ? r.second->bic - r.best->bic : kInf;  // before the winner's refinement
   if (s.particles && !refined_winner_significant(s, r)) return false;
-  if (s.particles) r = better_refined_runner_up(s, std::move(r));
+  if (s.particles) r = better_refined_runner_up(s, std::move(r), ranked_gap);
   // Never what leaves the fit worse than the model without it: the BIC of a particle model is
   // judged on a shared correction, and what the user reads is a fresh ensemble (viscoelastic
   // spheres selected beside a hidden rolling resistance took chi2/dof 0.49 -> 0.88).
