@@ -297,6 +297,12 @@ void write_series(h5md::Writer& out, const Series& s, const Scenario& scenario) 
   out.write_parameters(scenario.resolved_toml);
 }
 
+std::vector<std::string> sampled_observable_names(const Series& series) {
+  std::vector<std::string> names;
+  for (Sampled& o : sampled_observables(series)) names.push_back(std::move(o.name));
+  return names;
+}
+
 void write_ensemble(h5md::Writer& out, const std::vector<Series>& runs, const Scenario& scenario) {
   out.write_box(scenario.box.size, scenario.box.boundary == Boundary::periodic);
   for (std::size_t k = 0; k < runs.size(); ++k)

@@ -152,6 +152,8 @@ Series read_series(const std::string& file_path);
 // the sample index) with its standard error (standard_error, ensemble::statistics) and the
 // attribute `realizations`; the box and /parameters as write_series.
 void write_ensemble(h5md::Writer& out, const std::vector<Series>& realizations, const Scenario& scenario);
+// The observables of `series` that write_ensemble gives a standard error, by their names under /observables.
+std::vector<std::string> sampled_observable_names(const Series& series);
 
 // A Series as bytes for the ensemble runner (core/ensemble.hpp), every member bit for bit, and back.
 void pack_series(ensemble::Packer& packer, const Series& series);

@@ -138,18 +138,17 @@ py::object fit_data(py::handle data, py::handle header, py::handle config, py::h
   return to_python(fit::diagnosis_json(d));
 }
 
-// The standard errors `roughgas ensemble` writes beside each observable's mean, and its count of realizations.
-void add_ensemble_errors(py::object& out, const std::string& path) {
+// The standard errors `roughgas ensemble` writes beside the means of the observables `names`, and its count of
+// realizations.
+void add_ensemble_errors(py::object& out, const std::string& path, const std::vector<std::string>& names) {
   py::dict errors;
-  for (const char* name : {"translational_energy", "rotational_energy", "translational_energy_components",
-                           "rotational_energy_components", "collisions_particle", "collisions_wall", "sonine_a20",
-                           "sonine_a02", "sonine_a11", "drive_work", "dissipated_energy"}) {
+  for (const std::string& name : names) {
     const std::string dataset = fmt::format("/observables/{}/standard_error", name);
     if (!h5md::has_object(path, dataset)) continue;
     std::vector<std::size_t> dims;
     std::vector<double> values = h5md::read_double_dataset(path, dataset, &dims);
     std::vector<py::ssize_t> shape(dims.begin(), dims.end());
-    errors[name] = owning_array(std::move(values), shape);
+    errors[name.c_str()] = owning_array(std::move(values), shape);
   }
   int realizations = 0;
   while (h5md::has_object(path, fmt::format("/realizations/{}", realizations))) ++realizations;
@@ -168,11 +167,12 @@ py::object read(py::handle path_object) {
                     "docs/user/outputs.md, with h5py)",
                     path));
   Series series = read_series(path);
+  const std::vector<std::string> names = sampled_observable_names(series);
   py::object scenario = make_scenario(h5md::read_string_attribute(path, "/parameters", "scenario_toml"), path);
   py::object out = series_result(std::move(series), scenario_of(scenario));
   out.attr("model") = h5md::read_string_attribute(path, "/parameters", "model");
   out.attr("scenario") = scenario;
-  if (h5md::has_object(path, "/realizations")) add_ensemble_errors(out, path);
+  if (h5md::has_object(path, "/realizations")) add_ensemble_errors(out, path, names);
   return out;
 }
 
