@@ -342,8 +342,8 @@ Ranking better_refined_runner_up(const Search& s, Ranking r, double ranked_gap) 
   const bool better = fits_better(*other.best, *r.best);
   if (!poor && std::abs(r.best->bic - other.best->bic) > threshold) {  // the particle model settles them
     if (!better || other.best->bic > r.best->bic) return r;
-    other.tie = Tie{{other.best_name}, {other.best->bic}, {other.best->rms_relative_error}, r.tie.reference_bic,
-                    r.tie.where, {}};
+    other.tie = Tie{{other.best_name},   {other.best->bic}, {other.best->rms_relative_error},
+                    r.tie.reference_bic, r.tie.where,       {}};
     return other;
   }
   if (poor && !better) return r;
