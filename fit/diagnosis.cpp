@@ -260,9 +260,34 @@ Ranking rank_candidates(const Search& s, const std::vector<std::string>& candida
   return out;
 }
 
+// The refined fit with an effect against the current one without it, both particle-model fits.
+bool directly_significant(const FitResult& with, const FitResult& without, const FitOptions& o) {
+  return without.bic - with.bic > o.significance_bic && fits_better(with, without);
+}
+
+// Where the paired comparison finds a winner not significant and the direct one finds it is, the
+// current fit may be a refinement that stopped short, and the winner's refinement took the rest
+// of the way: the model without the effect is refined again from the winner's point (the effect
+// removed) and from its own, and the better of the two stands for it (a steady field hidden in
+// drawn EDMD data, seed 2166225768670309946: the field refined to BIC 175.6, viscoelastic spheres
+// beside it to 107.0, yet 96.1 against 104.6 without them on their own correction; refined again
+// without them, 106.2). Done with the EDMD, whose ensembles take milliseconds; a DEM refinement
+// takes minutes, and goes past a mapping that stopped short only from a poor fit (refine).
+void settle_without(Search& s, const Ranking& r) {
+  Scenario from = r.best->scenario;
+  std::erase_if(from.effects, [&](const EffectSpec& e) { return e.name == r.best_name; });
+  const FitResult there = fit_surrogate(from, s.data, s.chosen, s.options, &r.best->correction, Estimator::generalized);
+  FitResult again = refine(there, s.scenario.contact, s.data, s.chosen, s.options,
+                           {{s.current.fitted, "current fit without " + r.best_name}});
+  if (s.options.progress)
+    fmt::print(stderr, "  without {} refined again: BIC {:.1f} (chi2/dof {:.2f}) against {:.1f} before\n", r.best_name,
+               again.bic, again.chi2_per_dof, s.current.bic);
+  if (again.bic < s.current.bic && fits_better(again, s.current)) s.current = std::move(again);
+}
+
 // A particle model's round winner refined with its particle face (into r.best), and whether it is
-// still significant against the model without it.
-bool refined_winner_significant(const Search& s, Ranking& r) {
+// still significant against the model without it (which may be refined further: settle_without).
+bool refined_winner_significant(Search& s, Ranking& r) {
   const Estimator ranking = Estimator::generalized;
   std::vector<std::string> with = s.chosen;
   with.push_back(r.best_name);
@@ -309,9 +334,10 @@ bool refined_winner_significant(const Search& s, Ranking& r) {
   // itself went from chi2/dof 1.52 to 0.31, BIC 143.7 -> 79.1). Direct comparison is the
   // conservative one (rank_candidates), so an effect it finds significant is.
   const bool paired_significant = paired.bic - own.bic > s.options.significance_bic;
-  const bool direct_significant =
-      s.current.bic - r.best->bic > s.options.significance_bic && fits_better(*r.best, s.current);
-  return (paired_significant || direct_significant) && strength_significant(*r.best, r.best_name, s.data, s.options);
+  if (!paired_significant && directly_significant(*r.best, s.current, s.options) && s.options.model == Model::edmd)
+    settle_without(s, r);
+  return (paired_significant || directly_significant(*r.best, s.current, s.options)) &&
+         strength_significant(*r.best, r.best_name, s.data, s.options);
 }
 
 // A winner whose refinement leaves a poor fit (chi2/dof above kUnexplainedChi2) was ranked on the
@@ -326,7 +352,7 @@ bool refined_winner_significant(const Search& s, Ranking& r) {
 // the drag. There the particle model settles the two where their refined BICs differ by more than
 // the threshold, and they are a tie where they do not.
 constexpr double kCloseRunnerUp = 3.0;
-Ranking better_refined_runner_up(const Search& s, Ranking r, double ranked_gap) {
+Ranking better_refined_runner_up(Search& s, Ranking r, double ranked_gap) {
   if (!r.second) return r;
   const double threshold = s.options.significance_bic;
   const bool poor = verified_chi2_per_dof(*r.best) > kUnexplainedChi2;
