@@ -221,15 +221,17 @@ struct TwinPoint {
 // sqrt(mean r^2) over the points after t = 0 of what remains, r, once the twin's e, tangential law and initial
 // energies are fitted to the effect's curves. A rolling resistance that looks like a smaller beta, a viscoelastic
 // sphere's mean restitution: what the baseline fit absorbs does not count. The fit is Gauss-Newton by finite
-// differences, four steps from the true values and, where that leaves more than 1 and reads above the threshold, from
-// more elastic and smoother spheres, each step halved until it helps. Beside other hidden effects (`beside`), those are
-// in the effect's curves and in the twin's, and where the change still reads above the threshold their strengths are
-// refitted as the fit refits them (a drag and rolling resistance trade strength): one Gauss-Newton step in the
-// baseline and the logs of those strengths together (the baseline's columns of the last step, a finite difference of
-// a factor 1.25 in each strength, the step halved until it helps, each strength kept within a factor 4 of its hidden
-// one), then one more in the baseline from there; the lowest misfit counts. Every ensemble has 8 times the data's
-// realizations, from the same seeds (other than the data's); their noise (the squared standard errors of the two that
-// make r) is taken out.
+// differences, up to twelve steps from the true values and, where that leaves more than 1 and reads above the
+// threshold, from more elastic and smoother spheres, each step halved until it helps, until a step no longer helps (e
+// and beta trade off slowly against the initial energies: walls of their own at e_w = 0.914 beside spheres of 0.72
+// read 2.30 after four steps, 1.91 after eight, while the fit's own baseline mimicked them at chi2/dof 1.34). Beside
+// other hidden effects (`beside`), those are in the effect's curves and in the twin's, and where the change still reads
+// above the threshold their strengths are refitted as the fit refits them (a drag and rolling resistance trade
+// strength): one Gauss-Newton step in the baseline and the logs of those strengths together (the baseline's columns of
+// the last step, a finite difference of a factor 1.25 in each strength, the step halved until it helps, each strength
+// kept within a factor 4 of its hidden one), then one more in the baseline from there; the lowest misfit counts. Every
+// ensemble has 8 times the data's realizations, from the same seeds (other than the data's); their noise (the squared
+// standard errors of the two that make r) is taken out.
 double twin_change(const DrawnCase& c, const std::vector<std::string>& effect, double threshold,
                    const std::vector<Beside>& beside = {}) {
   const int big = 8 * c.data_realizations;
@@ -294,7 +296,7 @@ double twin_change(const DrawnCase& c, const std::vector<std::string>& effect, d
     const TwinPoint p{l, held};
     Whitened at = twin(p);
     const double m = misfit(at);
-    return descend({p, std::move(at), m, {}}, 4);
+    return descend({p, std::move(at), m, {}}, 12);
   };
   // From the true law, and from more elastic and smoother spheres where that is far from mimicked
   // (walls of their own at e_w = 0.966 and mu_w = 0.058 beside spheres of 0.84 and 0.46: 4.27 from
