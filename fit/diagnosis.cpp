@@ -332,7 +332,8 @@ bool refined_winner_significant(Search& s, Ranking& r) {
   // and the model without it refitted there fits as well (walls of their own hidden in drawn EDMD
   // data, seed 289684761325861145: 77.0 against 78.3 on the winner's correction, while the EDMD
   // itself went from chi2/dof 1.52 to 0.31, BIC 143.7 -> 79.1). Direct comparison is the
-  // conservative one (rank_candidates), so an effect it finds significant is.
+  // conservative one (rank_candidates) where the fit without the effect went as far as the fit
+  // with it; settle_without makes sure of that.
   const bool paired_significant = paired.bic - own.bic > s.options.significance_bic;
   if (!paired_significant && directly_significant(*r.best, s.current, s.options) && s.options.model == Model::edmd)
     settle_without(s, r);

@@ -262,8 +262,17 @@ FitResult refine(const FitResult& start, const ContactLaw& declared, const Measu
   }
   Scenario fresh = current->scenario;
   fresh.initial.seed += 7919;  // other realizations than the fit's
-  const FitResult check = particle_fit_at(fresh, current->fitted, data, options);
-  current->verification = Verification{true, check.chi2_per_dof, check.rms_relative_error};
+  // Other seeds can reach a point the theory cannot describe where the fit's could (a DEM fit's
+  // walls driven to e_w = 7e-6: another first realization sets another time step, and the wall
+  // impact behind the contact face's beta(chi) never ends): a fit no ensemble but its own bears
+  // out is verified as fitting nothing.
+  try {
+    const FitResult check = particle_fit_at(fresh, current->fitted, data, options);
+    current->verification = Verification{true, check.chi2_per_dof, check.rms_relative_error};
+  } catch (const std::runtime_error& e) {
+    if (options.progress) fmt::print(stderr, "  {} fresh ensemble: {}\n", *options.model, e.what());
+    current->verification = Verification{true, kInf, kInf};
+  }
   return *current;
 }
 
