@@ -271,8 +271,8 @@ bool directly_significant(const FitResult& with, const FitResult& without, const
 // removed) and from its own, and the better of the two stands for it (a steady field hidden in
 // drawn EDMD data, seed 2166225768670309946: the field refined to BIC 175.6, viscoelastic spheres
 // beside it to 107.0, yet 96.1 against 104.6 without them on their own correction; refined again
-// without them, 106.2). Done with the EDMD, whose ensembles take milliseconds; a DEM refinement
-// takes minutes, and goes past a mapping that stopped short only from a poor fit (refine).
+// without them, 106.2). Done where ensembles are cheap (cheap_ensembles): elsewhere refine itself
+// goes past a mapping that stopped short only from a poor fit.
 void settle_without(Search& s, const Ranking& r) {
   Scenario from = r.best->scenario;
   std::erase_if(from.effects, [&](const EffectSpec& e) { return e.name == r.best_name; });
@@ -335,7 +335,7 @@ bool refined_winner_significant(Search& s, Ranking& r) {
   // conservative one (rank_candidates) where the fit without the effect went as far as the fit
   // with it; settle_without makes sure of that.
   const bool paired_significant = paired.bic - own.bic > s.options.significance_bic;
-  if (!paired_significant && directly_significant(*r.best, s.current, s.options) && s.options.model == Model::edmd)
+  if (!paired_significant && directly_significant(*r.best, s.current, s.options) && cheap_ensembles(s.options))
     settle_without(s, r);
   return (paired_significant || directly_significant(*r.best, s.current, s.options)) &&
          strength_significant(*r.best, r.best_name, s.data, s.options);
@@ -357,7 +357,7 @@ Ranking better_refined_runner_up(Search& s, Ranking r, double ranked_gap) {
   if (!r.second) return r;
   const double threshold = s.options.significance_bic;
   const bool poor = verified_chi2_per_dof(*r.best) > kUnexplainedChi2;
-  const bool close = s.options.model == Model::edmd && ranked_gap <= kCloseRunnerUp * threshold;
+  const bool close = cheap_ensembles(s.options) && ranked_gap <= kCloseRunnerUp * threshold;
   if (!poor && !close) return r;
   Ranking other = r;
   other.best = std::move(other.second);

@@ -246,13 +246,12 @@ FitResult refine(const FitResult& start, const ContactLaw& declared, const Measu
   // For data of R realizations fitted with ensembles of 4R, chi2/dof of noise alone is about 1.25
   // and, over the 40-200 degrees of freedom of these records, below 2 at three standard deviations.
   constexpr double kPoorFit = 2.0;
-  // An EDMD ensemble of a few hundred spheres takes milliseconds, so there a mapping that stopped
-  // short always goes on: the baseline and the candidates are then refined alike (a drawn
-  // effect-free control selected rolling resistance where the baseline had stopped short at
-  // chi2/dof 1.99 and the candidate went on from 2.24, seed 11594132085133571087).
-  const bool cheap_ensembles = options.model == Model::edmd;
+  // With cheap ensembles a mapping that stopped short always goes on: the baseline and the
+  // candidates are then refined alike (a drawn effect-free control selected rolling resistance
+  // where the baseline had stopped short at chi2/dof 1.99 and the candidate went on from 2.24,
+  // seed 11594132085133571087).
   if (kept == MappingEnd::stuck ||
-      (kept == MappingEnd::short_of_it && (cheap_ensembles || current->chi2_per_dof > kPoorFit))) {
+      (kept == MappingEnd::short_of_it && (cheap_ensembles(options) || current->chi2_per_dof > kPoorFit))) {
     if (options.progress)
       fmt::print(stderr, "  {} space mapping [{}]: {}; Gauss-Newton on the particle model from chi2/dof {:.2f}\n",
                  *options.model, fmt::join(effects, ", "),

@@ -11,6 +11,10 @@
 
 namespace roughgas::fit {
 
+// Whether the inner model's ensembles are cheap enough for refinements a slower model skips: an
+// EDMD ensemble of a few hundred spheres takes milliseconds, a DEM ensemble minutes.
+inline bool cheap_ensembles(const FitOptions& options) { return options.model == Model::edmd; }
+
 // The particle model at `values`: the corrected theory with the correction measured there, so
 // the prediction is the smoothed ensemble itself.
 FitResult particle_fit_at(const Scenario& around, const std::vector<FittedParameter>& values, const MeasuredData& data,
