@@ -8,7 +8,8 @@
 // Controls hide nothing: no effect may be selected, nor an unexplained residual reported. The other cases hide one
 // effect, or two at once, of those the fit is offered by default, at a strength drawn above its detection threshold in
 // the effect-free twin's change (twin_change: what of the effect's change to the curves the twin, its baseline
-// parameters refitted, cannot mimic, in units of the data's sigma). The goal is that the fit selects exactly the hidden
+// parameters refitted, cannot mimic, in units of the data's sigma; in a pair, each effect's beside the other and the
+// two's together against the twin without either). The goal is that the fit selects exactly the hidden
 // effects ("correct"); the test asserts that it is never silently wrong: a degenerate pair named as a tie, or an
 // unexplained residual, is reported as such (verdict()), and the tally of scripts/drawn-cases gives each rate.
 //
@@ -29,7 +30,9 @@
 #include <fmt/ranges.h>
 #include <functional>
 #include <limits>
+#include <optional>
 #include <random>
+#include <ranges>
 #include <string>
 #include <vector>
 
@@ -126,6 +129,7 @@ struct DrawnCase {
   std::vector<const Hideable*> hidden_form;  // their forms
   std::vector<double> strength;              // their strengths s
   std::vector<double> twin_change;           // each effect's, beside the others hidden
+  double together = 0.0;                     // a pair's, both against the twin without either
   std::string text;
 };
 
@@ -217,13 +221,67 @@ struct TwinPoint {
   std::vector<double> log_factor;
 };
 
+// A setting's key and value.
+std::pair<std::string, double> key_value(const std::string& setting) {
+  const std::size_t eq = setting.find('=');
+  return {setting.substr(0, eq), std::stod(setting.substr(eq + 1))};
+}
+
+// The setting of a form proportional to its strength (a drag's viscosity, a field's acceleration), if one is: the one
+// a twin's log factor scales.
+std::optional<std::string> strength_key(const Hideable& h, const Law& law) {
+  const std::vector<std::string> one = h.settings(1.0, law), two = h.settings(2.0, law);
+  for (std::size_t k = 0; k < one.size(); ++k) {
+    const auto [key, a] = key_value(one[k]);
+    if (a != 0.0 && std::abs(key_value(two[k]).second / a - 2.0) < 1e-6) return key;
+  }
+  return std::nullopt;
+}
+
+// The kinetic theory's fit to an effect's curves without the effect, the strengths beside it refitted where one
+// setting carries each (held otherwise, as walls of their own), as a twin's start: it can lie where the effect is
+// mimicked by a law far from the true one (rolling resistance beside Newton drag: descents from the true law read
+// 4.19, while the fit took the drag alone, 2.45 times stronger, on spheres of e = 0.96 and mu = 0.28 where the truth
+// is 0.82 and 0.58, at chi2/dof 0.79 on fresh seeds, and the twin there reads 1.21; from this start, 1.95). The
+// ensemble's curves are weighted by the data's sigmas (the ensemble's own are 0 at t = 0).
+TwinPoint theory_twin(const DrawnCase& c, const std::vector<Beside>& beside, const std::vector<std::string>& held,
+                      const MeasuredData& ensemble_curves, const MeasuredData& data, double log_bound) {
+  MeasuredData curves = ensemble_curves;
+  for (auto& [name, column] : curves.columns)
+    if (name.ends_with("_sigma")) column = data[name];
+  std::vector<std::optional<std::string>> keys;
+  std::vector<std::string> refitted;
+  for (const Beside& b : beside) {
+    keys.push_back(strength_key(*b.form, c.law));
+    if (keys.back()) refitted.push_back(b.form->effect);
+  }
+  FitOptions o;
+  o.model = Model::theory;
+  const Scenario s = fit_scenario(curves, load_scenario(kConfig, joined(c.truth, held)));
+  const FitResult r = fit_surrogate(s, curves, refitted, holding_sticking_restitution(s, o), nullptr);
+  const std::string tangential = c.law.walton ? "contact.friction_coefficient" : "contact.tangential_restitution";
+  TwinPoint out{{{fit_parameter(r.scenario, "contact.normal_restitution"), fit_parameter(r.scenario, tangential),
+                  fit_parameter(r.scenario, "initial.translational_energy"),
+                  fit_parameter(r.scenario, "initial.rotational_energy")}},
+                std::vector<double>(beside.size(), 0.0)};
+  for (std::size_t k = 0; k < beside.size(); ++k) {
+    if (!keys[k]) continue;
+    double hidden = 0.0;
+    for (const std::string& setting : beside[k].form->settings(beside[k].strength, c.law))
+      if (key_value(setting).first == *keys[k]) hidden = key_value(setting).second;
+    out.log_factor[k] = std::clamp(std::log(fit_parameter(r.scenario, *keys[k]) / hidden), -log_bound, log_bound);
+  }
+  return out;
+}
+
 // The change an effect makes to the observables that its effect-free twin cannot mimic, in units of the data's sigma:
 // sqrt(mean r^2) over the points after t = 0 of what remains, r, once the twin's e, tangential law and initial
 // energies are fitted to the effect's curves. A rolling resistance that looks like a smaller beta, a viscoelastic
 // sphere's mean restitution: what the baseline fit absorbs does not count. The fit is Gauss-Newton by finite
 // differences, up to twelve steps from the true values and, where that leaves more than 1 and reads above the
-// threshold, from more elastic and smoother spheres, each step halved until it helps, until a step no longer helps (e
-// and beta trade off slowly against the initial energies: walls of their own at e_w = 0.914 beside spheres of 0.72
+// threshold, from more elastic and smoother spheres and from the kinetic theory's fit (theory_twin), each step halved
+// until it helps, until a step no longer helps (e and beta trade off slowly against the initial energies: walls of
+// their own at e_w = 0.914 beside spheres of 0.72
 // read 2.30 after four steps, 1.91 after eight, while the fit's own baseline mimicked them at chi2/dof 1.34). Beside
 // other hidden effects (`beside`), those are in the effect's curves and in the twin's, and where the change still reads
 // above the threshold their strengths are refitted as the fit refits them (a drag and rolling resistance trade
@@ -245,7 +303,8 @@ double twin_change(const DrawnCase& c, const std::vector<std::string>& effect, d
   const std::vector<double> held(beside.size(), 0.0);  // the strengths beside at their hidden values
   const std::vector<std::string> base = joined(joined(c.truth, beside_at(held)), seed);
   const MeasuredData data = ensemble(joined(base, effect), c.data_realizations, 0.01, c.observed_axes);
-  const Whitened with = whitened(ensemble(joined(base, effect), big, 0.0, c.observed_axes), data);
+  const MeasuredData curves = ensemble(joined(base, effect), big, 0.0, c.observed_axes);
+  const Whitened with = whitened(curves, data);
   const Scenario declared = load_scenario(kConfig, c.truth);
   const TwinLaw law{{c.law.e, c.law.walton ? c.law.mu : c.law.beta, declared.initial.translational_energy,
                      declared.initial.rotational_energy}};
@@ -292,8 +351,7 @@ double twin_change(const DrawnCase& c, const std::vector<std::string>& effect, d
     }
     return d;
   };
-  const auto start = [&](const TwinLaw& l) {
-    const TwinPoint p{l, held};
+  const auto start = [&](const TwinPoint& p) {
     Whitened at = twin(p);
     const double m = misfit(at);
     return descend({p, std::move(at), m, {}}, 12);
@@ -303,13 +361,24 @@ double twin_change(const DrawnCase& c, const std::vector<std::string>& effect, d
   // the true law, stuck at e = 0.93 and mu = 0.19, where the fit's own baseline reached chi2/dof 1.23).
   // A second start, or a refit of the strengths beside, can only lower the change, so each is spent only where the
   // change reads above the threshold.
-  Descent best = start(law);
+  Descent best = start({law, held});
   if (best.misfit > 1.0 && std::sqrt(best.misfit) >= threshold) {
     TwinLaw other = law;
     other.p[0] = 0.95;
     other.p[1] = c.law.walton ? 0.15 : std::clamp(c.law.beta - 0.3, -1.0, 1.0);
-    Descent second = start(other);
+    Descent second = start({other, held});
     if (second.misfit < best.misfit) best = std::move(second);
+  }
+  if (best.misfit > 1.0 && std::sqrt(best.misfit) >= threshold) {
+    Descent third = start(theory_twin(c, beside, beside_at(held), curves, data, log_bound));
+    if (std::getenv("ROUGHGAS_HIDDEN_PROGRESS"))
+      std::fprintf(
+          stderr, "    from the theory's twin, to e = %.3g and the strengths beside by factors %s: %.2f\n",
+          third.point.law.p[0],
+          fmt::format("{::.3g}", third.point.log_factor | std::views::transform([](double x) { return std::exp(x); }))
+              .c_str(),
+          std::sqrt(third.misfit));
+    if (third.misfit < best.misfit) best = std::move(third);
   }
   if (!beside.empty() && std::sqrt(best.misfit) >= threshold) {
     const int n = 4 + static_cast<int>(beside.size());
@@ -410,10 +479,23 @@ DrawnCase draw_case(std::uint64_t seed, int count) {
       c.twin_change[k] = twin_change(c, h.settings(c.strength[k], c.law), h.threshold, others);
       reached = c.twin_change[k] >= h.threshold;
     }
+    // And the effects together against the twin without any: each may show beside the other while
+    // the two together are mimicked by another law (Newton drag beside walls more elastic than the
+    // spheres, twin changes 6.74 and 2.28: both together 1.00, the fit's baseline at e = 0.76 against
+    // the true 0.885 fitting fresh seeds at chi2/dof 2.4), and then the data show no effect at all.
+    if (reached && c.hidden.size() > 1) {
+      double threshold = std::numeric_limits<double>::infinity();
+      for (const Hideable* h : c.hidden_form) threshold = std::min(threshold, h->threshold);
+      c.together = twin_change(c, c.hidden_settings, threshold);
+      if (std::getenv("ROUGHGAS_HIDDEN_PROGRESS"))
+        std::fprintf(stderr, "  together: twin change %.2f (threshold %.1f)\n", c.together, threshold);
+      reached = c.together >= threshold;
+    }
     if (!reached) continue;
     std::vector<std::string> hidden_text;
     for (std::size_t k = 0; k < c.hidden.size(); ++k)
       hidden_text.push_back(fmt::format("{} (twin change {:.2f})", c.hidden[k], c.twin_change[k]));
+    if (c.hidden.size() > 1) hidden_text.push_back(fmt::format("together {:.2f}", c.together));
     c.text = fmt::format("case seed {}: hides [{}]; {}; {}; {} realizations, observed {}", seed,
                          fmt::join(hidden_text, ", "), fmt::join(c.hidden_settings, " "), fmt::join(c.truth, " "),
                          c.data_realizations, c.observed_axes);
