@@ -32,7 +32,6 @@
 #include <limits>
 #include <optional>
 #include <random>
-#include <ranges>
 #include <string>
 #include <vector>
 
@@ -221,6 +220,13 @@ struct TwinPoint {
   std::vector<double> log_factor;
 };
 
+// The factors on the hidden strengths beside, as printed.
+std::string factors_text(const TwinPoint& p) {
+  std::string out;
+  for (const double x : p.log_factor) out += fmt::format(" {:.3g}", std::exp(x));
+  return out;
+}
+
 // A setting's key and value.
 std::pair<std::string, double> key_value(const std::string& setting) {
   const std::size_t eq = setting.find('=');
@@ -228,12 +234,12 @@ std::pair<std::string, double> key_value(const std::string& setting) {
 }
 
 // The setting of a form proportional to its strength (a drag's viscosity, a field's acceleration), if one is: the one
-// a twin's log factor scales.
-std::optional<std::string> strength_key(const Hideable& h, const Law& law) {
+// a twin's log factor scales; its key and its value at strength 1.
+std::optional<std::pair<std::string, double>> strength_key(const Hideable& h, const Law& law) {
   const std::vector<std::string> one = h.settings(1.0, law), two = h.settings(2.0, law);
   for (std::size_t k = 0; k < one.size(); ++k) {
     const auto [key, a] = key_value(one[k]);
-    if (a != 0.0 && std::abs(key_value(two[k]).second / a - 2.0) < 1e-6) return key;
+    if (a != 0.0 && std::abs(key_value(two[k]).second / a - 2.0) < 1e-6) return std::pair{key, a};
   }
   return std::nullopt;
 }
@@ -249,7 +255,7 @@ TwinPoint theory_twin(const DrawnCase& c, const std::vector<Beside>& beside, con
   MeasuredData curves = ensemble_curves;
   for (auto& [name, column] : curves.columns)
     if (name.ends_with("_sigma")) column = data[name];
-  std::vector<std::optional<std::string>> keys;
+  std::vector<std::optional<std::pair<std::string, double>>> keys;
   std::vector<std::string> refitted;
   for (const Beside& b : beside) {
     keys.push_back(strength_key(*b.form, c.law));
@@ -264,13 +270,12 @@ TwinPoint theory_twin(const DrawnCase& c, const std::vector<Beside>& beside, con
                   fit_parameter(r.scenario, "initial.translational_energy"),
                   fit_parameter(r.scenario, "initial.rotational_energy")}},
                 std::vector<double>(beside.size(), 0.0)};
-  for (std::size_t k = 0; k < beside.size(); ++k) {
-    if (!keys[k]) continue;
-    double hidden = 0.0;
-    for (const std::string& setting : beside[k].form->settings(beside[k].strength, c.law))
-      if (key_value(setting).first == *keys[k]) hidden = key_value(setting).second;
-    out.log_factor[k] = std::clamp(std::log(fit_parameter(r.scenario, *keys[k]) / hidden), -log_bound, log_bound);
-  }
+  for (std::size_t k = 0; k < beside.size(); ++k)
+    if (keys[k]) {
+      const auto& [key, per_strength] = *keys[k];
+      const double hidden = per_strength * beside[k].strength;
+      out.log_factor[k] = std::clamp(std::log(fit_parameter(r.scenario, key) / hidden), -log_bound, log_bound);
+    }
   return out;
 }
 
@@ -372,12 +377,8 @@ double twin_change(const DrawnCase& c, const std::vector<std::string>& effect, d
   if (best.misfit > 1.0 && std::sqrt(best.misfit) >= threshold) {
     Descent third = start(theory_twin(c, beside, beside_at(held), curves, data, log_bound));
     if (std::getenv("ROUGHGAS_HIDDEN_PROGRESS"))
-      std::fprintf(
-          stderr, "    from the theory's twin, to e = %.3g and the strengths beside by factors %s: %.2f\n",
-          third.point.law.p[0],
-          fmt::format("{::.3g}", third.point.log_factor | std::views::transform([](double x) { return std::exp(x); }))
-              .c_str(),
-          std::sqrt(third.misfit));
+      std::fprintf(stderr, "    from the theory's twin, to e = %.3g and the strengths beside by factors%s: %.2f\n",
+                   third.point.law.p[0], factors_text(third.point).c_str(), std::sqrt(third.misfit));
     if (third.misfit < best.misfit) best = std::move(third);
   }
   if (!beside.empty() && std::sqrt(best.misfit) >= threshold) {
@@ -405,9 +406,8 @@ double twin_change(const DrawnCase& c, const std::vector<std::string>& effect, d
     }
     if (improved) best = descend(std::move(best), 1);
     if (std::getenv("ROUGHGAS_HIDDEN_PROGRESS")) {
-      std::string factors;
-      for (const double x : best.point.log_factor) factors += fmt::format(" {:.3g}", std::exp(x));
-      std::fprintf(stderr, "    beside refitted by factors%s: %.2f\n", factors.c_str(), std::sqrt(best.misfit));
+      std::fprintf(stderr, "    beside refitted by factors%s: %.2f\n", factors_text(best.point).c_str(),
+                   std::sqrt(best.misfit));
     }
   }
   return std::sqrt(best.misfit);
