@@ -42,6 +42,12 @@ constexpr double kEnergyTolerance = 1e-9;
 // wall-clock at 10^6 events a second.
 constexpr double kStallEvents = 1000.0;
 constexpr double kStallSpan = 1e-9;
+// A sphere that leaves a wall so slowly that the field turns it back within this height (of a
+// diameter) rests on it: its bounces are below the resolution of the driven walls' searches
+// (1e-12 of a diameter) and within a few ulps of its position, and rounding decides whether it
+// bounces on, at ever shorter intervals, or sinks into the wall. A TC-guarded sphere on a wall
+// at e_w = 0.9 bounces 1e-8 m high (g t_c^2/8 at 9.81 m/s^2 and t_c = 1e-4 s).
+constexpr double kRestingHeight = 1e-12;
 
 // A drag's time m/gamma and a viscoelastic restitution curve depend on the sphere's mass: spheres
 // of several masses would need one flight per kind, and the exact pair flight has one for all.
@@ -722,6 +728,10 @@ void Simulation::process_wall(std::int32_t i, int wall, Recorder* recorder) {
   ++stats_.wall_collisions;
   stats_.elastic_by_collapse_protection += protect;
   if (recorder) recorder->log_collision({now_, p.id, -1 - wall});
+  // The apex of a flight away from the wall against the field's normal part g_n: v_n^2 / (2 |g_n|).
+  const double field = flight_.field.dot(n), speed = out.body.velocity.dot(n);
+  if (rest_.particle < 0 && field < 0.0 && speed * speed < -2.0 * field * kRestingHeight * diameter_)
+    rest_ = {p.id, wall, now_, speed, field};
   predict(i);
 }
 
@@ -919,7 +929,7 @@ void Simulation::mark_clock() {
 }
 
 std::string Simulation::watch() {
-  for (std::string seen : {non_finite(), overlap(), energy_growth(), stall()})
+  for (std::string seen : {non_finite(), resting(), overlap(), energy_growth(), stall()})
     if (!seen.empty()) return "edmd: " + seen;
   return "";
 }
@@ -996,6 +1006,18 @@ std::string Simulation::stall() {
       now_ - origin_, stats_.events - m.events, now_ - stall_mark_time_, kStallEvents, stall_time_, kStallSpan, pairs,
       walls, crossings, stale, stats_.events - m.events - pairs - walls - crossings - stale, most_colliding(),
       stall_time_, index_list(due));
+}
+
+// A sphere resting on a wall (rest_): the EDMD has no resting contact, and what follows is rounding.
+std::string Simulation::resting() const {
+  if (rest_.particle < 0) return "";
+  return fmt::format(
+      "particle {} rests on wall {} at t = {:.9g} s: it left the wall at {:.3g} m/s, which the field's {:.3g} m/s^2 "
+      "towards it turns back within {:.3g} m, below {} of a diameter, where the positions' rounding decides the "
+      "bounces; the EDMD has no resting contact (allowed: walls that leave more of the speed the field gives a "
+      "sphere, a larger wall.normal_restitution, or --model dem)",
+      rest_.particle, kWallNames[static_cast<std::size_t>(rest_.wall)], rest_.time - origin_, rest_.speed, -rest_.field,
+      rest_.speed * rest_.speed / (-2.0 * rest_.field), kRestingHeight);
 }
 
 // The spheres that collided most since the clock's mark, with their counts.

@@ -188,6 +188,7 @@ class Simulation {
   std::string overlap() const;
   std::string energy_growth();
   std::string stall();
+  std::string resting() const;
   std::string most_colliding() const;
   double field_work() const;  // J: the field's work on the spheres since the start, up to time()
 
@@ -244,6 +245,13 @@ class Simulation {
   double stall_time_ = 0.0, stall_mark_time_ = 0.0;
   Statistics stall_mark_;
   std::vector<std::uint32_t> stall_collisions_;
+  // The first wall collision after which the field returns the sphere to the wall within a height
+  // the positions do not resolve (resting); particle < 0: none.
+  struct Rest {
+    std::int32_t particle = -1;
+    int wall = 0;
+    double time = 0.0, speed = 0.0, field = 0.0;  // s, m/s, m/s^2 (the field's normal part)
+  } rest_;
   // Sampling buffers, kept to avoid reallocating at every sample.
   std::vector<Eigen::Vector3d> sample_position_, sample_velocity_, sample_spin_;
 };

@@ -1,8 +1,8 @@
 // The EDMD's watchdogs (Simulation::watch, core/watchdog.hpp), each seen on a state that has what
-// it looks for: a sphere a field holds on a wall, a corrupted checkpoint, energy added outside the
-// ledger; none on the scenarios' own runs. And runs that would go on at one instant (at e = 0,
-// and with spheres faster than the search's rounding at a driven wall) run to their end, with an
-// energy the ledger accounts for.
+// it looks for: a sphere a field holds on a wall, a clock slow for the run's span, a corrupted
+// checkpoint, energy added outside the ledger; none on the scenarios' own runs. And runs that
+// would go on at one instant (at e = 0, and with spheres faster than the search's rounding at a
+// driven wall) run to their end, with an energy the ledger accounts for.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -95,16 +95,17 @@ TEST(FastSpheres, MeetDrivenWallsAndTheRunEnds) {
 }
 
 // A steady field along -z (as 1 g) and walls of restitution 1e-12: a sphere stopped on the floor
-// is pressed onto it again at once, and the TC guard's elastic collisions reflect what little
-// it has; the clock crawls at 10^7 wall collisions of one sphere per microsecond. At restitution
-// 0 the run is refused.
-TEST(EdmdWatchdog, ASpherePressedOnAWallByAFieldStallsTheClock) {
+// leaves it at 1e-12 of its impact speed, and the field turns it back within 1e-26 m, far below
+// what its position resolves: the TC guard's elastic collisions would reflect what little it has
+// at 10^7 wall collisions a microsecond, or it would sink into the floor. The first such
+// collision names it. At restitution 0 the run is refused.
+TEST(EdmdWatchdog, ASpherePressedOnAWallByAFieldRestsOnIt) {
   const std::vector<std::string> field = {"effects.residual_acceleration.acceleration=9.81",
                                           "effects.residual_acceleration.correlation_time=inf",
                                           "output.histogram_times=[]"};
-  std::vector<std::string> stalling = field;
-  stalling.push_back("wall.normal_restitution=1e-12");
-  const Scenario s = scenario("drop57", stalling);
+  std::vector<std::string> resting = field;
+  resting.push_back("wall.normal_restitution=1e-12");
+  const Scenario s = scenario("drop57", resting);
   CheckpointOptions slices;
   slices.work_per_slice = 100000;
   try {
@@ -112,15 +113,35 @@ TEST(EdmdWatchdog, ASpherePressedOnAWallByAFieldStallsTheClock) {
     FAIL() << "no alarm";
   } catch (const WatchdogAlarm& alarm) {
     const std::string seen = alarm.what();
-    EXPECT_TRUE(contains(seen, "edmd: the simulated clock stalled at t = ")) << seen;
-    EXPECT_TRUE(contains(seen, ": 0 pair and 100000 wall collisions, 0 cell crossings")) << seen;
-    EXPECT_TRUE(contains(seen, "beyond what the TC guard (edmd.collapse_time = ")) << seen;
+    EXPECT_TRUE(contains(seen, "edmd: particle 53 rests on wall z- at t = ")) << seen;
+    EXPECT_TRUE(contains(seen, "which the field's 9.81 m/s^2 towards it turns back within ")) << seen;
     ASSERT_FALSE(alarm.samples().time.empty());
     EXPECT_LT(alarm.samples().time.back(), 0.1);
   }
   std::vector<std::string> refused = field;
   refused.push_back("wall.normal_restitution=0");
   EXPECT_THROW(edmd::run(scenario("drop57", refused), 0), InputError);
+  // At the walls' restitution of 0.9 a sphere on the floor bounces 1e-8 m high under the TC guard
+  // (g t_c^2 / 8): it does not rest, and the run ends.
+  std::vector<std::string> bouncing = field;
+  bouncing.push_back("run.duration=2");
+  EXPECT_NO_THROW(edmd::run(scenario("drop57", bouncing), 0, false, nullptr, slices));
+}
+
+// The clock watchdog's arithmetic: a run to 10^9 s allows 1e-9 of it, 1 s, per 1000 events per
+// sphere. Elastic smooth spheres at 300 m/s (1 kJ each) collide about 1000 times a second, at
+// which rate the run would need 10^12 events per sphere: the clock stalls on its scale within the
+// first second, and the message counts the span's events.
+TEST(EdmdWatchdog, AClockSlowForTheRunsSpanStalls) {
+  const Scenario s =
+      scenario("drop57", {"run.duration=1e9", "initial.translational_energy=1e3", "initial.rotational_energy=1e3",
+                          "contact.normal_restitution=1", "wall.normal_restitution=1", "contact.friction_coefficient=0",
+                          "wall.friction_coefficient=0", "output.histogram_times=[]"});
+  edmd::Simulation sim(s, initial_state(s, 1));
+  const std::string seen = run_watched(sim, s.run.duration, 100000);
+  EXPECT_TRUE(contains(seen, "edmd: the simulated clock stalled at t = ")) << seen;
+  EXPECT_TRUE(contains(seen, "over 1000 per sphere per 1 s (1e-09 of the run's span)")) << seen;
+  EXPECT_LT(sim.time(), 1.0);
 }
 
 // A velocity NaN from the start (a checkpoint refuses one, so it is set in the initial state):
