@@ -126,6 +126,7 @@ ModelResult run_model(const Scenario& s, Model model, int realizations, const Me
   r.realizations = count;
   r.time = runs.front().time;
   r.wall_seconds = e.wall_seconds;
+  for (const auto& run : runs) r.steps += run.step.empty() ? 0.0 : static_cast<double>(run.step.back()) / count;
   std::vector<std::map<std::string, std::vector<double>>> obs;
   const IntervalSelection selection = interval_selection(s);
   for (const auto& run : runs) {

@@ -29,6 +29,7 @@ struct ModelResult {
   std::optional<SensorIntervals> sensor_intervals;  // the DEM's sensor particles', under compare's intervals
   std::optional<SteadyState> steady_state;          // of a permanently driven scenario
   double wall_seconds = 0.0;
+  double steps = 0.0;  // the realizations' mean Series::step at their last sample: events (EDMD), time steps (DEM)
 };
 
 // A model's realizations of a scenario in realization order: each one's series and, where

@@ -167,6 +167,7 @@ struct DriveSpec {
 
 struct EdmdSpec {
   double collapse_time = -1.0;  // s; TC-model time (Luding & McNamara 1998); < 0: Hertz contact time of [contact]
+  std::int64_t max_events = 0;  // events a realization may take before it stops as a watchdog does; 0: no limit
 };
 
 struct Scenario {

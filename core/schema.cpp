@@ -375,7 +375,15 @@ Table edmd_table() {
   collapse.write = [](toml::table& t, const Scenario& s) {
     if (s.edmd.collapse_time >= 0.0) t.insert_or_assign("collapse_time", s.edmd.collapse_time);
   };
-  return {edmd, {std::move(collapse)}};
+  Field budget = integer<std::int64_t>(edmd, "max_events", 0, kInt64Max, kEdmd,
+                                       "events a realization may take: past them it stops as a watchdog stops it "
+                                       "(status 3, the samples so far); 0: no limit",
+                                       [](Scenario& s) -> std::int64_t& { return s.edmd.max_events; });
+  // Left out where unlimited: a checkpoint's scenario then reads as one written without the key.
+  budget.write = [](toml::table& t, const Scenario& s) {
+    if (s.edmd.max_events > 0) t.insert_or_assign("max_events", s.edmd.max_events);
+  };
+  return {edmd, {std::move(collapse), std::move(budget)}};
 }
 
 Table dem_table() {

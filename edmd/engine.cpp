@@ -94,6 +94,7 @@ Simulation::Simulation(const Scenario& s, std::uint64_t seed)
       diameter2_(s.particles.diameter * s.particles.diameter),
       origin_(time_origin(s)),
       energy_watch_(kEnergyTolerance),
+      event_budget_(static_cast<std::uint64_t>(s.edmd.max_events)),
       stall_time_(kStallSpan * run_end_time(s)) {
   // TC model (Luding & McNamara, Granular Matter 1, 113 (1998)): the contact duration is the
   // Hertz time at the initial rms relative speed sqrt(4 E_t / m).
@@ -929,7 +930,7 @@ void Simulation::mark_clock() {
 }
 
 std::string Simulation::watch() {
-  for (std::string seen : {non_finite(), resting(), overlap(), energy_growth(), stall()})
+  for (std::string seen : {non_finite(), resting(), overlap(), energy_growth(), stall(), over_budget()})
     if (!seen.empty()) return "edmd: " + seen;
   return "";
 }
@@ -1018,6 +1019,12 @@ std::string Simulation::resting() const {
       "sphere, a larger wall.normal_restitution, or --model dem)",
       rest_.particle, kWallNames[static_cast<std::size_t>(rest_.wall)], rest_.time - origin_, rest_.speed, -rest_.field,
       rest_.speed * rest_.speed / (-2.0 * rest_.field), kRestingHeight);
+}
+
+std::string Simulation::over_budget() const {
+  if (event_budget_ == 0 || stats_.events <= event_budget_) return "";
+  return fmt::format("{} events by t = {:.9g} s, beyond edmd.max_events = {} ({} pair and {} wall collisions)",
+                     stats_.events, now_ - origin_, event_budget_, stats_.pair_collisions, stats_.wall_collisions);
 }
 
 // The spheres that collided most since the clock's mark, with their counts.

@@ -189,6 +189,7 @@ class Simulation {
   std::string energy_growth();
   std::string stall();
   std::string resting() const;
+  std::string over_budget() const;
   std::string most_colliding() const;
   double field_work() const;  // J: the field's work on the spheres since the start, up to time()
 
@@ -242,6 +243,7 @@ class Simulation {
   double origin_ = 0.0;
   double field_work_ = 0.0;
   EnergyWatch energy_watch_;
+  std::uint64_t event_budget_ = 0;  // edmd.max_events; 0: none
   double stall_time_ = 0.0, stall_mark_time_ = 0.0;
   Statistics stall_mark_;
   std::vector<std::uint32_t> stall_collisions_;

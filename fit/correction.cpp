@@ -29,6 +29,7 @@ Ensemble ensemble_curves(const Scenario& s, const MeasuredData& d, Model model) 
   sc.output.snapshots = 0;
   const ModelResult r = run_model(sc, model, std::max(1, sc.run.realizations), &d, false);
   Ensemble e;
+  e.steps = r.steps;
   e.mean = curves_at(r.mean, r.time, d);
   std::vector<Curves> runs;
   for (const auto& run : r.runs) runs.push_back(curves_at(run, r.time, d));
@@ -77,6 +78,7 @@ EnsembleCorrection correction(const Scenario& s, const MeasuredData& d, Model mo
   out.noise_correlation = ensemble.noise_correlation;
   out.noise_spread = ensemble.noise_spread;
   out.realizations = std::max(1, s.run.realizations);
+  out.steps = ensemble.steps;
   std::map<std::string, std::size_t> first_point;  // where each observable's points begin in noise_spread
   std::size_t offset = 0;
   for (const auto& o : observables(d)) {

@@ -21,6 +21,7 @@ struct Ensemble {
   Curves mean;
   Eigen::MatrixXd noise_correlation;
   std::vector<double> noise_spread;
+  double steps = 0.0;  // per realization (compare::ModelResult::steps)
 };
 Ensemble ensemble_curves(const Scenario& s, const MeasuredData& d, Model model);
 

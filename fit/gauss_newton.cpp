@@ -104,7 +104,7 @@ FitResult particle_gauss_newton(FitResult current, const MeasuredData& data, con
   int used = 0;
   const auto ensemble = [&](const Eigen::VectorXd& x, const std::string& what) -> std::optional<Eigen::VectorXd> {
     const std::vector<FittedParameter> values = values_at(x);
-    std::optional<FitResult> r = particle_trial(start.scenario, values, data, options);
+    std::optional<FitResult> r = particle_trial(start, values, data, options);
     if (options.progress) {
       std::string where;
       for (const auto& q : values) where += fmt::format(" {}={:.4g}", q.key, q.value);

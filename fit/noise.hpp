@@ -22,6 +22,7 @@ struct EnsembleCorrection {
   Eigen::MatrixXd noise_correlation;
   std::vector<double> noise_spread;
   int realizations = 0;
+  double steps = 0.0;  // the ensemble's mean events (EDMD) or time steps (DEM) per realization
   // A first-order term along one direction of parameter space (the space mapping's secant, set
   // where a trial's ensemble contradicted the surrogate): ln c(p) = ln c + u ln(c_to/c), u the
   // projection of p - from onto to - from in the solver's internal coordinates, kept in [-1, 2].

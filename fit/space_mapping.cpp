@@ -21,16 +21,24 @@ FitResult particle_fit_at(const Scenario& around, const std::vector<FittedParame
 }
 
 // A refinement's trial: the particle model at `values`, or nothing where the theory fails there
-// (an impact average that does not converge) or, without running its ensemble, where the initial
-// energies lie decades from the data's (Stokes drag at four times the test's strength proposed
-// e = 1.2e-10 and E_R(0) = 1e27 J, a DEM ensemble that had not ended after 20 min).
-std::optional<FitResult> particle_trial(const Scenario& around, const std::vector<FittedParameter>& values,
+// (an impact average that does not converge), where a watchdog stops a realization (a sphere
+// resting on a wall of e_w = 1e-9 under a field), where an EDMD realization takes more than
+// kTrialEvents times the events of one at `around`, or, without running its ensemble, where the
+// initial energies lie decades from the data's (Stokes drag at four times the test's strength
+// proposed e = 1.2e-10 and E_R(0) = 1e27 J, a DEM ensemble that had not ended after 20 min).
+std::optional<FitResult> particle_trial(const FitResult& around, const std::vector<FittedParameter>& values,
                                         const MeasuredData& data, const FitOptions& options) {
-  Scenario at = around;
+  constexpr double kTrialEvents = 100.0;
+  Scenario at = around.scenario;
   apply(at, values, options);
   if (!plausible_initial_energies(at, data)) return std::nullopt;
+  Scenario budgeted = around.scenario;
+  if (options.model == Model::edmd && around.correction.steps > 0)
+    budgeted.edmd.max_events = static_cast<std::int64_t>(std::ceil(kTrialEvents * around.correction.steps));
   try {
-    return particle_fit_at(around, values, data, options);
+    FitResult r = particle_fit_at(budgeted, values, data, options);
+    r.scenario.edmd.max_events = around.scenario.edmd.max_events;
+    return r;
   } catch (const std::runtime_error&) {
     return std::nullopt;
   }
@@ -127,7 +135,7 @@ FitResult space_map(FitResult current, const ContactLaw& declared, const Measure
       fmt::print(stderr, "  {} space mapping [{}] ensemble {} at{}\n", *options.model, fmt::join(effects, ", "),
                  ensembles + 1, at);
     }
-    std::optional<FitResult> next = particle_trial(current.scenario, trial, data, options);  // rejected where none
+    std::optional<FitResult> next = particle_trial(current, trial, data, options);  // rejected where none
     // On the weighted chi2, the surrogate's objective (the generalized chi2's noise model comes
     // from each ensemble and would differ between trials).
     const bool accepted = next && next->chi2 < current.chi2;

@@ -21,7 +21,7 @@ FitResult particle_fit_at(const Scenario& around, const std::vector<FittedParame
                           const FitOptions& options);
 
 // A refinement's trial: the particle model at `values`, or nothing where it cannot be evaluated.
-std::optional<FitResult> particle_trial(const Scenario& around, const std::vector<FittedParameter>& values,
+std::optional<FitResult> particle_trial(const FitResult& around, const std::vector<FittedParameter>& values,
                                         const MeasuredData& data, const FitOptions& options);
 
 // Another point the refinement may start from, if the particle model fits better there; the

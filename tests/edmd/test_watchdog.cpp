@@ -3,6 +3,7 @@
 // checkpoint, energy added outside the ledger; none on the scenarios' own runs. And runs that
 // would go on at one instant (at e = 0, and with spheres faster than the search's rounding at a
 // driven wall) run to their end, with an energy the ledger accounts for.
+#include <fmt/format.h>
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -142,6 +143,30 @@ TEST(EdmdWatchdog, AClockSlowForTheRunsSpanStalls) {
   EXPECT_TRUE(contains(seen, "edmd: the simulated clock stalled at t = ")) << seen;
   EXPECT_TRUE(contains(seen, "over 1000 per sphere per 1 s (1e-09 of the run's span)")) << seen;
   EXPECT_LT(sim.time(), 1.0);
+}
+
+// edmd.max_events: a run of more events stops at the check after the slice that passed them,
+// with the samples so far; one within them ends as without the key.
+TEST(EdmdWatchdog, ARunBeyondItsEventBudgetStops) {
+  const Scenario free = scenario("drop57", {"output.histogram_times=[]"});
+  edmd::Statistics all;
+  const Series whole = edmd::run(free, 0, false, &all);
+  CheckpointOptions slices;
+  slices.work_per_slice = 100;
+  const std::string budget = fmt::format("edmd.max_events={}", all.events / 2);
+  try {
+    edmd::run(scenario("drop57", {"output.histogram_times=[]", budget}), 0, false, nullptr, slices);
+    FAIL() << "no alarm";
+  } catch (const WatchdogAlarm& alarm) {
+    EXPECT_TRUE(
+        contains(alarm.what(), fmt::format("edmd: {} events by t = ", all.events / 2 + 100 - all.events / 2 % 100)))
+        << alarm.what();
+    EXPECT_TRUE(contains(alarm.what(), fmt::format("beyond edmd.max_events = {} (", all.events / 2))) << alarm.what();
+    EXPECT_LT(alarm.samples().time.size(), whole.time.size());
+  }
+  const Series within =
+      edmd::run(scenario("drop57", {"output.histogram_times=[]", fmt::format("edmd.max_events={}", all.events)}), 0);
+  EXPECT_EQ(within.translational_energy, whole.translational_energy);
 }
 
 // A velocity NaN from the start (a checkpoint refuses one, so it is set in the initial state):

@@ -13,6 +13,7 @@
 #include "fit/correction.hpp"
 #include "fit/gauss_newton.hpp"
 #include "fit/report.hpp"
+#include "fit/space_mapping.hpp"
 #include "compare/synthetic.hpp"
 #include "core/error.hpp"
 #include "dem/impact.hpp"
@@ -326,6 +327,28 @@ TEST(Diagnosis, CorrectionSmoothingRaisesItsDegreeOnlyWhereTheCubicIsBiased) {
 // The particle-model fit (trust-region space mapping) on data made by the same particle model at
 // known parameters: it must give them back within their uncertainties. EDMD ensembles of the
 // hidden-effect box, the data's seeds other than the fit's.
+// A trial of the particle fit whose EDMD realization takes over 100 times the events of one at the
+// point it starts from is rejected (not evaluable), not waited for; within that budget it is the
+// particle model there, its scenario without the budget.
+TEST(Diagnosis, ATrialBeyondItsEventBudgetIsRejected) {
+  const Scenario truth = box_scenario();
+  const MeasuredData data = synthetic(truth, 6);
+  FitOptions o;
+  o.model = Model::edmd;
+  Scenario start = fit_scenario(data, truth);
+  start.run.realizations = 2;
+  const std::vector<FittedParameter> at{{"contact.normal_restitution", 0.8, 0.0, 0.0, 1.0}};
+  FitResult around = particle_fit_at(start, at, data, o);
+  ASSERT_GT(around.correction.steps, 100.0);
+  const std::vector<FittedParameter> elastic{{"contact.normal_restitution", 0.99, 0.0, 0.0, 1.0}};
+  const std::optional<FitResult> within = particle_trial(around, elastic, data, o);
+  ASSERT_TRUE(within.has_value());
+  EXPECT_EQ(within->scenario.edmd.max_events, 0);
+  EXPECT_GT(within->correction.steps, around.correction.steps);  // more elastic spheres collide more
+  around.correction.steps = within->correction.steps / 101.0;
+  EXPECT_FALSE(particle_trial(around, elastic, data, o).has_value());
+}
+
 TEST(Diagnosis, ParticleModelFitRecoversTheGeneratingParameters) {
   const std::string config = std::string(ROUGHGAS_SOURCE_DIR) + "/data/scenarios/hidden_effect.toml";
   const Scenario truth = load_scenario(config, {"initial.seed=31", "run.realizations=16"});
