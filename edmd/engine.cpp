@@ -1015,8 +1015,8 @@ std::string Simulation::resting() const {
   return fmt::format(
       "particle {} rests on wall {} at t = {:.9g} s: it left the wall at {:.3g} m/s, which the field's {:.3g} m/s^2 "
       "towards it turns back within {:.3g} m, below {} of a diameter, where the positions' rounding decides the "
-      "bounces; the EDMD has no resting contact (allowed: walls that leave more of the speed the field gives a "
-      "sphere, a larger wall.normal_restitution, or --model dem)",
+      "bounces; the EDMD has no resting contact (allowed: a larger wall restitution, a weaker field, or --model "
+      "dem)",
       rest_.particle, kWallNames[static_cast<std::size_t>(rest_.wall)], rest_.time - origin_, rest_.speed, -rest_.field,
       rest_.speed * rest_.speed / (-2.0 * rest_.field), kRestingHeight);
 }
