@@ -465,6 +465,17 @@ inline void Simulation::add_load(std::uint32_t k, int i, int partner, const Cont
   sum_torque_[partner] += load.partner_torque;
 }
 
+// A touching pair's partner lies anywhere within a plane of cells of its sphere in memory: its
+// velocity, spin and force sums are requested a few contacts ahead of their use, so that their
+// misses overlap with the contacts before.
+void Simulation::prefetch_partner(std::uint32_t slot) const {
+  const std::size_t j = static_cast<std::size_t>(neighbour_[slot]);
+  __builtin_prefetch(&v_[j]);
+  __builtin_prefetch(&w_[j]);
+  __builtin_prefetch(&sum_force_[j], 1);
+  __builtin_prefetch(&sum_torque_[j], 1);
+}
+
 void Simulation::pair_contact(int i, std::uint32_t slot, const Eigen::Vector3d& dr, Tally& tally) {
   const int j = neighbour_[slot];
   const double dist = dr.norm();
@@ -538,11 +549,13 @@ void Simulation::compute_forces() {
         Touching* const touching_end = t + tally.touching.size();
         // The block's contacts one after another from where the earlier blocks' could end at most.
         std::uint32_t next = neighbour_begin_[begin] + wall_slots_ * static_cast<std::uint32_t>(begin);
+        Touching* ahead = t;  // the first touching pair whose partner's state is not yet requested
         for (int i = begin; i < end; ++i) {
           next_open_begin_[i] = next;
           next_open_count_[i] = 0;
           Touching* own_end = t;
           while (own_end != touching_end && own_end->slot < neighbour_begin_[i + 1]) ++own_end;
+          for (; ahead < touching_end && ahead < own_end + kPrefetchedContacts; ++ahead) prefetch_partner(ahead->slot);
           if (own_end != t) pair_contacts(i, t, own_end, tally);
           t = own_end;
           if (!periodic_) wall_contacts(i, tally);

@@ -180,6 +180,8 @@ class Simulation {
   std::uint32_t touch(int i, std::int32_t partner, double overlap, std::uint64_t& counter);
   void find_touching(std::uint32_t first, std::uint32_t last, std::vector<Touching>& touching);
   void pair_contacts(int i, Touching* first, Touching* last, Tally& tally);  // i's with partners j > i
+  static constexpr std::ptrdiff_t kPrefetchedContacts = 4;                   // touching pairs ahead of the one in hand
+  void prefetch_partner(std::uint32_t slot) const;
   void pair_contact(int i, std::uint32_t slot, const Eigen::Vector3d& dr, Tally& tally);
   void add_load(std::uint32_t k, int i, int partner, const ContactLoad& load);
   std::uint64_t scan_order(int i, int j) const;
