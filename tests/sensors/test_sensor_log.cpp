@@ -49,9 +49,11 @@ constexpr const char* kHeader =
 constexpr const char* kColumns = "time,a_x,a_y,a_z,omega_x,omega_y,omega_z\n";
 constexpr const char* kRows = "0.001,0,0,0,1,2,3\n0.002,0,0,0,1,2,3\n0.003,0,0,0,1,2,3\n";
 
-// Reading `text` throws an InputError whose message holds each of `parts`.
+// Reading `text` throws an InputError whose message holds each of `parts`. The file is the
+// test's own: ctest runs the tests as processes side by side.
 void expect_refused(const std::string& text, const std::vector<std::string>& parts) {
-  const std::string path = temp_path("malformed_sensor_log.csv");
+  const std::string path = temp_path(std::string(::testing::UnitTest::GetInstance()->current_test_info()->name()) +
+                                     "_malformed_sensor_log.csv");
   std::ofstream(path) << text;
   try {
     read_sensor_log(path);
