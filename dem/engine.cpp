@@ -468,7 +468,7 @@ inline void Simulation::add_load(std::uint32_t k, int i, int partner, const Cont
 // A touching pair's partner lies anywhere within a plane of cells of its sphere in memory: its
 // velocity, spin and force sums are requested a few contacts ahead of their use, so that their
 // misses overlap with the contacts before.
-void Simulation::prefetch_partner(std::uint32_t slot) const {
+inline void Simulation::prefetch_partner(std::uint32_t slot) const {
   const std::size_t j = static_cast<std::size_t>(neighbour_[slot]);
   __builtin_prefetch(&v_[j]);
   __builtin_prefetch(&w_[j]);
