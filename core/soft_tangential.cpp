@@ -2,6 +2,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <map>
+#include <mutex>
 #include <numbers>
 #include <stdexcept>
 
@@ -82,12 +84,30 @@ SoftTangentialRestitution::SoftTangentialRestitution(std::vector<double> chi, st
       if (node >= 0 && node < kRNodes) {
         flux_g1_[k] += w * g1_[node];
         flux_g2_[k] += w * g2_[node];
-      } else {  // beyond the table: moment()'s sliding and sticking limits
-        const double r = std::exp(kLnRMin + node * kLnRStep);
-        flux_g1_[k] += w * moment(g1_, r, 1);
-        flux_g2_[k] += w * moment(g2_, r, 2);
+      } else {  // beyond the table: moments()'s sliding and sticking limits
+        const Moments m = moments(std::exp(kLnRMin + node * kLnRStep));
+        flux_g1_[k] += w * m.first;
+        flux_g2_[k] += w * m.second;
       }
     }
+}
+
+std::shared_ptr<const SoftTangentialRestitution> SoftTangentialRestitution::shared(std::vector<double> chi,
+                                                                                   std::vector<double> beta) {
+  using Key = std::pair<std::vector<double>, std::vector<double>>;
+  static std::mutex mutex;
+  static std::map<Key, std::shared_ptr<const SoftTangentialRestitution>> curves;
+  constexpr std::size_t kMaxCurves = 64;  // a fit's recent trials; older curves are rebuilt on demand
+  Key key{std::move(chi), std::move(beta)};
+  {
+    const std::lock_guard<std::mutex> lock(mutex);
+    const auto found = curves.find(key);
+    if (found != curves.end()) return found->second;
+  }
+  auto curve = std::make_shared<const SoftTangentialRestitution>(key.first, key.second);  // outside the lock
+  const std::lock_guard<std::mutex> lock(mutex);
+  if (curves.size() >= kMaxCurves) curves.clear();
+  return curves.try_emplace(std::move(key), std::move(curve)).first->second;
 }
 
 double SoftTangentialRestitution::beta(double chi) const {
@@ -98,32 +118,32 @@ double SoftTangentialRestitution::beta(double chi) const {
   return (1 - w) * beta_[k - 1] + w * beta_[k];
 }
 
-double SoftTangentialRestitution::moment(const std::vector<double>& table, double r, int power) const {
-  if (!(r > 0)) return 0.0;  // no normal impulse: nothing to stick or slide with
+SoftTangentialRestitution::Moments SoftTangentialRestitution::moments(double r) const {
+  if (!(r > 0)) return {0.0, 0.0};  // no normal impulse: nothing to stick or slide with
   const double u = (std::log(r) - kLnRMin) / kLnRStep;
   if (u <= 0) {
     // Gross sliding on every impact that matters: 1 + beta = r/s, <(r/s) s^2> = r sqrt(pi/2), <r^2> = r^2.
-    return power == 1 ? r * std::sqrt(0.5 * std::numbers::pi) : r * r;
+    return {r * std::sqrt(0.5 * std::numbers::pi), r * r};
   }
   if (u >= kRNodes - 1) {
     const double b = 1.0 + beta_.front();  // every impact sticks; <s^2> = 2
-    return 2.0 * (power == 1 ? b : b * b);
+    return {2.0 * b, 2.0 * b * b};
   }
   const int k = static_cast<int>(u);
   const double w = u - k;
-  return (1 - w) * table[k] + w * table[k + 1];
+  return {(1 - w) * g1_[k] + w * g1_[k + 1], (1 - w) * g2_[k] + w * g2_[k + 1]};
 }
 
-double SoftTangentialRestitution::flux_moment(const std::vector<double>& table, double a, int power) const {
-  if (!(a > 0)) return 0.0;
+SoftTangentialRestitution::Moments SoftTangentialRestitution::flux_moments(double a) const {
+  if (!(a > 0)) return {0.0, 0.0};
   const double u = (std::log(a) - kLnRMin) / kLnRStep;
   if (u <= 0) {
     // Every impact slides: g_1 = r sqrt(pi/2), g_2 = r^2, and <u> = sqrt(pi)/2, <u^2> = 1.
-    return power == 1 ? a * std::sqrt(0.5 * std::numbers::pi) * 0.5 * std::sqrt(std::numbers::pi) : a * a;
+    return {a * std::sqrt(0.5 * std::numbers::pi) * 0.5 * std::sqrt(std::numbers::pi), a * a};
   }
   if (u >= kRNodes - 1) {
     const double b = 1.0 + beta_.front();  // every impact sticks
-    return 2.0 * (power == 1 ? b : b * b);
+    return {2.0 * b, 2.0 * b * b};
   }
   // Cubic Lagrange on the four nodes around a (linear at the table's ends): the fit's finite
   // differences see a smooth function of e and mu.
@@ -131,10 +151,13 @@ double SoftTangentialRestitution::flux_moment(const std::vector<double>& table, 
   const double x = u - k;
   if (x < 0 || x > 1) {
     const int i = static_cast<int>(u);
-    return (1 - (u - i)) * table[i] + (u - i) * table[i + 1];
+    const double w = u - i;
+    return {(1 - w) * flux_g1_[i] + w * flux_g1_[i + 1], (1 - w) * flux_g2_[i] + w * flux_g2_[i + 1]};
   }
-  return -x * (x - 1) * (x - 2) / 6 * table[k - 1] + (x + 1) * (x - 1) * (x - 2) / 2 * table[k] -
-         (x + 1) * x * (x - 2) / 2 * table[k + 1] + (x + 1) * x * (x - 1) / 6 * table[k + 2];
+  const double c0 = -x * (x - 1) * (x - 2) / 6, c1 = (x + 1) * (x - 1) * (x - 2) / 2, c2 = -(x + 1) * x * (x - 2) / 2,
+               c3 = (x + 1) * x * (x - 1) / 6;
+  auto at = [&](const std::vector<double>& t) { return c0 * t[k - 1] + c1 * t[k] + c2 * t[k + 1] + c3 * t[k + 2]; };
+  return {at(flux_g1_), at(flux_g2_)};
 }
 
 }  // namespace roughgas

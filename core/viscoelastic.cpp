@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <array>
+#include <cmath>
 #include <cstddef>
 
 #include <gsl/gsl_spline.h>
@@ -44,7 +45,7 @@ double integrate_contact(double delta) {
 
 // A natural cubic spline through the table (GSL): the impact averages integrate eps(g) by
 // adaptive quadrature, which the kinks of a linear interpolant would slow by orders of magnitude.
-// Read-only after construction and evaluated without an accelerator, so threads may share it.
+// Read-only after construction (each thread keeps its own accelerator), so threads may share it.
 struct Table {
   std::array<double, kPoints> delta{}, eps{};
   gsl_spline* spline = nullptr;
@@ -72,7 +73,14 @@ double viscoelastic_restitution_of(double delta) {
   if (!(delta > 0.0)) return 1.0;
   const Table& t = table();
   if (delta >= t.delta.back()) return 0.0;
-  return std::clamp(gsl_spline_eval(t.spline, delta, nullptr), 0.0, 1.0);
+  // The grid is uniform, so the interval is known without GSL's binary search: the accelerator
+  // is handed it as its cached guess (checked there, and searched for where rounding missed it).
+  // The impact averages' quadratures evaluate eps(g) millions of times in a fit. One per thread:
+  // an accelerator is written on every call.
+  thread_local gsl_interp_accel accelerator{0, 0, 0};
+  const double cell = std::floor((delta - kFirst) / kStep);
+  accelerator.cache = static_cast<std::size_t>(std::clamp(cell, 0.0, static_cast<double>(kPoints - 2)));
+  return std::clamp(gsl_spline_eval(t.spline, delta, &accelerator), 0.0, 1.0);
 }
 
 double viscoelastic_delta_for(double restitution) {

@@ -74,7 +74,7 @@ ImpactOutcome single_impact(const Scenario& scenario, bool wall, double tan_psi)
   return {g.dot(n) / vn, -(g - g.dot(n) * n).dot(Eigen::Vector3d(0, 1, 0)) / vt};
 }
 
-SoftTangentialRestitution tangential_restitution_curve(const Scenario& scenario, bool wall) {
+std::shared_ptr<const SoftTangentialRestitution> tangential_restitution_curve(const Scenario& scenario, bool wall) {
   Scenario s = scenario;
   // The gas's own time step (its discretization is part of what its contacts do), as the engine
   // sets it for the first realization.
@@ -97,19 +97,17 @@ SoftTangentialRestitution tangential_restitution_curve(const Scenario& scenario,
     chi.push_back(c);
     beta.push_back(o.tangential_restitution);
   }
-  return SoftTangentialRestitution(std::move(chi), std::move(beta));
+  return SoftTangentialRestitution::shared(std::move(chi), std::move(beta));
 }
 
 Scenario with_dem_contact_face(const Scenario& scenario) {
   Scenario s = scenario;
   if (!s.theory.dem_contact_face) return s;
   if (s.contact.tangential == TangentialModel::coulomb)
-    s.contact.soft_tangential =
-        std::make_shared<const SoftTangentialRestitution>(tangential_restitution_curve(scenario, false));
+    s.contact.soft_tangential = tangential_restitution_curve(scenario, false);
   // wall_contact_law() keeps the [wall] table's curve when an effect replaces its numbers.
   if (wall_contact_law(scenario).tangential == TangentialModel::coulomb)
-    s.wall.soft_tangential =
-        std::make_shared<const SoftTangentialRestitution>(tangential_restitution_curve(scenario, true));
+    s.wall.soft_tangential = tangential_restitution_curve(scenario, true);
   return s;
 }
 

@@ -20,7 +20,8 @@ ImpactOutcome single_impact(const Scenario& scenario, bool wall, double tan_psi)
 
 // beta against Walton's scaled angle chi = tan psi / (mu (1+e)(1 + 1/q)) (e the impact's own),
 // from sticking to gross sliding, at the contact law's mu (at least 1e-3).
-SoftTangentialRestitution tangential_restitution_curve(const Scenario& scenario, bool wall);
+// The same values give the same object (SoftTangentialRestitution::shared).
+std::shared_ptr<const SoftTangentialRestitution> tangential_restitution_curve(const Scenario& scenario, bool wall);
 
 // The scenario for the kinetic theory: with [theory] dem_contact_face, its coulomb laws (pair
 // and wall) carry their DEM contacts' beta(chi); otherwise unchanged.

@@ -5,10 +5,13 @@
 #include <gsl/gsl_errno.h>
 #include <gsl/gsl_integration.h>
 
+#include <bit>
 #include <cmath>
+#include <cstdint>
 #include <memory>
 #include <numbers>
 #include <stdexcept>
+#include <vector>
 
 namespace roughgas::kinetic_theory {
 
@@ -46,8 +49,9 @@ void tangential_at(double x, double e, const ImpactGeometry& g, const ContactLaw
   if (law.soft_tangential) {
     // The soft contact's beta(chi), chi = u/(c x): t_k = s_g^2 g_k(c x / s_g) (core/soft_tangential.hpp).
     const double r = c * x / std::sqrt(sg2);
-    t1 = sg2 * law.soft_tangential->g1(r);
-    t2 = sg2 * law.soft_tangential->g2(r);
+    const SoftTangentialRestitution::Moments soft = law.soft_tangential->moments(r);
+    t1 = sg2 * soft.first;
+    t2 = sg2 * soft.second;
     return;
   }
   const double u_switch = c * x / b0;
@@ -80,27 +84,82 @@ void walton_flux_moments(const ImpactGeometry& g, const ContactLaw& law, double&
   t2 = b0 * b0 * sg2 * 2.0 * k2 / (1.0 + k2);
 }
 
+// The integrands at one w.
+struct Point {
+  double weight, x, e;
+  double t1 = 0.0, t2 = 0.0;
+  bool tangential = false;  // t1 and t2 computed
+};
+
+// The points of one average. Its quadratures run the same Kronrod rule over mostly the same
+// intervals, so most points coincide: each is computed once. An open-addressing table that the
+// thread's averages reuse (a generation number marks the current average's entries), since an
+// allocation per point cost as much as the points it saved.
+class PointCache {
+ public:
+  void next_average() {
+    ++generation_;
+    used_ = 0;
+  }
+  // The point at w, `fresh` where it is new (the caller fills it in); nullptr once half full,
+  // where the caller computes the point without keeping it.
+  Point* find(double w, bool& fresh) {
+    if (2 * used_ >= kSlots) return nullptr;
+    const std::uint64_t bits = std::bit_cast<std::uint64_t>(w);
+    for (std::size_t i = (bits * 0x9E3779B97F4A7C15ull) >> (64 - kLog2Slots);; i = (i + 1) & (kSlots - 1)) {
+      Slot& slot = slots_[i];
+      if (slot.generation != generation_) {
+        slot = Slot{bits, generation_, Point{}};
+        ++used_;
+        fresh = true;
+        return &slot.point;
+      }
+      if (slot.bits == bits) {
+        fresh = false;
+        return &slot.point;
+      }
+    }
+  }
+
+ private:
+  static constexpr int kLog2Slots = 14;
+  static constexpr std::size_t kSlots = std::size_t{1} << kLog2Slots;
+  struct Slot {
+    std::uint64_t bits = 0;
+    std::uint64_t generation = 0;
+    Point point{};
+  };
+  std::vector<Slot> slots_ = std::vector<Slot>(kSlots);
+  std::uint64_t generation_ = 0;
+  std::size_t used_ = 0;
+};
+
 struct Integrand {
   const ImpactGeometry* g;
   const ContactLaw* law;
   const RestitutionLaw* restitution;
   int which;  // 0: normal loss, 1: T1, 2: T2
+  PointCache* points;
 };
 
 // Over w = x^2/(2 s_v^2) the flux-weighted density is exp(-w).
 double integrand(double w, void* params) {
   const auto& p = *static_cast<const Integrand*>(params);
-  const double x = std::sqrt(2.0 * p.g->velocity_variance * w);
-  const double e = *p.restitution ? (*p.restitution)(x) : p.law->normal_restitution;
-  double value;
-  if (p.which == 0) {
-    value = (1.0 - e * e) * x * x;
-  } else {
-    double t1, t2;
-    tangential_at(x, e, *p.g, *p.law, t1, t2);
-    value = p.which == 1 ? t1 : t2;
+  bool fresh = true;
+  Point uncached;
+  Point* point = p.points->find(w, fresh);
+  if (point == nullptr) point = &uncached;
+  if (fresh) {
+    point->weight = std::exp(-w);
+    point->x = std::sqrt(2.0 * p.g->velocity_variance * w);
+    point->e = *p.restitution ? (*p.restitution)(point->x) : p.law->normal_restitution;
   }
-  return std::exp(-w) * value;
+  if (p.which == 0) return point->weight * ((1.0 - point->e * point->e) * point->x * point->x);
+  if (!point->tangential) {
+    tangential_at(point->x, point->e, *p.g, *p.law, point->t1, point->t2);
+    point->tangential = true;
+  }
+  return point->weight * (p.which == 1 ? point->t1 : point->t2);
 }
 
 double integrate(const Integrand& f) {
@@ -124,9 +183,11 @@ Moments moments(const ImpactGeometry& g, const ContactLaw& law, const Restitutio
   const bool closed_normal = !restitution;
   const bool closed_tangential = law.tangential == TangentialModel::constant;
   Moments m;
+  thread_local PointCache points;
+  points.next_average();
   // <x^2> = 2 s_v^2 for the flux-weighted normal speed.
   m.normal_loss = closed_normal ? (1.0 - law.normal_restitution * law.normal_restitution) * 2.0 * sv2
-                                : integrate({&g, &law, &restitution, 0});
+                                : integrate({&g, &law, &restitution, 0, &points});
   const double sg2 = g.velocity_variance + g.spin_variance;
   if (closed_tangential) {
     tangential_at(0.0, law.normal_restitution, g, law, m.t1, m.t2);
@@ -135,15 +196,16 @@ Moments moments(const ImpactGeometry& g, const ContactLaw& law, const Restitutio
     const double c =
         law.friction_coefficient * (1.0 + law.normal_restitution) * g.inverse_mass_tangential / g.inverse_mass_normal;
     const double a = c * std::sqrt(2.0 * sv2 / sg2);
-    m.t1 = sg2 * law.soft_tangential->flux_g1(a);
-    m.t2 = sg2 * law.soft_tangential->flux_g2(a);
+    const SoftTangentialRestitution::Moments flux = law.soft_tangential->flux_moments(a);
+    m.t1 = sg2 * flux.first;
+    m.t2 = sg2 * flux.second;
   } else if (sv2 == 0.0) {
     m.t1 = m.t2 = 0.0;
   } else if (!law.soft_tangential && closed_normal) {
     walton_flux_moments(g, law, m.t1, m.t2);
   } else {
-    m.t1 = integrate({&g, &law, &restitution, 1});
-    m.t2 = integrate({&g, &law, &restitution, 2});
+    m.t1 = integrate({&g, &law, &restitution, 1, &points});
+    m.t2 = integrate({&g, &law, &restitution, 2, &points});
   }
   return m;
 }

@@ -40,7 +40,8 @@ roughgas_test(test_core
   core/test_contact_submodels.cpp
   core/test_model_registry.cpp
   core/test_drive.cpp
-  core/test_species.cpp)
+  core/test_species.cpp
+  core/test_soft_tangential.cpp)
 roughgas_test(test_kinetic_theory
   kinetic_theory/test_homogeneous_cooling.cpp
   kinetic_theory/test_impact_averages.cpp

@@ -46,10 +46,10 @@ TEST(SoftContactFace, RestitutionHomogeneityAndGrossSliding) {
   // The curve: a sticking plateau, not Walton's beta_0 = 0.08 matched over the gas's impacts
   // but about -0.28, a maximum near chi = 0.55 (micro-slip; Maw, Barber & Fawcett 1976), then
   // the sliding branch.
-  const SoftTangentialRestitution curve = dem::tangential_restitution_curve(hidden_effect_box(), false);
-  EXPECT_LT(curve.beta(0.01), -0.2);
-  EXPECT_GT(curve.beta(0.55), 0.2);
-  EXPECT_NEAR(curve.beta(3.0), -1.0 + 1.0 / 3.0, 0.15);
+  const auto curve = dem::tangential_restitution_curve(hidden_effect_box(), false);
+  EXPECT_LT(curve->beta(0.01), -0.2);
+  EXPECT_GT(curve->beta(0.55), 0.2);
+  EXPECT_NEAR(curve->beta(3.0), -1.0 + 1.0 / 3.0, 0.15);
 }
 
 namespace {
