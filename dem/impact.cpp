@@ -5,6 +5,8 @@
 #include <memory>
 #include <stdexcept>
 
+#include <fmt/format.h>
+
 #include "core/initial_state.hpp"
 #include "dem/engine.hpp"
 
@@ -55,10 +57,23 @@ ImpactOutcome single_impact(const Scenario& scenario, bool wall, double tan_psi)
     if (dr.norm() < d) n = dr.normalized();
     return dr.norm() < d;
   };
+  // No face of the box but the wall under test, and no periodic image, may take part.
+  auto clear_of_the_box = [&](const ParticleState& p) {
+    for (const Eigen::Vector3d& x : p.position)
+      for (int a = 0; a < 3; ++a)
+        if ((x[a] < r && !(wall && a == 0)) || x[a] > s.box.size[a] - r) return false;
+    return true;
+  };
   bool touched = false;
   for (long step = 0;; ++step) {
     sim.run(sim.time() + sim.time_step());
-    const bool now = touching(sim.state());
+    const ParticleState state = sim.state();
+    if (!clear_of_the_box(state))
+      throw std::runtime_error(fmt::format(
+          "single_impact: at tan psi = {} the contact had not ended when the spheres reached the box's other faces "
+          "(normal restitution near 0?)",
+          tan_psi));
+    const bool now = touching(state);
     if (touched && !now) break;
     touched = touched || now;
     // An impact lasts tens of steps (time_step_safety of the contact time). Near e = 0 the damped
@@ -71,7 +86,10 @@ ImpactOutcome single_impact(const Scenario& scenario, bool wall, double tan_psi)
   const ParticleState p = sim.state();
   Eigen::Vector3d g = p.velocity[0] - r * p.angular_velocity[0].cross(n);
   if (!wall) g -= p.velocity[1] + r * p.angular_velocity[1].cross(n);
-  return {g.dot(n) / vn, -(g - g.dot(n) * n).dot(Eigen::Vector3d(0, 1, 0)) / vt};
+  const ImpactOutcome outcome{g.dot(n) / vn, -(g - g.dot(n) * n).dot(Eigen::Vector3d(0, 1, 0)) / vt};
+  if (!std::isfinite(outcome.normal_restitution) || !std::isfinite(outcome.tangential_restitution))
+    throw std::runtime_error(fmt::format("single_impact: at tan psi = {} the outcome is not finite", tan_psi));
+  return outcome;
 }
 
 std::shared_ptr<const SoftTangentialRestitution> tangential_restitution_curve(const Scenario& scenario, bool wall) {

@@ -15,7 +15,8 @@ struct ImpactOutcome {
 // One sphere without spin on a sphere at rest (wall = false) or on the wall at x = 0 (wall =
 // true) with the scenario's contact laws (effects that change the contact included, no body
 // forces, no rolling or twisting torque), at impact angle tan psi = |g_t|/|g_n| and the
-// scenario's rms relative speed sqrt(4 E_T/m).
+// scenario's rms relative speed sqrt(4 E_T/m). Throws std::runtime_error where the contact
+// does not end as a binary impact (e near 0: the spheres stay in contact).
 ImpactOutcome single_impact(const Scenario& scenario, bool wall, double tan_psi);
 
 // beta against Walton's scaled angle chi = tan psi / (mu (1+e)(1 + 1/q)) (e the impact's own),

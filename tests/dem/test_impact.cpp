@@ -52,6 +52,23 @@ TEST(SoftContactFace, RestitutionHomogeneityAndGrossSliding) {
   EXPECT_NEAR(curve->beta(3.0), -1.0 + 1.0 / 3.0, 0.15);
 }
 
+// A sphere that does not part from the wall (e near 0, sticking) rolls along it into the box's
+// other faces: no binary impact, so single_impact throws rather than return what those faces did.
+// A flat wall leaves the normal motion alone, so a glancing sticking impact at e = 0.2 keeps it.
+TEST(SoftContactFace, AContactThatDoesNotEndIsNoImpact) {
+  Scenario s = hidden_effect_box();
+  s.wall.friction_coefficient = 1e6;
+  s.wall.normal_restitution = 1e-9;
+  try {
+    dem::single_impact(s, true, 1.0);
+    ADD_FAILURE() << "single_impact returned for a sphere that stays on the wall";
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find("had not ended"), std::string::npos) << e.what();
+  }
+  s.wall.normal_restitution = 0.2;
+  for (double tan_psi : {1e4, 1e6}) EXPECT_NEAR(dem::single_impact(s, true, tan_psi).normal_restitution, 0.2, 0.005);
+}
+
 namespace {
 struct Deviation {
   double walton, soft;  // rms of model/DEM - 1 over E_T and E_R at every sample after t = 0
