@@ -193,8 +193,8 @@ struct Ranking {
   std::optional<FitResult> best;
   std::string best_name;
   Tie tie;  // the candidates as good as the best within the threshold, each significant on its own
-  std::optional<FitResult> second;  // the next best, and its effect
-  std::string second_name;
+  // The other candidates, best first (the surrogate's BIC), with their effects.
+  std::vector<std::pair<std::string, FitResult>> runners_up;
 };
 
 // For a particle model the candidates are fitted on the current correction (each effect by its
@@ -214,7 +214,6 @@ Ranking rank_candidates(const Search& s, const std::vector<std::string>& candida
               std::nullopt,
               {},
               {},
-              std::nullopt,
               {}};
   std::vector<std::pair<std::string, FitResult>> ranked;
   for (const auto& name : candidates) {
@@ -233,11 +232,8 @@ Ranking rank_candidates(const Search& s, const std::vector<std::string>& candida
       d.candidate_reference_bic = out.reference.bic;
     }
     if (!out.best || r.bic < out.best->bic) {
-      out.second = std::exchange(out.best, r);
-      out.second_name = std::exchange(out.best_name, name);
-    } else if (!out.second || r.bic < out.second->bic) {
-      out.second = r;
-      out.second_name = name;
+      out.best = r;
+      out.best_name = name;
     }
     ranked.emplace_back(name, std::move(r));
   }
@@ -257,6 +253,10 @@ Ranking rank_candidates(const Search& s, const std::vector<std::string>& candida
       out.tie.separations.push_back(separation(*best, r, s.options.significance_bic));
       out.tie.separations.back().effect = name;
     }
+  for (auto& entry : ranked)
+    if (entry.first != out.best_name) out.runners_up.push_back(std::move(entry));
+  std::stable_sort(out.runners_up.begin(), out.runners_up.end(),
+                   [](const auto& a, const auto& b) { return a.second.bic < b.second.bic; });
   return out;
 }
 
@@ -346,22 +346,21 @@ bool refined_winner_significant(Search& s, Ranking& r) {
 // the runner-up is refined too and kept where it is significant and fits better (Newton drag
 // hidden in drawn EDMD data, baseline at chi2/dof 143: rolling resistance ranked first by 53 in
 // BIC and refined to 11.7, an unexplained residual); the two are then reported as a tie. Where
-// ensembles are cheap (the EDMD) a runner-up ranked within kCloseRunnerUp thresholds of the
-// winner (`ranked_gap`, in the surrogate's BIC) is refined too, however well the winner fits: a
+// ensembles are cheap (the EDMD) every candidate ranked within kCloseRunnerUp thresholds of the
+// winner (in the surrogate's BIC) is refined too, in rank order, however well the winner fits: a
 // Newton drag hidden in drawn EDMD data (seed 12131450973476110669, baseline at chi2/dof 89)
 // ranked 14.6 behind rolling resistance, which refined to 2.11 and was selected, with no word of
-// the drag. There the particle model settles the two where their refined BICs differ by more than
-// the threshold, and they are a tie where they do not.
+// the drag; a rolling resistance (seed 4207872203560817119) ranked third, 10.4 behind Stokes
+// drag. There the particle model settles each against the one kept so far where their refined
+// BICs differ by more than the threshold, and they are a tie where they do not.
 constexpr double kCloseRunnerUp = 3.0;
-Ranking better_refined_runner_up(Search& s, Ranking r, double ranked_gap) {
-  if (!r.second) return r;
+Ranking against_refined_runner_up(Search& s, Ranking r, std::pair<std::string, FitResult> runner_up,
+                                  double ranked_gap) {
   const double threshold = s.options.significance_bic;
   const bool poor = verified_chi2_per_dof(*r.best) > kUnexplainedChi2;
-  const bool close = cheap_ensembles(s.options) && ranked_gap <= kCloseRunnerUp * threshold;
-  if (!poor && !close) return r;
   Ranking other = r;
-  other.best = std::move(other.second);
-  other.best_name = other.second_name;
+  other.best = std::move(runner_up.second);
+  other.best_name = std::move(runner_up.first);
   if (s.options.progress)
     fmt::print(stderr, "  {} refined to chi2/dof {:.2f}: the runner-up {}, ranked {:.1f} behind, refined too\n",
                r.best_name, verified_chi2_per_dof(*r.best), other.best_name, ranked_gap);
@@ -390,6 +389,18 @@ Ranking better_refined_runner_up(Search& s, Ranking r, double ranked_gap) {
                  {apart}};
   return std::move(kept);
 }
+// `ranked_bic`: the winner's BIC in the ranking, before its refinement.
+Ranking better_refined_runner_up(Search& s, Ranking r, double ranked_bic) {
+  std::vector<std::pair<std::string, FitResult>> runners_up = std::move(r.runners_up);
+  r.runners_up.clear();
+  for (std::size_t k = 0; k < runners_up.size(); ++k) {
+    const double gap = runners_up[k].second.bic - ranked_bic;
+    const bool poor = k == 0 && verified_chi2_per_dof(*r.best) > kUnexplainedChi2;
+    if (!poor && !(cheap_ensembles(s.options) && gap <= kCloseRunnerUp * s.options.significance_bic)) break;
+    r = against_refined_runner_up(s, std::move(r), std::move(runners_up[k]), gap);
+  }
+  return r;
+}
 
 // One round of forward selection; whether an effect was added and the residual still has
 // structure (the search goes on).
@@ -399,9 +410,9 @@ bool selection_round(Search& s, const std::vector<std::string>& candidates, int 
   if (!r.best || r.reference.bic - r.best->bic <= s.options.significance_bic ||
       !strength_significant(*r.best, r.best_name, s.data, s.options))
     return false;
-  const double ranked_gap = r.second ? r.second->bic - r.best->bic : kInf;  // before the winner's refinement
+  const double ranked_bic = r.best->bic;  // before the winner's refinement
   if (s.particles && !refined_winner_significant(s, r)) return false;
-  if (s.particles) r = better_refined_runner_up(s, std::move(r), ranked_gap);
+  if (s.particles) r = better_refined_runner_up(s, std::move(r), ranked_bic);
   // Never what leaves the fit worse than the model without it: the BIC of a particle model is
   // judged on a shared correction, and what the user reads is a fresh ensemble (viscoelastic
   // spheres selected beside a hidden rolling resistance took chi2/dof 0.49 -> 0.88).
