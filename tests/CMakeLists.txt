@@ -103,6 +103,13 @@ if(NOT ROUGHGAS_SANITIZE)
   target_link_libraries(test_drawn_cases PRIVATE roughgas_fit GTest::gtest GTest::gtest_main)
   target_compile_definitions(test_drawn_cases PRIVATE ROUGHGAS_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   gtest_discover_tests(test_drawn_cases DISCOVERY_TIMEOUT 60 NO_PRETTY_VALUES PROPERTIES TIMEOUT 1800 LABELS hidden_effect)
+  # Drawn cases replayed by their seeds, each one that a rule of the fit answers (docs/user/fit.md):
+  # a rolling resistance ranked third, behind two drags.
+  foreach(seed 4207872203560817119)
+    add_test(NAME fit.drawn_replay_${seed} COMMAND test_drawn_cases --gtest_filter=Drawn/DrawnCases.*/0)
+    set_tests_properties(fit.drawn_replay_${seed} PROPERTIES LABELS hidden_effect TIMEOUT 1800
+                         ENVIRONMENT "ROUGHGAS_DRAW_SEED=${seed};ROUGHGAS_DRAWS=1")
+  endforeach()
 
   # Each effect's EDMD face against its DEM face: ensembles of the drop57 box (label effect_faces,
   # about a minute per case on one core).
