@@ -35,7 +35,7 @@ inline double hertz_max_overlap(double effective_mass, double effective_radius, 
 
 // kappa = Int g^2 dt / Int g^{3/2} dt over the Hertz pulse g = delta(t)/delta_max (u'' = -u^{3/2}
 // from u = 0, u' = 1), so that Int sqrt(R* delta) F_n dt = kappa sqrt(R* delta_max) J_n for an
-// impact of normal impulse J_n; 0.8955 (classical RK4, computed once).
+// impact of normal impulse J_n; 0.89552 (closed form in hertz.cpp).
 double hertz_twist_factor();
 
 // Two equal spheres of the [contact] material: m* = m/2, R* = R/2.

@@ -1,10 +1,12 @@
 // The registry of soft-contact sub-models and the kernels against their closed forms.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <numbers>
 #include <set>
+#include <vector>
 
 #include "core/contact/composition.hpp"
 #include "core/hertz.hpp"
@@ -67,6 +69,32 @@ TEST(ContactSubmodels, NormalLawsAreConservativeWithTheirStiffness) {
   const auto linear = std::get<NormalLinear>(make_named<Normal>("linear", s));
   EXPECT_NEAR(linear.duration(s.effective_mass, s.effective_radius, 1.0),
               hertz_contact_time(s.effective_mass, s.effective_radius, s.effective_modulus, s.reference_speed), 1e-15);
+}
+
+// kappa = Int g^2 dt / Int g^{3/2} dt over the Hertz pulse g = u/u_max, u'' = -u^{3/2} from
+// u = 0, u' = 1: the closed form against the pulse integrated here by RK4 (scipy's solve_ivp at
+// rtol 1e-12 gives 0.8955218748695).
+TEST(ContactSubmodels, TwistFactorIsTheHertzPulsesRatio) {
+  const double h = 1e-4;
+  std::vector<double> u{0.0};
+  double v = 1.0;
+  auto acc = [](double x) { return -std::pow(std::max(x, 0.0), 1.5); };
+  while (u.size() < 2 || u.back() > 0.0) {
+    const double x = u.back();
+    const double k1 = v, l1 = acc(x), k2 = v + 0.5 * h * l1, l2 = acc(x + 0.5 * h * k1);
+    const double k3 = v + 0.5 * h * l2, l3 = acc(x + 0.5 * h * k2), k4 = v + h * l3, l4 = acc(x + h * k3);
+    u.push_back(x + h / 6.0 * (k1 + 2 * k2 + 2 * k3 + k4));
+    v += h / 6.0 * (l1 + 2 * l2 + 2 * l3 + l4);
+  }
+  const double u_max = *std::max_element(u.begin(), u.end());
+  double g2 = 0.0, g32 = 0.0;
+  for (double x : u) {
+    const double g = std::max(x, 0.0) / u_max;
+    g2 += g * g;
+    g32 += std::pow(g, 1.5);
+  }
+  EXPECT_NEAR(hertz_twist_factor(), g2 / g32, 1e-6);
+  EXPECT_NEAR(hertz_twist_factor(), 0.8955218748695, 1e-12);
 }
 
 TEST(ContactSubmodels, CompositionTakesTheNamedSubmodelsAndTheEffectsCoefficients) {
