@@ -412,7 +412,8 @@ std::string walls_text(const Scenario& s, const std::vector<WallFix>& walls, con
 // holds the field drawn after it (dem::Simulation::compute_forces), a_(n+1). The sums of the
 // forces over the stretches are then the DEM's, and the velocities at any step differ from the
 // DEM's by at most dt/2 times the field's change within a stretch, not accumulating. Within a
-// stretch of t_j/50 the DEM's field departs from the mean by about a_rms sqrt(2/150) (8 %).
+// stretch of t_j/50 the DEM's field departs from the mean by a_rms sqrt(1/150) in rms (8 %),
+// a_rms sqrt(2/150) at the stretch's ends (an Ornstein-Uhlenbeck field over t_j/50).
 constexpr double kJitterStretches = 50.0;
 
 struct Stretch {
@@ -558,7 +559,7 @@ double tsuji_coefficient(double alpha, const std::string& what) {
   if (!(alpha <= tsuji_alpha(lo) && alpha >= tsuji_alpha(hi)))
     refuse(fmt::format("{} with the dashpot factor {:.6g} (LAMMPS's damping tsuji reaches {:.6g} to {:.6g})", what,
                        alpha, tsuji_alpha(hi), tsuji_alpha(lo)),
-           "a restitution whose dashpot factor lies in that range (about 0.12 to 0.9999)");
+           "a restitution whose dashpot factor lies in that range (about 0.114 to 0.9995 for a Hertz contact)");
   for (int k = 0; k < 200 && hi - lo > 1e-16; ++k) {
     const double mid = 0.5 * (lo + hi);
     (tsuji_alpha(mid) > alpha ? lo : hi) = mid;

@@ -20,7 +20,7 @@ namespace {
 // Walls: a Maxwellian gas (sigma^2 = T_t/m) drifting at V_i = sqrt(2 E_i/m) against the two walls
 // normal to axis i, normal restitution e_w, at any Mach number u = V_i/sigma (effusion fluxes
 // of theory notes §5a for a shifted Maxwellian; derived here), per particle:
-//   force -(1 + e_w) m sigma^2 G(u) sqrt(2 pi) (A_i/A) nu_w,  G(u) = <v|v|>/sigma^2
+//   force -(1 + e_w) m sigma G(u) sqrt(2 pi) (A_i/A) nu_w,  G(u) = <v|v|>/sigma^2
 //   wall dissipation beyond the resting gas's (1 - e_w^2)(m/2) sigma^2 (H(u) - H(0)) sqrt(2 pi) (A_i/A) nu_w,
 //   H(u) = <|v|^3>/sigma^3,
 // with A_i one such wall's area, A all walls' and nu_w the wall-hit rate. For u << 1 the flow's
@@ -166,7 +166,7 @@ EffectInfo residual_acceleration_effect() {
         plausible_acceleration},
        // Two hypotheses the fit's candidate scans: a steady field (the library's default), in
        // which a confined gas settles, and white jitter of 0.01 s. Jitter faster than the wall
-       // relaxation (1/gamma_i, about 0.3 s here) and the samples heats by its low-frequency
+       // relaxation (1/gamma_i, about 0.5 s here at the start) and the samples heats by its low-frequency
        // power m a^2 t_j alone, so there the fitted acceleration measures that power (report:
        // "power").
        {"correlation_time",
