@@ -12,8 +12,9 @@ inline constexpr double kStandardGravity = 9.80665;  // m/s^2 (3rd CGPM, 1901)
 
 struct DetectorOptions {
   double threshold = 2.0 * kStandardGravity;  // m/s^2: the paper's 2 g
-  // s: longer than the longest contact whose samples reach 2 g (a Hertz contact of the paper's
-  // rubber spheres at 1.7 cm/s lasts 2.5 ms) plus one sample period at 1600 Hz.
+  // s: longer than the longest stretch above 2 g of a Hertz contact of the paper's rubber spheres
+  // (1.9 ms, at a wall at 8 cm/s, of a 2.3 ms contact; a pair's is 1.5 ms) plus one sample period
+  // at 1600 Hz.
   double dead_time = 3e-3;
 };
 
