@@ -389,6 +389,7 @@ Ranking against_refined_runner_up(Search& s, Ranking r, std::pair<std::string, F
                  {apart}};
   return std::move(kept);
 }
+
 // `ranked_bic`: the winner's BIC in the ranking, before its refinement.
 Ranking better_refined_runner_up(Search& s, Ranking r, double ranked_bic) {
   std::vector<std::pair<std::string, FitResult>> runners_up = std::move(r.runners_up);
