@@ -195,6 +195,8 @@ struct Ranking {
   Tie tie;  // the candidates as good as the best within the threshold, each significant on its own
   // The other candidates, best first (the surrogate's BIC), with their effects.
   std::vector<std::pair<std::string, FitResult>> runners_up;
+  std::optional<FreshBic> fresh;  // the refined best's, once a refined runner-up is compared with it
+  bool tie_refined = false;       // `tie` is between refined fits (against_refined_runner_up)
 };
 
 // For a particle model the candidates are fitted on the current correction (each effect by its
@@ -214,7 +216,9 @@ Ranking rank_candidates(const Search& s, const std::vector<std::string>& candida
               std::nullopt,
               {},
               {},
-              {}};
+              {},
+              std::nullopt,
+              false};
   std::vector<std::pair<std::string, FitResult>> ranked;
   for (const auto& name : candidates) {
     if (std::find(s.chosen.begin(), s.chosen.end(), name) != s.chosen.end()) continue;
@@ -351,9 +355,15 @@ bool refined_winner_significant(Search& s, Ranking& r) {
 // Newton drag hidden in drawn EDMD data (seed 12131450973476110669, baseline at chi2/dof 89)
 // ranked 14.6 behind rolling resistance, which refined to 2.11 and was selected, with no word of
 // the drag; a rolling resistance (seed 4207872203560817119) ranked third, 10.4 behind Stokes
-// drag. There the particle model settles each against the one kept so far where their refined
-// BICs differ by more than the threshold, and they are a tie where they do not.
+// drag. There the particle model settles each against the one kept so far where their BICs on
+// kFreshEnsembles fresh ensembles differ by more than the threshold and twice the difference's
+// standard error, and they are a tie where they do not. Not on the refinements' own ensembles:
+// each refinement keeps the luckiest of its trials' common-seed ensembles, and a chaotic gas
+// decorrelates them at steps of a few thousandths (the seed above: Stokes drag refined to BIC
+// 36.6 and rolling resistance to 48.8 with the exact rolling loss in the theory, 49.5 and 46.3 on
+// eight fresh ensembles, their paired difference -3.2 +- 2.8).
 constexpr double kCloseRunnerUp = 3.0;
+constexpr int kFreshEnsembles = 8;
 Ranking against_refined_runner_up(Search& s, Ranking r, std::pair<std::string, FitResult> runner_up,
                                   double ranked_gap) {
   const double threshold = s.options.significance_bic;
@@ -366,10 +376,22 @@ Ranking against_refined_runner_up(Search& s, Ranking r, std::pair<std::string, F
                r.best_name, verified_chi2_per_dof(*r.best), other.best_name, ranked_gap);
   if (!refined_winner_significant(s, other)) return r;
   const bool better = fits_better(*other.best, *r.best);
-  if (!poor && std::abs(r.best->bic - other.best->bic) > threshold) {  // the particle model settles them
-    if (!better || other.best->bic > r.best->bic) return r;
-    other.tie = Tie{{other.best_name},   {other.best->bic}, {other.best->rms_relative_error},
-                    r.tie.reference_bic, r.tie.where,       {}};
+  double r_bic = r.best->bic, other_bic = other.best->bic;
+  BicGap gap{other_bic - r_bic, 0.0};
+  if (cheap_ensembles(s.options)) {
+    if (!r.fresh) r.fresh = fresh_bic(*r.best, s.data, s.options, kFreshEnsembles);
+    other.fresh = fresh_bic(*other.best, s.data, s.options, kFreshEnsembles);
+    gap = paired_gap(*r.fresh, *other.fresh);
+    r_bic = r.fresh->mean();
+    other_bic = other.fresh->mean();
+    if (s.options.progress)
+      fmt::print(stderr, "  on {} fresh ensembles: {} BIC {:.1f}, {} {:.1f}, paired difference {:.1f} +- {:.1f}\n",
+                 kFreshEnsembles, r.best_name, r_bic, other.best_name, other_bic, gap.mean, gap.standard_error);
+  }
+  if (!poor && std::abs(gap.mean) > threshold + 2 * gap.standard_error) {  // the particle model settles them
+    if (!better || gap.mean > 0) return r;
+    other.tie =
+        Tie{{other.best_name}, {other_bic}, {other.best->rms_relative_error}, r.tie.reference_bic, r.tie.where, {}};
     return other;
   }
   if (poor && !better) return r;
@@ -377,16 +399,24 @@ Ranking against_refined_runner_up(Search& s, Ranking r, std::pair<std::string, F
   // prefers the other, or cannot tell them apart, so these data do not settle them (a drawn rolling
   // resistance ranked first by 48 in BIC and refined to a poor fit, Newton drag kept in its place,
   // and no word of it; the Newton drag above refined to BIC 106.2 against rolling resistance's 106.1).
+  // A winner that stays keeps the runners-up it tied with before; one that takes its place ties
+  // with it alone (the others were compared with the fit it displaced).
   Ranking& kept = better ? other : r;
   const Ranking& beside = better ? r : other;
   Separation apart = separation(*kept.best, *beside.best, threshold);
   apart.effect = beside.best_name;
-  kept.tie = Tie{{kept.best_name, beside.best_name},
-                 {kept.best->bic, beside.best->bic},
-                 {kept.best->rms_relative_error, beside.best->rms_relative_error},
-                 r.tie.reference_bic,
-                 r.tie.where,
-                 {apart}};
+  if (better || !r.tie_refined)
+    kept.tie = Tie{{kept.best_name},
+                   {better ? other_bic : r_bic},
+                   {kept.best->rms_relative_error},
+                   r.tie.reference_bic,
+                   r.tie.where,
+                   {}};
+  kept.tie.effects.push_back(beside.best_name);
+  kept.tie.bic.push_back(better ? r_bic : other_bic);
+  kept.tie.rms_relative_error.push_back(beside.best->rms_relative_error);
+  kept.tie.separations.push_back(std::move(apart));
+  kept.tie_refined = true;
   return std::move(kept);
 }
 

@@ -97,6 +97,47 @@ Trial trial_along(const FitResult& current, const FitResult& proposal, double le
 
 }  // namespace
 
+Scenario with_fresh_seeds(const Scenario& s, int m) {
+  Scenario fresh = s;
+  fresh.initial.seed += 7919 * static_cast<std::uint64_t>(m);
+  return fresh;
+}
+
+double FreshBic::mean() const {
+  double sum = 0.0;
+  for (double b : bic) sum += b;
+  return sum / static_cast<double>(bic.size());
+}
+
+FreshBic fresh_bic(const FitResult& r, const MeasuredData& data, const FitOptions& options, int ensembles) {
+  FreshBic out;
+  for (int m = 1; m <= ensembles; ++m) {
+    try {
+      out.bic.push_back(particle_fit_at(with_fresh_seeds(r.scenario, m), r.fitted, data, options).bic);
+    } catch (const std::runtime_error&) {  // as refine's verification: a point only its own seeds bear out
+      out.bic.push_back(kInf);
+    }
+  }
+  return out;
+}
+
+// Paired, ensemble by ensemble: the same seeds start both fits' realizations from the same states,
+// so the early records' noise cancels in the difference. An ensemble neither fit can evaluate
+// says nothing; one that only one can decides against the other.
+BicGap paired_gap(const FreshBic& a, const FreshBic& b) {
+  std::vector<double> d;
+  for (std::size_t m = 0; m < std::min(a.bic.size(), b.bic.size()); ++m)
+    if (std::isfinite(a.bic[m]) || std::isfinite(b.bic[m])) d.push_back(b.bic[m] - a.bic[m]);
+  if (d.size() < 2) return {0.0, kInf};
+  BicGap gap;
+  for (double x : d) gap.mean += x / static_cast<double>(d.size());
+  if (!std::isfinite(gap.mean)) return {gap.mean, 0.0};
+  double variance = 0.0;
+  for (double x : d) variance += (x - gap.mean) * (x - gap.mean) / static_cast<double>(d.size() - 1);
+  gap.standard_error = std::sqrt(variance / static_cast<double>(d.size()));
+  return gap;
+}
+
 // Trust-region output space mapping (Bakr, Bandler, Biernacki, Chen & Madsen, IEEE Trans. MTT
 // 46, 2412 (1998)): the corrected theory proposes a step, the particle ensemble at the trial
 // point decides. A trial is accepted only if the particle model itself fits better there, else
@@ -267,8 +308,7 @@ FitResult refine(const FitResult& start, const ContactLaw& declared, const Measu
                  current->chi2_per_dof);
     current = particle_gauss_newton(std::move(*current), data, effects, options);
   }
-  Scenario fresh = current->scenario;
-  fresh.initial.seed += 7919;  // other realizations than the fit's
+  const Scenario fresh = with_fresh_seeds(current->scenario, 1);
   // Other seeds can reach a point the theory cannot describe where the fit's could (a DEM fit's
   // walls driven to e_w = 7e-6: another first realization sets another time step, and the wall
   // impact behind the contact face's beta(chi) never ends): a fit no ensemble but its own bears

@@ -38,6 +38,21 @@ enum class MappingEnd { converged, stuck, short_of_it };
 FitResult space_map(FitResult current, const ContactLaw& declared, const MeasuredData& data,
                     const std::vector<std::string>& effects, const FitOptions& options, MappingEnd& end);
 
+// `s` with the realizations of its m-th fresh ensemble (m >= 1): other seeds than the fit's.
+Scenario with_fresh_seeds(const Scenario& s, int m);
+
+// The particle model's BIC at a fit's parameters over fresh ensembles, and the paired difference
+// of two fits' BICs ensemble by ensemble (the same fresh seeds for both).
+struct FreshBic {
+  std::vector<double> bic;  // one per fresh ensemble, kInf where it cannot be evaluated
+  double mean() const;
+};
+FreshBic fresh_bic(const FitResult& r, const MeasuredData& data, const FitOptions& options, int ensembles);
+struct BicGap {
+  double mean = 0.0, standard_error = 0.0;  // of b's BIC minus a's
+};
+BicGap paired_gap(const FreshBic& a, const FreshBic& b);
+
 // The particle-model fit refined from `start` (and the alternative starts), verified by a fresh
 // ensemble.
 FitResult refine(const FitResult& start, const ContactLaw& declared, const MeasuredData& data,
