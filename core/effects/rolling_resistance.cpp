@@ -9,19 +9,19 @@ namespace roughgas {
 
 namespace {
 
-// The torque never reverses the relative rolling within a contact, so one collision removes
-// min(mu_r R* J_n |Omega_t|, I* |Omega_t|^2 / 2) (I* = I/2 for a pair, I at a wall). With the
+// The torque never reverses the relative rolling within a contact: an angular impulse of
+// L = mu_r R* J_n (at most I* |Omega_t|, I* = I/2 for a pair, I at a wall) removes
+// L |Omega_t| - L^2/(2 I*), and I* |Omega_t|^2/2 where it stops the rolling. With the
 // flux-weighted normal speed and the Gaussian tangential spin of a Maxwellian gas the mean is
 // c G(r): c = <I* |Omega_t|^2/2> the loss when every collision stops the rolling, u the
 // uncapped mean loss, r = u/c, and
-//   G(r) = (1/2) int_0^inf X e^{-X^2/2} [2 - 2 e^{-s^2/2} + s sqrt(pi/2) erfc(s/sqrt2)] dX,
-// s = k X, k = 4 r / pi (the inner average over |Omega_t| in closed form), and in closed form
-// G = (k/2) [k/(1+k^2) + arccot k] (derived here). G -> r for small r (the uncapped law) and
-// -> 1 for large r.
+//   G(r) = int_0^inf X e^{-X^2/2} [1 - e^{-s^2/2} + s sqrt(pi/2) erfc(s/sqrt2)] dX,
+// s = k X, k = 2 r / pi (the inner average over |Omega_t| in closed form), and in closed form
+// G = k arccot k (derived here). G -> r for small r (the uncapped law) and -> 1 for large r.
 double capped_fraction(double r) {
   if (!(r > 0)) return 0.0;
-  const double k = 4.0 * r / std::numbers::pi;
-  return 0.5 * k * (k / (1.0 + k * k) + std::atan2(1.0, k));
+  const double k = 2.0 * r / std::numbers::pi;
+  return k * std::atan2(1.0, k);
 }
 
 // Torque mu_r R* F_n against the relative rolling rate (Ai et al. 2011, model A). Uncapped, the

@@ -495,16 +495,17 @@ TEST(Diagnosis, TheDefaultInnerModelIsTheEdmdWhereItRunsTheLaw) {
   EXPECT_EQ(default_inner_model(s).first, Model::theory);
 }
 
-// An effect hidden behind another: theory data with rolling resistance (0.05) and a Stokes drag
+// An effect hidden behind another: theory data with rolling resistance (0.06) and a Stokes drag
 // (3e-4 Pa s) too weak to show beside it at 2 % noise. The drag alone stands in for much of the
 // rolling resistance (significant in the first round); beside it the data lean toward it without
-// deciding (BIC 53.1 against 56.2). The fit must not keep silent about an effect that is there: a
-// tie "beside" names it, with the BIC with and without it.
+// deciding (BIC 53.3 against 56.2). At 0.05 the drag alone comes within the threshold of the
+// rolling resistance, and the two are a tie of the ranking instead. The fit must not keep silent
+// about an effect that is there: a tie "beside" names it, with the BIC with and without it.
 TEST(Diagnosis, AnEffectTheDataCannotDecideBesideTheSelectedIsATie) {
   FitOptions o = theory_fit();
   o.candidates = {"rolling_resistance", "air_drag_linear"};
   Scenario truth = box_scenario();
-  truth.effects.push_back({"rolling_resistance", {{"coefficient", 0.05}}});
+  truth.effects.push_back({"rolling_resistance", {{"coefficient", 0.06}}});
   truth.effects.push_back({"air_drag_linear", {{"viscosity", 3e-4}}});
   const MeasuredData data = synthetic(truth, 1);
   const Diagnosis d = diagnose(fit_scenario(data, box_scenario()), data, o);

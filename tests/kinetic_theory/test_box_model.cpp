@@ -7,8 +7,11 @@
 #include <array>
 #include <cmath>
 #include <numbers>
+#include <optional>
 #include <random>
+#include <tuple>
 
+#include "core/collision_rules.hpp"
 #include "core/effects.hpp"
 #include "core/error.hpp"
 #include "core/hertz.hpp"
@@ -208,35 +211,101 @@ TEST(Effects, DragTermsAreMaxwellianAveragesOfTheForces) {
   EXPECT_NEAR(quad.rotational / (f * quad_r), 1.0, 0.01);
 }
 
+namespace {
+
+// dT_r/dt of the collision rule's angular impulse (spin_resistance_impulse) in a Maxwellian gas,
+// flux-weighted Monte Carlo: pair collisions at rate omega (R* = R/2, I* = I/2, J_n = m*(1+e) g_n;
+// dT_r/dt = (omega/3) <dE_r> per collision) or wall hits at nu_w (R* = R, I* = I, J_n = m(1+e)
+// v_n; (2/3) nu_w <dE_r>). The twisting arm is the Hertz one at each impact's speed, or where
+// `contact_radius` is given the disc of that radius.
+double sampled_spin_loss_rate(const Scenario& s, const SpinResistance& law, bool wall, double tt, double tr,
+                              double rate, double e, std::optional<double> contact_radius = std::nullopt) {
+  const ParticleSpec& p = s.particles;
+  const double r_star = wall ? p.radius() : p.radius() / 2, m_star = wall ? p.mass : p.mass / 2;
+  const double i_star = wall ? p.moment_of_inertia : p.moment_of_inertia / 2;
+  const double modulus = wall ? effective_modulus(s.contact.youngs_modulus, s.contact.poisson_ratio,
+                                                  s.wall.youngs_modulus, s.wall.poisson_ratio)
+                              : effective_modulus(s.contact.youngs_modulus, s.contact.poisson_ratio,
+                                                  s.contact.youngs_modulus, s.contact.poisson_ratio);
+  std::mt19937_64 rng(4);
+  std::normal_distribution<double> g(0.0, 1.0);
+  const double speed = std::sqrt((wall ? 1 : 2) * tt / p.mass), spin = std::sqrt(tr / p.moment_of_inertia);
+  double weight = 0, loss = 0;
+  for (int k = 0; k < 400000; ++k) {
+    const Eigen::Vector3d n = Eigen::Vector3d(g(rng), g(rng), g(rng)).normalized();
+    const double gn = -speed * Eigen::Vector3d(g(rng), g(rng), g(rng)).dot(n);
+    const Eigen::Vector3d w1 = spin * Eigen::Vector3d(g(rng), g(rng), g(rng));
+    const Eigen::Vector3d w2 =
+        wall ? Eigen::Vector3d::Zero() : Eigen::Vector3d(spin * Eigen::Vector3d(g(rng), g(rng), g(rng)));
+    if (gn <= 0) continue;
+    weight += gn;
+    // The Hertz arm kappa sqrt(R* delta) of the rule, or the overlap whose arm is the given disc.
+    const double overlap = contact_radius ? std::pow(*contact_radius / hertz_twist_factor(), 2) / r_star
+                                          : hertz_max_overlap(m_star, r_star, modulus, gn);
+    const Eigen::Vector3d l = spin_resistance_impulse(w1 - w2, n, m_star * (1 + e) * gn, r_star, overlap, i_star, law);
+    const Eigen::Vector3d w1_after = w1 + l / p.moment_of_inertia,
+                          w2_after = wall ? w2 : Eigen::Vector3d(w2 - l / p.moment_of_inertia);
+    loss += gn * 0.5 * p.moment_of_inertia *
+            (w1.squaredNorm() + w2.squaredNorm() - w1_after.squaredNorm() - w2_after.squaredNorm());
+  }
+  return -(wall ? 2.0 / 3.0 : 1.0 / 3.0) * rate * loss / weight;
+}
+
+}  // namespace
+
 TEST(Effects, RollingResistanceIsTheFluxWeightedTorqueWork) {
-  // Per collision the torque mu_r R* F_n works against the relative rolling rate |Omega_t| until
-  // it stops it: loss min(mu_r R* m*(1+e) g_n |Omega_t|, (I/2)|Omega_t|^2/2) with R* = R/2,
-  // m* = m/2; flux-weighted Monte Carlo, from nearly uncapped to fully capped.
+  // The rule's angular impulse mu_r R* J_n works against the relative rolling rate |Omega_t|
+  // until it stops it: from nearly uncapped to fully capped, at pairs and at walls.
   for (auto [mu_r, tr] : {std::pair{0.05, 0.7e-3}, {0.2, 0.1e-3}, {1.0, 1e-6}}) {
+    SpinResistance law;
+    law.rolling_friction = mu_r;
     const Scenario s = scenario_from(periodic_gas(
         10, 0.01, 0.8, 0.0, 0.7, 1.0, fmt::format("[effects.rolling_resistance]\ncoefficient = {}\n", mu_r)));
-    const ParticleSpec& p = s.particles;
-    const double tt = 1e-3, omega = 10.0, e = 0.8;
-    const TheoryState state{tt, tr, omega, 0.0, e, e, &s};
-    std::mt19937_64 rng(4);
-    std::normal_distribution<double> g(0.0, 1.0);
-    double weight = 0, loss = 0;
-    for (int k = 0; k < 400000; ++k) {
-      const Eigen::Vector3d n = Eigen::Vector3d(g(rng), g(rng), g(rng)).normalized();
-      const Eigen::Vector3d v12 = std::sqrt(2 * tt / p.mass) * Eigen::Vector3d(g(rng), g(rng), g(rng));
-      const Eigen::Vector3d w12 = std::sqrt(2 * tr / p.moment_of_inertia) * Eigen::Vector3d(g(rng), g(rng), g(rng));
-      const double gn = -v12.dot(n);
-      if (gn <= 0) continue;
-      const double rolling = (w12 - w12.dot(n) * n).norm();
-      weight += gn;
-      loss += gn * std::min(mu_r * (p.radius() / 2) * (p.mass / 2) * (1 + e) * gn * rolling,
-                            0.25 * p.moment_of_inertia * rolling * rolling);
-    }
-    const double expected = -(omega / 3.0) * loss / weight;  // dT_r/dt = (omega/3) <dE_r>
-    const TemperatureRates got =
-        find_effect("rolling_resistance")->theory_rates(*s.effect("rolling_resistance"), state);
-    EXPECT_NEAR(got.rotational / expected, 1.0, 0.01) << "mu_r " << mu_r << " T_r " << tr;
-    EXPECT_EQ(got.translational, 0.0);
+    const double tt = 1e-3, omega = 10.0, nu_w = 4.0, e = 0.8, e_w = 0.6;
+    const EffectInfo& effect = *find_effect("rolling_resistance");
+    const TemperatureRates pair =
+        effect.theory_rates(*s.effect("rolling_resistance"), {tt, tr, omega, 0.0, e, e_w, &s});
+    const TemperatureRates wall = effect.theory_rates(*s.effect("rolling_resistance"), {tt, tr, 0.0, nu_w, e, e_w, &s});
+    EXPECT_NEAR(pair.rotational / sampled_spin_loss_rate(s, law, false, tt, tr, omega, e), 1.0, 0.01)
+        << "mu_r " << mu_r << " T_r " << tr;
+    EXPECT_NEAR(wall.rotational / sampled_spin_loss_rate(s, law, true, tt, tr, nu_w, e_w), 1.0, 0.01)
+        << "mu_r " << mu_r << " T_r " << tr;
+    EXPECT_EQ(pair.translational, 0.0);
+  }
+}
+
+TEST(Effects, TorsionalFrictionIsTheFluxWeightedTwistWork) {
+  // The twisting impulse over a contact disc of the theory's radius, at pairs and at walls (the
+  // wall's disc a_w from the pair's a), from nearly uncapped to fully capped; and a_w/a itself
+  // from the rule's Hertz arms at every impact's speed, nearly uncapped, for walls of the spheres'
+  // rubber and of steel.
+  const double tt = 1e-3, omega = 10.0, nu_w = 4.0, e = 0.8, e_w = 0.6;
+  for (auto [mu, tr, wall_modulus] :
+       {std::tuple{0.05, 0.7e-3, 50e6}, {0.05, 0.7e-3, 200e9}, {0.5, 0.7e-3, 50e6}, {2.0, 1e-6, 50e6}}) {
+    SpinResistance law;
+    law.twisting_friction = mu;
+    const Scenario s = scenario_from(
+        periodic_gas(10, 0.01, 0.8, 0.0, 0.7, 1.0, fmt::format("[effects.torsional_friction]\ncoefficient = {}\n", mu)),
+        {fmt::format("wall.youngs_modulus={}", wall_modulus), "wall.poisson_ratio=0.3"});
+    const EffectSpec& spec = *s.effect("torsional_friction");
+    const EffectInfo& effect = *find_effect("torsional_friction");
+    const TemperatureRates pair = effect.theory_rates(spec, {tt, tr, omega, 0.0, e, e_w, &s});
+    const TemperatureRates wall = effect.theory_rates(spec, {tt, tr, 0.0, nu_w, e, e_w, &s});
+    const double a = spec["contact_radius_ratio"] * s.particles.diameter;
+    const double sampled_pair = sampled_spin_loss_rate(s, law, false, tt, tr, omega, e, a);
+    // The wall's disc the theory implies: per hit and per unit (1+e) its term is 2 a_w/a the pair's.
+    const double a_wall = a * (wall.rotational / nu_w / (1 + e_w)) / (pair.rotational / omega / (1 + e)) / 2;
+    EXPECT_NEAR(pair.rotational / sampled_pair, 1.0, 0.01) << "mu " << mu << " T_r " << tr;
+    EXPECT_NEAR(wall.rotational / sampled_spin_loss_rate(s, law, true, tt, tr, nu_w, e_w, a_wall), 1.0, 0.01)
+        << "mu " << mu << " T_r " << tr;
+    EXPECT_EQ(wall.translational, 0.0);
+    if (mu > 0.1) continue;
+    // With the Hertz arms: the wall's loss over the pair's, per hit and per unit (1+e), is the
+    // theory's.
+    const double hertz_ratio = (sampled_spin_loss_rate(s, law, true, tt, tr, nu_w, e_w) / nu_w / (1 + e_w)) /
+                               (sampled_spin_loss_rate(s, law, false, tt, tr, omega, e) / omega / (1 + e));
+    EXPECT_NEAR(hertz_ratio / ((wall.rotational / nu_w / (1 + e_w)) / (pair.rotational / omega / (1 + e))), 1.0, 0.01)
+        << "wall modulus " << wall_modulus;
   }
 }
 
