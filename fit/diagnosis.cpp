@@ -357,11 +357,11 @@ bool refined_winner_significant(Search& s, Ranking& r) {
 // the drag; a rolling resistance (seed 4207872203560817119) ranked third, 10.4 behind Stokes
 // drag. There the particle model settles each against the one kept so far where their BICs on
 // kFreshEnsembles fresh ensembles differ by more than the threshold and twice the difference's
-// standard error, and they are a tie where they do not. Not on the refinements' own ensembles:
-// each refinement keeps the luckiest of its trials' common-seed ensembles, and a chaotic gas
-// decorrelates them at steps of a few thousandths (the seed above: Stokes drag refined to BIC
-// 36.6 and rolling resistance to 48.8 with the exact rolling loss in the theory, 49.5 and 46.3 on
-// eight fresh ensembles, their paired difference -3.2 +- 2.8).
+// standard error, and they are a tie where they do not, the lower of the two kept. Not on the
+// refinements' own ensembles: each refinement keeps the luckiest of its trials' common-seed
+// ensembles, and a chaotic gas decorrelates them at steps of a few thousandths (the seed above:
+// Stokes drag refined to BIC 36.6 and rolling resistance to 48.8 with the exact rolling loss in
+// the theory, 49.5 and 46.3 on eight fresh ensembles, their paired difference -3.2 +- 2.8).
 constexpr double kCloseRunnerUp = 3.0;
 constexpr int kFreshEnsembles = 8;
 Ranking against_refined_runner_up(Search& s, Ranking r, std::pair<std::string, FitResult> runner_up,
@@ -375,7 +375,7 @@ Ranking against_refined_runner_up(Search& s, Ranking r, std::pair<std::string, F
     fmt::print(stderr, "  {} refined to chi2/dof {:.2f}: the runner-up {}, ranked {:.1f} behind, refined too\n",
                r.best_name, verified_chi2_per_dof(*r.best), other.best_name, ranked_gap);
   if (!refined_winner_significant(s, other)) return r;
-  const bool better = fits_better(*other.best, *r.best);
+  bool better = fits_better(*other.best, *r.best);
   double r_bic = r.best->bic, other_bic = other.best->bic;
   BicGap gap{other_bic - r_bic, 0.0};
   if (cheap_ensembles(s.options)) {
@@ -384,6 +384,7 @@ Ranking against_refined_runner_up(Search& s, Ranking r, std::pair<std::string, F
     gap = paired_gap(*r.fresh, *other.fresh);
     r_bic = r.fresh->mean();
     other_bic = other.fresh->mean();
+    better = gap.mean < 0;  // eight fresh ensembles judge better than the one of the verification
     if (s.options.progress)
       fmt::print(stderr, "  on {} fresh ensembles: {} BIC {:.1f}, {} {:.1f}, paired difference {:.1f} +- {:.1f}\n",
                  kFreshEnsembles, r.best_name, r_bic, other.best_name, other_bic, gap.mean, gap.standard_error);

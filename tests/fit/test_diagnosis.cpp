@@ -7,6 +7,7 @@
 
 #include <cmath>
 #include <functional>
+#include <limits>
 #include <random>
 
 #include "fit/candidates.hpp"
@@ -347,6 +348,37 @@ TEST(Diagnosis, ATrialBeyondItsEventBudgetIsRejected) {
   EXPECT_GT(within->correction.steps, around.correction.steps);  // more elastic spheres collide more
   around.correction.steps = within->correction.steps / 101.0;
   EXPECT_FALSE(particle_trial(around, elastic, data, o).has_value());
+}
+
+// Two refined fits are compared on the same fresh seeds, ensemble by ensemble: the paired
+// difference's mean and standard error (by hand: differences 3, 5, 1, 7 give 4 +- sqrt(20/3)/2),
+// an ensemble only one fit can evaluate decides against it, and one neither can is left out.
+// The m-th fresh ensemble depends on m alone, so a fit against itself differs by nothing.
+TEST(Diagnosis, FreshEnsemblesComparePairedSeedBySeed) {
+  const BicGap gap = paired_gap(FreshBic{{10, 20, 30, 40}}, FreshBic{{13, 25, 31, 47}});
+  EXPECT_DOUBLE_EQ(gap.mean, 4.0);
+  EXPECT_NEAR(gap.standard_error, std::sqrt(20.0 / 3.0) / 2.0, 1e-12);
+  const double inf = std::numeric_limits<double>::infinity();
+  EXPECT_EQ(paired_gap(FreshBic{{10, 20, 30}}, FreshBic{{12, inf, 33}}).mean, inf);
+  const BicGap neither = paired_gap(FreshBic{{10, inf, 30}}, FreshBic{{12, inf, 33}});
+  EXPECT_DOUBLE_EQ(neither.mean, 2.5);
+  EXPECT_EQ(paired_gap(FreshBic{{10}}, FreshBic{{12}}).standard_error, inf);  // one pair has no spread
+
+  const Scenario truth = box_scenario();
+  const MeasuredData data = synthetic(truth, 6);
+  FitOptions o;
+  o.model = Model::edmd;
+  Scenario start = fit_scenario(data, truth);
+  start.run.realizations = 2;
+  const FitResult at = particle_fit_at(start, {{"contact.normal_restitution", 0.8, 0.0, 0.0, 1.0}}, data, o);
+  const FreshBic three = fresh_bic(at, data, o, 3), two = fresh_bic(at, data, o, 2);
+  ASSERT_EQ(three.bic.size(), 3u);
+  EXPECT_EQ(two.bic[0], three.bic[0]);
+  EXPECT_EQ(two.bic[1], three.bic[1]);
+  EXPECT_NE(three.bic[0], three.bic[1]);  // other seeds, other noise
+  const BicGap itself = paired_gap(three, fresh_bic(at, data, o, 3));
+  EXPECT_EQ(itself.mean, 0.0);
+  EXPECT_EQ(itself.standard_error, 0.0);
 }
 
 TEST(Diagnosis, ParticleModelFitRecoversTheGeneratingParameters) {
