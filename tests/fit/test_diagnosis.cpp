@@ -325,19 +325,30 @@ TEST(Diagnosis, CorrectionSmoothingRaisesItsDegreeOnlyWhereTheCubicIsBiased) {
   EXPECT_EQ(d_silent, 3);
 }
 
-// The particle-model fit (trust-region space mapping) on data made by the same particle model at
-// known parameters: it must give them back within their uncertainties. EDMD ensembles of the
-// hidden-effect box, the data's seeds other than the fit's.
+namespace {
+
+// EDMD data of the hidden-effect box and an EDMD fit's start of two realizations on it.
+struct EdmdTrialCase {
+  MeasuredData data;
+  FitOptions options;
+  Scenario start;
+};
+EdmdTrialCase edmd_trial_case() {
+  const Scenario truth = box_scenario();
+  EdmdTrialCase c{synthetic(truth, 6), {}, {}};
+  c.options.model = Model::edmd;
+  c.start = fit_scenario(c.data, truth);
+  c.start.run.realizations = 2;
+  return c;
+}
+
+}  // namespace
+
 // A trial of the particle fit whose EDMD realization takes over 100 times the events of one at the
 // point it starts from is rejected (not evaluable), not waited for; within that budget it is the
 // particle model there, its scenario without the budget.
 TEST(Diagnosis, ATrialBeyondItsEventBudgetIsRejected) {
-  const Scenario truth = box_scenario();
-  const MeasuredData data = synthetic(truth, 6);
-  FitOptions o;
-  o.model = Model::edmd;
-  Scenario start = fit_scenario(data, truth);
-  start.run.realizations = 2;
+  const auto [data, o, start] = edmd_trial_case();
   const std::vector<FittedParameter> at{{"contact.normal_restitution", 0.8, 0.0, 0.0, 1.0}};
   FitResult around = particle_fit_at(start, at, data, o);
   ASSERT_GT(around.correction.steps, 100.0);
@@ -364,12 +375,7 @@ TEST(Diagnosis, FreshEnsemblesComparePairedSeedBySeed) {
   EXPECT_DOUBLE_EQ(neither.mean, 2.5);
   EXPECT_EQ(paired_gap(FreshBic{{10}}, FreshBic{{12}}).standard_error, inf);  // one pair has no spread
 
-  const Scenario truth = box_scenario();
-  const MeasuredData data = synthetic(truth, 6);
-  FitOptions o;
-  o.model = Model::edmd;
-  Scenario start = fit_scenario(data, truth);
-  start.run.realizations = 2;
+  const auto [data, o, start] = edmd_trial_case();
   const FitResult at = particle_fit_at(start, {{"contact.normal_restitution", 0.8, 0.0, 0.0, 1.0}}, data, o);
   const FreshBic three = fresh_bic(at, data, o, 3), two = fresh_bic(at, data, o, 2);
   ASSERT_EQ(three.bic.size(), 3u);
@@ -381,6 +387,9 @@ TEST(Diagnosis, FreshEnsemblesComparePairedSeedBySeed) {
   EXPECT_EQ(itself.standard_error, 0.0);
 }
 
+// The particle-model fit (trust-region space mapping) on data made by the same particle model at
+// known parameters: it must give them back within their uncertainties. EDMD ensembles of the
+// hidden-effect box, the data's seeds other than the fit's.
 TEST(Diagnosis, ParticleModelFitRecoversTheGeneratingParameters) {
   const std::string config = std::string(ROUGHGAS_SOURCE_DIR) + "/data/scenarios/hidden_effect.toml";
   const Scenario truth = load_scenario(config, {"initial.seed=31", "run.realizations=16"});
