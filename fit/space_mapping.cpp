@@ -121,9 +121,9 @@ FreshBic fresh_bic(const FitResult& r, const MeasuredData& data, const FitOption
   return out;
 }
 
-// Paired, ensemble by ensemble: the same seeds start both fits' realizations from the same states,
-// so the early records' noise cancels in the difference. An ensemble neither fit can evaluate
-// says nothing; one that only one can decides against the other.
+// Paired, ensemble by ensemble: the same seeds draw both fits' initial states alike, so the noise
+// the two records share drops out of the difference. An ensemble neither fit can evaluate says
+// nothing; one that only one can decides against the other.
 BicGap paired_gap(const FreshBic& a, const FreshBic& b) {
   std::vector<double> d;
   for (std::size_t m = 0; m < std::min(a.bic.size(), b.bic.size()); ++m)
