@@ -38,6 +38,16 @@ inline double hertz_max_overlap(double effective_mass, double effective_radius, 
 // impact of normal impulse J_n; 0.89552 (closed form in hertz.cpp).
 double hertz_twist_factor();
 
+// E* of two spheres of the scenario's [contact] material, and of such a sphere on its [wall].
+inline double pair_modulus(const Scenario& s) {
+  return effective_modulus(s.contact.youngs_modulus, s.contact.poisson_ratio, s.contact.youngs_modulus,
+                           s.contact.poisson_ratio);
+}
+inline double wall_modulus(const Scenario& s) {
+  return effective_modulus(s.contact.youngs_modulus, s.contact.poisson_ratio, s.wall.youngs_modulus,
+                           s.wall.poisson_ratio);
+}
+
 // Two equal spheres of the [contact] material: m* = m/2, R* = R/2.
 inline double pair_contact_time(const ParticleSpec& p, const ContactLaw& law, double impact_speed) {
   const double e_star = effective_modulus(law.youngs_modulus, law.poisson_ratio, law.youngs_modulus, law.poisson_ratio);

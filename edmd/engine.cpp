@@ -126,10 +126,8 @@ Simulation::Simulation(const Scenario& s, std::uint64_t seed)
   straight_ =
       flight_.straight() && faces.spin_drag_rate == 0.0 && faces.quadratic_spin_drag == 0.0 && !faces.container_jitter;
   spin_resistance_ = {faces.rolling_friction, faces.twisting_friction};
-  pair_modulus_ = effective_modulus(s.contact.youngs_modulus, s.contact.poisson_ratio, s.contact.youngs_modulus,
-                                    s.contact.poisson_ratio);
-  wall_modulus_ =
-      effective_modulus(s.contact.youngs_modulus, s.contact.poisson_ratio, s.wall.youngs_modulus, s.wall.poisson_ratio);
+  pair_modulus_ = pair_modulus(s);
+  wall_modulus_ = wall_modulus(s);
   seed_ = seed;
   wall_motion_ = wall_motions(s);
   driven_ = s.drive.active();

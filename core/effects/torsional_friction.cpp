@@ -14,11 +14,7 @@ namespace {
 // sqrt(R* delta_max) grows as R*^{2/5} m*^{1/5} E*^{-1/5} v^{2/5} (core/hertz.hpp), and a wall
 // doubles R* and m* while its impacts come at 1/sqrt(2) of a pair's relative speed.
 double wall_contact_radius_factor(const Scenario& s) {
-  const double pair = effective_modulus(s.contact.youngs_modulus, s.contact.poisson_ratio, s.contact.youngs_modulus,
-                                        s.contact.poisson_ratio);
-  const double wall =
-      effective_modulus(s.contact.youngs_modulus, s.contact.poisson_ratio, s.wall.youngs_modulus, s.wall.poisson_ratio);
-  return std::pow(2.0, 0.4) * std::pow(pair / wall, 0.2);
+  return std::pow(2.0, 0.4) * std::pow(pair_modulus(s) / wall_modulus(s), 0.2);
 }
 
 // Torque (3 pi/16) mu a F_n for a Hertzian pressure on a disc of radius a (Lubkin, J. Appl.

@@ -41,12 +41,8 @@ ViscoelasticScales viscoelastic_scales(const Scenario& s) {
   if (!v) return {};
   const double a = (*v)["dissipation_time"];
   const ParticleSpec& p = s.particles;
-  const double pair_kappa = viscoelastic_kappa(effective_modulus(s.contact.youngs_modulus, s.contact.poisson_ratio,
-                                                                 s.contact.youngs_modulus, s.contact.poisson_ratio),
-                                               0.5 * p.radius(), 0.5 * p.mass);
-  const double wall_kappa = viscoelastic_kappa(
-      effective_modulus(s.contact.youngs_modulus, s.contact.poisson_ratio, s.wall.youngs_modulus, s.wall.poisson_ratio),
-      p.radius(), p.mass);
+  const double pair_kappa = viscoelastic_kappa(pair_modulus(s), 0.5 * p.radius(), 0.5 * p.mass);
+  const double wall_kappa = viscoelastic_kappa(wall_modulus(s), p.radius(), p.mass);
   return {viscoelastic_delta_scale(a, pair_kappa), viscoelastic_delta_scale(a, wall_kappa)};
 }
 

@@ -223,10 +223,7 @@ double sampled_spin_loss_rate(const Scenario& s, const SpinResistance& law, bool
   const ParticleSpec& p = s.particles;
   const double r_star = wall ? p.radius() : p.radius() / 2, m_star = wall ? p.mass : p.mass / 2;
   const double i_star = wall ? p.moment_of_inertia : p.moment_of_inertia / 2;
-  const double modulus = wall ? effective_modulus(s.contact.youngs_modulus, s.contact.poisson_ratio,
-                                                  s.wall.youngs_modulus, s.wall.poisson_ratio)
-                              : effective_modulus(s.contact.youngs_modulus, s.contact.poisson_ratio,
-                                                  s.contact.youngs_modulus, s.contact.poisson_ratio);
+  const double modulus = wall ? wall_modulus(s) : pair_modulus(s);
   std::mt19937_64 rng(4);
   std::normal_distribution<double> g(0.0, 1.0);
   const double speed = std::sqrt((wall ? 1 : 2) * tt / p.mass), spin = std::sqrt(tr / p.moment_of_inertia);
